@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(staples VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(STAPLES_RENDER "Build the OpenGL renderer (OSMesa/EGL, FFmpeg)" ON)
+option(STAPLES_VIEWER "Build the GLFW + Dear ImGui viewer" ON)
+option(STAPLES_TESTS "Build the tests" ON)
+option(STAPLES_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_library(staples_warnings INTERFACE)
+target_compile_options(staples_warnings INTERFACE -Wall -Wextra)
+
+# Version string for provenance: git describe when available.
+find_package(Git QUIET)
+set(STAPLES_GIT_DESCRIBE "${PROJECT_VERSION}")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _desc
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _rc)
+  if(_rc EQUAL 0 AND _desc)
+    set(STAPLES_GIT_DESCRIBE "${PROJECT_VERSION}-${_desc}")
+  endif()
+endif()
+
+# Embeds a text file as a C++ string constant (shaders, the built-in demo scene).
+function(staples_embed_text out_header symbol input)
+  add_custom_command(OUTPUT ${out_header}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${out_header} -DSYMBOL=${symbol}
+            -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${input} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding ${input}")
+endfunction()
+
+add_subdirectory(src)
+if(STAPLES_RENDER)
+  add_subdirectory(render)
+endif()
+if(STAPLES_VIEWER AND EXISTS ${CMAKE_SOURCE_DIR}/ui/CMakeLists.txt)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+if(STAPLES_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STAPLES_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,162 @@
+#include "commands.hpp"
+
+#include "error.hpp"
+#include "forces.hpp"
+#include "io.hpp"
+#include "run.hpp"
+#include "scene.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+#include <unistd.h>
+
+#ifdef STAPLES_HAVE_RENDER
+#include "frame_writer.hpp"
+#endif
+
+namespace staples::cli {
+namespace {
+
+std::atomic<bool> stop_requested{false};
+
+extern "C" void on_signal(int) { stop_requested.store(true); }
+
+struct RunArgs {
+    std::string scene;
+    std::vector<std::string> sets;
+    std::string out;
+    std::string gl;
+    bool quiet = false;
+    int threads = 0;
+};
+
+int run_command(const RunArgs& args, const std::string& command_line) {
+    if (args.threads > 0) omp_set_num_threads(args.threads);
+    std::vector<std::string> sets = args.sets;
+    Scene scene = args.scene.empty() ? demo_scene(sets) : load_scene(args.scene, sets);
+    if (!args.gl.empty()) {
+        if (!scene.render)
+            throw InputError(located("--gl", 0, "", "the scene has no [render] table, so nothing is rendered"));
+        sets.push_back("render.gl=\"" + args.gl + "\"");
+        scene = args.scene.empty() ? demo_scene(sets) : load_scene(args.scene, sets);
+    }
+    if (!args.out.empty()) scene.out_dir = args.out;
+
+    RunOptions options;
+    options.command_line = command_line;
+    options.progress = !args.quiet && isatty(STDERR_FILENO);
+    options.stop = &stop_requested;
+    if (scene.render) {
+#ifdef STAPLES_HAVE_RENDER
+        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
+#else
+        throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
+#endif
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const RunSummary summary = run_scene(scene, options);
+    if (!args.quiet) {
+        std::fprintf(stderr, "staples: %s after %ld steps (%.2f s); outputs in %s\n", summary.status.c_str(),
+                     summary.steps, summary.wall_seconds, scene.out_dir.string().c_str());
+    }
+    if (summary.status == "ok") return 0;
+    if (summary.status == "interrupted") return 130;
+    std::fprintf(stderr, "staples: error: %s; the last good state is in %s\n", summary.status.c_str() + 8,
+                 (scene.out_dir / "final.xyz").string().c_str());
+    return 3;
+}
+
+int eval_command(const std::string& path, const std::string& drag_name) {
+    std::optional<DragModel> drag;
+    if (!drag_name.empty()) {
+        DragModel d;
+        if (!parse_drag_model(drag_name, d))
+            throw InputError(located("--drag", 0, "", "unknown drag model '" + drag_name + "' (thin_rod or area)"));
+        drag = d;
+    }
+    const State s = read_state(path, drag);
+    if (s.L < s.shape.min_box)
+        throw InputError(located(path, 2, "Lattice", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
+    ForceField field(s.shape, 0.5);
+    const ContactReport rep = field.report(s.position, s.theta, s.box());
+    nlohmann::json j;
+    j["N"] = s.size();
+    j["L"] = s.L;
+    j["strain"] = s.strain;
+    j["phi"] = s.packing_fraction();
+    j["drag"] = to_string(s.shape.drag);
+    j["energy"] = rep.energy;
+    j["pressure"] = rep.pressure();
+    j["stress"] = {{rep.stress(0, 0), rep.stress(0, 1)}, {rep.stress(1, 0), rep.stress(1, 1)}};
+    j["contacts"] = rep.contacts.size();
+    j["crossings"] = rep.crossings;
+    j["z"] = rep.mean_contact_number();
+    j["max_overlap"] = rep.max_overlap;
+    nlohmann::json force = nlohmann::json::array(), torque = nlohmann::json::array();
+    for (int i = 0; i < s.size(); ++i) {
+        force.push_back({rep.forces.force[i].x(), rep.forces.force[i].y()});
+        torque.push_back(rep.forces.torque[i]);
+    }
+    j["force"] = force;
+    j["torque"] = torque;
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
+int info_command(double A, const std::string& drag_name) {
+    DragModel drag = DragModel::thin_rod;
+    if (!parse_drag_model(drag_name, drag))
+        throw InputError(located("--drag", 0, "", "unknown drag model '" + drag_name + "' (thin_rod or area)"));
+    if (!(A > 0) || !std::isfinite(A)) throw InputError(located("--A", 0, "", "must be a finite number > 0"));
+    const StapleShape s = StapleShape::make(A, drag);
+    nlohmann::json j;
+    j["A"] = s.A;
+    j["D"] = s.D;
+    j["drag"] = to_string(s.drag);
+    j["area"] = s.area;
+    j["offset_c"] = s.offset;
+    j["I"] = s.moment;
+    j["C"] = s.anisotropy;
+    j["isolated_rotation_ratio"] = s.isolated_rotation_ratio();
+    j["strain_per_half_turn"] = std::numbers::pi / s.isolated_rotation_ratio();
+    j["min_box"] = s.min_box;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
+}  // namespace
+
+void add_engine_commands(CLI::App& app, const std::string& command_line) {
+    auto run_args = std::make_shared<RunArgs>();
+    CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in demo when none is given)");
+    run->add_option("scene", run_args->scene, "Scene file (TOML)");
+    run->add_option("--set", run_args->sets, "Override a scene value: key.path=value (e.g. system.N=256, stage.0.rate=1e-4)");
+    run->add_option("--out", run_args->out, "Output directory (overrides output.dir)");
+    run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")->check(CLI::IsMember({"osmesa", "egl", "auto"}));
+    run->add_option("--threads", run_args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_flag("--quiet,-q", run_args->quiet, "No progress line or closing message");
+    run->callback([run_args, command_line]() { throw CLI::RuntimeError(run_command(*run_args, command_line)); });
+
+    auto eval_path = std::make_shared<std::string>();
+    auto eval_drag = std::make_shared<std::string>();
+    CLI::App* ev = app.add_subcommand("eval", "Energy, stress, contacts, forces and torques of a state file, as JSON");
+    ev->add_option("state", *eval_path, "State file (extended XYZ)")->required();
+    ev->add_option("--drag", *eval_drag, "Drag model (default: the file's Drag=)");
+    ev->callback([eval_path, eval_drag]() { throw CLI::RuntimeError(eval_command(*eval_path, *eval_drag)); });
+
+    auto info_A = std::make_shared<double>(4.0);
+    auto info_drag = std::make_shared<std::string>("thin_rod");
+    CLI::App* info = app.add_subcommand("info", "Geometry constants of a staple: area, c, I, C, isolated rotation");
+    info->add_option("--A", *info_A, "Rod axis length A (in D)");
+    info->add_option("--drag", *info_drag, "Drag model: thin_rod or area");
+    info->callback([info_A, info_drag]() { throw CLI::RuntimeError(info_command(*info_A, *info_drag)); });
+}
+
+}  // namespace staples::cli

@@ -1,0 +1,15 @@
+# Writes INPUT's bytes into OUTPUT as `inline constexpr char SYMBOL[]`, as a raw string
+# split into chunks (compilers limit one literal's length).
+file(READ ${INPUT} content)
+string(LENGTH "${content}" n)
+set(body "")
+set(pos 0)
+while(pos LESS n)
+  string(SUBSTRING "${content}" ${pos} 4000 chunk)
+  string(APPEND body "R\"staples_embed(${chunk})staples_embed\"\n")
+  math(EXPR pos "${pos} + 4000")
+endwhile()
+if(n EQUAL 0)
+  set(body "\"\"")
+endif()
+file(WRITE ${OUTPUT} "#pragma once\n// Generated from ${INPUT}; do not edit.\ninline constexpr char ${SYMBOL}[] =\n${body};\n")

@@ -1,0 +1,123 @@
+#include "capsule_instances.hpp"
+
+#include "periodic_images.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace staples::render {
+namespace {
+
+using Eigen::Vector2d;
+
+// Outlines are a darker shade of the fill, so a staple keeps its hue even when it is
+// only a few pixels wide and the outline takes most of it.
+constexpr float outline_shade = 0.42f;
+
+void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const Vector2d& to,
+                 double radius, const Rgba& color) {
+    out.push_back({float(from.x()), float(from.y()), float(to.x()), float(to.y()),
+                   float(radius), color.r, color.g, color.b, color.a});
+}
+
+PlaneRect bounds_of(const std::array<RodAxis, 3>& rods, double radius) {
+    PlaneRect rect{rods[0].from.x(), rods[0].from.y(), rods[0].from.x(), rods[0].from.y()};
+    for (const auto& rod : rods)
+        for (const Vector2d& end : {rod.from, rod.to}) {
+            rect.x_min = std::min(rect.x_min, end.x());
+            rect.y_min = std::min(rect.y_min, end.y());
+            rect.x_max = std::max(rect.x_max, end.x());
+            rect.y_max = std::max(rect.y_max, end.y());
+        }
+    return {rect.x_min - radius, rect.y_min - radius, rect.x_max + radius, rect.y_max + radius};
+}
+
+PlaneRect bounds_of_segment(const Vector2d& a, const Vector2d& b, double radius) {
+    return {std::min(a.x(), b.x()) - radius, std::min(a.y(), b.y()) - radius,
+            std::max(a.x(), b.x()) + radius, std::max(a.y(), b.y()) + radius};
+}
+
+std::vector<Vector2d> image_offsets(const PlaneRect& bounds, const Snapshot& snapshot,
+                                    const SceneStyle& style, const ViewTransform& view) {
+    if (style.periodic_images)
+        return periodic_image_offsets(bounds, view.visible, snapshot.L, snapshot.strain);
+    return {Vector2d::Zero()};
+}
+
+void add_staples(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
+                 const SceneStyle& style, const ViewTransform& view,
+                 const std::vector<Rgba>& fill) {
+    const double pixel = 1.0 / view.pixels_per_unit;
+    const double radius = 0.5 * snapshot.D;
+    const double outline = std::clamp(0.75 * pixel, 0.08 * snapshot.D, 0.2 * snapshot.D);
+    for (std::size_t i = 0; i < snapshot.rods.size(); ++i) {
+        const auto& rods = snapshot.rods[i];
+        const Rgba dark = darkened(fill[i], outline_shade);
+        for (const Vector2d& offset : image_offsets(bounds_of(rods, radius), snapshot, style, view)) {
+            // Outline of all three rods first, then all fills, so a staple reads as one body.
+            for (const auto& rod : rods) add_capsule(out, rod.from + offset, rod.to + offset, radius, dark);
+            for (const auto& rod : rods)
+                add_capsule(out, rod.from + offset, rod.to + offset, radius - outline, fill[i]);
+        }
+    }
+}
+
+// The image of staple j's reference point closest to `point` (the contact point), so the
+// branch from the contact to j's centre is short.
+Vector2d nearest_image(const Vector2d& position, const Vector2d& point, const Snapshot& snapshot) {
+    const double shift = lees_edwards_shift(snapshot.L, snapshot.strain);
+    Vector2d best = position;
+    for (int row = -1; row <= 1; ++row)
+        for (int column = -2; column <= 2; ++column) {
+            const Vector2d image = position + Vector2d(column * snapshot.L + row * shift, row * snapshot.L);
+            if ((image - point).squaredNorm() < (best - point).squaredNorm()) best = image;
+        }
+    return best;
+}
+
+// Each contact as two branches: centre of i to the contact point, and contact point to
+// the centre of the image of j that makes it; width proportional to |F|.
+void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
+                         const SceneStyle& style, const ViewTransform& view) {
+    double largest_force = 0.0;
+    for (const auto& contact : snapshot.contacts) largest_force = std::max(largest_force, contact.force);
+    if (largest_force <= 0.0) return;
+    const double pixel = 1.0 / view.pixels_per_unit;
+    const Rgba branch_color{0.08f, 0.08f, 0.1f, 0.85f};
+    for (const auto& contact : snapshot.contacts) {
+        if (contact.i >= snapshot.position.size() || contact.j >= snapshot.position.size()) continue;
+        const double radius = std::max(0.6 * pixel, 0.3 * snapshot.D * contact.force / largest_force);
+        const Vector2d point = 0.5 * (contact.p + contact.q);
+        const Vector2d center_i = nearest_image(snapshot.position[contact.i], contact.p, snapshot);
+        const Vector2d center_j = nearest_image(snapshot.position[contact.j], contact.q, snapshot);
+        for (const auto& [a, b] : {std::pair{center_i, point}, std::pair{point, center_j}})
+            for (const Vector2d& offset : image_offsets(bounds_of_segment(a, b, radius), snapshot, style, view))
+                add_capsule(out, a + offset, b + offset, radius, branch_color);
+    }
+}
+
+void add_box_outline(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
+                     const ViewTransform& view) {
+    const double half = 0.5 * snapshot.L;
+    const double radius = 0.8 / view.pixels_per_unit;
+    const Rgba line{0.15f, 0.15f, 0.18f, 1.0f};
+    const Vector2d corners[] = {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
+    for (int side = 0; side < 4; ++side)
+        add_capsule(out, corners[side], corners[(side + 1) % 4], radius, line);
+}
+
+}  // namespace
+
+std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
+                                                     const SceneStyle& style,
+                                                     const ViewTransform& view,
+                                                     const std::vector<Rgba>& fill) {
+    std::vector<CapsuleInstance> capsules;
+    capsules.reserve(snapshot.rods.size() * 6 * (style.periodic_images ? 2 : 1) + 4);
+    add_staples(capsules, snapshot, style, view, fill);
+    if (style.contact_network) add_contact_network(capsules, snapshot, style, view);
+    add_box_outline(capsules, snapshot, view);
+    return capsules;
+}
+
+}  // namespace staples::render

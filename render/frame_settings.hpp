@@ -1,0 +1,57 @@
+#pragma once
+/// \file frame_settings.hpp
+/// The settings of a frame writer, as read from a scene's [render] table or the
+/// command line, with where each came from so that errors can point at it.
+
+#include "scene_style.hpp"
+#include "video_encoder.hpp"
+
+#include "frame_sink.hpp"
+
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+
+namespace staples::render {
+
+/// When frames are taken: each time `clock` has advanced by `interval` since the first
+/// frame's value (interval 0: at every call).
+struct FrameCadence {
+    CadenceClock clock = CadenceClock::time;
+    double interval = 0.0;
+};
+
+/// Where a setting was written, for "file:line: key: message" errors.
+struct SettingsOrigin {
+    std::string source;                 ///< scene file, or "command line"
+    std::string key_prefix;             ///< "render." for scenes, "--" for options
+    std::string table_key;              ///< names the whole table in errors ("render")
+    std::map<std::string, int> lines;   ///< line of each key given (scenes only)
+};
+
+/// Everything a frame writer needs.
+struct FrameSettings {
+    FrameCadence cadence;
+    int width = 1024;
+    int height = 1024;
+    SceneStyle style;
+    std::optional<std::string> png_pattern;       ///< relative to the output directory
+    std::optional<std::filesystem::path> video;   ///< relative to the output directory
+    VideoSettings video_settings;
+    std::string gl = "auto";                      ///< "auto", "osmesa" or "egl"
+    SettingsOrigin origin;
+
+    /// An InputError message "source:line: key: message" for setting `key`.
+    std::string located_message(const std::string& key, const std::string& message) const;
+};
+
+/// Reads a [render] table; throws InputError at the first unknown key, wrong type or
+/// value out of range. Checks that need the outputs (writable paths, a codec that
+/// accepts the frame rate) are the frame writer's, when it is created.
+FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file);
+
+}  // namespace staples::render

@@ -1,0 +1,180 @@
+#include "frame_writer.hpp"
+
+#include "error.hpp"
+#include "frame_pattern.hpp"
+#include "gl_context.hpp"
+#include "png_writer.hpp"
+#include "scene_renderer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <optional>
+
+namespace staples::render {
+namespace {
+
+std::atomic<int> contexts_created{0};
+
+// Frames fall on a grid of the cadence counted from the first frame, so the rounding of
+// a fixed time step does not make the frames drift; the slack absorbs that rounding.
+constexpr double cadence_slack = 1e-6;
+
+void check_directory_writable(const std::filesystem::path& directory) {
+    std::error_code error;
+    std::filesystem::create_directories(directory, error);
+    if (error) throw std::runtime_error("cannot create directory " + directory.string() + ": " + error.message());
+    const std::filesystem::path probe = directory / ".staples_write_probe";
+    {
+        std::ofstream stream(probe);
+        if (!stream) throw std::runtime_error("cannot write in directory " + directory.string());
+    }
+    std::filesystem::remove(probe, error);
+}
+
+class FrameWriter final : public FrameSink {
+public:
+    FrameWriter(const FrameSettings& settings, const std::filesystem::path& out_dir) : settings_(settings) {
+        open_png(out_dir);
+        open_video(out_dir);
+        open_renderer();
+    }
+
+    ~FrameWriter() override {
+        try {
+            finish();
+        } catch (...) {
+            // finish() reports its errors when the run loop calls it.
+        }
+    }
+
+    bool due(double time, double strain, double packing_fraction) override {
+        const double clock = settings_.cadence.clock == CadenceClock::time     ? time
+                             : settings_.cadence.clock == CadenceClock::strain ? strain
+                                                                               : packing_fraction;
+        if (!first_clock_) {
+            first_clock_ = clock;
+            last_slot_ = 0;
+            return true;
+        }
+        if (settings_.cadence.interval <= 0.0) return true;
+        const auto slot = static_cast<long>(
+            std::floor(std::abs(clock - *first_clock_) / settings_.cadence.interval + cadence_slack));
+        if (slot <= last_slot_) return false;
+        last_slot_ = slot;
+        return true;
+    }
+
+    bool needs_contacts() const override {
+        const SceneStyle& style = settings_.style;
+        return style.contact_network || style.overlay || color_mode_needs_contacts(style.color);
+    }
+
+    void consume(const Snapshot& snapshot) override {
+        renderer_->render(snapshot, image_);
+        if (png_pattern_) {
+            const std::filesystem::path file = png_directory_ / png_pattern_->format(frames_);
+            write_png(file, image_);
+        }
+        if (video_) video_->add_frame(image_);
+        ++frames_;
+    }
+
+    void finish() override {
+        if (video_) video_->finish();
+    }
+
+    std::string summary_json() const override {
+        nlohmann::json summary = {{"gl_contexts_created", contexts_created.load()},
+                                  {"gl_backend", context_->backend()},
+                                  {"gl_renderer", renderer_->gl_renderer()},
+                                  {"frames", frames_},
+                                  {"width", settings_.width},
+                                  {"height", settings_.height},
+                                  {"color", color_mode_name(settings_.style.color)}};
+        summary["png"] = png_pattern_ ? nlohmann::json{{"pattern", (png_directory_ / png_pattern_->text()).string()},
+                                                       {"files", frames_}}
+                                      : nlohmann::json(nullptr);
+        summary["video"] = video_ ? nlohmann::json{{"file", video_file_.string()},
+                                                   {"codec", video_->codec_name()},
+                                                   {"fps", settings_.video_settings.fps},
+                                                   {"frames", video_->frames()}}
+                                  : nlohmann::json(nullptr);
+        return summary.dump();
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+        throw InputError(settings_.located_message(key, message));
+    }
+
+    void open_png(const std::filesystem::path& out_dir) {
+        if (!settings_.png_pattern) return;
+        try {
+            png_pattern_.emplace(*settings_.png_pattern);
+            const std::filesystem::path first = out_dir / png_pattern_->format(0);
+            png_directory_ = out_dir;
+            check_directory_writable(first.parent_path().empty() ? "." : first.parent_path());
+        } catch (const std::exception& error) {
+            fail("png", error.what());
+        }
+    }
+
+    void open_video(const std::filesystem::path& out_dir) {
+        if (!settings_.video) return;
+        video_file_ = out_dir / *settings_.video;
+        try {
+            if (video_file_.has_parent_path()) check_directory_writable(video_file_.parent_path());
+            video_ = std::make_unique<VideoEncoder>(video_file_, settings_.width, settings_.height,
+                                                    settings_.video_settings);
+        } catch (const std::invalid_argument& error) {
+            const std::string message = error.what();
+            const bool about_size = message.find("even width") != std::string::npos;
+            fail(about_size ? "width" : message.find("fps") != std::string::npos ? "fps" : "video", message);
+        } catch (const std::exception& error) {
+            fail("video", error.what());
+        }
+    }
+
+    void open_renderer() {
+        try {
+            context_ = make_gl_context(settings_.gl);
+            ++contexts_created;
+            renderer_ = std::make_unique<SceneRenderer>(*context_, settings_.width, settings_.height,
+                                                        settings_.style);
+        } catch (const std::runtime_error& error) {
+            fail("gl", error.what());
+        }
+    }
+
+    FrameSettings settings_;
+    std::optional<FramePattern> png_pattern_;
+    std::filesystem::path png_directory_;
+    std::filesystem::path video_file_;
+    std::unique_ptr<VideoEncoder> video_;
+    std::unique_ptr<GlContext> context_;
+    std::unique_ptr<SceneRenderer> renderer_;
+    RgbaImage image_;
+    std::optional<double> first_clock_;
+    long last_slot_ = 0;
+    long frames_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<staples::FrameSink> make_frame_sink(const FrameSettings& settings,
+                                                    const std::filesystem::path& out_dir) {
+    return std::make_unique<FrameWriter>(settings, out_dir);
+}
+
+std::unique_ptr<staples::FrameSink> make_frame_sink(const toml::table& render_table,
+                                                    const std::string& scene_file,
+                                                    const std::filesystem::path& out_dir) {
+    return make_frame_sink(parse_frame_settings(render_table, scene_file), out_dir);
+}
+
+int gl_contexts_created() { return contexts_created.load(); }
+
+}  // namespace staples::render

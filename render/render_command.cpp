@@ -1,0 +1,114 @@
+#include "render_command.hpp"
+
+#include "error.hpp"
+#include "frame_writer.hpp"
+#include "io.hpp"
+#include "snapshot_builder.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace staples::render {
+namespace {
+
+struct RenderOptions {
+    std::filesystem::path trajectory;
+    std::filesystem::path out_dir = ".";
+    std::string png_pattern;
+    std::string video;
+    std::string size = "1024x1024";
+    std::string color = "distinct";
+    bool contacts = false;
+    bool no_images = false;
+    bool no_overlay = false;
+    std::vector<double> window;
+    double fps = 30.0;
+    int crf = 20;
+    int bitrate_kbps = 0;
+    std::string gl = "auto";
+};
+
+FrameSettings settings_from(const RenderOptions& options) {
+    FrameSettings settings;
+    settings.origin.source = "staples render";
+    settings.origin.key_prefix = "--";
+    settings.origin.table_key = "render";
+    auto fail = [&](const std::string& key, const std::string& message) {
+        throw InputError(settings.located_message(key, message));
+    };
+    char separator = 0, rest = 0;
+    if (std::sscanf(options.size.c_str(), "%dx%d%c", &settings.width, &settings.height, &rest) != 2 ||
+        settings.width < 16 || settings.height < 16 || settings.width > 8192 || settings.height > 8192)
+        fail("size", "must be WxH with 16 <= W, H <= 8192, not '" + options.size + "'");
+    (void)separator;
+    const auto mode = parse_color_mode(options.color);
+    if (!mode) fail("color", "unknown colour mode '" + options.color + "' (" + color_mode_names() + ")");
+    settings.style.color = *mode;
+    settings.style.contact_network = options.contacts;
+    settings.style.periodic_images = !options.no_images;
+    settings.style.overlay = !options.no_overlay;
+    if (!options.window.empty()) {
+        if (options.window.size() != 3 || !(options.window[2] > 0.0))
+            fail("window", "must be CX,CY,W with W > 0");
+        settings.style.window = ViewWindow{options.window[0], options.window[1], options.window[2]};
+    }
+    if (!options.video.empty()) {
+        if (!is_video_file(options.video)) fail("video", "must end in .mp4 (H.264) or .mpg (MPEG-1)");
+        settings.video = options.video;
+    }
+    if (!options.png_pattern.empty()) settings.png_pattern = options.png_pattern;
+    if (!settings.png_pattern && !settings.video) settings.png_pattern = "frames/frame_%05d.png";
+    if (!(options.fps > 0.0)) fail("fps", "must be positive");
+    settings.video_settings.fps = options.fps;
+    if (options.crf < 0 || options.crf > 51) fail("crf", "must be in 0..51");
+    settings.video_settings.crf = options.crf;
+    settings.video_settings.bitrate_kbps = options.bitrate_kbps;
+    if (options.gl != "auto" && options.gl != "osmesa" && options.gl != "egl")
+        fail("gl", "must be auto, osmesa or egl");
+    settings.gl = options.gl;
+    settings.cadence = {CadenceClock::time, 0.0};  // every frame of the trajectory
+    return settings;
+}
+
+void run_render(const RenderOptions& options, std::ostream& report) {
+    const FrameSettings settings = settings_from(options);
+    const std::vector<State> states = read_trajectory(options.trajectory);
+    if (states.empty()) throw InputError(located(options.trajectory.string(), 0, "", "no frames"));
+    const std::unique_ptr<FrameSink> sink = make_frame_sink(settings, options.out_dir);
+    for (const State& state : states) {
+        const Snapshot snapshot = make_snapshot(state, sink->needs_contacts());
+        if (sink->due(snapshot.time, snapshot.strain, snapshot.packing_fraction)) sink->consume(snapshot);
+    }
+    sink->finish();
+    report << sink->summary_json() << '\n';
+}
+
+}  // namespace
+
+CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report) {
+    auto options = std::make_shared<RenderOptions>();
+    CLI::App* command = app.add_subcommand("render", "Draw the frames of a trajectory as PNGs and/or a video");
+    command->add_option("trajectory", options->trajectory, "Extended XYZ trajectory (one or more frames)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    command->add_option("--out", options->out_dir, "Output directory (PNG pattern and video are relative to it)");
+    command->add_option("--png", options->png_pattern, "Numbered PNG files, e.g. frames/frame_%05d.png");
+    command->add_option("--video", options->video, "Video file: .mp4 (H.264) or .mpg (MPEG-1)");
+    command->add_option("--size", options->size, "Image size WxH in pixels")->capture_default_str();
+    command->add_option("--color", options->color, "distinct, orientation, contacts, omega or energy")
+        ->capture_default_str();
+    command->add_flag("--contacts", options->contacts, "Draw the contact network, width ~ |F|");
+    command->add_flag("--no-images", options->no_images, "Do not draw periodic images across the box edge");
+    command->add_flag("--no-overlay", options->no_overlay, "No text overlay or colour bar");
+    command->add_option("--window", options->window, "View window CX,CY,W (default: the whole box)")
+        ->delimiter(',')
+        ->expected(3);
+    command->add_option("--fps", options->fps, "Video frame rate")->capture_default_str();
+    command->add_option("--crf", options->crf, "H.264 quality 0..51 (lower is better)")->capture_default_str();
+    command->add_option("--bitrate", options->bitrate_kbps, "MPEG-1 bit rate in kbit/s (0: automatic)");
+    command->add_option("--gl", options->gl, "GL backend: auto, osmesa or egl")->capture_default_str();
+    command->callback([options, &report] { run_render(*options, report); });
+    return command;
+}
+
+}  // namespace staples::render

@@ -1,0 +1,179 @@
+#include "scene_renderer.hpp"
+
+#include "capsule_instances.hpp"
+#include "gl_program.hpp"
+#include "overlay_geometry.hpp"
+#include "view_transform.hpp"
+
+#include "capsule_frag.hpp"
+#include "capsule_vert.hpp"
+#include "overlay_frag.hpp"
+#include "overlay_vert.hpp"
+
+#include <cstddef>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace staples::render {
+namespace {
+
+void* attribute_offset(std::size_t bytes) { return reinterpret_cast<void*>(bytes); }
+
+void check_gl(const GlFunctions& gl, const char* where) {
+    const GLenum error = gl.GetError();
+    if (error != GL_NO_ERROR)
+        throw std::runtime_error(std::string("OpenGL error 0x") + std::to_string(error) + " in " + where);
+}
+
+}  // namespace
+
+SceneRenderer::SceneRenderer(GlContext& context, int width, int height, const SceneStyle& style)
+    : context_(context), width_(width), height_(height), style_(style) {
+    if (width <= 0 || height <= 0) throw std::runtime_error("frame size must be positive");
+    context_.make_current();
+    gl_ = load_gl_functions(context_.loader());
+    gl_renderer_ = gl_renderer_name(gl_);
+    create_framebuffer();
+    create_capsule_pipeline();
+    if (style_.overlay) create_overlay_pipeline();
+    check_gl(gl_, "renderer set-up");
+}
+
+SceneRenderer::~SceneRenderer() {
+    context_.make_current();
+    gl_.DeleteTextures(1, &atlas_texture_);
+    gl_.DeleteBuffers(1, &overlay_buffer_);
+    gl_.DeleteVertexArrays(1, &overlay_vertex_array_);
+    gl_.DeleteProgram(overlay_program_);
+    gl_.DeleteBuffers(1, &capsule_buffer_);
+    gl_.DeleteVertexArrays(1, &capsule_vertex_array_);
+    gl_.DeleteProgram(capsule_program_);
+    gl_.DeleteRenderbuffers(1, &color_buffer_);
+    gl_.DeleteFramebuffers(1, &framebuffer_);
+}
+
+void SceneRenderer::create_framebuffer() {
+    gl_.GenRenderbuffers(1, &color_buffer_);
+    gl_.BindRenderbuffer(GL_RENDERBUFFER, color_buffer_);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
+    gl_.GenFramebuffers(1, &framebuffer_);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_buffer_);
+    if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("framebuffer of " + std::to_string(width_) + "x" +
+                                 std::to_string(height_) + " is not complete");
+}
+
+void SceneRenderer::create_capsule_pipeline() {
+    capsule_program_ = link_program(gl_, capsule_vert_source, capsule_frag_source, "capsule");
+    gl_.GenVertexArrays(1, &capsule_vertex_array_);
+    gl_.BindVertexArray(capsule_vertex_array_);
+    gl_.GenBuffers(1, &capsule_buffer_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, capsule_buffer_);
+    constexpr auto stride = GLsizei(sizeof(CapsuleInstance));
+    gl_.EnableVertexAttribArray(0);
+    gl_.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, from_x)));
+    gl_.EnableVertexAttribArray(1);
+    gl_.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, radius)));
+    gl_.EnableVertexAttribArray(2);
+    gl_.VertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, red)));
+    for (GLuint location = 0; location < 3; ++location) gl_.VertexAttribDivisor(location, 1);
+}
+
+void SceneRenderer::create_overlay_pipeline() {
+    atlas_ = std::make_unique<GlyphAtlas>(default_font_file(), overlay_font_pixels(width_, height_));
+    overlay_program_ = link_program(gl_, overlay_vert_source, overlay_frag_source, "overlay");
+    gl_.GenVertexArrays(1, &overlay_vertex_array_);
+    gl_.BindVertexArray(overlay_vertex_array_);
+    gl_.GenBuffers(1, &overlay_buffer_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_buffer_);
+    constexpr auto stride = GLsizei(sizeof(OverlayVertex));
+    gl_.EnableVertexAttribArray(0);
+    gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(OverlayVertex, x)));
+    gl_.EnableVertexAttribArray(1);
+    gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(OverlayVertex, u)));
+    gl_.EnableVertexAttribArray(2);
+    gl_.VertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(OverlayVertex, red)));
+
+    gl_.GenTextures(1, &atlas_texture_);
+    gl_.ActiveTexture(GL_TEXTURE0);
+    gl_.BindTexture(GL_TEXTURE_2D, atlas_texture_);
+    gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlas_->width(), atlas_->height(), 0, GL_RED,
+                   GL_UNSIGNED_BYTE, atlas_->coverage().data());
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+void SceneRenderer::draw_capsules(const Snapshot& snapshot, const std::vector<Rgba>& fill) {
+    const ViewTransform view = make_view_transform(snapshot.L, width_, height_, style_.window);
+    const std::vector<CapsuleInstance> capsules = build_capsule_instances(snapshot, style_, view, fill);
+    gl_.UseProgram(capsule_program_);
+    const double scale_x = 2.0 / (view.visible.x_max - view.visible.x_min);
+    const double scale_y = 2.0 / (view.visible.y_max - view.visible.y_min);
+    // plane -> clip is plane * plane_scale + plane_offset.
+    gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_scale"), float(scale_x), float(scale_y));
+    gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_offset"),
+                  float(-1.0 - view.visible.x_min * scale_x), float(-1.0 - view.visible.y_min * scale_y));
+    gl_.Uniform1f(gl_.GetUniformLocation(capsule_program_, "pixel_size"), float(1.0 / view.pixels_per_unit));
+    gl_.BindVertexArray(capsule_vertex_array_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, capsule_buffer_);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capsules.size() * sizeof(CapsuleInstance)),
+                   capsules.data(), GL_STREAM_DRAW);
+    gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(capsules.size()));
+}
+
+void SceneRenderer::draw_overlay(const Snapshot& snapshot, const StapleColors& colors) {
+    const std::vector<OverlayVertex> vertices = build_overlay(snapshot, style_, colors, *atlas_, width_, height_);
+    gl_.UseProgram(overlay_program_);
+    gl_.Uniform2f(gl_.GetUniformLocation(overlay_program_, "image_size"), float(width_), float(height_));
+    gl_.Uniform1i(gl_.GetUniformLocation(overlay_program_, "glyph_atlas"), 0);
+    gl_.ActiveTexture(GL_TEXTURE0);
+    gl_.BindTexture(GL_TEXTURE_2D, atlas_texture_);
+    gl_.BindVertexArray(overlay_vertex_array_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_buffer_);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(OverlayVertex)),
+                   vertices.data(), GL_STREAM_DRAW);
+    gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size()));
+}
+
+void SceneRenderer::render(const Snapshot& snapshot, RgbaImage& image) {
+    if (snapshot.rods.size() != std::size_t(snapshot.N) || !(snapshot.L > 0.0))
+        throw std::runtime_error("snapshot is incomplete (N, L or rods missing)");
+    context_.make_current();
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_.Viewport(0, 0, width_, height_);
+    gl_.Disable(GL_DEPTH_TEST);
+    gl_.Enable(GL_BLEND);
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl_.ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    gl_.Clear(GL_COLOR_BUFFER_BIT);
+
+    const StapleColors colors = color_staples(snapshot, style_.color, style_.color_range);
+    draw_capsules(snapshot, colors.fill);
+    if (style_.overlay) draw_overlay(snapshot, colors);
+
+    readback_.resize(std::size_t(4) * width_ * height_);
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+    check_gl(gl_, "frame drawing");
+    image.width = width_;
+    image.height = height_;
+    image.pixels.resize(readback_.size());
+    // GL's first row is the bottom of the image; PNG and video start at the top.
+    const std::size_t row_bytes = std::size_t(4) * width_;
+    for (int row = 0; row < height_; ++row)
+        std::memcpy(image.pixels.data() + row_bytes * row,
+                    readback_.data() + row_bytes * (height_ - 1 - row), row_bytes);
+}
+
+RgbaImage SceneRenderer::render(const Snapshot& snapshot) {
+    RgbaImage image;
+    render(snapshot, image);
+    return image;
+}
+
+}  // namespace staples::render

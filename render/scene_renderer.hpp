@@ -1,0 +1,60 @@
+#pragma once
+/// \file scene_renderer.hpp
+/// Draws a Snapshot into an offscreen framebuffer of a GL context and reads it back.
+
+#include "gl_context.hpp"
+#include "glyph_atlas.hpp"
+#include "rgba_image.hpp"
+#include "scene_style.hpp"
+#include "snapshot.hpp"
+#include "staple_coloring.hpp"
+
+#include <memory>
+#include <string>
+
+namespace staples::render {
+
+/// One framebuffer of fixed size in one context, with the programs and buffers to draw
+/// staples as instanced capsules and the overlay as textured quads.
+class SceneRenderer {
+public:
+    /// Sets up GL state in `context` (which must outlive the renderer); throws
+    /// std::runtime_error when the context lacks GL 3.3 core or a shader fails, and when
+    /// the overlay's font cannot be loaded.
+    SceneRenderer(GlContext& context, int width, int height, const SceneStyle& style);
+    ~SceneRenderer();
+    SceneRenderer(const SceneRenderer&) = delete;
+    SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+    /// Draws `snapshot` and reads the frame back into `image` (resized as needed).
+    void render(const Snapshot& snapshot, RgbaImage& image);
+    /// Draws `snapshot` and returns the frame.
+    RgbaImage render(const Snapshot& snapshot);
+
+    /// GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+    const std::string& gl_renderer() const { return gl_renderer_; }
+    /// The style frames are drawn in.
+    const SceneStyle& style() const { return style_; }
+
+private:
+    void create_framebuffer();
+    void create_capsule_pipeline();
+    void create_overlay_pipeline();
+    void draw_capsules(const Snapshot& snapshot, const std::vector<Rgba>& fill);
+    void draw_overlay(const Snapshot& snapshot, const StapleColors& colors);
+
+    GlContext& context_;
+    GlFunctions gl_;
+    int width_;
+    int height_;
+    SceneStyle style_;
+    std::string gl_renderer_;
+    std::unique_ptr<GlyphAtlas> atlas_;
+    GLuint framebuffer_ = 0, color_buffer_ = 0;
+    GLuint capsule_program_ = 0, capsule_vertex_array_ = 0, capsule_buffer_ = 0;
+    GLuint overlay_program_ = 0, overlay_vertex_array_ = 0, overlay_buffer_ = 0;
+    GLuint atlas_texture_ = 0;
+    std::vector<std::uint8_t> readback_;
+};
+
+}  // namespace staples::render

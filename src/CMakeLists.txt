@@ -1,0 +1,28 @@
+staples_embed_text(${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp staples_demo_scene
+                   ${CMAKE_SOURCE_DIR}/assets/scenes/demo.toml)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp.in
+     "#pragma once\ninline constexpr char staples_version[] = \"@STAPLES_GIT_DESCRIBE@\";\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(staples_engine STATIC
+  error.cpp
+  staple.cpp
+  contact.cpp
+  state.cpp
+  neighbours.cpp
+  forces.cpp
+  integrator.cpp
+  placement.cpp
+  io.cpp
+  scene.cpp
+  snapshot_builder.cpp
+  run.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
+target_include_directories(staples_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(staples_engine
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+  PRIVATE nlohmann_json::nlohmann_json staples_warnings)
+set_target_properties(staples_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

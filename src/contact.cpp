@@ -1,0 +1,204 @@
+#include "contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace staples {
+namespace {
+
+using Vec = Eigen::Vector2d;
+
+constexpr double parallel_tolerance = 1e-10;  // |a-hat x b-hat| below this: parallel
+constexpr double crossing_distance = 1e-12;   // d below this (in D): crossing rule
+
+double cross(const Vec& u, const Vec& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+// Nearest point to x on segment s0-s1 (a point when the segment has zero length).
+Vec nearest_on_segment(const Vec& x, const Vec& s0, const Vec& s1) {
+    const Vec v = s1 - s0;
+    const double vv = v.squaredNorm();
+    if (vv == 0.0) return s0;
+    const double t = std::clamp((x - s0).dot(v) / vv, 0.0, 1.0);
+    return s0 + t * v;
+}
+
+// Intersection of two segments that are not parallel; false when they do not meet.
+bool intersect(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, Vec& at) {
+    const Vec u = a1 - a0, v = b1 - b0, w = b0 - a0;
+    const double denom = cross(u, v);
+    if (denom == 0.0) return false;
+    const double s = cross(w, v) / denom;
+    const double t = cross(w, u) / denom;
+    if (s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0) return false;
+    at = a0 + s * u;
+    return true;
+}
+
+// Generic case: the smallest of the four endpoint-to-segment distances (squared here;
+// the caller takes the root only for a contact).
+ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
+    ClosestPoints best;
+    best.distance = INFINITY;
+    auto consider = [&](const Vec& p, const Vec& q) {
+        const double d2 = (p - q).squaredNorm();
+        if (d2 < best.distance) {
+            best.p = p;
+            best.q = q;
+            best.distance = d2;
+        }
+    };
+    consider(a0, nearest_on_segment(a0, b0, b1));
+    consider(a1, nearest_on_segment(a1, b0, b1));
+    consider(nearest_on_segment(b0, a0, a1), b0);
+    consider(nearest_on_segment(b1, a0, a1), b1);
+    best.kind = ClosestKind::endpoint;
+    return best;
+}
+
+ClosestPoints endpoint_pair(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
+    ClosestPoints best = endpoint_pair_squared(a0, a1, b0, b1);
+    best.distance = std::sqrt(best.distance);
+    return best;
+}
+
+// Midpoint of the part of segment s (origin s0, unit direction e, length len) that
+// overlaps the projection of x0-x1 onto s's line; false when the projections miss.
+bool overlap_midpoint(const Vec& s0, const Vec& e, double len, const Vec& x0, const Vec& x1,
+                      Vec& mid) {
+    const double t0 = (x0 - s0).dot(e), t1 = (x1 - s0).dot(e);
+    const double lo = std::max(0.0, std::min(t0, t1));
+    const double hi = std::min(len, std::max(t0, t1));
+    if (lo > hi) return false;
+    mid = s0 + 0.5 * (lo + hi) * e;
+    return true;
+}
+
+}  // namespace
+
+ClosestPoints closest_points(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
+    const Vec u = a1 - a0, v = b1 - b0;
+    const double la = u.norm(), lb = v.norm();
+    ClosestPoints out;
+    if (la > 0.0 && lb > 0.0) {
+        const Vec ea = u / la, eb = v / lb;
+        if (std::abs(cross(ea, eb)) < parallel_tolerance) {
+            Vec p, q;
+            const bool pa = overlap_midpoint(a0, ea, la, b0, b1, p);
+            const bool pb = overlap_midpoint(b0, eb, lb, a0, a1, q);
+            if (pa && pb) {
+                out.p = p;
+                out.q = q;
+                out.distance = (p - q).norm();
+                out.kind = ClosestKind::parallel;
+                if (out.distance < crossing_distance) {
+                    out.kind = ClosestKind::crossing;  // collinear overlap
+                    out.crossing_point = 0.5 * (p + q);
+                }
+                return out;
+            }
+            out = endpoint_pair(a0, a1, b0, b1);  // projections miss: nearest endpoints
+        } else {
+            Vec at;
+            if (intersect(a0, a1, b0, b1, at)) {
+                out.p = out.q = at;
+                out.distance = 0.0;
+                out.kind = ClosestKind::crossing;
+                out.crossing_point = at;
+                return out;
+            }
+            out = endpoint_pair(a0, a1, b0, b1);
+        }
+    } else {
+        out = endpoint_pair(a0, a1, b0, b1);  // a zero-length axis is a point
+    }
+    if (out.distance < crossing_distance) {
+        out.kind = ClosestKind::crossing;
+        out.crossing_point = 0.5 * (out.p + out.q);
+    }
+    return out;
+}
+
+double segment_distance(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
+    const Vec u = a1 - a0, v = b1 - b0;
+    Vec at;
+    if (cross(u, v) != 0.0 && intersect(a0, a1, b0, b1, at)) return 0.0;
+    return endpoint_pair(a0, a1, b0, b1).distance;
+}
+
+namespace {
+
+// Fills a contact from closest points that are not crossing (d > 0).
+void harmonic_contact(const ClosestPoints& cp, double D, RodContact& out) {
+    const double d = cp.distance;
+    out.p = cp.p;
+    out.q = cp.q;
+    out.overlap = 1.0 - d / D;
+    out.energy = 0.5 * out.overlap * out.overlap;
+    out.force_on_a = (out.overlap / D) * (cp.p - cp.q) / d;
+    out.point = 0.5 * (cp.p + cp.q);
+    out.crossing = false;
+}
+
+}  // namespace
+
+bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double D,
+                 RodContact& out) {
+    // Fast path for the common case (non-parallel, non-crossing axes): squared distances
+    // only, and no root unless the rods touch. It takes the same decisions as
+    // closest_points; every other case goes through closest_points itself.
+    const Vec u = a1 - a0, v = b1 - b0;
+    const double uu = u.squaredNorm(), vv = v.squaredNorm();
+    const double denom = cross(u, v);
+    if (uu > 0.0 && vv > 0.0 &&
+        denom * denom >= parallel_tolerance * parallel_tolerance * uu * vv) {
+        // Orientation tests decide most non-intersections without a division.
+        const Vec w = b0 - a0;
+        const double o0 = cross(u, w), o1 = cross(u, b1 - a0);
+        bool apart = (o0 > 0.0 && o1 > 0.0) || (o0 < 0.0 && o1 < 0.0);
+        if (!apart) {
+            const double s = cross(w, v) / denom, t = -o0 / denom;
+            apart = s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0;
+        }
+        if (apart) {
+            ClosestPoints cp = endpoint_pair_squared(a0, a1, b0, b1);
+            if (cp.distance >= D * D) return false;
+            cp.distance = std::sqrt(cp.distance);
+            if (cp.distance >= crossing_distance) {
+                harmonic_contact(cp, D, out);
+                return true;
+            }
+        }
+    }
+    const ClosestPoints cp = closest_points(a0, a1, b0, b1);
+    if (cp.distance >= D) return false;
+    if (cp.kind == ClosestKind::crossing) {
+        // MODEL.md's crossing rule: |F| = 1/D, pushing a away from b across a's axis.
+        const double la = u.norm();
+        const Vec ea = la > 0.0 ? Vec(u / la) : Vec(1.0, 0.0);
+        const Vec between = 0.5 * (a0 + a1) - 0.5 * (b0 + b1);
+        Vec dir = between - between.dot(ea) * ea;
+        const double n = dir.norm();
+        dir = n > 0.0 ? Vec(dir / n) : Vec(-ea.y(), ea.x());
+        out.p = cp.p;
+        out.q = cp.q;
+        out.force_on_a = dir / D;
+        out.point = cp.crossing_point;
+        out.overlap = 1.0;
+        out.energy = 0.5;
+        out.crossing = true;
+        return true;
+    }
+    harmonic_contact(cp, D, out);
+    return true;
+}
+
+bool segments_within(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double cutoff) {
+    const Vec u = a1 - a0, v = b1 - b0;
+    if (cross(u, v) != 0.0) {
+        Vec at;
+        if (intersect(a0, a1, b0, b1, at)) return true;
+    }
+    return endpoint_pair_squared(a0, a1, b0, b1).distance < cutoff * cutoff;
+}
+
+}  // namespace staples

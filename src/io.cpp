@@ -1,0 +1,268 @@
+#include "io.hpp"
+
+#include "error.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace staples {
+namespace {
+
+std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+}
+
+// Splits the extended-XYZ comment line into key=value pairs (values may be quoted).
+std::map<std::string, std::string> parse_comment(const std::string& line, const std::string& name,
+                                                 int lineno) {
+    std::map<std::string, std::string> kv;
+    std::size_t i = 0;
+    const std::size_t n = line.size();
+    while (i < n) {
+        while (i < n && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+        if (i >= n) break;
+        std::size_t k0 = i;
+        while (i < n && line[i] != '=' && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+        std::string key = line.substr(k0, i - k0);
+        if (i >= n || line[i] != '=')
+            throw InputError(located(name, lineno, key, "expected key=value in the comment line"));
+        ++i;
+        std::string value;
+        if (i < n && line[i] == '"') {
+            std::size_t close = line.find('"', i + 1);
+            if (close == std::string::npos)
+                throw InputError(located(name, lineno, key, "unterminated quoted value"));
+            value = line.substr(i + 1, close - i - 1);
+            i = close + 1;
+        } else {
+            std::size_t v0 = i;
+            while (i < n && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+            value = line.substr(v0, i - v0);
+        }
+        kv[key] = value;
+    }
+    return kv;
+}
+
+double parse_double(const std::string& text, const std::string& name, int lineno,
+                    const std::string& key) {
+    double x = 0.0;
+    const char* b = text.data();
+    const char* e = b + text.size();
+    auto [ptr, ec] = std::from_chars(b, e, x);
+    if (ec != std::errc() || ptr != e)
+        throw InputError(located(name, lineno, key, "not a number: '" + text + "'"));
+    if (!std::isfinite(x)) throw InputError(located(name, lineno, key, "not finite: '" + text + "'"));
+    return x;
+}
+
+std::vector<std::string> split_ws(const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    std::string w;
+    while (in >> w) out.push_back(w);
+    return out;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (char ch : text) {
+        if (ch == sep) { out.push_back(cur); cur.clear(); }
+        else cur += ch;
+    }
+    out.push_back(cur);
+    return out;
+}
+
+}  // namespace
+
+std::string format_frame(const State& state, const ExtraColumns& extra) {
+    const int n = state.size();
+    const Box box = state.box();
+    std::string out = std::to_string(n) + "\n";
+    out += "Lattice=\"" + number(state.L) + " 0 0 " + number(box.shift()) + " " + number(state.L) +
+           " 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1";
+    const bool with_omega = static_cast<int>(extra.angular_velocity.size()) == n && n > 0;
+    const bool with_z = static_cast<int>(extra.contact_number.size()) == n && n > 0;
+    if (with_omega) out += ":omega:R:1";
+    if (with_z) out += ":z:I:1";
+    out += " Time=" + number(state.time) + " Strain=" + number(state.strain) +
+           " A=" + number(state.shape.A) + " D=" + number(state.shape.D) +
+           " Drag=" + to_string(state.shape.drag) + "\n";
+    for (int i = 0; i < n; ++i) {
+        out += "St " + number(state.position[i].x()) + " " + number(state.position[i].y()) + " 0 " +
+               number(state.theta[i]);
+        if (with_omega) out += " " + number(extra.angular_velocity[i]);
+        if (with_z) out += " " + std::to_string(extra.contact_number[i]);
+        out += "\n";
+    }
+    return out;
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+    const std::filesystem::path tmp = path.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw InputError(located(path.string(), 0, "", "cannot write file"));
+        out << text;
+        out.flush();
+        if (!out) throw InputError(located(path.string(), 0, "", "write failed"));
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw InputError(located(path.string(), 0, "", "cannot rename into place: " + ec.message()));
+}
+
+void write_state(const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
+    write_file_atomic(path, format_frame(state, extra));
+}
+
+void append_frame(const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
+    const std::string text = format_frame(state, extra);
+    std::FILE* f = std::fopen(path.c_str(), "ab");
+    if (!f) throw InputError(located(path.string(), 0, "", "cannot append to trajectory"));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    std::fclose(f);
+    if (!ok) throw InputError(located(path.string(), 0, "", "write failed"));
+}
+
+std::string read_file(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(located(path.string(), 0, "", "cannot open file"));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::vector<State> parse_frames(const std::string& text, const std::string& name,
+                                std::optional<DragModel> drag, std::size_t max_frames) {
+    std::vector<State> frames;
+    std::istringstream in(text);
+    std::string line;
+    int lineno = 0;
+    auto next_line = [&](std::string& out) {
+        if (!std::getline(in, out)) return false;
+        ++lineno;
+        if (!out.empty() && out.back() == '\r') out.pop_back();
+        return true;
+    };
+    while (frames.size() < max_frames) {
+        // Frame header: the count (blank lines between frames are skipped).
+        bool have = false;
+        while (next_line(line)) {
+            if (line.find_first_not_of(" \t") != std::string::npos) { have = true; break; }
+        }
+        if (!have) break;
+        const auto count_words = split_ws(line);
+        long long count = -1;
+        if (count_words.size() == 1) {
+            const std::string& w = count_words[0];
+            auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), count);
+            if (ec != std::errc() || ptr != w.data() + w.size()) count = -1;
+        }
+        if (count <= 0)
+            throw InputError(located(name, lineno, "N", "expected a positive number of staples, got '" + line + "'"));
+        if (count > 100000000)
+            throw InputError(located(name, lineno, "N", "too many staples: " + line));
+        const int header_line = lineno;
+        if (!next_line(line))
+            throw InputError(located(name, header_line + 1, "", "truncated file: missing the comment line"));
+        const int comment_line = lineno;
+        const auto kv = parse_comment(line, name, comment_line);
+
+        auto lattice = kv.find("Lattice");
+        if (lattice == kv.end()) throw InputError(located(name, comment_line, "Lattice", "missing"));
+        const auto lat = split_ws(lattice->second);
+        if (lat.size() != 9) throw InputError(located(name, comment_line, "Lattice", "expected 9 numbers"));
+        double m[9];
+        for (int k = 0; k < 9; ++k) m[k] = parse_double(lat[k], name, comment_line, "Lattice");
+        const double L = m[0];
+        if (!(L > 0) || m[1] != 0 || m[2] != 0 || m[4] != L || m[5] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
+            throw InputError(located(name, comment_line, "Lattice", "expected \"L 0 0 S L 0 0 0 1\" with L > 0"));
+        const double S = m[3];
+
+        double A = 4.0;
+        if (auto it = kv.find("A"); it != kv.end()) A = parse_double(it->second, name, comment_line, "A");
+        if (!(A > 0)) throw InputError(located(name, comment_line, "A", "must be > 0"));
+        if (auto it = kv.find("D"); it != kv.end()) {
+            if (parse_double(it->second, name, comment_line, "D") != 1.0)
+                throw InputError(located(name, comment_line, "D", "must be 1 (lengths are in units of D)"));
+        }
+        DragModel file_drag = DragModel::thin_rod;
+        if (auto it = kv.find("Drag"); it != kv.end() && !parse_drag_model(it->second, file_drag))
+            throw InputError(located(name, comment_line, "Drag", "unknown drag model '" + it->second + "'"));
+        State s;
+        s.shape = StapleShape::make(A, drag.value_or(file_drag));
+        s.L = L;
+        s.time = 0.0;
+        if (auto it = kv.find("Time"); it != kv.end()) s.time = parse_double(it->second, name, comment_line, "Time");
+        if (auto it = kv.find("Strain"); it != kv.end())
+            s.strain = parse_double(it->second, name, comment_line, "Strain");
+        else
+            s.strain = S / L;
+
+        // Column layout from Properties.
+        int pos_col = -1, theta_col = -1, ncols = 0;
+        {
+            auto it = kv.find("Properties");
+            if (it == kv.end()) throw InputError(located(name, comment_line, "Properties", "missing"));
+            const auto parts = split(it->second, ':');
+            if (parts.size() % 3 != 0)
+                throw InputError(located(name, comment_line, "Properties", "expected name:type:count triples"));
+            for (std::size_t p = 0; p < parts.size(); p += 3) {
+                int width = 0;
+                auto [ptr, ec] = std::from_chars(parts[p + 2].data(), parts[p + 2].data() + parts[p + 2].size(), width);
+                if (ec != std::errc() || width <= 0 || width > 64)
+                    throw InputError(located(name, comment_line, "Properties", "bad column count '" + parts[p + 2] + "'"));
+                if (parts[p] == "pos") {
+                    if (width < 2) throw InputError(located(name, comment_line, "Properties", "pos needs 2 or 3 columns"));
+                    pos_col = ncols;
+                }
+                if (parts[p] == "theta") theta_col = ncols;
+                ncols += width;
+            }
+            if (pos_col < 0 || theta_col < 0)
+                throw InputError(located(name, comment_line, "Properties", "needs pos and theta columns"));
+        }
+        s.position.resize(count);
+        s.theta.resize(count);
+        for (long long i = 0; i < count; ++i) {
+            if (!next_line(line))
+                throw InputError(located(name, lineno + 1, "", "truncated file: expected " + std::to_string(count) +
+                                                                   " staples, found " + std::to_string(i)));
+            const auto words = split_ws(line);
+            if (static_cast<int>(words.size()) < ncols)
+                throw InputError(located(name, lineno, "", "expected " + std::to_string(ncols) + " columns, found " +
+                                                               std::to_string(words.size())));
+            s.position[i] = Eigen::Vector2d(parse_double(words[pos_col], name, lineno, "pos"),
+                                            parse_double(words[pos_col + 1], name, lineno, "pos"));
+            s.theta[i] = parse_double(words[theta_col], name, lineno, "theta");
+        }
+        if (drag && *drag != file_drag) {
+            // Keep the rods in place: the spine axis sits at R(theta) (0, c) from r_i.
+            const double dc = StapleShape::make(A, file_drag).offset - s.shape.offset;
+            for (long long i = 0; i < count; ++i) s.position[i] += rotation(s.theta[i]) * Eigen::Vector2d(0.0, dc);
+        }
+        s.wrap_positions();
+        frames.push_back(std::move(s));
+    }
+    if (frames.empty()) throw InputError(located(name, lineno, "", "no frame found"));
+    return frames;
+}
+
+State read_state(const std::filesystem::path& path, std::optional<DragModel> drag) {
+    return parse_frames(read_file(path), path.string(), drag, 1).front();
+}
+
+std::vector<State> read_trajectory(const std::filesystem::path& path, std::optional<DragModel> drag) {
+    return parse_frames(read_file(path), path.string(), drag, static_cast<std::size_t>(-1));
+}
+
+}  // namespace staples

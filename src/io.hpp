@@ -1,0 +1,50 @@
+#pragma once
+/// \file io.hpp
+/// State files and trajectories in extended XYZ (MODEL.md, "State files").
+
+#include "state.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace staples {
+
+/// Extra per-staple columns written after theta (e.g. omega:R:1, z:I:1).
+struct ExtraColumns {
+    std::vector<double> angular_velocity;  ///< written as omega:R:1 when not empty
+    std::vector<int> contact_number;       ///< written as z:I:1 when not empty
+};
+
+/// One frame as text, numbers with 17 significant digits so that it reloads bit for bit.
+std::string format_frame(const State& state, const ExtraColumns& extra = {});
+
+/// Writes one frame to a temporary file beside `path` and renames it into place.
+void write_state(const std::filesystem::path& path, const State& state,
+                 const ExtraColumns& extra = {});
+
+/// Appends one whole frame to a trajectory file.
+void append_frame(const std::filesystem::path& path, const State& state,
+                  const ExtraColumns& extra = {});
+
+/// Reads the first frame of a state file. With `drag` set, a file written under another
+/// drag model is converted so that the rods stay where they are. Throws InputError
+/// naming the file, line and key.
+State read_state(const std::filesystem::path& path, std::optional<DragModel> drag = {});
+
+/// Reads every frame of a trajectory.
+std::vector<State> read_trajectory(const std::filesystem::path& path,
+                                   std::optional<DragModel> drag = {});
+
+/// Parses frames from text (`name` is used in error messages); at most `max_frames`.
+std::vector<State> parse_frames(const std::string& text, const std::string& name,
+                                std::optional<DragModel> drag, std::size_t max_frames);
+
+/// Writes text to a temporary file beside `path` and renames it into place.
+void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+/// Reads a whole file; throws InputError when it cannot.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace staples

@@ -1,0 +1,152 @@
+#include "neighbours.hpp"
+
+#include "contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace staples {
+
+bool NeighbourList::needs_rebuild(const StapleShape& shape,
+                                  const std::vector<Eigen::Vector2d>& position,
+                                  const std::vector<double>& theta, const Box& box) const {
+    if (!built_ || position.size() != theta_at_build_.size()) return true;
+    const int n = static_cast<int>(position.size());
+    const double L = box.L;
+    const double g = box.reduced_strain();
+    const double dgamma = box.strain - strain_at_build_;
+    double largest = 0.0;
+#pragma omp parallel for reduction(max : largest) schedule(static)
+    for (int i = 0; i < n; ++i) {
+        // Displacement relative to the build position carried along by the affine shear,
+        // in scaled coordinates, through the nearest Lees-Edwards image. The images move
+        // with the affine flow, so a staple that crossed the edge needs no extra term.
+        const Eigen::Vector2d& sb = scaled_at_build_[i];
+        Eigen::Vector2d ds = position[i] / L - Eigen::Vector2d(sb.x() + dgamma * sb.y(), sb.y());
+        const double ny = std::round(ds.y());
+        ds.y() -= ny;
+        ds.x() -= ny * g;
+        ds.x() -= std::round(ds.x());
+        // A rotation by dtheta moves a rod end by at most 2 |sin(dtheta/2)| reach.
+        const double moved = L * ds.norm() + 2.0 * std::abs(std::sin(0.5 * (theta[i] - theta_at_build_[i]))) * shape.reach;
+        largest = std::max(largest, moved);
+    }
+    // A pair's distance changes by at most both ends' non-affine motion plus the affine
+    // shear and the affine shrink or growth of the separation of two staples that can
+    // touch (at most reach_pair apart).
+    const double ratio = L / L_at_build_;
+    const double reach_pair = (2.0 * shape.reach + shape.D + skin_) * std::max(1.0, 1.0 / ratio);
+    const double affine_term = (std::abs(dgamma) + std::abs(1.0 - ratio)) * reach_pair;
+    return 2.0 * largest + affine_term >= skin_;
+}
+
+void NeighbourList::add_if_close(std::uint32_t a, std::uint32_t b, const RodFrame& rods,
+                                 const Box& box, double centre_cutoff, double list_cutoff) {
+    const Eigen::Vector2d d = centre_[b] - centre_[a];
+    bool close = false;
+    box.for_each_image(d, centre_cutoff, [&](const Eigen::Vector2d& offset) {
+        if (close || (d + offset).squaredNorm() >= centre_cutoff * centre_cutoff) return;
+        // Rods whose bounding boxes are list_cutoff apart are not neighbours.
+        const Eigen::Vector2d a_lo = rods.from[a].cwiseMin(rods.to[a]), a_hi = rods.from[a].cwiseMax(rods.to[a]);
+        const Eigen::Vector2d b_lo = rods.from[b].cwiseMin(rods.to[b]) + offset;
+        const Eigen::Vector2d b_hi = rods.from[b].cwiseMax(rods.to[b]) + offset;
+        if (b_lo.x() >= a_hi.x() + list_cutoff || a_lo.x() >= b_hi.x() + list_cutoff ||
+            b_lo.y() >= a_hi.y() + list_cutoff || a_lo.y() >= b_hi.y() + list_cutoff)
+            return;
+        if (segments_within(rods.from[a], rods.to[a], rods.from[b] + offset, rods.to[b] + offset, list_cutoff))
+            close = true;
+    });
+    if (close) {
+        rod_a_.push_back(a);
+        rod_b_.push_back(b);
+    }
+}
+
+void NeighbourList::build(const StapleShape& shape, const std::vector<Eigen::Vector2d>& position,
+                          const std::vector<double>& theta, const RodFrame& rods, const Box& box) {
+    const int n = static_cast<int>(position.size());
+    const std::uint32_t nrods = static_cast<std::uint32_t>(3 * n);
+    const double L = box.L;
+    const double list_cutoff = shape.D + skin_;
+    // Two rods within list_cutoff have centres closer than A + list_cutoff.
+    const double centre_cutoff = shape.A + list_cutoff;
+    rod_a_.clear();
+    rod_b_.clear();
+    centre_.resize(nrods);
+    for (std::uint32_t r = 0; r < nrods; ++r) centre_[r] = box.wrap(0.5 * (rods.from[r] + rods.to[r]));
+
+    const int nc = static_cast<int>(std::floor(L / centre_cutoff));
+    if (nc < 4) {
+        // A box only a few staples wide: every pair, every image.
+        for (std::uint32_t a = 0; a < nrods; ++a)
+            for (std::uint32_t b = a + 1; b < nrods; ++b)
+                if (a / 3 != b / 3) add_if_close(a, b, rods, box, centre_cutoff, list_cutoff);
+    } else {
+        const double w = L / nc;
+        auto cell_of = [&](double x) { return std::clamp(static_cast<int>(std::floor((x + 0.5 * L) / w)), 0, nc - 1); };
+        cell_start_.assign(nc * nc + 1, 0);
+        cell_rods_.resize(nrods);
+        std::vector<std::uint32_t> cell(nrods);
+        for (std::uint32_t r = 0; r < nrods; ++r) {
+            cell[r] = cell_of(centre_[r].y()) * nc + cell_of(centre_[r].x());
+            ++cell_start_[cell[r] + 1];
+        }
+        for (int c = 0; c < nc * nc; ++c) cell_start_[c + 1] += cell_start_[c];
+        std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+        for (std::uint32_t r = 0; r < nrods; ++r) cell_rods_[fill[cell[r]]++] = r;
+
+        const double shift = box.shift();
+        for (std::uint32_t a = 0; a < nrods; ++a) {
+            const int cy = static_cast<int>(cell[a]) / nc;
+            for (int dy = -1; dy <= 1; ++dy) {
+                int row = cy + dy;
+                double x = centre_[a].x();
+                // Across the top edge the neighbours are images shifted by +shift, so
+                // look where their originals are; across the bottom edge, the reverse.
+                if (row >= nc) { row -= nc; x -= shift; }
+                if (row < 0) { row += nc; x += shift; }
+                const int lo = static_cast<int>(std::floor((x - centre_cutoff + 0.5 * L) / w));
+                const int hi = static_cast<int>(std::floor((x + centre_cutoff + 0.5 * L) / w));
+                for (int cx = lo; cx <= hi; ++cx) {
+                    const int c = row * nc + ((cx % nc) + nc) % nc;
+                    for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
+                        const std::uint32_t b = cell_rods_[e];
+                        if (b > a && a / 3 != b / 3) add_if_close(a, b, rods, box, centre_cutoff, list_cutoff);
+                    }
+                }
+            }
+        }
+        // The cell walk visits pairs in cell order; sort so the list does not depend on it.
+        std::vector<std::uint64_t> keys(rod_a_.size());
+        for (std::size_t k = 0; k < keys.size(); ++k) keys[k] = (std::uint64_t(rod_a_[k]) << 32) | rod_b_[k];
+        std::sort(keys.begin(), keys.end());
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+            rod_a_[k] = static_cast<std::uint32_t>(keys[k] >> 32);
+            rod_b_[k] = static_cast<std::uint32_t>(keys[k] & 0xffffffffu);
+        }
+    }
+
+    // Per-staple index of pairs, ascending, for a gather whose order is fixed.
+    entry_start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < rod_a_.size(); ++k) {
+        ++entry_start_[rod_a_[k] / 3 + 1];
+        ++entry_start_[rod_b_[k] / 3 + 1];
+    }
+    for (int i = 0; i < n; ++i) entry_start_[i + 1] += entry_start_[i];
+    pair_index_.resize(entry_start_[n]);
+    std::vector<std::uint32_t> fill(entry_start_.begin(), entry_start_.end() - 1);
+    for (std::size_t k = 0; k < rod_a_.size(); ++k) {
+        pair_index_[fill[rod_a_[k] / 3]++] = static_cast<std::uint32_t>(k);
+        pair_index_[fill[rod_b_[k] / 3]++] = static_cast<std::uint32_t>(k);
+    }
+
+    scaled_at_build_.resize(n);
+    for (int i = 0; i < n; ++i) scaled_at_build_[i] = position[i] / L;
+    theta_at_build_ = theta;
+    L_at_build_ = L;
+    strain_at_build_ = box.strain;
+    built_ = true;
+    ++rebuilds_;
+}
+
+}  // namespace staples

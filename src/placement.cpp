@@ -1,0 +1,96 @@
+#include "placement.hpp"
+
+#include "contact.hpp"
+#include "error.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace staples {
+namespace {
+
+// Uniform double in [0, 1) from 53 random bits (the same on every platform, unlike
+// std::uniform_real_distribution).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri,
+                     double theta_i, const Eigen::Vector2d& rj, double theta_j) {
+    const Eigen::Matrix2d Ri = rotation(theta_i), Rj = rotation(theta_j);
+    const double cutoff = 2 * shape.reach + shape.D;
+    const Eigen::Vector2d d = rj - ri;
+    bool hit = false;
+    box.for_each_image(d, cutoff, [&](const Eigen::Vector2d& offset) {
+        if (hit || (d + offset).squaredNorm() >= cutoff * cutoff) return;
+        for (int a = 0; a < 3 && !hit; ++a) {
+            const Eigen::Vector2d a0 = ri + Ri * shape.body_from[a], a1 = ri + Ri * shape.body_to[a];
+            for (int b = 0; b < 3 && !hit; ++b) {
+                const Eigen::Vector2d b0 = rj + offset + Rj * shape.body_from[b];
+                const Eigen::Vector2d b1 = rj + offset + Rj * shape.body_to[b];
+                if (segment_distance(a0, a1, b0, b1) < shape.D) hit = true;
+            }
+        }
+    });
+    return hit;
+}
+
+State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed) {
+    State s;
+    s.shape = shape;
+    s.L = shape.box_side(N, phi);
+    s.strain = 0.0;
+    s.time = 0.0;
+    if (s.L < shape.min_box) {
+        std::ostringstream msg;
+        msg << "box side L = " << s.L << " for N = " << N << " at phi = " << phi
+            << " is below the smallest allowed " << shape.min_box << " (a staple would reach its own image)";
+        throw InputError(msg.str());
+    }
+    std::mt19937_64 rng(seed);
+    const Box box = s.box();
+    const double L = s.L;
+    // Staples whose centres are in cells more than one apart cannot touch.
+    const double cutoff = 2 * shape.reach + shape.D;
+    const int nc = static_cast<int>(std::floor(L / cutoff));
+    const bool use_cells = nc >= 3;
+    std::vector<std::vector<int>> cells(use_cells ? nc * nc : 0);
+    auto cell_of = [&](double x) { return std::min(nc - 1, static_cast<int>(std::floor((x + 0.5 * L) / L * nc))); };
+
+    const long long max_attempts = 10000LL * N;
+    long long attempts = 0;
+    while (s.size() < N) {
+        if (attempts >= max_attempts) {
+            std::ostringstream msg;
+            msg << "random sequential addition gave up after " << attempts << " attempts: placed "
+                << s.size() << " of " << N << " staples, phi = " << shape.packing_fraction(s.size(), L)
+                << " of the requested " << phi;
+            throw SimulationError(msg.str());
+        }
+        ++attempts;
+        const Eigen::Vector2d r((uniform01(rng) - 0.5) * L, (uniform01(rng) - 0.5) * L);
+        const double theta = 2 * std::numbers::pi * uniform01(rng);
+        bool rejected = false;
+        if (use_cells) {
+            const int cx = cell_of(r.x()), cy = cell_of(r.y());
+            for (int dy = -1; dy <= 1 && !rejected; ++dy)
+                for (int dx = -1; dx <= 1 && !rejected; ++dx) {
+                    const int c = ((cy + dy + nc) % nc) * nc + (cx + dx + nc) % nc;
+                    for (int j : cells[c])
+                        if (staples_overlap(shape, box, r, theta, s.position[j], s.theta[j])) { rejected = true; break; }
+                }
+        } else {
+            for (int j = 0; j < s.size() && !rejected; ++j)
+                rejected = staples_overlap(shape, box, r, theta, s.position[j], s.theta[j]);
+        }
+        if (rejected) continue;
+        if (use_cells) cells[cell_of(r.y()) * nc + cell_of(r.x())].push_back(s.size());
+        s.position.push_back(r);
+        s.theta.push_back(theta);
+    }
+    return s;
+}
+
+}  // namespace staples

@@ -1,0 +1,21 @@
+#pragma once
+/// \file placement.hpp
+/// Initial states by random sequential addition (MODEL.md, "Initial states").
+
+#include "state.hpp"
+
+#include <cstdint>
+
+namespace staples {
+
+/// True when some rod of staple i comes within D of a rod of staple j or of any image of j.
+bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri,
+                     double theta_i, const Eigen::Vector2d& rj, double theta_j);
+
+/// Places N staples one by one at uniform random positions and angles in the box of
+/// packing fraction phi, rejecting overlaps; at most 10^4 N attempts in all. Throws
+/// SimulationError saying how many were placed and what phi that is when it gives up,
+/// and InputError when the box would be smaller than MODEL.md allows.
+State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed);
+
+}  // namespace staples

@@ -1,0 +1,316 @@
+#include "scene.hpp"
+
+#include "demo_scene_text.hpp"
+#include "error.hpp"
+#include "io.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace staples {
+
+const std::vector<std::string>& measurement_columns() {
+    static const std::vector<std::string> names = {
+        "t", "phi", "L", "strain", "energy", "p", "Pxx", "Pxy", "Pyx", "Pyy",
+        "z", "contacts", "crossings", "max_overlap", "rebuilds"};
+    return names;
+}
+
+bool Scene::needs_contacts() const {
+    for (const auto& c : columns)
+        if (c != "t" && c != "phi" && c != "L" && c != "strain" && c != "rebuilds") return true;
+    return false;
+}
+
+std::string Scene::origin(const std::string& key) const {
+    return overridden.count(key) ? std::string("--set") : file;
+}
+
+const char* demo_scene_text() { return staples_demo_scene; }
+
+namespace {
+
+// Reads typed values out of one scene, with every error located.
+class Reader {
+public:
+    Reader(const Scene& scene) : scene_(scene) {}
+
+    [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& msg) const {
+        const bool from_set = scene_.overridden.count(key) > 0;
+        const int line = (!from_set && node) ? static_cast<int>(node->source().begin.line) : 0;
+        throw InputError(located(from_set ? "--set" : scene_.file, line, key, msg));
+    }
+
+    // Rejects keys outside `allowed`.
+    void only(const toml::table& t, const std::string& prefix, std::initializer_list<const char*> allowed) const {
+        for (auto&& [k, v] : t) {
+            bool ok = false;
+            for (const char* a : allowed) ok = ok || k.str() == a;
+            if (!ok) fail(&v, prefix + std::string(k.str()), "unknown key");
+        }
+    }
+
+    std::optional<double> number(const toml::table& t, const std::string& prefix, const char* key) const {
+        const toml::node* n = t.get(key);
+        if (!n) return std::nullopt;
+        double x;
+        if (auto i = n->as_integer()) x = static_cast<double>(i->get());
+        else if (auto f = n->as_floating_point()) x = f->get();
+        else fail(n, prefix + key, "expected a number");
+        if (!std::isfinite(x)) fail(n, prefix + key, "must be finite");
+        return x;
+    }
+
+    std::optional<long long> integer(const toml::table& t, const std::string& prefix, const char* key) const {
+        const toml::node* n = t.get(key);
+        if (!n) return std::nullopt;
+        if (auto i = n->as_integer()) return i->get();
+        fail(n, prefix + key, "expected an integer");
+    }
+
+    std::optional<std::string> string(const toml::table& t, const std::string& prefix, const char* key) const {
+        const toml::node* n = t.get(key);
+        if (!n) return std::nullopt;
+        if (auto s = n->as_string()) return s->get();
+        fail(n, prefix + key, "expected a string");
+    }
+
+    const toml::table* table(const toml::table& root, const char* key) const {
+        const toml::node* n = root.get(key);
+        if (!n) return nullptr;
+        if (auto t = n->as_table()) return t;
+        fail(n, key, "expected a table");
+    }
+
+private:
+    const Scene& scene_;
+};
+
+std::vector<std::string> split_path(const std::string& path) {
+    std::vector<std::string> parts;
+    std::string cur;
+    for (char c : path) {
+        if (c == '.') { parts.push_back(cur); cur.clear(); }
+        else cur += c;
+    }
+    parts.push_back(cur);
+    return parts;
+}
+
+bool is_index(const std::string& s) {
+    return !s.empty() && s.size() < 6 && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+// Canonical name of an override's key: "stage.0.rate" stays, "system.N" stays.
+std::string override_key(const std::string& assignment) {
+    return assignment.substr(0, assignment.find('='));
+}
+
+}  // namespace
+
+void apply_override(toml::table& root, const std::string& assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(located("--set", 0, assignment, "expected key=value"));
+    const std::string key = assignment.substr(0, eq);
+    const std::string text = assignment.substr(eq + 1);
+    const auto parts = split_path(key);
+    for (const auto& p : parts)
+        if (p.empty()) throw InputError(located("--set", 0, key, "empty part in the key"));
+
+    // The value as TOML (number, bool, string, array), or else as a bare string.
+    toml::table parsed;
+    bool as_toml = true;
+    try {
+        parsed = toml::parse("v = " + text, std::string_view("--set"));
+    } catch (const toml::parse_error&) {
+        as_toml = false;
+    }
+    if (as_toml && !parsed.get("v")) as_toml = false;
+
+    toml::node* cursor = &root;
+    for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+        const std::string& p = parts[k];
+        if (auto t = cursor->as_table()) {
+            toml::node* next = t->get(p);
+            if (!next) {
+                const bool next_is_index = is_index(parts[k + 1]);
+                if (next_is_index) t->insert(p, toml::array{});
+                else t->insert(p, toml::table{});
+                next = t->get(p);
+            }
+            cursor = next;
+        } else if (auto a = cursor->as_array()) {
+            if (!is_index(p)) throw InputError(located("--set", 0, key, "'" + p + "' is not an index"));
+            const std::size_t idx = std::stoul(p);
+            if (idx > a->size()) throw InputError(located("--set", 0, key, "index " + p + " is past the end"));
+            if (idx == a->size()) a->push_back(toml::table{});
+            cursor = a->get(idx);
+        } else {
+            throw InputError(located("--set", 0, key, "'" + p + "' is not a table"));
+        }
+    }
+    const std::string& last = parts.back();
+    auto* t = cursor->as_table();
+    if (!t) throw InputError(located("--set", 0, key, "the parent of '" + last + "' is not a table"));
+    if (as_toml) t->insert_or_assign(last, *parsed.get("v"));
+    else t->insert_or_assign(last, text);
+}
+
+Scene parse_scene(const std::string& text, const std::string& file, const std::filesystem::path& dir,
+                  const std::vector<std::string>& overrides) {
+    Scene scene;
+    scene.file = file;
+    scene.dir = dir;
+    toml::table root;
+    try {
+        root = toml::parse(text, std::string_view(file));
+    } catch (const toml::parse_error& e) {
+        throw InputError(located(file, static_cast<int>(e.source().begin.line), "",
+                                 std::string(e.description())));
+    }
+    for (const auto& o : overrides) {
+        apply_override(root, o);
+        scene.overridden.insert(override_key(o));
+    }
+    scene.as_run = root;
+    Reader rd(scene);
+    rd.only(root, "", {"title", "description", "system", "integrator", "neighbours", "stage", "output", "render", "observables"});
+    if (auto t = rd.string(root, "", "title"); !t) {}
+    if (auto t = rd.string(root, "", "description"); !t) {}
+
+    // [system]
+    const toml::table* sys = rd.table(root, "system");
+    if (!sys) rd.fail(nullptr, "system", "missing [system] table");
+    rd.only(*sys, "system.", {"N", "A", "drag", "phi0", "seed", "state"});
+    if (auto st = rd.string(*sys, "system.", "state")) {
+        std::filesystem::path p(*st);
+        scene.state_file = p.is_absolute() ? p : dir / p;
+        if (sys->get("N")) rd.fail(sys->get("N"), "system.N", "give either N or state, not both");
+        if (sys->get("phi0")) rd.fail(sys->get("phi0"), "system.phi0", "give either phi0 or state, not both");
+    } else {
+        auto N = rd.integer(*sys, "system.", "N");
+        if (!N) rd.fail(sys, "system.N", "missing (or give state = \"file.xyz\")");
+        if (*N <= 0) rd.fail(sys->get("N"), "system.N", "must be > 0");
+        if (*N > 50000000) rd.fail(sys->get("N"), "system.N", "too large");
+        scene.N = static_cast<int>(*N);
+        scene.phi0 = rd.number(*sys, "system.", "phi0").value_or(0.2);
+        if (!(scene.phi0 > 0 && scene.phi0 < 1)) rd.fail(sys->get("phi0"), "system.phi0", "must be in (0, 1)");
+    }
+    scene.A = rd.number(*sys, "system.", "A").value_or(4.0);
+    if (!(scene.A > 0) || scene.A > 1e6) rd.fail(sys->get("A"), "system.A", "must be > 0");
+    if (auto d = rd.string(*sys, "system.", "drag"); d && !parse_drag_model(*d, scene.drag))
+        rd.fail(sys->get("drag"), "system.drag", "unknown drag model '" + *d + "' (thin_rod or area)");
+    if (auto s = rd.integer(*sys, "system.", "seed")) {
+        if (*s < 0) rd.fail(sys->get("seed"), "system.seed", "must be >= 0");
+        scene.seed = static_cast<std::uint64_t>(*s);
+    }
+
+    // [integrator]
+    if (const toml::table* in = rd.table(root, "integrator")) {
+        rd.only(*in, "integrator.", {"method", "dt", "max_displacement"});
+        if (auto m = rd.string(*in, "integrator.", "method"); m && !parse_method(*m, scene.method))
+            rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun or rk4)");
+        scene.dt = rd.number(*in, "integrator.", "dt").value_or(0.02);
+        if (!(scene.dt > 0)) rd.fail(in->get("dt"), "integrator.dt", "must be > 0");
+        scene.max_displacement = rd.number(*in, "integrator.", "max_displacement").value_or(1.0);
+        if (!(scene.max_displacement > 0))
+            rd.fail(in->get("max_displacement"), "integrator.max_displacement", "must be > 0");
+    }
+    if (const toml::table* nb = rd.table(root, "neighbours")) {
+        rd.only(*nb, "neighbours.", {"skin"});
+        scene.skin = rd.number(*nb, "neighbours.", "skin").value_or(0.5);
+        if (!(scene.skin > 0) || scene.skin > 100) rd.fail(nb->get("skin"), "neighbours.skin", "must be in (0, 100]");
+    }
+
+    // [[stage]]
+    const toml::node* stages = root.get("stage");
+    if (!stages) rd.fail(nullptr, "stage", "no [[stage]] given");
+    const toml::array* arr = stages->as_array();
+    if (!arr || arr->empty()) rd.fail(stages, "stage", "expected one or more [[stage]] tables");
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+        const std::string prefix = "stage." + std::to_string(k) + ".";
+        const toml::node* node = arr->get(k);
+        const toml::table* st = node->as_table();
+        if (!st) rd.fail(node, "stage." + std::to_string(k), "expected a table");
+        rd.only(*st, prefix, {"protocol", "rate", "until_phi", "strain", "duration"});
+        Stage stage;
+        stage.line = static_cast<int>(st->source().begin.line);
+        auto proto = rd.string(*st, prefix, "protocol");
+        if (!proto) rd.fail(st, prefix + "protocol", "missing");
+        if (*proto == "relax") stage.protocol = Protocol::relax;
+        else if (*proto == "compress" || *proto == "decompress") stage.protocol = Protocol::compress;
+        else if (*proto == "shear") stage.protocol = Protocol::shear;
+        else rd.fail(st->get("protocol"), prefix + "protocol", "unknown protocol '" + *proto + "' (relax, compress, decompress or shear)");
+        auto rate = rd.number(*st, prefix, "rate");
+        if (stage.protocol == Protocol::relax) {
+            if (rate && *rate != 0.0) rd.fail(st->get("rate"), prefix + "rate", "relax takes no rate");
+        } else {
+            if (!rate) rd.fail(st, prefix + "rate", "missing");
+            if (*rate == 0.0) rd.fail(st->get("rate"), prefix + "rate", "must be non-zero (use protocol = \"relax\")");
+            if (std::abs(*rate) > 10.0) rd.fail(st->get("rate"), prefix + "rate", "must have |rate| <= 10");
+            stage.rate = *rate;
+            if (*proto == "decompress" && stage.rate > 0) stage.rate = -stage.rate;
+        }
+        stage.until_phi = rd.number(*st, prefix, "until_phi");
+        stage.strain = rd.number(*st, prefix, "strain");
+        stage.duration = rd.number(*st, prefix, "duration");
+        const int ends = (stage.until_phi ? 1 : 0) + (stage.strain ? 1 : 0) + (stage.duration ? 1 : 0);
+        if (ends == 0) rd.fail(st, prefix + "duration", "the stage has no end condition (until_phi, strain or duration)");
+        if (ends > 1) rd.fail(st, prefix + "duration", "give only one of until_phi, strain, duration");
+        if (stage.until_phi && stage.protocol != Protocol::compress)
+            rd.fail(st->get("until_phi"), prefix + "until_phi", "only a compress stage ends at a packing fraction");
+        if (stage.until_phi && !(*stage.until_phi > 0 && *stage.until_phi < 1))
+            rd.fail(st->get("until_phi"), prefix + "until_phi", "must be in (0, 1)");
+        if (stage.strain && stage.protocol != Protocol::shear)
+            rd.fail(st->get("strain"), prefix + "strain", "only a shear stage ends at a strain");
+        if (stage.strain && !(*stage.strain > 0)) rd.fail(st->get("strain"), prefix + "strain", "must be > 0");
+        if (stage.duration && !(*stage.duration > 0)) rd.fail(st->get("duration"), prefix + "duration", "must be > 0");
+        scene.stages.push_back(stage);
+    }
+
+    // [output]
+    scene.out_dir = dir / "out";
+    scene.columns = measurement_columns();
+    if (const toml::table* out = rd.table(root, "output")) {
+        rd.only(*out, "output.", {"dir", "every", "trajectory_every", "columns"});
+        if (auto d = rd.string(*out, "output.", "dir")) {
+            if (d->empty()) rd.fail(out->get("dir"), "output.dir", "must not be empty");
+            std::filesystem::path p(*d);
+            scene.out_dir = p.is_absolute() ? p : dir / p;
+        }
+        scene.every = rd.number(*out, "output.", "every").value_or(0.0);
+        if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
+        scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(0.0);
+        if (scene.trajectory_every < 0) rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
+        if (const toml::node* cols = out->get("columns")) {
+            const toml::array* a = cols->as_array();
+            if (!a) rd.fail(cols, "output.columns", "expected an array of column names");
+            scene.columns.clear();
+            for (const auto& c : *a) {
+                auto s = c.as_string();
+                if (!s) rd.fail(&c, "output.columns", "expected column names as strings");
+                bool known = false;
+                for (const auto& name : measurement_columns()) known = known || name == s->get();
+                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'");
+                scene.columns.push_back(s->get());
+            }
+        }
+    }
+    if (const toml::table* r = rd.table(root, "render")) scene.render = *r;
+    if (const toml::table* o = rd.table(root, "observables")) scene.observables = *o;
+    return scene;
+}
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+    const std::string text = read_file(path);
+    std::filesystem::path dir = path.parent_path();
+    if (dir.empty()) dir = ".";
+    return parse_scene(text, path.string(), dir, overrides);
+}
+
+Scene demo_scene(const std::vector<std::string>& overrides) {
+    return parse_scene(demo_scene_text(), "<built-in demo>", ".", overrides);
+}
+
+}  // namespace staples

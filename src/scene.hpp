@@ -1,0 +1,98 @@
+#pragma once
+/// \file scene.hpp
+/// Scene files (TOML): the system, the integrator, the protocol stages and the outputs.
+/// Unknown keys, wrong types and bad values are errors naming file, line and key.
+///
+/// [system]      N, A, drag ("thin_rod" | "area"), phi0, seed, or state = "file.xyz"
+/// [integrator]  method ("euler" | "heun" | "rk4"), dt, max_displacement
+/// [neighbours]  skin
+/// [[stage]]     protocol ("relax" | "compress" | "shear"), rate, and one of
+///               until_phi (compress), strain (shear), duration (any)
+/// [output]      dir, every, trajectory_every, columns
+/// [render]      handed to the renderer as it is
+/// [observables] handed to the observables module as it is
+
+#include "integrator.hpp"
+#include "staple.hpp"
+
+#include <toml++/toml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace staples {
+
+/// The protocols a stage can run.
+enum class Protocol { relax, compress, shear };
+
+/// One [[stage]] entry.
+struct Stage {
+    Protocol protocol = Protocol::relax;
+    double rate = 0.0;                  ///< epsilon (compress) or gamma-dot (shear)
+    std::optional<double> until_phi;    ///< compress until this packing fraction
+    std::optional<double> strain;       ///< shear for this much strain (magnitude)
+    std::optional<double> duration;     ///< run for this long
+    int line = 0;                       ///< where it was written, for messages
+};
+
+/// The names of the measurement columns a scene may ask for.
+const std::vector<std::string>& measurement_columns();
+
+/// A parsed, validated scene.
+struct Scene {
+    std::string file;                   ///< the scene's path as given ("<built-in demo>" for the demo)
+    std::filesystem::path dir;          ///< directory relative paths are resolved against
+
+    int N = 0;
+    double A = 4.0;
+    DragModel drag = DragModel::thin_rod;
+    double phi0 = 0.2;
+    std::uint64_t seed = 1;
+    std::optional<std::filesystem::path> state_file;
+
+    Method method = Method::heun;
+    double dt = 0.02;
+    double max_displacement = 1.0;
+    double skin = 0.5;
+
+    std::vector<Stage> stages;
+
+    std::filesystem::path out_dir;
+    double every = 0.0;                 ///< time between measurement rows (0: stage ends only)
+    double trajectory_every = 0.0;      ///< 0: no trajectory
+    std::vector<std::string> columns;   ///< measurement columns, in order
+
+    std::optional<toml::table> render;       ///< the [render] table, if any
+    std::optional<toml::table> observables;  ///< the [observables] table, if any
+    toml::table as_run;                      ///< the table after --set overrides
+    std::set<std::string> overridden;        ///< keys set on the command line
+
+    /// True when a measurement column needs the contact pass.
+    bool needs_contacts() const;
+    /// Where a key came from, for messages: "--set" or the file.
+    std::string origin(const std::string& key) const;
+};
+
+/// Applies one "key.path=value" override to a table (value parsed as TOML, else a
+/// string; numeric path parts index arrays, e.g. stage.0.rate). Throws InputError.
+void apply_override(toml::table& root, const std::string& assignment);
+
+/// Parses scene text. `file` names it in messages; `dir` resolves relative paths.
+Scene parse_scene(const std::string& text, const std::string& file, const std::filesystem::path& dir,
+                  const std::vector<std::string>& overrides = {});
+
+/// Loads a scene file, applying overrides.
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+/// The built-in demo scene (assets/scenes/demo.toml, embedded), output under the
+/// current directory.
+Scene demo_scene(const std::vector<std::string>& overrides = {});
+
+/// Text of the built-in demo scene.
+const char* demo_scene_text();
+
+}  // namespace staples

@@ -1,0 +1,54 @@
+#pragma once
+/// \file snapshot.hpp
+/// A read-only copy of what a drawing or analysis needs from the engine at one instant.
+/// The engine fills it; render/ and ui/ consume it and never see the engine's internals.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace staples {
+
+/// One rod axis in real coordinates (from -> to, as in MODEL.md's body-frame table).
+struct RodAxis {
+    Eigen::Vector2d from;
+    Eigen::Vector2d to;
+};
+
+/// One contact of the contact network: the two closest points on the axes (p on the
+/// lower-index staple's rod, q on the image of the other's), in real coordinates; q is
+/// given unwrapped, next to p, so the segment p-q is short.
+struct ContactSegment {
+    Eigen::Vector2d p;
+    Eigen::Vector2d q;
+    double force = 0.0;   ///< |F_ab|
+    std::uint32_t i = 0;  ///< lower-index staple
+    std::uint32_t j = 0;  ///< the other staple
+};
+
+/// Engine state at one instant, in the words of MODEL.md.
+struct Snapshot {
+    int N = 0;
+    double A = 4.0;            ///< rod axis length
+    double D = 1.0;            ///< rod diameter
+    double L = 0.0;            ///< box side; the box is [-L/2, L/2)^2
+    double strain = 0.0;       ///< accumulated Lees-Edwards strain gamma (unreduced)
+    double time = 0.0;
+    double packing_fraction = 0.0;
+    double pressure = 0.0;     ///< p = Tr P / 2 (0 when not computed)
+    double mean_contact_number = 0.0;  ///< <z> (0 when not computed)
+    double shear_rate = 0.0;   ///< current gamma-dot
+    double compression_rate = 0.0;     ///< current epsilon
+    bool has_contacts = false; ///< contact_number, energy and contacts below are filled
+
+    std::vector<Eigen::Vector2d> position;   ///< r_i, wrapped into the box
+    std::vector<double> theta;               ///< unwrapped orientation
+    std::vector<std::array<RodAxis, 3>> rods;///< spine, left barb, right barb; around r_i, not wrapped
+    std::vector<double> angular_velocity;    ///< theta-dot_i (empty when not known)
+    std::vector<int> contact_number;         ///< z_i
+    std::vector<double> energy;              ///< elastic energy of staple i (half of each of its contacts)
+    std::vector<ContactSegment> contacts;
+};
+
+}  // namespace staples

@@ -1,0 +1,40 @@
+# The engine's GoogleTest suite. Every test executable carries the label `engine`;
+# the long physics checks (several seconds each) also carry `validate`.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# staples_engine_test(<name> [VALIDATE] [CLI]): tests/engine/<name>.cpp as one executable.
+function(staples_engine_test name)
+  cmake_parse_arguments(ARG "VALIDATE;CLI" "" "" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE staples_engine GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    STAPLES_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    STAPLES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  if(ARG_CLI)
+    target_compile_definitions(${name} PRIVATE STAPLES_BIN="$<TARGET_FILE:staples>")
+    add_dependencies(${name} staples)
+  endif()
+  set(labels engine)
+  if(ARG_VALIDATE)
+    list(APPEND labels validate)
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${labels}" TIMEOUT 120)
+endfunction()
+
+staples_engine_test(test_contact)
+staples_engine_test(test_geometry)
+staples_engine_test(test_forces)
+staples_engine_test(test_stress)
+staples_engine_test(test_lees_edwards)
+staples_engine_test(test_neighbours)
+staples_engine_test(test_integrator)
+staples_engine_test(test_shear_isolated VALIDATE)
+staples_engine_test(test_compression VALIDATE)
+staples_engine_test(test_placement)
+staples_engine_test(test_io)
+staples_engine_test(test_scene)
+staples_engine_test(test_cli CLI)
