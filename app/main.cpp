@@ -1,6 +1,7 @@
 // staples: simulate, measure and render soft U-shaped particles in two dimensions.
 #include "commands.hpp"
 #include "error.hpp"
+#include "sweep.hpp"
 
 #ifdef STAPLES_HAVE_RENDER
 #include "render_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     CLI::App app{"staples: overdamped jamming of U-shaped particles in 2D (Marschall, Franklin & Teitel 2015)"};
     app.require_subcommand(1);
     staples::cli::add_engine_commands(app, command_line);
+    staples::cli::add_sweep_subcommand(app);
 #ifdef STAPLES_HAVE_RENDER
     staples::render::add_render_subcommand(app);
 #endif

@@ -1,1 +1,6 @@
-
+find_package(benchmark REQUIRED)
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE staples_engine benchmark::benchmark staples_warnings)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
+endif()

@@ -30,6 +30,7 @@ add_library(staples_render STATIC
   overlay_geometry.cpp
   periodic_images.cpp
   png_writer.cpp
+  render_command.cpp
   scene_renderer.cpp
   scene_style.cpp
   staple_coloring.cpp
@@ -42,12 +43,6 @@ target_include_directories(staples_render
 target_compile_definitions(staples_render PRIVATE
   STAPLES_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
 target_link_libraries(staples_render
-  PUBLIC staples_engine Eigen3::Eigen tomlplusplus::tomlplusplus
-  PRIVATE staples_warnings PkgConfig::OSMESA PkgConfig::EGL PkgConfig::STB PkgConfig::FFMPEG)
-
-# The `staples render TRAJ.xyz` subcommand; apart from staples_render because it needs
-# the engine's trajectory reader and snapshot builder (src/io.hpp, src/snapshot_builder.hpp).
-add_library(staples_render_command STATIC render_command.cpp)
-target_link_libraries(staples_render_command
-  PUBLIC staples_render CLI11::CLI11
-  PRIVATE staples_warnings)
+  PUBLIC staples_engine Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
+  PRIVATE staples_warnings nlohmann_json::nlohmann_json PkgConfig::OSMESA PkgConfig::EGL PkgConfig::STB
+          PkgConfig::FFMPEG)

@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include <ostream>
+#include <iostream>
 
 namespace staples::render {
 
@@ -17,6 +17,6 @@ namespace staples::render {
 /// --video FILE (.mp4 or .mpg), --size WxH (default 1024x1024), --color MODE,
 /// --contacts, --no-images, --no-overlay, --window CX,CY,W, --fps, --crf, --bitrate,
 /// --gl auto|osmesa|egl. Without --png and --video it writes frames/frame_%05d.png.
-CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report);
+CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report = std::cout);
 
 }  // namespace staples::render

@@ -8,6 +8,7 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -24,6 +25,15 @@ std::string lowercase_extension(const std::filesystem::path& file) {
 std::string av_error_text(int code) {
     char text[AV_ERROR_MAX_STRING_SIZE] = {};
     av_strerror(code, text, sizeof text);
+    return text;
+}
+
+// MPEG-1 stores the VBV buffer size in 10 bits of 16 kbit units.
+constexpr std::int64_t mpeg1_largest_vbv_bits = 16 * 1024 * 1023;
+
+std::string fps_text(double fps) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", fps);
     return text;
 }
 
@@ -90,20 +100,25 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int hei
             throw std::invalid_argument("unknown x264 preset '" + settings.preset + "'");
         av_opt_set_int(s.codec->priv_data, "crf", settings.crf, 0);
     } else {
-        const double automatic = std::max(1000.0, 0.25 * width * height * settings.fps / 1000.0);
+        const double automatic = std::max(1000.0, 0.4 * width * height * settings.fps / 1000.0);
         const auto kbps = std::int64_t(settings.bitrate_kbps > 0 ? settings.bitrate_kbps : automatic);
         // Without a rate-control buffer and a peak rate the program-stream muxer cannot
         // size its own buffer and warns of underflow on every packet.
         s.codec->bit_rate = kbps * 1000;
-        s.codec->rc_max_rate = s.codec->bit_rate * 3 / 2;
-        s.codec->rc_buffer_size = int(std::min<std::int64_t>(s.codec->rc_max_rate, 16 * 1024 * 1023));
+        // Peaks far above the mean: frames of a trajectory can differ completely.
+        s.codec->rc_max_rate = s.codec->bit_rate * 4;
+        s.codec->rc_buffer_size = int(std::min<std::int64_t>(s.codec->rc_max_rate, mpeg1_largest_vbv_bits));
         s.codec->max_b_frames = 0;
     }
     if (s.format->oformat->flags & AVFMT_GLOBALHEADER) s.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
 
-    if (const int code = avcodec_open2(s.codec, codec, nullptr); code < 0)
+    // The refusal is reported below in one line; FFmpeg's own log line would repeat it.
+    av_log_set_level(AV_LOG_FATAL);
+    const int opened = avcodec_open2(s.codec, codec, nullptr);
+    av_log_set_level(AV_LOG_WARNING);
+    if (const int code = opened; code < 0)
         throw std::invalid_argument(codec_name_ + " refuses " + std::to_string(width) + "x" +
-                                    std::to_string(height) + " at " + std::to_string(settings.fps) +
+                                    std::to_string(height) + " at " + fps_text(settings.fps) +
                                     " fps (" + av_error_text(code) + ")" +
                                     (h264 ? "" : "; MPEG-1 takes 23.976, 24, 25, 29.97, 30, 50, 59.94 or 60 fps"));
     if (avcodec_parameters_from_context(s.stream->codecpar, s.codec) < 0)

@@ -14,6 +14,13 @@ add_library(staples_engine STATIC
   forces.cpp
   integrator.cpp
   placement.cpp
+  observables.cpp
+  observables_blocks.cpp
+  observables_angles.cpp
+  observables_correlations.cpp
+  observables_rotation.cpp
+  observables_fabric.cpp
+  observables_stress.cpp
   io.cpp
   scene.cpp
   snapshot_builder.cpp

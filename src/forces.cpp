@@ -54,7 +54,7 @@ void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
     const int n = static_cast<int>(position.size());
     const long npairs = static_cast<long>(list_.size());
     pair_sum_.resize(npairs);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (long k = 0; k < npairs; ++k) {
         Eigen::Vector4d sum = Eigen::Vector4d::Zero();
         pair_contacts(k, position, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
@@ -72,7 +72,7 @@ void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
     const auto& start = list_.entry_start();
     const auto& index = list_.pair_index();
     const auto& rod_a = list_.rod_a();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (int i = 0; i < n; ++i) {
         Eigen::Vector2d f = Eigen::Vector2d::Zero();
         double t = 0.0;

@@ -47,7 +47,7 @@ void Integrator::rates(const std::vector<Eigen::Vector2d>& scaled, const std::ve
     const double inv_L = 1.0 / box.L;
     const double inv_I = 1.0 / shape.moment;
     const double gdot = flow.shear_rate;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (int i = 0; i < n; ++i) {
         // r-dot = F - epsilon r + gamma-dot y x-hat; with s = r/L the compression is exact.
         out.ds[i] = work_forces_.force[i] * inv_L;

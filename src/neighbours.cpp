@@ -16,7 +16,7 @@ bool NeighbourList::needs_rebuild(const StapleShape& shape,
     const double g = box.reduced_strain();
     const double dgamma = box.strain - strain_at_build_;
     double largest = 0.0;
-#pragma omp parallel for reduction(max : largest) schedule(static)
+#pragma omp parallel for reduction(max : largest) schedule(static) if (n >= parallel_min_staples)
     for (int i = 0; i < n; ++i) {
         // Displacement relative to the build position carried along by the affine shear,
         // in scaled coordinates, through the nearest Lees-Edwards image. The images move
@@ -40,20 +40,15 @@ bool NeighbourList::needs_rebuild(const StapleShape& shape,
     return 2.0 * largest + affine_term >= skin_;
 }
 
-void NeighbourList::add_if_close(std::uint32_t a, std::uint32_t b, const RodFrame& rods,
-                                 const Box& box, double centre_cutoff, double list_cutoff) {
+void NeighbourList::add_if_close(std::uint32_t a, std::uint32_t b, const Box& box,
+                                 double centre_cutoff, double list_cutoff) {
+    // Wrapped centres and half axes, so that one image offset applies to the whole rod.
     const Eigen::Vector2d d = centre_[b] - centre_[a];
     bool close = false;
     box.for_each_image(d, centre_cutoff, [&](const Eigen::Vector2d& offset) {
         if (close || (d + offset).squaredNorm() >= centre_cutoff * centre_cutoff) return;
-        // Rods whose bounding boxes are list_cutoff apart are not neighbours.
-        const Eigen::Vector2d a_lo = rods.from[a].cwiseMin(rods.to[a]), a_hi = rods.from[a].cwiseMax(rods.to[a]);
-        const Eigen::Vector2d b_lo = rods.from[b].cwiseMin(rods.to[b]) + offset;
-        const Eigen::Vector2d b_hi = rods.from[b].cwiseMax(rods.to[b]) + offset;
-        if (b_lo.x() >= a_hi.x() + list_cutoff || a_lo.x() >= b_hi.x() + list_cutoff ||
-            b_lo.y() >= a_hi.y() + list_cutoff || a_lo.y() >= b_hi.y() + list_cutoff)
-            return;
-        if (segments_within(rods.from[a], rods.to[a], rods.from[b] + offset, rods.to[b] + offset, list_cutoff))
+        const Eigen::Vector2d cb = centre_[b] + offset;
+        if (segments_within(centre_[a] - half_[a], centre_[a] + half_[a], cb - half_[b], cb + half_[b], list_cutoff))
             close = true;
     });
     if (close) {
@@ -73,14 +68,18 @@ void NeighbourList::build(const StapleShape& shape, const std::vector<Eigen::Vec
     rod_a_.clear();
     rod_b_.clear();
     centre_.resize(nrods);
-    for (std::uint32_t r = 0; r < nrods; ++r) centre_[r] = box.wrap(0.5 * (rods.from[r] + rods.to[r]));
+    half_.resize(nrods);
+    for (std::uint32_t r = 0; r < nrods; ++r) {
+        centre_[r] = box.wrap(0.5 * (rods.from[r] + rods.to[r]));
+        half_[r] = 0.5 * (rods.to[r] - rods.from[r]);
+    }
 
     const int nc = static_cast<int>(std::floor(L / centre_cutoff));
     if (nc < 4) {
         // A box only a few staples wide: every pair, every image.
         for (std::uint32_t a = 0; a < nrods; ++a)
             for (std::uint32_t b = a + 1; b < nrods; ++b)
-                if (a / 3 != b / 3) add_if_close(a, b, rods, box, centre_cutoff, list_cutoff);
+                if (a / 3 != b / 3) add_if_close(a, b, box, centre_cutoff, list_cutoff);
     } else {
         const double w = L / nc;
         auto cell_of = [&](double x) { return std::clamp(static_cast<int>(std::floor((x + 0.5 * L) / w)), 0, nc - 1); };
@@ -96,22 +95,43 @@ void NeighbourList::build(const StapleShape& shape, const std::vector<Eigen::Vec
         for (std::uint32_t r = 0; r < nrods; ++r) cell_rods_[fill[cell[r]]++] = r;
 
         const double shift = box.shift();
+        const std::vector<Eigen::Vector2d>& half = half_;
+        const double cutoff2 = centre_cutoff * centre_cutoff;
         for (std::uint32_t a = 0; a < nrods; ++a) {
             const int cy = static_cast<int>(cell[a]) / nc;
+            const Eigen::Vector2d ca = centre_[a];
+            const Eigen::Vector2d ea = half[a].cwiseAbs();
+            const Eigen::Vector2d a0 = ca - half[a], a1 = ca + half[a];
             for (int dy = -1; dy <= 1; ++dy) {
                 int row = cy + dy;
-                double x = centre_[a].x();
-                // Across the top edge the neighbours are images shifted by +shift, so
-                // look where their originals are; across the bottom edge, the reverse.
-                if (row >= nc) { row -= nc; x -= shift; }
-                if (row < 0) { row += nc; x += shift; }
+                // The image offset of the neighbours in this row: across the top edge they
+                // are images one box up, shifted by +shift along x; across the bottom, down.
+                Eigen::Vector2d offset(0.0, 0.0);
+                if (row >= nc) { row -= nc; offset = Eigen::Vector2d(shift, L); }
+                if (row < 0) { row += nc; offset = Eigen::Vector2d(-shift, -L); }
+                const double x = ca.x() - offset.x();
                 const int lo = static_cast<int>(std::floor((x - centre_cutoff + 0.5 * L) / w));
                 const int hi = static_cast<int>(std::floor((x + centre_cutoff + 0.5 * L) / w));
                 for (int cx = lo; cx <= hi; ++cx) {
-                    const int c = row * nc + ((cx % nc) + nc) % nc;
+                    const int wrapped = ((cx % nc) + nc) % nc;
+                    // Cells walked past the left or right edge hold images one box over.
+                    const Eigen::Vector2d off(offset.x() + (cx - wrapped) / nc * L, offset.y());
+                    const int c = row * nc + wrapped;
                     for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
                         const std::uint32_t b = cell_rods_[e];
-                        if (b > a && a / 3 != b / 3) add_if_close(a, b, rods, box, centre_cutoff, list_cutoff);
+                        if (b <= a || a / 3 == b / 3) continue;
+                        const Eigen::Vector2d cb = centre_[b] + off;
+                        const Eigen::Vector2d d = cb - ca;
+                        if (d.squaredNorm() >= cutoff2) continue;
+                        // Bounding boxes further apart than the list cutoff: not neighbours.
+                        const Eigen::Vector2d eb = half[b].cwiseAbs();
+                        if (std::abs(d.x()) >= ea.x() + eb.x() + list_cutoff ||
+                            std::abs(d.y()) >= ea.y() + eb.y() + list_cutoff)
+                            continue;
+                        if (segments_within(a0, a1, cb - half[b], cb + half[b], list_cutoff)) {
+                            rod_a_.push_back(a);
+                            rod_b_.push_back(b);
+                        }
                     }
                 }
             }

@@ -42,8 +42,8 @@ public:
     const std::vector<std::uint32_t>& pair_index() const { return pair_index_; }
 
 private:
-    void add_if_close(std::uint32_t a, std::uint32_t b, const RodFrame& rods, const Box& box,
-                      double centre_cutoff, double list_cutoff);
+    void add_if_close(std::uint32_t a, std::uint32_t b, const Box& box, double centre_cutoff,
+                      double list_cutoff);
 
     double skin_;
     bool built_ = false;
@@ -56,7 +56,7 @@ private:
     double L_at_build_ = 0.0;
     double strain_at_build_ = 0.0;
     // Scratch for the cell sort.
-    std::vector<Eigen::Vector2d> centre_;
+    std::vector<Eigen::Vector2d> centre_, half_;  // wrapped rod centres, half axes
     std::vector<std::uint32_t> cell_start_, cell_rods_;
 };
 

@@ -4,6 +4,7 @@
 #include "forces.hpp"
 #include "integrator.hpp"
 #include "io.hpp"
+#include "observables.hpp"
 #include "placement.hpp"
 #include "snapshot_builder.hpp"
 #include "version.hpp"
@@ -233,6 +234,13 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             measurements.write(state, nullptr, forces.rebuilds());
         }
     };
+    std::unique_ptr<Sampler> sampler;
+    if (scene.observables) sampler = make_observables(*scene.observables, scene);
+    auto feed_sampler = [&]() {
+        if (!sampler || !sampler->due(state.time, state.strain, state.packing_fraction())) return;
+        const ContactReport rep = forces.report(state.position, state.theta, state.box());
+        sampler->sample(SampleContext{state, rep, shear_rate, compression_rate});
+    };
     auto feed_sinks = [&]() {
         std::optional<ContactReport> rep;
         for (auto& sink : options.sinks) {
@@ -273,6 +281,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
                 if (row_cadence.due(state.time, dt) || (last && !measurements.written_at(state.time))) measure();
                 if (traj_cadence.due(state.time, dt)) append_frame(trajectory, state);
                 if (!options.sinks.empty()) feed_sinks();
+                feed_sampler();
                 progress.update((done_time + (state.time - flow.t0)) / std::max(total_time, 1e-300), state, summary.steps,
                                 flow.shear_rate != 0.0);
                 if (options.stop && options.stop->load()) { summary.status = "interrupted"; break; }
@@ -285,6 +294,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         write_state(scene.out_dir / "last_good.xyz", state);
     }
     for (auto& sink : options.sinks) sink->finish();
+    if (sampler) sampler->finish(scene.out_dir);
 
     write_state(scene.out_dir / "final.xyz", state);
     summary.force_evaluations = forces.evaluations();
@@ -306,6 +316,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     j["force_evaluations"] = summary.force_evaluations;
     j["neighbour_rebuilds"] = summary.neighbour_rebuilds;
     j["observable_passes"] = summary.observable_passes;
+    j["observable_samples"] = sampler ? sampler->samples() : 0;
     j["final"] = {{"time", state.time}, {"phi", state.packing_fraction()}, {"strain", state.strain}, {"L", state.L}};
     long contexts = 0;
     nlohmann::json sinks = nlohmann::json::array();

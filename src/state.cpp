@@ -12,7 +12,7 @@ void RodFrame::place(const StapleShape& shape, const std::vector<Eigen::Vector2d
     const int n = static_cast<int>(position.size());
     from.resize(3 * n);
     to.resize(3 * n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (int i = 0; i < n; ++i) {
         const Eigen::Matrix2d R = rotation(theta[i]);
         for (int k = 0; k < 3; ++k) {

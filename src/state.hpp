@@ -30,6 +30,10 @@ struct State {
     void wrap_positions();
 };
 
+/// Below this many staples the per-staple loops run on one thread: the work is too
+/// small to pay for waking the others (measured with bench/bench_engine).
+inline constexpr int parallel_min_staples = 2048;
+
 /// Rotation R(theta) of MODEL.md.
 inline Eigen::Matrix2d rotation(double theta) {
     const double c = std::cos(theta), s = std::sin(theta);

@@ -1,0 +1,31 @@
+#pragma once
+/// \file sweep.hpp
+/// `staples sweep SWEEP.toml`: a grid of runs over a base scene, as many at once as
+/// there are cores, each `staples run` in its own output directory, resumable (a run
+/// whose summary.json says "ok" is skipped), with one combined CSV of their summaries.
+///
+/// Sweep file:
+///   title = "..."                      # optional
+///   scene = "base.toml"                # base scene, relative to the sweep file
+///   out   = "out/my-sweep"             # root of the run directories (relative to the file)
+///   jobs  = 2                          # runs at once (default: cores; --jobs overrides)
+///   threads = 1                        # OpenMP threads per run (default 1)
+///   set   = ["observables.every=50"]   # overrides applied to every run (optional)
+///   [alias]                            # optional short names for one or more scene keys
+///   phi  = ["stage.0.until_phi"]
+///   rate = "stage.1.rate"
+///   [grid]                             # the cartesian product of these values
+///   phi = [0.50, 0.55]
+///   "system.seed" = [1, 2]
+/// Grid keys are aliases or scene key paths as `--set` takes them; they vary in
+/// alphabetical order (the last one fastest). Each run goes to
+/// out/NNNN_key-value_..., its log to log.txt there; out/sweep.csv has one row per run.
+
+#include <CLI/CLI.hpp>
+
+namespace staples::cli {
+
+/// Registers `sweep` on the app.
+void add_sweep_subcommand(CLI::App& app);
+
+}  // namespace staples::cli

@@ -1,0 +1,115 @@
+// Engine benchmarks: one force evaluation and one Heun step for N staples at packing
+// fraction phi, on packings made by compression from random sequential addition at
+// phi = 0.2 (cached in the working directory as bench_packing_N_phi.xyz).
+//
+//   ./build/bench/bench_engine --benchmark_counters_tabular=true
+//   OMP_NUM_THREADS=1 ./build/bench/bench_engine
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "io.hpp"
+#include "placement.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+namespace {
+
+using namespace staples;
+
+// Compresses from phi = 0.2 at a fast rate, then relaxes briefly: a compression-made packing.
+State make_packing(int N, double phi) {
+    char name[64];
+    std::snprintf(name, sizeof name, "bench_packing_%d_%.2f.xyz", N, phi);
+    if (std::filesystem::exists(name)) return read_state(name);
+    State s = random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), N, 0.2, 7);
+    ForceField field(s.shape, 0.5);
+    Integrator heun(Method::heun, field);
+    const double rate = 2e-3;
+    if (phi > 0.2) {
+        Flow flow{rate, 0.0, s.time, s.L, s.strain};
+        const double T = std::log(phi / 0.2) / (2 * rate);
+        const long steps = static_cast<long>(std::ceil(T / 0.02));
+        for (long n = 1; n <= steps; ++n) {
+            const double t = n == steps ? flow.t0 + T : flow.t0 + n * 0.02;
+            heun.step(s, flow, t - s.time, t);
+        }
+    }
+    Flow rest{0.0, 0.0, s.time, s.L, s.strain};
+    for (int n = 1; n <= 200; ++n) heun.step(s, rest, 0.02, rest.t0 + n * 0.02);
+    write_state(name, s);
+    return s;
+}
+
+const State& packing(int N, double phi) {
+    static std::map<std::pair<int, int>, State> cache;
+    const auto key = std::make_pair(N, static_cast<int>(std::lround(phi * 100)));
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, make_packing(N, phi)).first;
+    return it->second;
+}
+
+void set_threads(benchmark::State& st) {
+    const int threads = static_cast<int>(st.range(2));
+    omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
+}
+
+void BM_ForceEvaluation(benchmark::State& st) {
+    set_threads(st);
+    const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
+    ForceField field(s.shape, 0.5);
+    Forces out;
+    for (auto _ : st) {
+        field.evaluate(s.position, s.theta, s.box(), out);
+        benchmark::DoNotOptimize(out.force.data());
+    }
+    st.counters["staple_evals/s"] = benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
+    st.counters["pairs"] = static_cast<double>(field.neighbours().size());
+}
+
+void BM_HeunStep(benchmark::State& st) {
+    set_threads(st);
+    State s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
+    ForceField field(s.shape, 0.5);
+    Integrator heun(Method::heun, field);
+    // Slow shear, as in the paper's steady states.
+    Flow flow{0.0, 1e-5, s.time, s.L, s.strain};
+    long n = 0;
+    for (auto _ : st) {
+        ++n;
+        heun.step(s, flow, 0.02, flow.t0 + n * 0.02);
+    }
+    st.counters["staple_steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
+    st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+    st.counters["rebuilds/step"] = static_cast<double>(field.rebuilds()) / std::max<long>(n, 1);
+}
+
+void BM_NeighbourBuild(benchmark::State& st) {
+    set_threads(st);
+    const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
+    NeighbourList list(0.5);
+    RodFrame rods;
+    rods.place(s.shape, s.position, s.theta);
+    for (auto _ : st) list.build(s.shape, s.position, s.theta, rods, s.box());
+    st.counters["pairs"] = static_cast<double>(list.size());
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+    for (int threads : {1, 0})
+        for (int N : {256, 1024, 4096, 16384})
+            for (int phi : {20, 55, 80}) b->Args({N, phi, threads});
+    b->ArgNames({"N", "phi%", "threads(0=all)"});
+    b->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_ForceEvaluation)->Apply(sizes);
+BENCHMARK(BM_HeunStep)->Apply(sizes);
+BENCHMARK(BM_NeighbourBuild)->Apply(sizes);
+
+}  // namespace
+
+BENCHMARK_MAIN();

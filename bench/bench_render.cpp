@@ -1,0 +1,64 @@
+// Renderer speed at 1024x1024: draw + readback for N = 1024 and 4096 staples on each GL
+// context, and video encoding per frame (RGBA -> yuv420p included) for each codec.
+// "Time" (real time, ms) is the time per frame.
+//   ./bench_render --benchmark_min_time=2
+#include "staple_fixture.hpp"
+
+#include "gl_context.hpp"
+#include "scene_renderer.hpp"
+#include "video_encoder.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+namespace staples::render {
+namespace {
+
+constexpr int side = 1024;
+
+void draw_and_read_back(benchmark::State& state, const char* backend) {
+    const Snapshot snapshot = testing::random_scene(int(state.range(0)), 0.5);
+    std::unique_ptr<GlContext> context;
+    try {
+        context = make_gl_context(backend);
+    } catch (const std::runtime_error& error) {
+        state.SkipWithError(error.what());
+        return;
+    }
+    SceneRenderer renderer(*context, side, side, SceneStyle{});
+    RgbaImage image;
+    for (auto _ : state) {
+        renderer.render(snapshot, image);
+        benchmark::DoNotOptimize(image.pixels.data());
+    }
+    state.SetLabel(renderer.gl_renderer());
+}
+
+void encode(benchmark::State& state, const char* file) {
+    auto context = make_gl_context("osmesa");
+    SceneRenderer renderer(*context, side, side, SceneStyle{});
+    Snapshot snapshot = testing::random_scene(1024, 0.5);
+    const RgbaImage first = renderer.render(snapshot);
+    for (auto& position : snapshot.position) position.x() += 0.5;  // a second, moved frame
+    for (auto& rods : snapshot.rods)
+        for (auto& rod : rods) rod.from.x() += 0.5, rod.to.x() += 0.5;
+    const RgbaImage second = renderer.render(snapshot);
+    const std::filesystem::path path = std::filesystem::temp_directory_path() / file;
+    VideoEncoder encoder(path, side, side, VideoSettings{});
+    long frame = 0;
+    for (auto _ : state) encoder.add_frame(++frame % 2 ? first : second);
+    encoder.finish();
+    std::filesystem::remove(path);
+    state.SetLabel(encoder.codec_name());
+}
+
+BENCHMARK_CAPTURE(draw_and_read_back, osmesa, "osmesa")->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(draw_and_read_back, egl, "egl")->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(encode, h264_mp4, "bench_render.mp4")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(encode, mpeg1_mpg, "bench_render.mpg")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace staples::render
+
+BENCHMARK_MAIN();

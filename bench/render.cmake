@@ -1,0 +1,10 @@
+# bench_render: milliseconds per frame of the headless renderer (draw + readback) and of
+# video encoding, for both GL contexts. Included from bench/CMakeLists.txt when
+# staples_render exists:  if(TARGET staples_render) include(render.cmake) endif()
+if(NOT TARGET staples_render)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+add_executable(bench_render ${CMAKE_CURRENT_LIST_DIR}/bench_render.cpp)
+target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
+target_link_libraries(bench_render PRIVATE staples_render benchmark::benchmark staples_warnings)
