@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Installs what Staples needs, builds it and runs the demo scene (compress, then shear),
-# writing its measurements, final state, PNG snapshot and video under out/demo.
+# Installs what Staples needs, builds it and runs the demo scene (256 staples compressed
+# from phi = 0.2 to 0.6, then sheared), writing under out/demo: measurements.csv,
+# trajectory.xyz, final.xyz, summary.json, demo.mp4 (the video) and snapshot.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target staples
 ./build/staples run assets/scenes/demo.toml --out out/demo
-echo "demo outputs:"; ls -l out/demo
+./build/staples render out/demo/final.xyz --out out/demo --png "snapshot_%d.png" --size 720x720 > /dev/null
+mv -f out/demo/snapshot_0.png out/demo/snapshot.png
+echo "demo outputs in out/demo:"
+ls -l out/demo
