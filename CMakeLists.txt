@@ -22,7 +22,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 add_library(staples_warnings INTERFACE)
-target_compile_options(staples_warnings INTERFACE -Wall -Wextra)
+# -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
+target_compile_options(staples_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # Version string for provenance: git describe when available.
 find_package(Git QUIET)

@@ -32,13 +32,60 @@ struct RunArgs {
     std::vector<std::string> sets;
     std::string out;
     std::string gl;
+    std::string resume;
     bool quiet = false;
     int threads = 0;
 };
 
+int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const RunSummary summary = run_scene(scene, options);
+    if (!quiet) {
+        std::fprintf(stderr, "staples: %s after %ld steps (%.2f s); outputs in %s\n", summary.status.c_str(),
+                     summary.steps, summary.wall_seconds, scene.out_dir.string().c_str());
+    }
+    if (summary.status == "ok") return 0;
+    if (summary.status == "interrupted") return 130;
+    std::fprintf(stderr, "staples: error: %s; the last good state is in %s\n", summary.status.c_str() + 8,
+                 (scene.out_dir / "final.xyz").string().c_str());
+    return 3;
+}
+
+// `staples run --resume DIR`: the scene as run (DIR/scene.toml) from DIR/checkpoint.
+int resume_command(const RunArgs& args, const std::string& command_line) {
+    if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty())
+        throw InputError(located("--resume", 0, "", "takes no scene, --set, --out or --gl: it runs DIR/scene.toml into DIR"));
+    if (args.threads > 0) omp_set_num_threads(args.threads);
+    const std::filesystem::path dir = args.resume;
+    const std::filesystem::path file = dir / "scene.toml";
+    const std::string text = read_file(file);
+    // The first line names the scene file the run was started from (messages, summary).
+    std::string origin = file.string();
+    const std::string first = text.substr(0, text.find('\n'));
+    if (const auto at = first.rfind(" (from "); at != std::string::npos && first.size() > at + 8 && first.back() == ')')
+        origin = first.substr(at + 7, first.size() - at - 8);
+    Scene scene = parse_scene(text, origin, dir);
+    scene.out_dir = dir;
+    RunOptions options;
+    options.command_line = command_line;
+    options.progress = !args.quiet && isatty(STDERR_FILENO);
+    options.stop = &stop_requested;
+    options.resume = true;
+    if (scene.render) {
+#ifdef STAPLES_HAVE_RENDER
+        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
+#else
+        throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
+#endif
+    }
+    return finish_run(scene, options, args.quiet);
+}
+
 int run_command(const RunArgs& args, const std::string& command_line) {
     if (args.threads > 0) omp_set_num_threads(args.threads);
     std::vector<std::string> sets = args.sets;
+    if (!args.resume.empty()) return resume_command(args, command_line);
     Scene scene = args.scene.empty() ? demo_scene(sets) : load_scene(args.scene, sets);
     if (!args.gl.empty()) {
         if (!scene.render)
@@ -59,18 +106,7 @@ int run_command(const RunArgs& args, const std::string& command_line) {
         throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
 #endif
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    const RunSummary summary = run_scene(scene, options);
-    if (!args.quiet) {
-        std::fprintf(stderr, "staples: %s after %ld steps (%.2f s); outputs in %s\n", summary.status.c_str(),
-                     summary.steps, summary.wall_seconds, scene.out_dir.string().c_str());
-    }
-    if (summary.status == "ok") return 0;
-    if (summary.status == "interrupted") return 130;
-    std::fprintf(stderr, "staples: error: %s; the last good state is in %s\n", summary.status.c_str() + 8,
-                 (scene.out_dir / "final.xyz").string().c_str());
-    return 3;
+    return finish_run(scene, options, args.quiet);
 }
 
 int eval_command(const std::string& path, const std::string& drag_name) {
@@ -141,6 +177,7 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     run->add_option("--out", run_args->out, "Output directory (overrides output.dir)");
     run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")->check(CLI::IsMember({"osmesa", "egl", "auto"}));
     run->add_option("--threads", run_args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--resume", run_args->resume, "Continue the run in DIR from DIR/checkpoint (scene: DIR/scene.toml)");
     run->add_flag("--quiet,-q", run_args->quiet, "No progress line or closing message");
     run->callback([run_args, command_line]() { throw CLI::RuntimeError(run_command(*run_args, command_line)); });
 

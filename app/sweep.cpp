@@ -62,7 +62,7 @@ std::string toml_text(const toml::node& n) {
         if (t.find_first_of(".eEn") == std::string::npos) t += ".0";  // stay a float in TOML
         os << t;
     } else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
-    else os << n;
+    else n.visit([&os](const auto& v) { os << v; });
     return os.str();
 }
 

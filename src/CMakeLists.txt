@@ -25,6 +25,7 @@ add_library(staples_engine STATIC
   scene.cpp
   snapshot_builder.cpp
   run.cpp
+  checkpoint.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
 target_include_directories(staples_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -14,7 +14,20 @@ ForceField::ForceField(const StapleShape& shape, double skin) : shape_(shape), l
 void ForceField::prepare(const std::vector<Eigen::Vector2d>& position,
                          const std::vector<double>& theta, const Box& box) {
     rods_.place(shape_, position, theta);
-    if (list_.needs_rebuild(shape_, position, theta, box)) list_.build(shape_, position, theta, rods_, box);
+    if (list_.needs_rebuild(shape_, position, theta, box)) {
+        list_.build(shape_, position, theta, rods_, box);
+        origin_.built = true;
+        origin_.position = position;
+        origin_.theta = theta;
+        origin_.box = box;
+    }
+}
+
+void ForceField::restore_list(const ListOrigin& origin, long rebuilds) {
+    list_.invalidate();
+    origin_ = ListOrigin{};
+    if (origin.built) prepare(origin.position, origin.theta, origin.box);
+    list_.set_rebuilds(rebuilds);
 }
 
 template <class OnContact>

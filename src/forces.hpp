@@ -73,6 +73,19 @@ public:
     long rebuilds() const { return list_.rebuilds(); }
     const NeighbourList& neighbours() const { return list_; }
 
+    /// The configuration the neighbour list was last built from (empty when it was not
+    /// built): a checkpoint keeps it so that a resumed run rebuilds the identical list
+    /// and so rebuilds again at the same steps as the run it continues.
+    struct ListOrigin {
+        bool built = false;
+        std::vector<Eigen::Vector2d> position;
+        std::vector<double> theta;
+        Box box;
+    };
+    const ListOrigin& list_origin() const { return origin_; }
+    /// Rebuilds the list from `origin` and sets the rebuild counter to `rebuilds`.
+    void restore_list(const ListOrigin& origin, long rebuilds);
+
 private:
     void prepare(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                  const Box& box);
@@ -83,6 +96,7 @@ private:
     StapleShape shape_;
     NeighbourList list_;
     RodFrame rods_;
+    ListOrigin origin_;
     std::vector<Eigen::Vector4d> pair_sum_;  // per pair: F on i (x, y), torque on i, torque on j
     long evaluations_ = 0;
     long reports_ = 0;

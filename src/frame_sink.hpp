@@ -5,6 +5,8 @@
 
 #include "snapshot.hpp"
 
+#include <istream>
+#include <ostream>
 #include <string>
 
 namespace staples {
@@ -27,6 +29,11 @@ public:
     virtual void finish() = 0;
     /// Counters for summary.json (contexts created, frames written, renderer name).
     virtual std::string summary_json() const = 0;
+    /// Cadence state for a checkpoint, as whitespace-separated tokens (none by default:
+    /// a resumed sink then starts its cadence afresh).
+    virtual void save(std::ostream& out) const { (void)out; }
+    /// Restores what `save` wrote.
+    virtual void load(std::istream& in) { (void)in; }
 };
 
 }  // namespace staples

@@ -1,7 +1,8 @@
 #pragma once
 /// \file integrator.hpp
 /// Overdamped equations of motion (MODEL.md) and the fixed-step integrators that
-/// advance them: euler, heun (the paper's), rk4.
+/// advance them: euler, heun (the paper's), rk4, and heun_adaptive (Heun with its Euler
+/// predictor as an embedded error estimate and a PI step-size controller).
 
 #include "forces.hpp"
 #include "state.hpp"
@@ -25,14 +26,29 @@ struct Flow {
 };
 
 /// Integration methods by name.
-enum class Method { euler, heun, rk4 };
+enum class Method { euler, heun, rk4, heun_adaptive };
 
-/// "euler", "heun", "rk4".
+/// "euler", "heun", "rk4", "heun_adaptive".
 std::string to_string(Method method);
 /// Parses a method name; false when unknown.
 bool parse_method(const std::string& text, Method& out);
-/// Force evaluations per step.
+/// Force evaluations per step (per attempt for heun_adaptive).
 int evaluations_per_step(Method method);
+
+/// Settings of the adaptive step-size control.
+struct AdaptiveControl {
+    double tolerance = 1e-4;  ///< RMS over staples of the local error |dr| + reach |dtheta|, in D
+    double dt_min = 1e-9;     ///< below this the run stops as unstable
+    double dt_max = 1.0;      ///< stability cap
+    double skin = 0.5;        ///< no rod end may move more than skin/2 in one step
+};
+
+/// Outcome of one adaptive attempt.
+struct AdaptiveAttempt {
+    bool accepted = false;
+    double error = 0.0;       ///< local error / tolerance
+    double h_skin = 0.0;      ///< the step at which the fastest rod end moves skin/2
+};
 
 /// Safety bounds checked after every step.
 struct StepGuard {
@@ -51,6 +67,13 @@ public:
     /// the guard it throws SimulationError and leaves the state as it was.
     void step(State& state, const Flow& flow, double h, double t_new);
 
+    /// One heun_adaptive attempt of length h: the Euler predictor y + h k1 and the Heun
+    /// corrector differ by the local error estimate. The state is replaced only when the
+    /// error is within tolerance, h is within the skin cap and the step guard holds;
+    /// otherwise the state is kept and k1 is reused by the next attempt from it.
+    AdaptiveAttempt attempt(State& state, const Flow& flow, double h, double t_new,
+                            const AdaptiveControl& control);
+
     Method method() const { return method_; }
 
 private:
@@ -61,6 +84,14 @@ private:
     void rates(const std::vector<Eigen::Vector2d>& scaled, const std::vector<double>& theta,
                const Flow& flow, double t, Rates& out);
 
+    // Commits s_new/th_new (checked) as the state at t_new.
+    void commit(State& state, const Flow& flow, double h, double t_new,
+                const std::vector<Eigen::Vector2d>& s_new, const std::vector<double>& th_new);
+    // Largest non-affine rod-end move of the candidate step, and which staple.
+    double largest_move(const State& state, const Flow& flow, double h,
+                        const std::vector<Eigen::Vector2d>& s_new, const std::vector<double>& th_new,
+                        int& which) const;
+
     Method method_;
     ForceField& forces_;
     StepGuard guard_;
@@ -68,6 +99,10 @@ private:
     std::vector<Eigen::Vector2d> s0_, s1_, real_;
     std::vector<double> th1_;
     Rates k1_, k2_, k3_, k4_;
+    std::vector<Eigen::Vector2d> s_new_;
+    std::vector<double> th_new_;
+    bool k1_valid_ = false;     // k1_ holds the rates at the current state (after a rejection)
+    double k1_time_ = 0.0;
 };
 
 }  // namespace staples

@@ -2,6 +2,7 @@
 
 #include "error.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -231,8 +232,11 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             if (pos_col < 0 || theta_col < 0)
                 throw InputError(located(name, comment_line, "Properties", "needs pos and theta columns"));
         }
-        s.position.resize(count);
-        s.theta.resize(count);
+        // Grown line by line: a count larger than the file holds fails at its end
+        // without a large allocation first (each staple line is at least 8 bytes).
+        const std::size_t most = text.size() / 8 + 1;
+        s.position.reserve(std::min<std::size_t>(static_cast<std::size_t>(count), most));
+        s.theta.reserve(std::min<std::size_t>(static_cast<std::size_t>(count), most));
         for (long long i = 0; i < count; ++i) {
             if (!next_line(line))
                 throw InputError(located(name, lineno + 1, "", "truncated file: expected " + std::to_string(count) +
@@ -241,9 +245,9 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             if (static_cast<int>(words.size()) < ncols)
                 throw InputError(located(name, lineno, "", "expected " + std::to_string(ncols) + " columns, found " +
                                                                std::to_string(words.size())));
-            s.position[i] = Eigen::Vector2d(parse_double(words[pos_col], name, lineno, "pos"),
-                                            parse_double(words[pos_col + 1], name, lineno, "pos"));
-            s.theta[i] = parse_double(words[theta_col], name, lineno, "theta");
+            s.position.emplace_back(parse_double(words[pos_col], name, lineno, "pos"),
+                                    parse_double(words[pos_col + 1], name, lineno, "pos"));
+            s.theta.push_back(parse_double(words[theta_col], name, lineno, "theta"));
         }
         if (drag && *drag != file_drag) {
             // Keep the rods in place: the spine axis sits at R(theta) (0, c) from r_i.

@@ -32,6 +32,8 @@ public:
 
     double skin() const { return skin_; }
     long rebuilds() const { return rebuilds_; }
+    /// Sets the rebuild counter (a resumed run continues its count).
+    void set_rebuilds(long count) { rebuilds_ = count; }
     std::size_t size() const { return rod_a_.size(); }
 
     /// Pair k: rod a (lower staple index), rod b.

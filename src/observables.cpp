@@ -21,6 +21,7 @@
 
 #include "observables.hpp"
 
+#include "checkpoint.hpp"
 #include "error.hpp"
 #include "io.hpp"
 #include "observables_angles.hpp"
@@ -65,6 +66,30 @@ struct Settings {
     double strain_window = 5.0;
 };
 
+// The scene keeps a copy of the [observables] table, and a copied toml++ node forgets
+// where it was written; so the line of a bad key is looked up again in the scene file
+// (the key's line, the array element's for a bad element, else the table's).
+int line_in_file(const std::string& file, const std::string& key, const toml::node* bad) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return 0;
+    try {
+        const toml::table root = toml::parse_file(file);
+        const toml::node* t = root.get("observables");
+        if (!t || !t->as_table()) return 0;
+        const toml::node* n = t->as_table()->get(key);
+        if (!n) return static_cast<int>(t->source().begin.line);
+        if (const toml::array* a = n->as_array(); a && bad && bad->is_value()) {
+            for (const auto& e : *a)
+                if (e.type() == bad->type() && e.is_string() && bad->is_string() &&
+                    e.as_string()->get() == bad->as_string()->get())
+                    return static_cast<int>(e.source().begin.line);
+        }
+        return static_cast<int>(n->source().begin.line);
+    } catch (...) {
+        return 0;
+    }
+}
+
 // Reads and validates the table; every error names file, line and key.
 Settings read_settings(const toml::table& table, const Scene& scene) {
     Settings s;
@@ -72,7 +97,8 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
         const std::string full = "observables." + key;
         const std::string origin = scene.origin(full);
         const bool from_set = origin != scene.file;
-        const int line = from_set ? 0 : static_cast<int>((node ? node->source() : table.source()).begin.line);
+        int line = from_set ? 0 : static_cast<int>((node ? node->source() : table.source()).begin.line);
+        if (!from_set && line == 0) line = line_in_file(scene.file, key, node);
         throw InputError(located(origin, line, full, msg));
     };
     auto number = [&](const char* key) -> std::optional<double> {
@@ -309,6 +335,66 @@ public:
     }
 
     long samples() const override { return samples_; }
+
+    // Checkpoints (issue 7): every member below that a sample changes, in this order;
+    // a member added there must be added here too.
+    void save(std::ostream& out) const override {
+        using ckpt::put;
+        put(out, has_shape_);
+        put(out, shape_.A);
+        put(out, shape_.drag == DragModel::area);
+        put(out, started_);
+        put(out, next_);
+        put(out, samples_);
+        out << '\n';
+        for (const auto* v : {&time_, &strain_, &phi_, &rate_}) put(out, *v);
+        for (const auto& v : cos_) put(out, v);
+        for (const auto& v : sin_) put(out, v);
+        put(out, p_theta_);
+        for (const Curve* c : {&g_[0], &g_[1], &c_y_, &c_w_}) {
+            put(out, c->samples);
+            put(out, c->self);
+            put(out, c->pairs);
+            put(out, c->width);
+        }
+        for (const auto* v : {&w_mean_, &w_abs_, &w_sq_, &f_mean_, &w_elastic_}) put(out, *v);
+        for (const auto& k : fabric_)
+            for (const auto& v : k) put(out, v);
+        for (const auto& v : fabric_delta_) put(out, v);
+        put(out, fabric_z_);
+        for (const auto* v : {&pxx_, &pxy_, &pyx_, &pyy_, &p_, &sigma_, &z_, &energy_}) put(out, *v);
+    }
+
+    void load(std::istream& in) override {
+        using ckpt::get;
+        get(in, has_shape_);
+        const double A = ckpt::real(in);
+        bool area = false;
+        get(in, area);
+        if (has_shape_) {
+            if (!(A > 0) || !std::isfinite(A) || A > 1e6) throw InputError("checkpoint: observables: bad shape");
+            shape_ = StapleShape::make(A, area ? DragModel::area : DragModel::thin_rod);
+        }
+        get(in, started_);
+        get(in, next_);
+        get(in, samples_);
+        for (auto* v : {&time_, &strain_, &phi_, &rate_}) get(in, *v);
+        for (auto& v : cos_) get(in, v);
+        for (auto& v : sin_) get(in, v);
+        get(in, p_theta_);
+        for (Curve* c : {&g_[0], &g_[1], &c_y_, &c_w_}) {
+            get(in, c->samples);
+            get(in, c->self);
+            get(in, c->pairs);
+            get(in, c->width);
+        }
+        for (auto* v : {&w_mean_, &w_abs_, &w_sq_, &f_mean_, &w_elastic_}) get(in, *v);
+        for (auto& k : fabric_)
+            for (auto& v : k) get(in, v);
+        for (auto& v : fabric_delta_) get(in, v);
+        get(in, fabric_z_);
+        for (auto* v : {&pxx_, &pxy_, &pyx_, &pyy_, &p_, &sigma_, &z_, &energy_}) get(in, *v);
+    }
 
 private:
     bool on(const char* name) const { return s_.select.count(name) > 0; }

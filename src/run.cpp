@@ -1,5 +1,6 @@
 #include "run.hpp"
 
+#include "checkpoint.hpp"
 #include "error.hpp"
 #include "forces.hpp"
 #include "integrator.hpp"
@@ -11,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,7 +90,9 @@ double stage_duration(const Scene& scene, const Stage& stage, int index, double 
 // Rows of measurements at a time cadence, to measurements.csv.
 class MeasurementWriter {
 public:
-    MeasurementWriter(const Scene& scene, const std::filesystem::path& path) : scene_(scene), path_(path) {
+    MeasurementWriter(const Scene& scene, const std::filesystem::path& path, bool resume = false)
+        : scene_(scene), path_(path) {
+        if (resume) return;  // the file holds the rows written so far
         std::string header;
         for (std::size_t k = 0; k < scene.columns.size(); ++k) header += (k ? "," : "") + scene.columns[k];
         write_file_atomic(path_, header + "\n");
@@ -127,6 +131,9 @@ public:
     }
 
     bool written_at(double t) const { return has_row_ && last_time_ == t; }
+    bool has_row() const { return has_row_; }
+    double last_time() const { return last_time_; }
+    void restore(bool has_row, double last_time) { has_row_ = has_row; last_time_ = last_time; }
 
 private:
     const Scene& scene_;
@@ -145,10 +152,28 @@ public:
         while (t >= t0_ + (k_ + 1) * every_ - 1e-6 * dt) ++k_;
         return true;
     }
+    /// The next time the cadence fires (infinite when it never does).
+    double next() const { return every_ > 0 ? t0_ + (k_ + 1) * every_ : INFINITY; }
+    long long count() const { return k_; }
+    void restore(long long k) { k_ = k; }
 
 private:
     double t0_, every_;
     long long k_ = 0;
+};
+
+// Step sizes one stage used.
+struct StageStats {
+    long steps = 0;
+    long rejected = 0;
+    long force_evaluations = 0;
+    double duration = 0.0;
+    double h_min = INFINITY, h_max = 0.0;
+    void add(double h) {
+        ++steps;
+        h_min = std::min(h_min, h);
+        h_max = std::max(h_max, h);
+    }
 };
 
 class Progress {
@@ -187,17 +212,32 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     if (ec || !fs::is_directory(scene.out_dir))
         throw InputError(located(scene.origin("output.dir"), 0, "output.dir",
                                  "cannot create directory " + scene.out_dir.string()));
-    {
+    // A resumed run (issue 7) keeps the scene.toml it was started with; the checkpoint
+    // names its hash, so a scene edited since is refused.
+    std::optional<Checkpoint> ck;
+    std::string scene_hash;
+    if (options.resume) {
+        const fs::path path = scene.out_dir / "checkpoint";
+        ck = parse_checkpoint(read_file(path), path.string());
+        scene_hash = hex64(fnv1a64(read_file(scene.out_dir / "scene.toml")));
+        if (scene_hash != ck->scene_hash)
+            throw InputError(located(path.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
+        if (ck->durations.size() != scene.stages.size() || ck->stage > static_cast<long long>(scene.stages.size()) ||
+            ck->method != to_string(scene.method))
+            throw InputError(located(path.string(), 0, "", "does not match scene.toml (stages or integrator)"));
+    } else {
         std::ostringstream text;
         text << "# scene as run by staples " << version() << " (from " << scene.file << ")\n" << scene.as_run << "\n";
         write_file_atomic(scene.out_dir / "scene.toml", text.str());
+        scene_hash = hex64(fnv1a64(text.str()));
     }
 
-    State state = initial_state(scene);
+    State state = ck ? ck->state : initial_state(scene);
     const StapleShape shape = state.shape;
     // Stage lengths are checked up front so that no run fails after hours on bad input.
     std::vector<double> durations;
-    {
+    if (ck) durations = ck->durations;
+    else {
         double phi = state.packing_fraction(), L = state.L;
         for (std::size_t k = 0; k < scene.stages.size(); ++k) {
             const Stage& st = scene.stages[k];
@@ -214,15 +254,15 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
 
     ForceField forces(shape, scene.skin);
     Integrator integrator(scene.method, forces, StepGuard{scene.max_displacement});
-    MeasurementWriter measurements(scene, scene.out_dir / "measurements.csv");
+    MeasurementWriter measurements(scene, scene.out_dir / "measurements.csv", ck.has_value());
     const fs::path trajectory = scene.out_dir / "trajectory.xyz";
-    if (scene.trajectory_every > 0) write_file_atomic(trajectory, "");
+    if (scene.trajectory_every > 0 && !ck) write_file_atomic(trajectory, "");
     const bool want_contacts = scene.needs_contacts();
     bool sinks_need_contacts = false;
     for (const auto& s : options.sinks) sinks_need_contacts = sinks_need_contacts || s->needs_contacts();
 
     RunSummary summary;
-    const double run_t0 = state.time;
+    const double run_t0 = ck ? ck->run_t0 : state.time;
     Cadence row_cadence(run_t0, scene.every), traj_cadence(run_t0, scene.trajectory_every);
     double shear_rate = 0.0, compression_rate = 0.0;
 
@@ -251,13 +291,117 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     };
     (void)sinks_need_contacts;
 
+    const bool adaptive = scene.method == Method::heun_adaptive;
+    const AdaptiveControl control{scene.tolerance, scene.dt_min, scene.dt_max, scene.skin};
+    double h_adaptive = scene.dt;
+    double previous_error = 1.0;
+    std::vector<StageStats> stage_stats;
+
+    // Checkpoints (issue 7, checkpoint.hpp): after a complete step, at the [output]
+    // checkpoint_every (wall seconds) and checkpoint_every_time cadences, on a stop
+    // signal, at the start and at the end. (stage, step): `step` steps of `stage` done.
+    Cadence checkpoint_cadence(run_t0, scene.checkpoint_every_time);
+    auto checkpoint_wall = std::chrono::steady_clock::now();
+    auto save_checkpoint = [&](std::size_t stage, long long step, const Flow& flow, bool complete) {
+        Checkpoint c;
+        c.version = version();
+        c.scene_hash = scene_hash;
+        c.complete = complete;
+        c.stage = static_cast<long long>(stage);
+        c.step = step;
+        c.flow_t0 = flow.t0;
+        c.flow_L0 = flow.L0;
+        c.flow_strain0 = flow.strain0;
+        c.durations = durations;
+        c.steps = summary.steps;
+        c.run_t0 = run_t0;
+        c.row_k = row_cadence.count();
+        c.traj_k = traj_cadence.count();
+        c.checkpoint_k = checkpoint_cadence.count();
+        c.has_row = measurements.has_row();
+        c.last_row_time = measurements.last_time();
+        c.measurements_bytes = static_cast<long long>(fs::file_size(scene.out_dir / "measurements.csv"));
+        c.trajectory_bytes = scene.trajectory_every > 0 ? static_cast<long long>(fs::file_size(trajectory)) : 0;
+        c.method = to_string(scene.method);
+        c.integrator = {h_adaptive, previous_error};
+        c.state = state;
+        const ForceField::ListOrigin& o = forces.list_origin();
+        c.list_built = o.built;
+        c.list_rebuilds = forces.rebuilds();
+        c.list_L = o.box.L;
+        c.list_strain = o.box.strain;
+        c.list_position = o.position;
+        c.list_theta = o.theta;
+        if (sampler) {
+            std::ostringstream out;
+            sampler->save(out);
+            c.has_sampler = true;
+            c.sampler = out.str();
+        }
+        for (const auto& sink : options.sinks) {
+            std::ostringstream out;
+            sink->save(out);
+            c.sinks.push_back(out.str());
+        }
+        write_file_atomic(scene.out_dir / "checkpoint", format_checkpoint(c));
+        checkpoint_wall = std::chrono::steady_clock::now();
+    };
+    auto checkpoint_due = [&](double h) {
+        const bool by_time = checkpoint_cadence.due(state.time, h);
+        return by_time || (scene.checkpoint_every > 0 &&
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - checkpoint_wall).count() >=
+                               scene.checkpoint_every);
+    };
+    if (ck) {
+        // Output files back to their length at the checkpoint (a run killed later may
+        // have appended more), then every counter and accumulator as it was.
+        auto truncate = [&](const fs::path& path, long long bytes) {
+            std::error_code e;
+            const auto size = fs::file_size(path, e);
+            if (e || static_cast<long long>(size) < bytes)
+                throw InputError(located(path.string(), 0, "", "shorter than the checkpoint says: cannot resume"));
+            fs::resize_file(path, static_cast<std::uintmax_t>(bytes));
+        };
+        truncate(scene.out_dir / "measurements.csv", ck->measurements_bytes);
+        if (scene.trajectory_every > 0) truncate(trajectory, ck->trajectory_bytes);
+        row_cadence.restore(ck->row_k);
+        traj_cadence.restore(ck->traj_k);
+        checkpoint_cadence.restore(ck->checkpoint_k);
+        measurements.restore(ck->has_row, ck->last_row_time);
+        summary.steps = static_cast<long>(ck->steps);
+        if (ck->integrator.size() == 2) {
+            h_adaptive = ck->integrator[0];
+            previous_error = ck->integrator[1];
+        }
+        ForceField::ListOrigin o;
+        o.built = ck->list_built;
+        o.position = ck->list_position;
+        o.theta = ck->list_theta;
+        o.box = Box{ck->list_L, ck->list_strain};
+        forces.restore_list(o, static_cast<long>(ck->list_rebuilds));
+        if (sampler) {
+            if (!ck->has_sampler) throw InputError("checkpoint: has no observables to resume");
+            std::istringstream in(ck->sampler);
+            sampler->load(in);
+        }
+        for (std::size_t k = 0; k < options.sinks.size() && k < ck->sinks.size(); ++k) {
+            std::istringstream in(ck->sinks[k]);
+            options.sinks[k]->load(in);
+        }
+    }
+
     Progress progress(options.progress);
     double done_time = 0.0;
+    const std::size_t first_stage = ck ? static_cast<std::size_t>(ck->stage) : 0;
+    for (std::size_t k = 0; k < first_stage; ++k) done_time += durations[k];
     try {
-        measure();
-        if (scene.trajectory_every > 0) append_frame(trajectory, state);
-        feed_sinks();
-        for (std::size_t k = 0; k < scene.stages.size() && summary.status == "ok"; ++k) {
+        if (!ck) {
+            measure();
+            if (scene.trajectory_every > 0) append_frame(trajectory, state);
+            feed_sinks();
+            save_checkpoint(0, 0, Flow{}, false);
+        }
+        for (std::size_t k = first_stage; k < scene.stages.size() && summary.status == "ok"; ++k) {
             const Stage& st = scene.stages[k];
             const double T = durations[k];
             if (T <= 0) continue;
@@ -267,26 +411,81 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             flow.t0 = state.time;
             flow.L0 = state.L;
             flow.strain0 = state.strain;
+            long long n_first = 1;
+            if (ck && k == first_stage && ck->step > 0) {
+                // Resumed inside this stage: its anchor as it was when the stage began.
+                flow.t0 = ck->flow_t0;
+                flow.L0 = ck->flow_L0;
+                flow.strain0 = ck->flow_strain0;
+                n_first = ck->step + 1;
+            }
             shear_rate = flow.shear_rate;
             compression_rate = flow.compression_rate;
             const double t_end = flow.t0 + T;
             const double dt = scene.dt;
-            for (long long n = 1;; ++n) {
+            StageStats stats;
+            const long evals_before = forces.evaluations();
+            for (long long n = n_first;; ++n) {
                 double t_next = flow.t0 + static_cast<double>(n) * dt;
                 bool last = false;
-                // The last step is shortened (or a sliver merged) so the stage ends exactly.
-                if (t_next >= t_end - 1e-9 * dt) { t_next = t_end; last = true; }
-                integrator.step(state, flow, t_next - state.time, t_next);
+                double h_used = dt;
+                if (adaptive) {
+                    // Land exactly on the stage end and on the measurement and trajectory times.
+                    const double event = std::min({t_end, row_cadence.next(), traj_cadence.next()});
+                    double h = std::min(h_adaptive, control.dt_max);
+                    bool truncated = false;
+                    if (state.time + h >= event - 1e-9 * h) { h = event - state.time; truncated = true; }
+                    for (;;) {
+                        t_next = truncated ? event : state.time + h;
+                        const AdaptiveAttempt a = integrator.attempt(state, flow, h, t_next, control);
+                        if (a.accepted) {
+                            // PI controller (Gustafsson) on the error of an order-2 pair.
+                            const double err = std::max(a.error, 1e-10);
+                            double factor = 0.9 * std::pow(err, -0.35) * std::pow(previous_error, 0.2);
+                            factor = std::clamp(factor, 0.2, 5.0);
+                            previous_error = err;
+                            h_used = h;
+                            h_adaptive = truncated ? std::max(h * factor, h_adaptive) : h * factor;
+                            h_adaptive = std::clamp(std::min(h_adaptive, a.h_skin), control.dt_min, control.dt_max);
+                            break;
+                        }
+                        ++stats.rejected;
+                        double factor = std::isfinite(a.error) ? std::max(0.2, 0.9 * std::pow(a.error, -0.5)) : 0.2;
+                        h = std::min(h * factor, 0.9 * a.h_skin);
+                        truncated = false;
+                        if (!(h >= control.dt_min)) {
+                            std::ostringstream msg;
+                            msg << "heun_adaptive needs a step below dt_min = " << control.dt_min << " at t = "
+                                << state.time << " (tolerance " << control.tolerance << ")";
+                            throw SimulationError(msg.str());
+                        }
+                    }
+                    last = t_next == t_end;
+                } else {
+                    // The last step is shortened (or a sliver merged) so the stage ends exactly.
+                    if (t_next >= t_end - 1e-9 * dt) { t_next = t_end; last = true; }
+                    h_used = t_next - state.time;
+                    integrator.step(state, flow, h_used, t_next);
+                }
                 ++summary.steps;
-                if (row_cadence.due(state.time, dt) || (last && !measurements.written_at(state.time))) measure();
-                if (traj_cadence.due(state.time, dt)) append_frame(trajectory, state);
+                stats.add(h_used);
+                if (row_cadence.due(state.time, h_used) || (last && !measurements.written_at(state.time))) measure();
+                if (traj_cadence.due(state.time, h_used)) append_frame(trajectory, state);
                 if (!options.sinks.empty()) feed_sinks();
                 feed_sampler();
                 progress.update((done_time + (state.time - flow.t0)) / std::max(total_time, 1e-300), state, summary.steps,
                                 flow.shear_rate != 0.0);
-                if (options.stop && options.stop->load()) { summary.status = "interrupted"; break; }
+                const bool stopping = options.stop && options.stop->load();
+                if (checkpoint_due(h_used) || stopping) {
+                    if (last) save_checkpoint(k + 1, 0, flow, false);
+                    else save_checkpoint(k, n, flow, false);
+                }
+                if (stopping) { summary.status = "interrupted"; break; }
                 if (last) break;
             }
+            stats.force_evaluations = forces.evaluations() - evals_before;
+            stats.duration = state.time - flow.t0;
+            stage_stats.push_back(stats);
             done_time += T;
         }
     } catch (const SimulationError& e) {
@@ -304,6 +503,8 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
 
     nlohmann::json j;
     j["version"] = version();
+    j["scene_hash"] = scene_hash;
+    j["resumed"] = ck.has_value();
     j["status"] = summary.status;
     j["scene"] = scene.file;
     j["command"] = options.command_line;
@@ -327,8 +528,16 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         sinks.push_back(sj);
     }
     j["gl_contexts_created"] = contexts;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const StageStats& st : stage_stats)
+        stages.push_back({{"steps", st.steps}, {"rejected_steps", st.rejected}, {"force_evaluations", st.force_evaluations},
+                          {"duration", st.duration}, {"dt_min", st.steps ? st.h_min : 0.0}, {"dt_max", st.h_max},
+                          {"dt_mean", st.steps ? st.duration / st.steps : 0.0},
+                          {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
+    j["stages"] = stages;
     j["renderers"] = sinks;
     write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n");
+    if (summary.status == "ok") save_checkpoint(scene.stages.size(), 0, Flow{}, true);
     summary.final_state = state;
     return summary;
 }

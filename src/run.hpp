@@ -21,6 +21,9 @@ struct RunOptions {
     std::string command_line;                       ///< recorded in summary.json
     std::vector<std::unique_ptr<FrameSink>> sinks;  ///< renderers, if any
     const std::atomic<bool>* stop = nullptr;        ///< set by a signal: stop cleanly
+    /// Continue from scene.out_dir/checkpoint (the scene must be out_dir/scene.toml as
+    /// written by the interrupted run; checkpoint.hpp).
+    bool resume = false;
 };
 
 /// What a run did.

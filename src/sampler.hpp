@@ -7,6 +7,8 @@
 #include "state.hpp"
 
 #include <filesystem>
+#include <istream>
+#include <ostream>
 
 namespace staples {
 
@@ -31,6 +33,12 @@ public:
     virtual void finish(const std::filesystem::path& out_dir) = 0;
     /// Number of samples taken.
     virtual long samples() const = 0;
+    /// Writes everything accumulated so far (cadence included) as whitespace-separated
+    /// tokens for a checkpoint (checkpoint.hpp: ckpt::put writes doubles bit-exactly).
+    virtual void save(std::ostream& out) const = 0;
+    /// Restores what `save` wrote, replacing the current contents; throws InputError
+    /// (via the ckpt::get readers) on malformed input.
+    virtual void load(std::istream& in) = 0;
 };
 
 }  // namespace staples

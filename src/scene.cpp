@@ -201,6 +201,17 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     if (!(scene.A > 0) || scene.A > 1e6) rd.fail(sys->get("A"), "system.A", "must be > 0");
     if (auto d = rd.string(*sys, "system.", "drag"); d && !parse_drag_model(*d, scene.drag))
         rd.fail(sys->get("drag"), "system.drag", "unknown drag model '" + *d + "' (thin_rod or area)");
+    if (!scene.state_file) {
+        const StapleShape shape = StapleShape::make(scene.A, scene.drag);
+        const double L = shape.box_side(scene.N, scene.phi0);
+        if (L < shape.min_box) {
+            std::ostringstream msg;
+            msg << "box side L = " << L << " for N = " << scene.N << " at phi0 = " << scene.phi0
+                << " is below the smallest allowed " << shape.min_box << " (a staple would reach its own image)";
+            const toml::node* where = sys->get("phi0") ? sys->get("phi0") : sys->get("N");
+            rd.fail(where, sys->get("phi0") ? "system.phi0" : "system.N", msg.str());
+        }
+    }
     if (auto s = rd.integer(*sys, "system.", "seed")) {
         if (*s < 0) rd.fail(sys->get("seed"), "system.seed", "must be >= 0");
         scene.seed = static_cast<std::uint64_t>(*s);
@@ -208,14 +219,24 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
 
     // [integrator]
     if (const toml::table* in = rd.table(root, "integrator")) {
-        rd.only(*in, "integrator.", {"method", "dt", "max_displacement"});
+        rd.only(*in, "integrator.", {"method", "dt", "max_displacement", "tolerance", "dt_min", "dt_max"});
         if (auto m = rd.string(*in, "integrator.", "method"); m && !parse_method(*m, scene.method))
-            rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun or rk4)");
+            rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun, rk4 or heun_adaptive)");
         scene.dt = rd.number(*in, "integrator.", "dt").value_or(0.02);
         if (!(scene.dt > 0)) rd.fail(in->get("dt"), "integrator.dt", "must be > 0");
         scene.max_displacement = rd.number(*in, "integrator.", "max_displacement").value_or(1.0);
         if (!(scene.max_displacement > 0))
             rd.fail(in->get("max_displacement"), "integrator.max_displacement", "must be > 0");
+        const bool adaptive = scene.method == Method::heun_adaptive;
+        for (const char* key : {"tolerance", "dt_min", "dt_max"})
+            if (in->get(key) && !adaptive)
+                rd.fail(in->get(key), std::string("integrator.") + key, "only heun_adaptive takes this key");
+        scene.tolerance = rd.number(*in, "integrator.", "tolerance").value_or(1e-4);
+        if (!(scene.tolerance > 0)) rd.fail(in->get("tolerance"), "integrator.tolerance", "must be > 0");
+        scene.dt_min = rd.number(*in, "integrator.", "dt_min").value_or(1e-9);
+        if (!(scene.dt_min > 0)) rd.fail(in->get("dt_min"), "integrator.dt_min", "must be > 0");
+        scene.dt_max = rd.number(*in, "integrator.", "dt_max").value_or(1.0);
+        if (!(scene.dt_max >= scene.dt_min)) rd.fail(in->get("dt_max"), "integrator.dt_max", "must be >= dt_min");
     }
     if (const toml::table* nb = rd.table(root, "neighbours")) {
         rd.only(*nb, "neighbours.", {"skin"});
@@ -273,7 +294,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     scene.out_dir = dir / "out";
     scene.columns = measurement_columns();
     if (const toml::table* out = rd.table(root, "output")) {
-        rd.only(*out, "output.", {"dir", "every", "trajectory_every", "columns"});
+        rd.only(*out, "output.", {"dir", "every", "trajectory_every", "columns", "checkpoint_every",
+                                  "checkpoint_every_time"});
         if (auto d = rd.string(*out, "output.", "dir")) {
             if (d->empty()) rd.fail(out->get("dir"), "output.dir", "must not be empty");
             std::filesystem::path p(*d);
@@ -283,6 +305,12 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
         scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(0.0);
         if (scene.trajectory_every < 0) rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
+        scene.checkpoint_every = rd.number(*out, "output.", "checkpoint_every").value_or(600.0);
+        if (scene.checkpoint_every < 0)
+            rd.fail(out->get("checkpoint_every"), "output.checkpoint_every", "must be >= 0 (seconds; 0: none)");
+        scene.checkpoint_every_time = rd.number(*out, "output.", "checkpoint_every_time").value_or(0.0);
+        if (scene.checkpoint_every_time < 0)
+            rd.fail(out->get("checkpoint_every_time"), "output.checkpoint_every_time", "must be >= 0 (0: none)");
         if (const toml::node* cols = out->get("columns")) {
             const toml::array* a = cols->as_array();
             if (!a) rd.fail(cols, "output.columns", "expected an array of column names");

@@ -4,11 +4,19 @@
 /// Unknown keys, wrong types and bad values are errors naming file, line and key.
 ///
 /// [system]      N, A, drag ("thin_rod" | "area"), phi0, seed, or state = "file.xyz"
-/// [integrator]  method ("euler" | "heun" | "rk4"), dt, max_displacement
+/// [integrator]  method ("euler" | "heun" | "rk4" | "heun_adaptive"), dt (the fixed step, or
+///               the first step of heun_adaptive), max_displacement, and for heun_adaptive:
+///               tolerance, dt_min, dt_max
 /// [neighbours]  skin
 /// [[stage]]     protocol ("relax" | "compress" | "shear"), rate, and one of
 ///               until_phi (compress), strain (shear), duration (any)
-/// [output]      dir, every, trajectory_every, columns
+/// [output]      dir, every, trajectory_every, columns,
+///               checkpoint_every (wall-clock seconds between checkpoints, default 600,
+///               0: none), checkpoint_every_time (simulation time between checkpoints,
+///               default 0: none). A checkpoint (DIR/checkpoint, checkpoint.hpp) is also
+///               written when the run starts, on SIGINT/SIGTERM and when it completes;
+///               `staples run --resume DIR` continues from it and writes the same
+///               measurements.csv, trajectory.xyz and final.xyz as an uninterrupted run.
 /// [render]      handed to the renderer as it is
 /// [observables] handed to the observables module as it is
 
@@ -58,6 +66,9 @@ struct Scene {
     double dt = 0.02;
     double max_displacement = 1.0;
     double skin = 0.5;
+    double tolerance = 1e-4;            ///< heun_adaptive: local error per step, in D
+    double dt_min = 1e-9;               ///< heun_adaptive: smallest step before giving up
+    double dt_max = 1.0;                ///< heun_adaptive: largest step
 
     std::vector<Stage> stages;
 
@@ -65,6 +76,8 @@ struct Scene {
     double every = 0.0;                 ///< time between measurement rows (0: stage ends only)
     double trajectory_every = 0.0;      ///< 0: no trajectory
     std::vector<std::string> columns;   ///< measurement columns, in order
+    double checkpoint_every = 600.0;    ///< wall-clock seconds between checkpoints (0: none)
+    double checkpoint_every_time = 0.0; ///< simulation time between checkpoints (0: none)
 
     std::optional<toml::table> render;       ///< the [render] table, if any
     std::optional<toml::table> observables;  ///< the [observables] table, if any

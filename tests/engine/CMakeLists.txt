@@ -16,13 +16,16 @@ function(staples_engine_test name)
     target_compile_definitions(${name} PRIVATE STAPLES_BIN="$<TARGET_FILE:staples>")
     add_dependencies(${name} staples)
   endif()
-  set(labels engine)
-  if(ARG_VALIDATE)
-    list(APPEND labels validate)
-  endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${labels}" TIMEOUT 120)
+    PROPERTIES LABELS engine TIMEOUT 120)
+  if(ARG_VALIDATE)
+    # gtest_discover_tests cannot pass a list in PROPERTIES, so a second include file,
+    # read after the discovered tests, labels them `engine;validate`.
+    set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${script} "set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"engine;validate\")\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+  endif()
 endfunction()
 
 staples_engine_test(test_contact)

@@ -1,0 +1,315 @@
+#include "checkpoint.hpp"
+
+#include "error.hpp"
+
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace staples {
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+std::string hex64(std::uint64_t value) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(value));
+    return buf;
+}
+
+namespace ckpt {
+namespace {
+
+[[noreturn]] void bad(const std::string& msg) { throw InputError("checkpoint: " + msg); }
+
+// Largest element count a reader accepts; elements are read one by one, so a count
+// larger than the input only fails at the end of the input, without a large allocation.
+constexpr long long max_count = 1LL << 40;
+
+}  // namespace
+
+void put(std::ostream& out, double x) {
+    char buf[48];
+    if (std::isnan(x)) std::snprintf(buf, sizeof buf, "nan");
+    else std::snprintf(buf, sizeof buf, "%a", x);
+    out << ' ' << buf;
+}
+
+void put(std::ostream& out, long long x) { out << ' ' << x; }
+
+void put(std::ostream& out, const std::string& w) {
+    if (w.empty() || w.find_first_of(" \t\r\n\v\f") != std::string::npos) bad("cannot store the word '" + w + "'");
+    out << ' ' << w;
+}
+
+void put(std::ostream& out, const std::vector<double>& v) {
+    put(out, static_cast<long long>(v.size()));
+    for (double x : v) put(out, x);
+}
+
+void put(std::ostream& out, const std::vector<long>& v) {
+    put(out, static_cast<long long>(v.size()));
+    for (long x : v) put(out, static_cast<long long>(x));
+}
+
+void put(std::ostream& out, const std::vector<std::vector<double>>& v) {
+    put(out, static_cast<long long>(v.size()));
+    for (const auto& row : v) put(out, row);
+    out << '\n';
+}
+
+std::string word(std::istream& in) {
+    std::string w;
+    if (!(in >> w)) bad("truncated");
+    if (w.size() > 4096) bad("token too long");
+    return w;
+}
+
+void expect(std::istream& in, const std::string& w) {
+    const std::string got = word(in);
+    if (got != w) bad("expected '" + w + "', found '" + got.substr(0, 64) + "'");
+}
+
+double real(std::istream& in) {
+    const std::string w = word(in);
+    if (w == "nan") return std::nan("");
+    if (w == "inf") return HUGE_VAL;
+    if (w == "-inf") return -HUGE_VAL;
+    std::size_t i = 0;
+    const bool negative = !w.empty() && w[0] == '-';
+    if (negative) i = 1;
+    if (w.compare(i, 2, "0x") != 0) bad("not a hexfloat: '" + w.substr(0, 64) + "'");
+    i += 2;
+    double x = 0.0;
+    const char* b = w.data() + i;
+    const char* e = w.data() + w.size();
+    auto [ptr, ec] = std::from_chars(b, e, x, std::chars_format::hex);
+    if (ec != std::errc() || ptr != e || b == e || *b == '-' || *b == '+')
+        bad("not a hexfloat: '" + w.substr(0, 64) + "'");
+    return negative ? -x : x;
+}
+
+long long integer(std::istream& in, long long lo, long long hi) {
+    const std::string w = word(in);
+    long long x = 0;
+    auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), x);
+    if (ec != std::errc() || ptr != w.data() + w.size()) bad("not an integer: '" + w.substr(0, 64) + "'");
+    if (x < lo || x > hi) bad("integer out of range: " + w);
+    return x;
+}
+
+void get(std::istream& in, double& x) { x = real(in); }
+void get(std::istream& in, long& x) { x = static_cast<long>(integer(in, LONG_MIN, LONG_MAX)); }
+void get(std::istream& in, int& x) { x = static_cast<int>(integer(in, INT_MIN, INT_MAX)); }
+void get(std::istream& in, bool& x) { x = integer(in, 0, 1) != 0; }
+
+void get(std::istream& in, std::vector<double>& v) {
+    const long long n = integer(in, 0, max_count);
+    v.clear();
+    for (long long k = 0; k < n; ++k) v.push_back(real(in));
+}
+
+void get(std::istream& in, std::vector<long>& v) {
+    const long long n = integer(in, 0, max_count);
+    v.clear();
+    for (long long k = 0; k < n; ++k) v.push_back(static_cast<long>(integer(in, LONG_MIN, LONG_MAX)));
+}
+
+void get(std::istream& in, std::vector<std::vector<double>>& v) {
+    const long long n = integer(in, 0, max_count);
+    v.clear();
+    for (long long k = 0; k < n; ++k) {
+        v.emplace_back();
+        get(in, v.back());
+    }
+}
+
+}  // namespace ckpt
+
+namespace {
+
+void put_configuration(std::ostream& out, const std::vector<Eigen::Vector2d>& position,
+                       const std::vector<double>& theta) {
+    for (std::size_t i = 0; i < position.size(); ++i) {
+        ckpt::put(out, position[i].x());
+        ckpt::put(out, position[i].y());
+        ckpt::put(out, theta[i]);
+        out << '\n';
+    }
+}
+
+void get_configuration(std::istream& in, long long n, std::vector<Eigen::Vector2d>& position,
+                       std::vector<double>& theta) {
+    position.clear();
+    theta.clear();
+    for (long long i = 0; i < n; ++i) {
+        const double x = ckpt::real(in), y = ckpt::real(in), t = ckpt::real(in);
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) throw InputError("checkpoint: non-finite coordinate");
+        position.emplace_back(x, y);
+        theta.push_back(t);
+    }
+}
+
+// Tokens up to (not including) the word `end`, as one string.
+std::string tokens_until(std::istream& in, const std::string& end) {
+    std::string out;
+    for (;;) {
+        const std::string w = ckpt::word(in);
+        if (w == end) return out;
+        out += w;
+        out += ' ';
+    }
+}
+
+}  // namespace
+
+std::string format_checkpoint(const Checkpoint& c) {
+    using ckpt::put;
+    std::ostringstream out;
+    out << "staples-checkpoint 1\n";
+    out << "version";
+    put(out, c.version.empty() ? std::string("unknown") : c.version);
+    out << "\nscene_hash";
+    put(out, c.scene_hash);
+    out << "\ncomplete";
+    put(out, c.complete);
+    out << "\nstage";
+    put(out, c.stage);
+    put(out, c.step);
+    out << "\nflow";
+    put(out, c.flow_t0);
+    put(out, c.flow_L0);
+    put(out, c.flow_strain0);
+    out << "\ndurations";
+    put(out, c.durations);
+    out << "\nsteps";
+    put(out, c.steps);
+    out << "\ncadences";
+    put(out, c.run_t0);
+    put(out, c.row_k);
+    put(out, c.traj_k);
+    put(out, c.checkpoint_k);
+    out << "\nmeasurement";
+    put(out, c.has_row);
+    put(out, c.last_row_time);
+    out << "\nfiles";
+    put(out, c.measurements_bytes);
+    put(out, c.trajectory_bytes);
+    out << "\nintegrator";
+    put(out, c.method);
+    put(out, c.integrator);
+    out << "\nshape";
+    put(out, c.state.shape.A);
+    put(out, to_string(c.state.shape.drag));
+    out << "\nstate";
+    put(out, static_cast<long long>(c.state.size()));
+    put(out, c.state.L);
+    put(out, c.state.strain);
+    put(out, c.state.time);
+    out << '\n';
+    put_configuration(out, c.state.position, c.state.theta);
+    out << "list";
+    put(out, c.list_built);
+    put(out, c.list_rebuilds);
+    put(out, c.list_L);
+    put(out, c.list_strain);
+    put(out, static_cast<long long>(c.list_position.size()));
+    out << '\n';
+    put_configuration(out, c.list_position, c.list_theta);
+    out << "sampler";
+    put(out, c.has_sampler);
+    out << '\n' << c.sampler << "\nend-sampler\nsinks";
+    put(out, static_cast<long long>(c.sinks.size()));
+    out << '\n';
+    for (const auto& s : c.sinks) out << "sink\n" << s << "\nend-sink\n";
+    out << "end\n";
+    return out.str();
+}
+
+Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
+    using namespace ckpt;
+    std::istringstream in(text);
+    Checkpoint c;
+    try {
+        expect(in, "staples-checkpoint");
+        if (integer(in, 0, 1000) != 1) throw InputError("checkpoint: unknown format version");
+        expect(in, "version");
+        c.version = word(in);
+        expect(in, "scene_hash");
+        c.scene_hash = word(in);
+        expect(in, "complete");
+        get(in, c.complete);
+        expect(in, "stage");
+        c.stage = integer(in, 0, 1LL << 31);
+        c.step = integer(in, 0, 1LL << 62);
+        expect(in, "flow");
+        c.flow_t0 = real(in);
+        c.flow_L0 = real(in);
+        c.flow_strain0 = real(in);
+        expect(in, "durations");
+        get(in, c.durations);
+        expect(in, "steps");
+        c.steps = integer(in, 0, 1LL << 62);
+        expect(in, "cadences");
+        c.run_t0 = real(in);
+        c.row_k = integer(in, 0, 1LL << 62);
+        c.traj_k = integer(in, 0, 1LL << 62);
+        c.checkpoint_k = integer(in, 0, 1LL << 62);
+        expect(in, "measurement");
+        get(in, c.has_row);
+        c.last_row_time = real(in);
+        expect(in, "files");
+        c.measurements_bytes = integer(in, 0, 1LL << 62);
+        c.trajectory_bytes = integer(in, 0, 1LL << 62);
+        expect(in, "integrator");
+        c.method = word(in);
+        get(in, c.integrator);
+        expect(in, "shape");
+        const double A = real(in);
+        DragModel drag;
+        if (!parse_drag_model(word(in), drag)) throw InputError("checkpoint: unknown drag model");
+        if (!(A > 0) || !std::isfinite(A) || A > 1e6) throw InputError("checkpoint: bad staple shape");
+        c.state.shape = StapleShape::make(A, drag);
+        expect(in, "state");
+        const long long n = integer(in, 1, 100000000);
+        c.state.L = real(in);
+        c.state.strain = real(in);
+        c.state.time = real(in);
+        if (!(c.state.L > 0) || !std::isfinite(c.state.L) || !std::isfinite(c.state.strain) ||
+            !std::isfinite(c.state.time))
+            throw InputError("checkpoint: bad box or clock");
+        get_configuration(in, n, c.state.position, c.state.theta);
+        expect(in, "list");
+        get(in, c.list_built);
+        c.list_rebuilds = integer(in, 0, 1LL << 62);
+        c.list_L = real(in);
+        c.list_strain = real(in);
+        const long long m = integer(in, 0, 100000000);
+        if (c.list_built && (m != n || !(c.list_L > 0) || !std::isfinite(c.list_L) || !std::isfinite(c.list_strain)))
+            throw InputError("checkpoint: bad neighbour-list configuration");
+        get_configuration(in, m, c.list_position, c.list_theta);
+        expect(in, "sampler");
+        get(in, c.has_sampler);
+        c.sampler = tokens_until(in, "end-sampler");
+        expect(in, "sinks");
+        const long long sinks = integer(in, 0, 1000);
+        for (long long k = 0; k < sinks; ++k) {
+            expect(in, "sink");
+            c.sinks.push_back(tokens_until(in, "end-sink"));
+        }
+        expect(in, "end");
+    } catch (const InputError& e) {
+        throw InputError(located(name, 0, "", e.what()));
+    }
+    return c;
+}
+
+}  // namespace staples

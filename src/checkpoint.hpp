@@ -1,0 +1,107 @@
+#pragma once
+/// \file checkpoint.hpp
+/// Checkpoints of a run (`staples run` writes DIR/checkpoint; `staples run --resume DIR`
+/// continues from it) and the text primitives the samplers use to save themselves.
+///
+/// A checkpoint is a text file of whitespace-separated tokens, written to a temporary
+/// file and renamed into place. Every double is a C99 hexfloat ("%a", e.g. 0x1.47ae147ae147bp-6,
+/// or inf / -inf / nan), so it reloads bit for bit. The layout, in order:
+///
+///     staples-checkpoint 1
+///     version <git describe>          scene_hash <FNV-1a-64 of DIR/scene.toml, 16 hex>
+///     complete <0|1>                  (1: the run finished; resuming does nothing)
+///     stage <k> <n>                   (n steps of stage k done; n = 0: stage k not begun)
+///     flow <t0> <L0> <strain0>        (stage k's anchor; meaningful when n > 0)
+///     durations <count> <T_0> ...     (stage lengths fixed when the run began)
+///     steps <total steps>
+///     cadences <t0 of the run> <rows k> <trajectory k> <checkpoint k>
+///     measurement <has_row> <last row time>
+///     files <bytes of measurements.csv> <bytes of trajectory.xyz>  (truncated back on resume)
+///     integrator <method> <count> <values...>   (heun_adaptive: next step size, last error)
+///     shape <A> <drag>
+///     state <N> <L> <strain> <time>, then N lines <x> <y> <theta unwrapped>
+///     list <built> <rebuilds> <L> <strain> <N>, then N lines <x> <y> <theta>: the
+///           configuration the neighbour list was built from, so that it is rebuilt
+///           identically (same pairs, same rebuild schedule, same `rebuilds` column)
+///     sampler <0|1> <the sampler's own tokens> end-sampler
+///     sinks <count> { sink <the sink's own tokens> end-sink } ...
+///     end
+
+#include "state.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace staples {
+
+/// FNV-1a, 64 bit, of a byte string.
+std::uint64_t fnv1a64(const std::string& bytes);
+/// As 16 lower-case hex digits.
+std::string hex64(std::uint64_t value);
+
+/// Token writers and readers for checkpoints. Writers put a space before each token;
+/// readers throw InputError("checkpoint: ...") on a missing or malformed token and never
+/// allocate more than the input holds.
+namespace ckpt {
+void put(std::ostream& out, double x);
+void put(std::ostream& out, long long x);
+inline void put(std::ostream& out, long x) { put(out, static_cast<long long>(x)); }
+inline void put(std::ostream& out, int x) { put(out, static_cast<long long>(x)); }
+inline void put(std::ostream& out, bool x) { put(out, static_cast<long long>(x ? 1 : 0)); }
+void put(std::ostream& out, const std::string& word);  ///< a word without whitespace
+void put(std::ostream& out, const std::vector<double>& v);
+void put(std::ostream& out, const std::vector<long>& v);
+void put(std::ostream& out, const std::vector<std::vector<double>>& v);
+
+std::string word(std::istream& in);
+void expect(std::istream& in, const std::string& w);
+double real(std::istream& in);
+long long integer(std::istream& in, long long lo, long long hi);
+void get(std::istream& in, double& x);
+void get(std::istream& in, long& x);
+void get(std::istream& in, int& x);
+void get(std::istream& in, bool& x);
+void get(std::istream& in, std::vector<double>& v);
+void get(std::istream& in, std::vector<long>& v);
+void get(std::istream& in, std::vector<std::vector<double>>& v);
+}  // namespace ckpt
+
+/// Everything a run needs to continue where it stopped (see the file comment).
+struct Checkpoint {
+    std::string version;
+    std::string scene_hash;
+    bool complete = false;
+    long long stage = 0;
+    long long step = 0;
+    double flow_t0 = 0.0, flow_L0 = 0.0, flow_strain0 = 0.0;
+    std::vector<double> durations;
+    long long steps = 0;
+    double run_t0 = 0.0;
+    long long row_k = 0, traj_k = 0, checkpoint_k = 0;
+    bool has_row = false;
+    double last_row_time = 0.0;
+    long long measurements_bytes = 0, trajectory_bytes = 0;
+    std::string method;
+    std::vector<double> integrator;
+    State state;
+    bool list_built = false;
+    long long list_rebuilds = 0;
+    double list_L = 0.0, list_strain = 0.0;
+    std::vector<Eigen::Vector2d> list_position;
+    std::vector<double> list_theta;
+    /// The sampler's and the sinks' tokens, as they wrote them (empty: none).
+    bool has_sampler = false;
+    std::string sampler;
+    std::vector<std::string> sinks;
+};
+
+/// The checkpoint as text.
+std::string format_checkpoint(const Checkpoint& c);
+/// Parses a checkpoint; throws InputError naming `name` on anything malformed.
+Checkpoint parse_checkpoint(const std::string& text, const std::string& name);
+
+}  // namespace staples

@@ -1,0 +1,184 @@
+// The staples binary: `eval` against a hand computation, `run` on bad input, on a run
+// that goes numerically bad, and on a normal run (final.xyz, summary.json), `info`.
+#include "helpers.hpp"
+#include "io.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+namespace staples {
+namespace {
+
+struct Result {
+    int code;
+    std::string out, err;
+};
+
+Result run(const std::filesystem::path& dir, const std::string& args) {
+    const std::string cmd = "cd '" + dir.string() + "' && '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = test::slurp(dir / "stdout.txt");
+    r.err = test::slurp(dir / "stderr.txt");
+    return r;
+}
+
+int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+// Two staples in L = 20: staple 0 at the origin, barbs down; staple 1 upside down right
+// above it, so its spine is parallel to 0's at gap 0.6 and its barbs' ends sit 0.6 above
+// 0's barbs' ends, collinear. Three contacts at d = 0.6, each U = 0.4^2/2 = 0.08 and
+// F = 0.4 along -y on staple 0; torques cancel by symmetry. Spine to barb-end distances
+// are sqrt(1 + 0.36) > 1: no other contact.
+std::string two_staples(double c) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Time=0 Strain=0 A=4 D=1 "
+                  "Drag=thin_rod\nSt 0 0 0 0\nSt 0 %.17g 0 3.141592653589793\n",
+                  2 * c + 0.6);
+    return buf;
+}
+
+TEST(Cli, EvalMatchesHandComputation) {
+    const auto dir = test::scratch_dir("eval");
+    const double c = 8.0 / 7.0;
+    test::write_text(dir / "two.xyz", two_staples(c));
+    for (const char* drag : {"", "area"}) {
+        const Result r = run(dir, std::string("eval two.xyz") + (*drag ? std::string(" --drag ") + drag : ""));
+        ASSERT_EQ(r.code, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        // With --drag area the rods stay where they are: r_i move by -+(c_thin - c_area)
+        // along y, so the separation is 2 c_area + 0.6.
+        const double cc = *drag ? 4.0 / 3.0 : c;
+        SCOPED_TRACE(*drag ? "area" : "thin_rod");
+        EXPECT_EQ(j["N"], 2);
+        EXPECT_EQ(j["contacts"], 3);
+        EXPECT_EQ(j["crossings"], 0);
+        EXPECT_NEAR(j["energy"].get<double>(), 3 * 0.5 * 0.4 * 0.4, 1e-12);
+        EXPECT_NEAR(j["max_overlap"].get<double>(), 0.4, 1e-12);
+        EXPECT_NEAR(j["z"].get<double>(), 3.0, 1e-15);
+        EXPECT_NEAR(j["phi"].get<double>(), 2 * 3 * (4 + test::pi / 4) / 400, 1e-12);
+        EXPECT_NEAR(j["force"][0][0].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["force"][0][1].get<double>(), -1.2, 1e-12);
+        EXPECT_NEAR(j["force"][1][0].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["force"][1][1].get<double>(), 1.2, 1e-12);
+        EXPECT_NEAR(j["torque"][0].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["torque"][1].get<double>(), 0.0, 1e-12);
+        // P_yy = -(1/L^2) sum (r_j - r_i)_y F_y = 3 * 0.4 (2c + 0.6) / 400.
+        const double pyy = 1.2 * (2 * cc + 0.6) / 400.0;
+        EXPECT_NEAR(j["stress"][1][1].get<double>(), pyy, 1e-12);
+        EXPECT_NEAR(j["stress"][0][0].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["stress"][0][1].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["stress"][1][0].get<double>(), 0.0, 1e-12);
+        EXPECT_NEAR(j["pressure"].get<double>(), 0.5 * pyy, 1e-12);
+    }
+}
+
+TEST(Cli, EvalBadFile) {
+    const auto dir = test::scratch_dir("evalbad");
+    test::write_text(dir / "bad.xyz", "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
+    const Result r = run(dir, "eval bad.xyz");
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("bad.xyz:4"), std::string::npos) << r.err;
+    // A box below 8.2111 is refused.
+    test::write_text(dir / "small.xyz", "1\nLattice=\"8 0 0 0 8 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
+    const Result s = run(dir, "eval small.xyz");
+    EXPECT_NE(s.code, 0);
+    EXPECT_EQ(count_lines(s.err), 1) << s.err;
+}
+
+TEST(Cli, RunWithBadInputExitsWithOneLine) {
+    const auto dir = test::scratch_dir("runbad");
+    test::write_text(dir / "scene.toml", "[system]\nN = 4\nphi0 = 0.1\n[integrator]\ndt = -1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n");
+    Result r = run(dir, "run scene.toml --quiet");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("scene.toml:5: integrator.dt"), std::string::npos) << r.err;
+    r = run(dir, "run scene.toml --quiet --set system.N=0");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+    r = run(dir, "run missing.toml --quiet");
+    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("missing.toml"), std::string::npos) << r.err;
+}
+
+TEST(Cli, RunThatGoesBadStopsAndKeepsTheLastGoodState) {
+    const auto dir = test::scratch_dir("runblowup");
+    std::mt19937_64 rng(91);
+    const State dense = test::random_state(StapleShape::make(4.0, DragModel::thin_rod), 20, 12.0, 12.0, rng);
+    write_state(dir / "dense.xyz", dense);
+    test::write_text(dir / "scene.toml",
+                     "[system]\nstate = \"dense.xyz\"\n[integrator]\ndt = 5\n[[stage]]\nprotocol = \"relax\"\n"
+                     "duration = 100\n[output]\ndir = \"out\"\n");
+    const Result r = run(dir, "run scene.toml");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+    for (const char* name : {"final.xyz", "last_good.xyz"}) {
+        ASSERT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
+        const State s = read_state(dir / "out" / name);  // refuses NaN and inf
+        ASSERT_EQ(s.size(), 20);
+        for (int i = 0; i < 20; ++i) {
+            EXPECT_TRUE(s.position[i].allFinite());
+            EXPECT_TRUE(std::isfinite(s.theta[i]));
+        }
+    }
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    EXPECT_EQ(j["status"].get<std::string>().rfind("failed", 0), 0u) << j["status"];
+}
+
+TEST(Cli, NormalRunWritesFinalStateAndSummary) {
+    const auto dir = test::scratch_dir("runok");
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 4\nphi0 = 0.1\nseed = 5\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n"
+                     "[output]\ndir = \"out\"\nevery = 0.5\n");
+    const Result r = run(dir, "run scene.toml --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const State s = read_state(dir / "out" / "final.xyz");
+    EXPECT_EQ(s.size(), 4);
+    EXPECT_NEAR(s.time, 1.0, 1e-12);
+    EXPECT_NEAR(s.packing_fraction(), 0.1, 1e-12);
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_EQ(j["steps"], 50);
+    EXPECT_EQ(j["N"], 4);
+    EXPECT_EQ(j["integrator"], "heun");
+    EXPECT_NEAR(j["final"]["time"].get<double>(), 1.0, 1e-12);
+    // measurements.csv: a header and rows at t = 0, 0.5, 1.
+    const std::string csv = test::slurp(dir / "out" / "measurements.csv");
+    EXPECT_EQ(count_lines(csv), 4) << csv;
+}
+
+TEST(Cli, InfoPrintsTheTable) {
+    const auto dir = test::scratch_dir("info");
+    Result r = run(dir, "info");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j["area"].get<double>(), 14.3562, 0.5e-4);
+    EXPECT_NEAR(j["I"].get<double>(), 8.17007, 0.5e-5);
+    EXPECT_NEAR(j["C"].get<double>(), 0.573689, 0.5e-6);
+    EXPECT_NEAR(j["isolated_rotation_ratio"].get<double>(), 0.409537, 0.5e-6);
+    EXPECT_NEAR(j["strain_per_half_turn"].get<double>(), 7.671, 0.5e-3);
+    EXPECT_NEAR(j["min_box"].get<double>(), 8.21110, 0.5e-5);
+    r = run(dir, "info --drag area");
+    ASSERT_EQ(r.code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j["I"].get<double>(), 8.88937, 0.5e-5);
+    EXPECT_NEAR(j["C"].get<double>(), 0.505948, 0.5e-6);
+    EXPECT_NEAR(j["isolated_rotation_ratio"].get<double>(), 0.431282, 0.5e-6);
+    r = run(dir, "info --drag sticky");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(count_lines(r.err), 1) << r.err;
+}
+
+}  // namespace
+}  // namespace staples

@@ -1,0 +1,111 @@
+// Lees-Edwards images (MODEL.md): moving a staple by one box along y with the strain
+// offset gamma L along x, or by one box along x, and evaluating at strain g + 1 instead
+// of g, change no energy, force or torque.
+#include "forces.hpp"
+#include "helpers.hpp"
+
+#include <gtest/gtest.h>
+
+namespace staples {
+namespace {
+
+struct Eval {
+    double energy;
+    Forces f;
+};
+
+Eval eval(const State& s) {
+    ForceField ff(s.shape, 0.5);
+    const ContactReport rep = ff.report(s.position, s.theta, s.box());
+    Forces fast;
+    ForceField ff2(s.shape, 0.5);
+    ff2.evaluate(s.position, s.theta, s.box(), fast);
+    for (int i = 0; i < s.size(); ++i) {
+        EXPECT_NEAR((fast.force[i] - rep.forces.force[i]).norm(), 0.0, 1e-12 * std::max(1.0, rep.forces.force[i].norm()));
+        EXPECT_NEAR(fast.torque[i], rep.forces.torque[i], 1e-12 * std::max(1.0, std::abs(rep.forces.torque[i])));
+    }
+    return {rep.energy, rep.forces};
+}
+
+void expect_same(const Eval& a, const Eval& b, double tol = 1e-12) {
+    EXPECT_NEAR(a.energy, b.energy, tol * std::max(1.0, a.energy));
+    ASSERT_EQ(a.f.force.size(), b.f.force.size());
+    for (std::size_t i = 0; i < a.f.force.size(); ++i) {
+        EXPECT_NEAR((a.f.force[i] - b.f.force[i]).norm(), 0.0, tol * std::max(1.0, a.f.force[i].norm())) << i;
+        EXPECT_NEAR(a.f.torque[i], b.f.torque[i], tol * std::max(1.0, std::abs(a.f.torque[i]))) << i;
+    }
+}
+
+class LeesEdwards : public ::testing::TestWithParam<double> {};
+
+TEST_P(LeesEdwards, ShiftingByOneBoxChangesNothing) {
+    const double g = GetParam();
+    std::mt19937_64 rng(41);
+    const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
+    for (double L : {9.0, 14.0, 30.0}) {
+        const int N = L < 10 ? 3 : L < 20 ? 8 : 40;
+        const State s = test::random_state(shape, N, L, L, rng, g);
+        const Eval base = eval(s);
+        ASSERT_GT(base.energy, 0.0);
+        // The energy is what an independent sum over all images gives.
+        EXPECT_NEAR(base.energy, test::brute_force(s).energy, 1e-12 * std::max(1.0, base.energy));
+        for (int i = 0; i < N; i += std::max(1, N / 5)) {
+            for (int dir : {+1, -1}) {
+                State up = s;  // one box along y, with the x offset gamma L
+                up.position[i] += dir * Eigen::Vector2d(g * L, L);
+                expect_same(base, eval(up));
+                State side = s;  // one box along x
+                side.position[i].x() += dir * L;
+                expect_same(base, eval(side));
+            }
+        }
+        // All staples up by one box at once, and rewrapped.
+        State all = s;
+        for (auto& r : all.position) r += Eigen::Vector2d(g * L, L);
+        expect_same(base, eval(all));
+        all.wrap_positions();
+        expect_same(base, eval(all));
+        for (const auto& r : all.position) {
+            EXPECT_GE(r.x(), -0.5 * L);
+            EXPECT_LT(r.x(), 0.5 * L);
+            EXPECT_GE(r.y(), -0.5 * L);
+            EXPECT_LT(r.y(), 0.5 * L);
+        }
+        // Strain g + 1 and g - 1 are the same boundary.
+        for (double dg : {1.0, -1.0, 3.0}) {
+            State t = s;
+            t.strain = g + dg;
+            expect_same(base, eval(t));
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Strains, LeesEdwards, ::testing::Values(0.0, 0.37, 3.37, -0.37, -2.5, 0.999),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                             std::string name = "strain_" + std::to_string(info.param);
+                             for (char& ch : name)
+                                 if (ch == '.') ch = 'p';
+                                 else if (ch == '-') ch = 'm';
+                             return name;
+                         });
+
+TEST(Box, WrapByHand) {
+    // L = 10, strain 0.3: the image one box up is shifted by 3 along x.
+    const Box b{10.0, 0.3};
+    Eigen::Vector2d r = b.wrap(Eigen::Vector2d(1.0, 7.0));
+    EXPECT_NEAR(r.x(), -2.0, 1e-14);
+    EXPECT_NEAR(r.y(), -3.0, 1e-14);
+    // Negative strain: shift (gamma mod 1) L = 0.7 L = 7.
+    const Box n{10.0, -0.3};
+    r = n.wrap(Eigen::Vector2d(1.0, 7.0));
+    EXPECT_NEAR(r.x(), 4.0, 1e-14);
+    EXPECT_NEAR(r.y(), -3.0, 1e-14);
+    EXPECT_NEAR(n.shift(), 7.0, 1e-14);
+    // Down two boxes.
+    r = b.wrap(Eigen::Vector2d(0.5, -16.0));
+    EXPECT_NEAR(r.y(), 4.0, 1e-14);
+    EXPECT_NEAR(r.x(), 0.5 + 6.0 - 10.0, 1e-14);
+}
+
+}  // namespace
+}  // namespace staples

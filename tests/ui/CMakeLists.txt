@@ -1,0 +1,18 @@
+# Tests of `staples view` (label "ui"). The viewer needs a display, so the test binary
+# runs under xvfb-run and starts the staples executable as a child; without xvfb-run
+# the tests are not added.
+find_package(GTest REQUIRED)
+find_program(XVFB_RUN xvfb-run)
+
+add_executable(ui_tests test_view.cpp)
+target_compile_definitions(ui_tests PRIVATE STAPLES_EXECUTABLE="$<TARGET_FILE:staples>")
+target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_warnings GTest::gtest_main)
+add_dependencies(ui_tests staples)
+
+if(XVFB_RUN)
+  add_test(NAME ui_tests COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ui_tests>
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(ui_tests PROPERTIES LABELS ui TIMEOUT 120)
+else()
+  message(STATUS "tests/ui: xvfb-run not found, the viewer tests are not added")
+endif()

@@ -1,0 +1,188 @@
+// `staples view` driven by a script under Xvfb: the simulation follows the scripted
+// edits, the screenshot shows the UI and the staples, and without a display it says what to do.
+#include "png_writer.hpp"
+#include "scene.hpp"
+#include "scene_export.hpp"
+#include "snapshot_builder.hpp"
+#include "placement.hpp"
+#include "run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Command {
+    int status = -1;
+    std::string output;
+};
+
+Command run(const std::string& command) {
+    Command result;
+    FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    if (!pipe) return result;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) result.output += buffer;
+    const int raw = pclose(pipe);
+    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return result;
+}
+
+struct Row {
+    long frame = 0;
+    double t = 0, strain = 0, phi = 0, shear_rate = 0, compression_rate = 0;
+    long steps = 0;
+    int holding = 0;
+};
+
+std::vector<Row> read_log(const fs::path& file) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);  // header
+    std::vector<Row> rows;
+    while (std::getline(in, line)) {
+        Row r;
+        if (std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%lf,%lf,%ld,%d", &r.frame, &r.t, &r.strain, &r.phi,
+                        &r.shear_rate, &r.compression_rate, &r.steps, &r.holding) == 8)
+            rows.push_back(r);
+    }
+    return rows;
+}
+
+void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+// Strain rate between the first and last rows with this shear rate.
+double measured_shear_rate(const std::vector<Row>& rows, double shear_rate, int& count) {
+    const Row* first = nullptr;
+    const Row* last = nullptr;
+    count = 0;
+    for (const Row& r : rows)
+        if (r.shear_rate == shear_rate) {
+            if (!first) first = &r;
+            last = &r;
+            ++count;
+        }
+    if (!first || last->t == first->t) return 0.0;
+    return (last->strain - first->strain) / (last->t - first->t);
+}
+
+}  // namespace
+
+TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
+    const fs::path dir = fs::current_path() / "scripted";
+    fs::create_directories(dir);
+    write(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.2\nseed = 3\n\n[[stage]]\nprotocol = \"shear\"\n"
+                              "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
+    write(dir / "script.txt",
+          "# change gamma-dot, then compress to a target phi and hold it\n"
+          "at 20 set shear_rate 0.03\n"
+          "at 60 set compression_rate 0.05\n"
+          "at 60 set target_phi 0.3\n"
+          "at 60 set protocol compress\n"
+          "at 60 set color orientation\n");
+    const fs::path log = dir / "log.csv", shot = dir / "shot.png";
+    fs::remove(log);
+    fs::remove(shot);
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + (dir / "scene.toml").string() + " --script " +
+                          (dir / "script.txt").string() + " --frames 160 --screenshot " + shot.string() +
+                          " --exit --log " + log.string());
+    ASSERT_EQ(c.status, 0) << c.output;
+
+    const std::vector<Row> rows = read_log(log);
+    ASSERT_GE(rows.size(), 150u);
+    int slow = 0, fast = 0;
+    EXPECT_NEAR(measured_shear_rate(rows, 0.01, slow), 0.01, 1e-9);
+    EXPECT_NEAR(measured_shear_rate(rows, 0.03, fast), 0.03, 1e-9);
+    EXPECT_GE(slow, 2);
+    EXPECT_GE(fast, 2);
+    // Edits apply between steps, never before the frame that made them.
+    for (const Row& r : rows) {
+        if (r.frame < 20) EXPECT_EQ(r.shear_rate, 0.01) << "frame " << r.frame;
+        if (r.frame < 60) EXPECT_EQ(r.compression_rate, 0.0) << "frame " << r.frame;
+    }
+
+    // phi reached the target and held it; the strain stopped with the shear.
+    const Row& end = rows.back();
+    EXPECT_EQ(end.holding, 1);
+    EXPECT_NEAR(end.phi, 0.3, 1e-9);
+    const Row& earlier = rows[rows.size() - 20];
+    EXPECT_EQ(earlier.holding, 1) << "the target was reached late (frame " << earlier.frame << ")";
+    EXPECT_NEAR(earlier.phi, end.phi, 1e-12);
+    EXPECT_EQ(earlier.strain, end.strain);
+    EXPECT_GT(end.t, earlier.t);
+    for (const Row& r : rows) EXPECT_LE(r.phi, 0.3 + 1e-9);
+
+    const staples::render::RgbaImage image = staples::render::read_png(shot);
+    ASSERT_EQ(image.width, 1280);
+    ASSERT_EQ(image.height, 800);
+    // The ImGui control panel (left, 340 px): its dark window background.
+    long dark = 0, panel = 0;
+    for (int y = 0; y < image.height; y += 2)
+        for (int x = 0; x < 330; x += 2, ++panel) {
+            const auto* p = image.at(x, y);
+            if (p[0] < 60 && p[1] < 60 && p[2] < 70) ++dark;
+        }
+    EXPECT_GT(dark, panel / 3) << "no ImGui panel in the screenshot";
+    // The scene (between the panels): white background and coloured staples.
+    long colored = 0, white = 0, scene = 0;
+    for (int y = 0; y < image.height; y += 2)
+        for (int x = 350; x < 910; x += 2, ++scene) {
+            const auto* p = image.at(x, y);
+            const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+            if (hi - lo > 60) ++colored;
+            if (lo > 240) ++white;
+        }
+    EXPECT_GT(colored, scene / 50) << "no coloured staples in the scene area";
+    EXPECT_GT(white, scene / 5) << "no scene background";
+}
+
+TEST(View, WithoutADisplayItFailsAndSuggestsWhatToUse) {
+    const Command c = run("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(STAPLES_EXECUTABLE) +
+                          " view --frames 1 --exit");
+    EXPECT_NE(c.status, 0);
+    EXPECT_NE(c.output.find("staples run"), std::string::npos) << c.output;
+    EXPECT_NE(c.output.find("xvfb-run -a staples view"), std::string::npos) << c.output;
+}
+
+TEST(View, ABadScriptIsRefusedWithItsLine) {
+    const fs::path dir = fs::current_path() / "bad-script";
+    fs::create_directories(dir);
+    write(dir / "script.txt", "at 5 set shear_rate 1e-3\nat 7 set warp_speed 9\n");
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view --set system.N=16 --script " +
+                          (dir / "script.txt").string() + " --frames 10 --exit");
+    EXPECT_EQ(c.status, 1);
+    EXPECT_NE(c.output.find("script.txt:2: unknown setting 'warp_speed'"), std::string::npos) << c.output;
+}
+
+TEST(View, SavedSceneIsOneThatStaplesRunAccepts) {
+    const fs::path dir = fs::current_path() / "saved";
+    fs::create_directories(dir);
+    const staples::StapleShape shape = staples::StapleShape::make(4.0, staples::DragModel::thin_rod);
+    const staples::State state = staples::random_sequential_addition(shape, 32, 0.2, 5);
+    const staples::Snapshot snapshot = staples::make_snapshot(state, false);
+    for (auto drive : {staples::ui::Drive::relax, staples::ui::Drive::compress, staples::ui::Drive::decompress,
+                       staples::ui::Drive::shear}) {
+        staples::ui::Controls controls;
+        controls.drive = drive;
+        controls.target_phi = drive == staples::ui::Drive::decompress ? 0.1 : 0.4;
+        controls.shear_rate = -2e-3;
+        controls.method = staples::Method::rk4;
+        const staples::Scene scene = staples::ui::save_scene(dir / "saved.toml", snapshot, shape, controls, false);
+        EXPECT_EQ(scene.method, staples::Method::rk4);
+        ASSERT_EQ(scene.stages.size(), 1u);
+        if (drive == staples::ui::Drive::shear) EXPECT_EQ(scene.stages[0].rate, -2e-3);
+        if (drive == staples::ui::Drive::decompress) EXPECT_LT(scene.stages[0].rate, 0.0);
+        const staples::State reloaded = staples::initial_state(scene);
+        EXPECT_EQ(reloaded.size(), 32);
+        EXPECT_EQ(reloaded.position[7], state.position[7]);
+    }
+}

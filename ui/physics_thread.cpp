@@ -1,0 +1,301 @@
+#include "physics_thread.hpp"
+
+#include "error.hpp"
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "placement.hpp"
+#include "run.hpp"
+#include "snapshot_builder.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <numbers>
+
+namespace staples::ui {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Publishing more often than the screen refreshes only costs contact passes.
+constexpr auto publish_interval = std::chrono::microseconds(16000);
+
+double wrapped_angle(double theta) {
+    const double turn = 2.0 * std::numbers::pi;
+    return theta - turn * std::floor(theta / turn);
+}
+
+}  // namespace
+
+const char* drive_name(Drive drive) {
+    switch (drive) {
+    case Drive::relax: return "relax";
+    case Drive::compress: return "compress";
+    case Drive::decompress: return "decompress";
+    case Drive::shear: return "shear";
+    }
+    return "relax";
+}
+
+bool parse_drive(const std::string& text, Drive& out) {
+    for (Drive d : {Drive::relax, Drive::compress, Drive::decompress, Drive::shear})
+        if (text == drive_name(d)) { out = d; return true; }
+    return false;
+}
+
+/// Everything only the physics thread touches.
+struct PhysicsThread::Simulation {
+    State state;
+    std::unique_ptr<ForceField> forces;
+    std::unique_ptr<Integrator> integrator;
+    Controls controls;
+    Flow flow;
+    long steps_since_anchor = 0;
+    bool holding = false;
+    std::string error;
+    long steps = 0;
+    std::vector<double> orientation_counts = std::vector<double>(orientation_bins, 0.0);
+    double abs_rate_sum = 0.0;
+    long statistics_steps = 0;
+    std::vector<double> theta_before;
+
+    void adopt(State new_state) {
+        state = std::move(new_state);
+        forces = std::make_unique<ForceField>(state.shape, 0.5);
+        integrator = std::make_unique<Integrator>(controls.method, *forces);
+        error.clear();
+        clear_statistics();
+        anchor();
+    }
+
+    void clear_statistics() {
+        std::fill(orientation_counts.begin(), orientation_counts.end(), 0.0);
+        abs_rate_sum = 0.0;
+        statistics_steps = 0;
+    }
+
+    // The largest phi the box may reach for this N (MODEL.md: no staple may reach its own image).
+    double densest_phi() const { return state.shape.packing_fraction(state.size(), state.shape.min_box * 1.001); }
+
+    // Re-anchors the flow at the current state: the new rates start from here.
+    void anchor() {
+        const double phi = state.packing_fraction();
+        const double target = std::min(controls.target_phi, densest_phi());
+        double epsilon = controls.signed_compression_rate();
+        holding = false;
+        if (controls.drive == Drive::compress || controls.drive == Drive::decompress) {
+            if (epsilon == 0.0 || (epsilon > 0.0 && phi >= target) || (epsilon < 0.0 && phi <= target)) {
+                epsilon = 0.0;
+                holding = true;
+            }
+        }
+        flow = Flow{};
+        flow.compression_rate = epsilon;
+        flow.shear_rate = controls.drive == Drive::shear ? controls.shear_rate : 0.0;
+        flow.t0 = state.time;
+        flow.L0 = state.L;
+        flow.strain0 = state.strain;
+        steps_since_anchor = 0;
+    }
+
+    void set_controls(const Controls& next) {
+        const bool drive_changed = next.drive != controls.drive || next.shear_rate != controls.shear_rate ||
+                                   next.signed_compression_rate() != controls.signed_compression_rate() ||
+                                   next.target_phi != controls.target_phi;
+        const bool method_changed = next.method != controls.method;
+        controls = next;
+        if (!controls.paused) error.clear();
+        if (method_changed) integrator = std::make_unique<Integrator>(controls.method, *forces);
+        if (drive_changed) clear_statistics();
+        anchor();
+    }
+
+    // One step of dt, shortened when it would pass the target phi so that phi lands on it.
+    void step() {
+        const double dt = controls.dt;
+        double t_new = flow.t0 + double(steps_since_anchor + 1) * dt;
+        bool arrives = false;
+        if (flow.compression_rate != 0.0) {
+            const double phi_anchor = state.shape.packing_fraction(state.size(), flow.L0);
+            const double target = std::min(controls.target_phi, densest_phi());
+            const double t_hit = flow.t0 + std::log(target / phi_anchor) / (2.0 * flow.compression_rate);
+            if (t_new >= t_hit - 1e-9 * dt) { t_new = t_hit; arrives = true; }
+        }
+        theta_before = state.theta;
+        const double h = t_new - state.time;
+        integrator->step(state, flow, h, t_new);
+        ++steps_since_anchor;
+        ++steps;
+        if (h > 0.0) {
+            const double bin_width = 2.0 * std::numbers::pi / orientation_bins;
+            for (int i = 0; i < state.size(); ++i) {
+                abs_rate_sum += std::abs(state.theta[i] - theta_before[i]) / h / state.size();
+                const int bin = std::min(orientation_bins - 1, int(wrapped_angle(state.theta[i]) / bin_width));
+                orientation_counts[bin] += 1.0;
+            }
+            ++statistics_steps;
+        }
+        if (arrives) anchor();
+    }
+};
+
+PhysicsThread::PhysicsThread(const Controls& controls, const SystemSpec& system)
+    : initial_controls_(controls), initial_system_(system) {
+    thread_ = std::thread([this] { run(); });
+}
+
+PhysicsThread::~PhysicsThread() {
+    {
+        std::lock_guard lock(edit_mutex_);
+        stopping_ = true;
+    }
+    edit_signal_.notify_all();
+    thread_.join();
+}
+
+void PhysicsThread::push(Edit edit) {
+    {
+        std::lock_guard lock(edit_mutex_);
+        edits_.push_back(std::move(edit));
+    }
+    edit_signal_.notify_all();
+}
+
+bool PhysicsThread::latest(ViewFrame& out) {
+    std::lock_guard lock(frame_mutex_);
+    if (frame_.serial == out.serial) return false;
+    out = frame_;
+    return true;
+}
+
+void PhysicsThread::drain_samples(std::vector<Sample>& out) {
+    std::lock_guard lock(frame_mutex_);
+    out.insert(out.end(), samples_.begin(), samples_.end());
+    samples_.clear();
+}
+
+void PhysicsThread::run() {
+    Simulation sim;
+    sim.controls = initial_controls_;
+    auto build = [&](const SystemSpec& spec) {
+        try {
+            sim.adopt(random_sequential_addition(StapleShape::make(spec.A, spec.drag), spec.N, spec.phi0, spec.seed));
+        } catch (const std::exception& e) {
+            sim.error = e.what();
+        }
+    };
+    build(initial_system_);
+    if (!sim.forces) sim.adopt(random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), 1, 0.05, 1));
+
+    long serial = 0;
+    long rate_steps = 0;
+    double steps_per_second = 0.0;
+    auto rate_start = Clock::now();
+    auto publish = [&]() {
+        ViewFrame next;
+        next.serial = ++serial;
+        const ContactReport report = sim.forces->report(sim.state.position, sim.state.theta, sim.state.box());
+        next.snapshot = make_snapshot(sim.state, &report, sim.flow.shear_rate, sim.flow.compression_rate);
+        next.force = report.forces.force;
+        next.torque = report.forces.torque;
+        next.shape = sim.state.shape;
+        next.controls = sim.controls;
+        next.holding = sim.holding;
+        next.steps = sim.steps;
+        next.error = sim.error;
+        next.orientation_counts = sim.orientation_counts;
+        next.mean_abs_rotation_rate = sim.statistics_steps ? sim.abs_rate_sum / sim.statistics_steps : 0.0;
+        next.statistics_steps = sim.statistics_steps;
+        const auto now = Clock::now();
+        const double window = std::chrono::duration<double>(now - rate_start).count();
+        if (window > 0.5) {
+            steps_per_second = (sim.steps - rate_steps) / window;
+            rate_steps = sim.steps;
+            rate_start = now;
+        }
+        next.steps_per_second = steps_per_second;
+
+        Sample sample;
+        sample.time = sim.state.time;
+        sample.strain = sim.state.strain;
+        sample.packing_fraction = sim.state.packing_fraction();
+        sample.pressure = report.pressure();
+        sample.mean_contact_number = report.mean_contact_number();
+        std::complex<double> order = 0.0;
+        for (int i = 0; i < sim.state.size(); ++i) order += std::polar(1.0, 2.0 * sim.state.theta[i]);
+        sample.nematic_order = std::abs(order) / std::max(1, sim.state.size());
+        if (sim.flow.shear_rate != 0.0 && !next.snapshot.angular_velocity.empty()) {
+            double mean_rate = 0.0;
+            for (double w : next.snapshot.angular_velocity) mean_rate += w;
+            mean_rate /= double(next.snapshot.angular_velocity.size());
+            sample.rotation_ratio = std::abs(mean_rate / sim.flow.shear_rate);
+        }
+        std::lock_guard lock(frame_mutex_);
+        frame_ = std::move(next);
+        samples_.push_back(sample);
+    };
+    publish();
+
+    long step_requests = 0;
+    double time_budget = 0.0;
+    auto last_wall = Clock::now();
+    std::deque<Edit> edits;
+    while (true) {
+        {
+            std::unique_lock lock(edit_mutex_);
+            const bool idle = sim.controls.paused && step_requests == 0;
+            if (idle) edit_signal_.wait(lock, [&] { return stopping_ || !edits_.empty(); });
+            else if (sim.controls.speed > 0.0 && time_budget < sim.controls.dt)
+                edit_signal_.wait_for(lock, std::chrono::milliseconds(2), [&] { return stopping_ || !edits_.empty(); });
+            if (stopping_) return;
+            edits.swap(edits_);
+        }
+        const bool edited = !edits.empty();
+        for (Edit& edit : edits) {
+            if (auto* set = std::get_if<SetControls>(&edit)) sim.set_controls(set->controls);
+            else if (std::holds_alternative<StepOnce>(edit)) ++step_requests;
+            else if (auto* reset = std::get_if<ResetSystem>(&edit)) build(reset->system);
+            else if (auto* load = std::get_if<LoadScene>(&edit)) {
+                try {
+                    sim.adopt(initial_state(load->scene));
+                } catch (const std::exception& e) {
+                    sim.error = e.what();
+                }
+            } else if (std::holds_alternative<ClearStatistics>(edit)) sim.clear_statistics();
+        }
+        edits.clear();
+
+        const auto start = Clock::now();
+        if (sim.controls.speed > 0.0) {
+            // Simulated time follows the wall clock; a budget cap keeps a slow step from snowballing.
+            time_budget += sim.controls.speed * std::chrono::duration<double>(start - last_wall).count();
+            time_budget = std::min(time_budget, sim.controls.speed * 0.1 + sim.controls.dt);
+        }
+        last_wall = start;
+        bool stepped = false;
+        try {
+            if (sim.controls.paused) {
+                time_budget = 0.0;
+                for (; step_requests > 0; --step_requests) { sim.step(); stepped = true; }
+            } else {
+                step_requests = 0;
+                while (Clock::now() - start < publish_interval) {
+                    if (sim.controls.speed > 0.0) {
+                        if (time_budget < sim.controls.dt) break;
+                        time_budget -= sim.controls.dt;
+                    }
+                    sim.step();
+                    stepped = true;
+                }
+            }
+        } catch (const SimulationError& e) {
+            sim.error = e.what();
+            sim.controls.paused = true;
+            step_requests = 0;
+        }
+        if (stepped || edited || !sim.error.empty()) publish();
+    }
+}
+
+}  // namespace staples::ui

@@ -1,0 +1,45 @@
+#include "view_command.hpp"
+
+#include "viewer.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace staples::ui {
+
+void add_view_subcommand(CLI::App& app) {
+    auto options = std::make_shared<ViewerOptions>();
+    auto scene = std::make_shared<std::string>();
+    auto script = std::make_shared<std::string>();
+    auto screenshot = std::make_shared<std::string>();
+    auto log = std::make_shared<std::string>();
+    auto size = std::make_shared<std::string>("1280x800");
+    CLI::App* view = app.add_subcommand("view", "Interactive viewer: watch, steer and plot a simulation (GLFW + Dear ImGui)");
+    view->add_option("scene", *scene, "Scene file (TOML) to start from; default: the built-in demo");
+    view->add_option("--set", options->overrides, "Override a scene key, e.g. --set system.N=128")->take_all();
+    view->add_option("--script", *script, "Timed commands: lines 'at FRAME set KEY VALUE', 'at FRAME screenshot F', ...");
+    view->add_option("--frames", options->frames, "Frames before --screenshot is taken and --exit quits")
+        ->check(CLI::NonNegativeNumber);
+    view->add_option("--screenshot", *screenshot, "Write the window as PNG after --frames frames");
+    view->add_flag("--exit", options->exit, "Quit after --frames frames (or the script's last command)");
+    view->add_option("--log", *log, "CSV of every frame: frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall");
+    view->add_option("--size", *size, "Window size WxH");
+    view->callback([=]() {
+        ViewerOptions o = *options;
+        if (!scene->empty()) o.scene = *scene;
+        if (!script->empty()) o.script = *script;
+        if (!screenshot->empty()) o.screenshot = *screenshot;
+        if (!log->empty()) o.log = *log;
+        char rest = 0;
+        if (std::sscanf(size->c_str(), "%dx%d%c", &o.width, &o.height, &rest) != 2 || o.width < 320 ||
+            o.height < 240 || o.width > 8192 || o.height > 8192) {
+            std::fprintf(stderr, "staples view: error: --size must be WxH with W >= 320, H >= 240, not '%s'\n",
+                         size->c_str());
+            throw CLI::RuntimeError(1);
+        }
+        const int status = run_viewer(o);
+        if (status != 0) throw CLI::RuntimeError(status);
+    });
+}
+
+}  // namespace staples::ui
