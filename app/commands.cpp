@@ -53,6 +53,23 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
 }
 
 // `staples run --resume DIR`: the scene as run (DIR/scene.toml) from DIR/checkpoint.
+// What every run shares: provenance, progress line, signal flag, and the renderer the
+// scene's [render] table asks for (created here, before any simulation).
+RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet) {
+    RunOptions options;
+    options.command_line = command_line;
+    options.progress = !quiet && isatty(STDERR_FILENO);
+    options.stop = &stop_requested;
+    if (scene.render) {
+#ifdef STAPLES_HAVE_RENDER
+        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
+#else
+        throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
+#endif
+    }
+    return options;
+}
+
 int resume_command(const RunArgs& args, const std::string& command_line) {
     if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty())
         throw InputError(located("--resume", 0, "", "takes no scene, --set, --out or --gl: it runs DIR/scene.toml into DIR"));
@@ -67,18 +84,8 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
         origin = first.substr(at + 7, first.size() - at - 8);
     Scene scene = parse_scene(text, origin, dir);
     scene.out_dir = dir;
-    RunOptions options;
-    options.command_line = command_line;
-    options.progress = !args.quiet && isatty(STDERR_FILENO);
-    options.stop = &stop_requested;
+    RunOptions options = make_run_options(scene, command_line, args.quiet);
     options.resume = true;
-    if (scene.render) {
-#ifdef STAPLES_HAVE_RENDER
-        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
-#else
-        throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
-#endif
-    }
     return finish_run(scene, options, args.quiet);
 }
 
@@ -95,17 +102,7 @@ int run_command(const RunArgs& args, const std::string& command_line) {
     }
     if (!args.out.empty()) scene.out_dir = args.out;
 
-    RunOptions options;
-    options.command_line = command_line;
-    options.progress = !args.quiet && isatty(STDERR_FILENO);
-    options.stop = &stop_requested;
-    if (scene.render) {
-#ifdef STAPLES_HAVE_RENDER
-        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
-#else
-        throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
-#endif
-    }
+    RunOptions options = make_run_options(scene, command_line, args.quiet);
     return finish_run(scene, options, args.quiet);
 }
 

@@ -23,6 +23,7 @@
 #include "forces.hpp"
 #include "integrator.hpp"
 #include "io.hpp"
+#include "packing.hpp"
 #include "placement.hpp"
 #include "run.hpp"
 #include "scene.hpp"
@@ -149,19 +150,7 @@ State overlapping_packing(double phi, std::uint64_t seed) {
 
 // RSA at 0.2, compressed at eps = 2e-3 to phi and relaxed for t = 20 (Heun, dt = 0.02).
 State compressed_packing(double phi, std::uint64_t seed) {
-    State s = random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), N, 0.2, seed);
-    ForceField field(s.shape, 0.5);
-    Integrator heun(Method::heun, field);
-    const double rate = 2e-3;
-    Flow flow{rate, 0.0, s.time, s.L, s.strain};
-    const double T = std::log(phi / 0.2) / (2 * rate);
-    const long steps = static_cast<long>(std::ceil(T / 0.02));
-    for (long n = 1; n <= steps; ++n) {
-        const double t = n == steps ? flow.t0 + T : flow.t0 + n * 0.02;
-        heun.step(s, flow, t - s.time, t);
-    }
-    Flow rest{0.0, 0.0, s.time, s.L, s.strain};
-    for (int n = 1; n <= 1000; ++n) heun.step(s, rest, 0.02, rest.t0 + n * 0.02);
+    State s = staples::compressed_packing(StapleShape::make(4.0, DragModel::thin_rod), N, phi, seed, 2e-3, 20.0);
     s.time = 0.0;
     return s;
 }

@@ -7,7 +7,7 @@
 #include "forces.hpp"
 #include "integrator.hpp"
 #include "io.hpp"
-#include "placement.hpp"
+#include "packing.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -26,21 +26,7 @@ State make_packing(int N, double phi) {
     char name[64];
     std::snprintf(name, sizeof name, "bench_packing_%d_%.2f.xyz", N, phi);
     if (std::filesystem::exists(name)) return read_state(name);
-    State s = random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), N, 0.2, 7);
-    ForceField field(s.shape, 0.5);
-    Integrator heun(Method::heun, field);
-    const double rate = 2e-3;
-    if (phi > 0.2) {
-        Flow flow{rate, 0.0, s.time, s.L, s.strain};
-        const double T = std::log(phi / 0.2) / (2 * rate);
-        const long steps = static_cast<long>(std::ceil(T / 0.02));
-        for (long n = 1; n <= steps; ++n) {
-            const double t = n == steps ? flow.t0 + T : flow.t0 + n * 0.02;
-            heun.step(s, flow, t - s.time, t);
-        }
-    }
-    Flow rest{0.0, 0.0, s.time, s.L, s.strain};
-    for (int n = 1; n <= 200; ++n) heun.step(s, rest, 0.02, rest.t0 + n * 0.02);
+    State s = compressed_packing(StapleShape::make(4.0, DragModel::thin_rod), N, phi, 7, 2e-3, 4.0);
     write_state(name, s);
     return s;
 }

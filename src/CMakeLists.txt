@@ -14,6 +14,7 @@ add_library(staples_engine STATIC
   forces.cpp
   integrator.cpp
   placement.cpp
+  packing.cpp
   observables.cpp
   observables_blocks.cpp
   observables_angles.cpp

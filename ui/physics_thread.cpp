@@ -85,7 +85,11 @@ struct PhysicsThread::Simulation {
         double epsilon = controls.signed_compression_rate();
         holding = false;
         if (controls.drive == Drive::compress || controls.drive == Drive::decompress) {
-            if (epsilon == 0.0 || (epsilon > 0.0 && phi >= target) || (epsilon < 0.0 && phi <= target)) {
+            // Rounding leaves phi a few ulps from the target it landed on: that counts as there
+            // (an exact test would re-anchor forever with steps of 1e-14).
+            const double reached = 1e-9 * target;
+            if (epsilon == 0.0 || (epsilon > 0.0 && phi >= target - reached) ||
+                (epsilon < 0.0 && phi <= target + reached)) {
                 epsilon = 0.0;
                 holding = true;
             }

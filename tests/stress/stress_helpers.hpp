@@ -5,6 +5,7 @@
 #include "forces.hpp"
 #include "helpers.hpp"
 #include "integrator.hpp"
+#include "packing.hpp"
 #include "placement.hpp"
 #include "run.hpp"
 #include "scene.hpp"
@@ -21,20 +22,7 @@ inline StapleShape shape4() { return StapleShape::make(4.0, DragModel::thin_rod)
 
 // RSA at 0.2, compressed with Heun (dt = 0.02) at `rate` to phi, relaxed for t = relax.
 inline State compressed(int N, double phi, std::uint64_t seed, double rate = 5e-3, double relax = 10.0) {
-    State s = random_sequential_addition(shape4(), N, 0.2, seed);
-    ForceField field(s.shape, 0.5);
-    Integrator heun(Method::heun, field);
-    Flow flow{rate, 0.0, s.time, s.L, s.strain};
-    const double T = std::log(phi / 0.2) / (2 * rate);
-    const long steps = static_cast<long>(std::ceil(T / 0.02));
-    for (long n = 1; n <= steps; ++n) {
-        const double t = n == steps ? flow.t0 + T : flow.t0 + n * 0.02;
-        heun.step(s, flow, t - s.time, t);
-    }
-    Flow rest{0.0, 0.0, s.time, s.L, s.strain};
-    const long m = static_cast<long>(relax / 0.02);
-    for (long n = 1; n <= m; ++n) heun.step(s, rest, 0.02, rest.t0 + n * 0.02);
-    return s;
+    return compressed_packing(shape4(), N, phi, seed, rate, relax);
 }
 
 // Staples on a square lattice of spacing a with random angles: overlapping neighbours.
