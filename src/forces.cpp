@@ -31,8 +31,7 @@ void ForceField::restore_list(const ListOrigin& origin, long rebuilds) {
 }
 
 template <class OnContact>
-void ForceField::pair_contacts(std::size_t k, const std::vector<Eigen::Vector2d>& position,
-                               const Box& box, OnContact&& on_contact) const {
+void ForceField::pair_contacts(std::size_t k, const Box& box, OnContact&& on_contact) const {
     const std::uint32_t a = list_.rod_a()[k], b = list_.rod_b()[k];
     const Eigen::Vector2d& a0 = rods_.from[a];
     const Eigen::Vector2d& a1 = rods_.to[a];
@@ -57,7 +56,6 @@ void ForceField::pair_contacts(std::size_t k, const std::vector<Eigen::Vector2d>
     } else {
         box.for_each_image(d, cutoff, try_image);
     }
-    (void)position;
 }
 
 void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
@@ -70,7 +68,7 @@ void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
 #pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (long k = 0; k < npairs; ++k) {
         Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-        pair_contacts(k, position, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
+        pair_contacts(k, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
             const Eigen::Vector2d& ri = position[a / 3];
             const Eigen::Vector2d rj = position[b / 3] + offset;
             sum[0] += c.force_on_a.x();
@@ -116,7 +114,7 @@ ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position,
     rep.contact_number.assign(n, 0);
     rep.staple_energy.assign(n, 0.0);
     for (std::size_t k = 0; k < list_.size(); ++k) {
-        pair_contacts(k, position, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
+        pair_contacts(k, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
             ContactRecord r;
             r.i = a / 3;
             r.j = b / 3;

@@ -90,8 +90,7 @@ private:
     void prepare(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                  const Box& box);
     template <class OnContact>
-    void pair_contacts(std::size_t k, const std::vector<Eigen::Vector2d>& position,
-                       const Box& box, OnContact&& on_contact) const;
+    void pair_contacts(std::size_t k, const Box& box, OnContact&& on_contact) const;
 
     StapleShape shape_;
     NeighbourList list_;

@@ -258,18 +258,26 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     const fs::path trajectory = scene.out_dir / "trajectory.xyz";
     if (scene.trajectory_every > 0 && !ck) write_file_atomic(trajectory, "");
     const bool want_contacts = scene.needs_contacts();
-    bool sinks_need_contacts = false;
-    for (const auto& s : options.sinks) sinks_need_contacts = sinks_need_contacts || s->needs_contacts();
 
     RunSummary summary;
     const double run_t0 = ck ? ck->run_t0 : state.time;
     Cadence row_cadence(run_t0, scene.every), traj_cadence(run_t0, scene.trajectory_every);
     double shear_rate = 0.0, compression_rate = 0.0;
 
+    // One contact pass per instant, shared by the measurement row, the sampler and the
+    // renderers that want it at the same step (the state's time identifies the instant).
+    std::optional<ContactReport> report_cache;
+    double report_time = 0.0;
+    auto report_now = [&]() -> const ContactReport& {
+        if (!report_cache || report_time != state.time) {
+            report_cache = forces.report(state.position, state.theta, state.box());
+            report_time = state.time;
+        }
+        return *report_cache;
+    };
     auto measure = [&]() {
         if (want_contacts) {
-            const ContactReport rep = forces.report(state.position, state.theta, state.box());
-            measurements.write(state, &rep, forces.rebuilds());
+            measurements.write(state, &report_now(), forces.rebuilds());
         } else {
             measurements.write(state, nullptr, forces.rebuilds());
         }
@@ -278,18 +286,15 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     if (scene.observables) sampler = make_observables(*scene.observables, scene);
     auto feed_sampler = [&]() {
         if (!sampler || !sampler->due(state.time, state.strain, state.packing_fraction())) return;
-        const ContactReport rep = forces.report(state.position, state.theta, state.box());
-        sampler->sample(SampleContext{state, rep, shear_rate, compression_rate});
+        sampler->sample(SampleContext{state, report_now(), shear_rate, compression_rate});
     };
     auto feed_sinks = [&]() {
-        std::optional<ContactReport> rep;
         for (auto& sink : options.sinks) {
             if (!sink->due(state.time, state.strain, state.packing_fraction())) continue;
-            if (sink->needs_contacts() && !rep) rep = forces.report(state.position, state.theta, state.box());
-            sink->consume(make_snapshot(state, rep ? &*rep : nullptr, shear_rate, compression_rate));
+            const ContactReport* rep = sink->needs_contacts() ? &report_now() : nullptr;
+            sink->consume(make_snapshot(state, rep, shear_rate, compression_rate));
         }
     };
-    (void)sinks_need_contacts;
 
     const bool adaptive = scene.method == Method::heun_adaptive;
     const AdaptiveControl control{scene.tolerance, scene.dt_min, scene.dt_max, scene.skin};
