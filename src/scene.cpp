@@ -176,8 +176,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     scene.as_run = root;
     Reader rd(scene);
     rd.only(root, "", {"title", "description", "system", "integrator", "neighbours", "stage", "output", "render", "observables"});
-    if (auto t = rd.string(root, "", "title"); !t) {}
-    if (auto t = rd.string(root, "", "description"); !t) {}
+    rd.string(root, "", "title");  // checked for type only
+    rd.string(root, "", "description");
 
     // [system]
     const toml::table* sys = rd.table(root, "system");
