@@ -34,6 +34,34 @@ bool intersect(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, Vec& 
     return true;
 }
 
+// Nearest point to x on s0 + t v, t in [0, 1], given 1 / |v|^2 (0 for a point).
+Vec nearest_on(const Vec& x, const Vec& s0, const Vec& v, double inv_vv) {
+    const double t = std::clamp((x - s0).dot(v) * inv_vv, 0.0, 1.0);
+    return s0 + t * v;
+}
+
+// endpoint_pair_squared with the segments' inverse squared lengths known.
+ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& u, double inv_uu, const Vec& b0,
+                                    const Vec& v, double inv_vv) {
+    ClosestPoints best;
+    best.distance = INFINITY;
+    auto consider = [&](const Vec& p, const Vec& q) {
+        const double d2 = (p - q).squaredNorm();
+        if (d2 < best.distance) {
+            best.p = p;
+            best.q = q;
+            best.distance = d2;
+        }
+    };
+    const Vec a1 = a0 + u, b1 = b0 + v;
+    consider(a0, nearest_on(a0, b0, v, inv_vv));
+    consider(a1, nearest_on(a1, b0, v, inv_vv));
+    consider(nearest_on(b0, a0, u, inv_uu), b0);
+    consider(nearest_on(b1, a0, u, inv_uu), b1);
+    best.kind = ClosestKind::endpoint;
+    return best;
+}
+
 // Generic case: the smallest of the four endpoint-to-segment distances (squared here;
 // the caller takes the root only for a contact).
 ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
@@ -160,7 +188,7 @@ bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, dou
             apart = s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0;
         }
         if (apart) {
-            ClosestPoints cp = endpoint_pair_squared(a0, a1, b0, b1);
+            ClosestPoints cp = endpoint_pair_squared(a0, u, 1.0 / uu, b0, v, 1.0 / vv);
             if (cp.distance >= D * D) return false;
             cp.distance = std::sqrt(cp.distance);
             if (cp.distance >= crossing_distance) {
