@@ -13,15 +13,6 @@ constexpr double crossing_distance = 1e-12;   // d below this (in D): crossing r
 
 double cross(const Vec& u, const Vec& v) { return u.x() * v.y() - u.y() * v.x(); }
 
-// Nearest point to x on segment s0-s1 (a point when the segment has zero length).
-Vec nearest_on_segment(const Vec& x, const Vec& s0, const Vec& s1) {
-    const Vec v = s1 - s0;
-    const double vv = v.squaredNorm();
-    if (vv == 0.0) return s0;
-    const double t = std::clamp((x - s0).dot(v) / vv, 0.0, 1.0);
-    return s0 + t * v;
-}
-
 // Intersection of two segments that are not parallel; false when they do not meet.
 bool intersect(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, Vec& at) {
     const Vec u = a1 - a0, v = b1 - b0, w = b0 - a0;
@@ -40,9 +31,17 @@ Vec nearest_on(const Vec& x, const Vec& s0, const Vec& v, double inv_vv) {
     return s0 + t * v;
 }
 
-// endpoint_pair_squared with the segments' inverse squared lengths known.
-ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& u, double inv_uu, const Vec& b0,
-                                    const Vec& v, double inv_vv) {
+// 1 / |v|^2, or 0 for a zero-length segment (whose nearest point is then its start).
+double inverse_squared_length(const Vec& v) {
+    const double vv = v.squaredNorm();
+    return vv > 0.0 ? 1.0 / vv : 0.0;
+}
+
+// Generic case: the smallest of the four endpoint-to-segment distances, squared (the
+// caller takes the root only for a contact), with the segments' inverse squared lengths
+// given so that the force loop computes them once per pair.
+ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, double inv_uu, const Vec& b0,
+                                    const Vec& b1, double inv_vv) {
     ClosestPoints best;
     best.distance = INFINITY;
     auto consider = [&](const Vec& p, const Vec& q) {
@@ -53,7 +52,7 @@ ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& u, double inv_uu, 
             best.distance = d2;
         }
     };
-    const Vec a1 = a0 + u, b1 = b0 + v;
+    const Vec u = a1 - a0, v = b1 - b0;
     consider(a0, nearest_on(a0, b0, v, inv_vv));
     consider(a1, nearest_on(a1, b0, v, inv_vv));
     consider(nearest_on(b0, a0, u, inv_uu), b0);
@@ -62,25 +61,8 @@ ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& u, double inv_uu, 
     return best;
 }
 
-// Generic case: the smallest of the four endpoint-to-segment distances (squared here;
-// the caller takes the root only for a contact).
 ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
-    ClosestPoints best;
-    best.distance = INFINITY;
-    auto consider = [&](const Vec& p, const Vec& q) {
-        const double d2 = (p - q).squaredNorm();
-        if (d2 < best.distance) {
-            best.p = p;
-            best.q = q;
-            best.distance = d2;
-        }
-    };
-    consider(a0, nearest_on_segment(a0, b0, b1));
-    consider(a1, nearest_on_segment(a1, b0, b1));
-    consider(nearest_on_segment(b0, a0, a1), b0);
-    consider(nearest_on_segment(b1, a0, a1), b1);
-    best.kind = ClosestKind::endpoint;
-    return best;
+    return endpoint_pair_squared(a0, a1, inverse_squared_length(a1 - a0), b0, b1, inverse_squared_length(b1 - b0));
 }
 
 ClosestPoints endpoint_pair(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
@@ -188,7 +170,7 @@ bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, dou
             apart = s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0;
         }
         if (apart) {
-            ClosestPoints cp = endpoint_pair_squared(a0, u, 1.0 / uu, b0, v, 1.0 / vv);
+            ClosestPoints cp = endpoint_pair_squared(a0, a1, 1.0 / uu, b0, b1, 1.0 / vv);
             if (cp.distance >= D * D) return false;
             cp.distance = std::sqrt(cp.distance);
             if (cp.distance >= crossing_distance) {
