@@ -39,9 +39,12 @@ double inverse_squared_length(const Vec& v) {
 
 // Generic case: the smallest of the four endpoint-to-segment distances, squared (the
 // caller takes the root only for a contact), with the segments' inverse squared lengths
-// given so that the force loop computes them once per pair.
-ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, double inv_uu, const Vec& b0,
-                                    const Vec& b1, double inv_vv) {
+// given so that the force loop computes them once per pair (and inlined there: it is
+// the loop's inner kernel).
+[[gnu::always_inline]] inline ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1,
+                                                                  const Vec& u, double inv_uu,
+                                                                  const Vec& b0, const Vec& b1,
+                                                                  const Vec& v, double inv_vv) {
     ClosestPoints best;
     best.distance = INFINITY;
     auto consider = [&](const Vec& p, const Vec& q) {
@@ -52,7 +55,6 @@ ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, double inv_uu,
             best.distance = d2;
         }
     };
-    const Vec u = a1 - a0, v = b1 - b0;
     consider(a0, nearest_on(a0, b0, v, inv_vv));
     consider(a1, nearest_on(a1, b0, v, inv_vv));
     consider(nearest_on(b0, a0, u, inv_uu), b0);
@@ -62,7 +64,8 @@ ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, double inv_uu,
 }
 
 ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
-    return endpoint_pair_squared(a0, a1, inverse_squared_length(a1 - a0), b0, b1, inverse_squared_length(b1 - b0));
+    const Vec u = a1 - a0, v = b1 - b0;
+    return endpoint_pair_squared(a0, a1, u, inverse_squared_length(u), b0, b1, v, inverse_squared_length(v));
 }
 
 ClosestPoints endpoint_pair(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
@@ -170,7 +173,7 @@ bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, dou
             apart = s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0;
         }
         if (apart) {
-            ClosestPoints cp = endpoint_pair_squared(a0, a1, 1.0 / uu, b0, b1, 1.0 / vv);
+            ClosestPoints cp = endpoint_pair_squared(a0, a1, u, 1.0 / uu, b0, b1, v, 1.0 / vv);
             if (cp.distance >= D * D) return false;
             cp.distance = std::sqrt(cp.distance);
             if (cp.distance >= crossing_distance) {
