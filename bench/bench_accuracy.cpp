@@ -12,9 +12,18 @@
 //   trajectory: max over staples of |r - r_ref| and of |theta - theta_ref| after a short
 //     horizon (relax: t = 1 from the overlapping start; compress and shear: t = 10 from
 //     the phi = 0.55 packing, under the scene's flow), where the reference is meaningful;
-//   observables: |p - p_ref|, |<z> - <z>_ref|, |e - e_ref| at the end of the whole scene.
+//   observables: |p - p_ref|, |<z> - <z>_ref|, |e - e_ref| at the end of the whole scene,
+//     and the same for their means over the scene's measurement window (compress: the
+//     dense stage phi >= 0.45; shear: the second half of the strain; relax: the second
+//     half of the time), measured every 1/200 of the scene.
+// The end state of a many-body run depends on every step: a different step size takes
+// it down a different but equally valid path once contacts open and close in another
+// order. The bench therefore also runs the reference from a start perturbed by 1e-9 D
+// (and 1e-9 rad): its differences from the reference (method "floor") are the noise
+// floor below which no observable error means anything.
 //
 //   ./build/bench/bench_accuracy [--quick] [--out docs/accuracy] [--scene relax|compress|shear] [--filter REGEX]
+//                                [--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]
 //   /usr/bin/python3 tools/plot_accuracy.py docs/accuracy
 //
 // --quick shortens the scenes (compress at eps = 1e-3, shear to strain 0.2) and the dt
@@ -32,10 +41,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -54,6 +65,11 @@ struct Config {
     fs::path out = "docs/accuracy";
     std::string only;
     std::string filter;  // regex on the setting's label, e.g. "heun dt=0.02$|heun_adaptive"
+    int seeds = 1;       // independent starts per scene (first_seed, first_seed + 1, ...)
+    int first_seed = 11;
+    bool floor = true;   // run the noise floor (off with --no-floor)
+    bool reuse = false;  // take the reference runs from DIR/runs when their scene is the same (--reuse)
+    std::vector<double> dt_max;  // heun_adaptive caps to add (--dt-max 0.1,0.2)
 };
 
 // One integrator setting.
@@ -61,10 +77,12 @@ struct Setting {
     Method method;
     double dt;         // fixed step, or the first step of heun_adaptive
     double tolerance;  // heun_adaptive only
+    double dt_max = 0.0;  // heun_adaptive's cap; 0: the default (1)
     std::string label() const {
         std::ostringstream s;
         s << to_string(method) << (method == Method::heun_adaptive ? " tol=" : " dt=")
           << (method == Method::heun_adaptive ? tolerance : dt);
+        if (dt_max > 0) s << " dt_max=" << dt_max;
         return s.str();
     }
 };
@@ -79,8 +97,35 @@ Observables observe(const State& s) {
     return {rep.pressure(), rep.mean_contact_number(), rep.energy / s.size()};
 }
 
+// The measurement rows of a run (measurements.csv).
+struct Series {
+    std::vector<double> t, phi, strain, p, z, energy;
+};
+
+Series read_series(const fs::path& path) {
+    Series s;
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);  // header: t,phi,strain,p,z,energy
+    while (std::getline(in, line)) {
+        std::istringstream row(line);
+        std::string cell;
+        std::vector<double> v;
+        while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
+        if (v.size() != 6) continue;
+        s.t.push_back(v[0]);
+        s.phi.push_back(v[1]);
+        s.strain.push_back(v[2]);
+        s.p.push_back(v[3]);
+        s.z.push_back(v[4]);
+        s.energy.push_back(v[5]);
+    }
+    return s;
+}
+
 struct Outcome {
     std::string status;
+    Series series;
     double wall = 0.0;
     long evaluations = 0;
     long steps = 0;
@@ -95,17 +140,46 @@ std::string num(double x) {
     return s.str();
 }
 
+// A finished run of the same scene in dir (its scene.toml, below the comment line, is
+// the scene as run), read back instead of run again; nothing when there is none.
+std::optional<Outcome> reused(const fs::path& dir, const Scene& scene) {
+    std::ifstream toml(dir / "scene.toml");
+    std::string first, rest, line;
+    if (!std::getline(toml, first)) return std::nullopt;
+    while (std::getline(toml, line)) rest += line + "\n";
+    std::ostringstream as_run;
+    as_run << scene.as_run << "\n";
+    if (rest != as_run.str() || !fs::exists(dir / "final.xyz")) return std::nullopt;
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_object() || j.value("status", std::string()) != "ok") return std::nullopt;
+    Outcome o;
+    o.status = "ok";
+    o.wall = j.value("wall_seconds", 0.0);
+    o.evaluations = j.value("force_evaluations", 0L);
+    o.steps = j.value("steps", 0L);
+    o.final_state = read_state(dir / "final.xyz");
+    o.series = read_series(dir / "measurements.csv");
+    if (j.contains("stages")) o.stages = j["stages"];
+    return o;
+}
+
 // Runs one scene text (stages given) with one setting through run_scene.
 Outcome run(const Config& cfg, const std::string& system, const std::string& stages, const Setting& set,
-            const std::string& tag) {
+            const std::string& tag, double every = 0.0, bool reference = false) {
     std::ostringstream text;
     const fs::path dir = cfg.out / "runs" / tag;
     text << "[system]\n" << system << "\n[integrator]\nmethod = \"" << to_string(set.method) << "\"\ndt = " << num(set.dt)
          << "\n";
     if (set.method == Method::heun_adaptive) text << "tolerance = " << num(set.tolerance) << "\n";
+    if (set.dt_max > 0) text << "dt_max = " << num(set.dt_max) << "\n";
     text << stages << "\n[output]\ndir = \"" << fs::absolute(dir).string()
-         << "\"\ncolumns = [\"t\", \"phi\"]\ncheckpoint_every = 0\n";
+         << "\"\ncolumns = [\"t\", \"phi\", \"strain\", \"p\", \"z\", \"energy\"]\ncheckpoint_every = 0\nevery = "
+         << num(every) << "\n";
     Scene scene = parse_scene(text.str(), tag, fs::current_path());
+    if (cfg.reuse && reference) {
+        if (auto o = reused(dir, scene)) return *o;
+    }
     RunOptions options;
     const RunSummary sum = run_scene(scene, options);
     Outcome o;
@@ -114,6 +188,7 @@ Outcome run(const Config& cfg, const std::string& system, const std::string& sta
     o.evaluations = sum.force_evaluations;
     o.steps = sum.steps;
     o.final_state = sum.final_state;
+    o.series = read_series(dir / "measurements.csv");
     std::ifstream in(dir / "summary.json");
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
     if (j.is_object() && j.contains("stages")) o.stages = j["stages"];
@@ -155,19 +230,48 @@ State compressed_packing(double phi, std::uint64_t seed) {
     return s;
 }
 
-fs::path cached(const Config& cfg, const std::string& name, State (*make)(double, std::uint64_t), double phi) {
-    const fs::path path = cfg.out / (name + ".xyz");
-    if (!fs::exists(path)) write_state(path, make(phi, 11));
+// Random sequential addition (the compress scene's start).
+State rsa_packing(double phi, std::uint64_t seed) {
+    return random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), N, phi, seed);
+}
+
+// The start of seed 11 keeps its historical name; other seeds get a suffix.
+fs::path cached(const Config& cfg, const std::string& name, State (*make)(double, std::uint64_t), double phi,
+                std::uint64_t seed) {
+    const fs::path path = cfg.out / (name + (seed == 11 ? std::string() : "_seed" + std::to_string(seed)) + ".xyz");
+    if (!fs::exists(path)) write_state(path, make(phi, seed));
     return fs::absolute(path);
+}
+
+// The same state with every coordinate moved by up to 1e-9 (D or rad): the start of the
+// noise-floor run.
+fs::path perturbed(const fs::path& path) {
+    State s = read_state(path);
+    std::mt19937_64 rng(2024);
+    std::uniform_real_distribution<double> u(-1e-9, 1e-9);
+    for (int i = 0; i < s.size(); ++i) {
+        s.position[i] += Eigen::Vector2d(u(rng), u(rng));
+        s.theta[i] += u(rng);
+    }
+    s.wrap_positions();
+    fs::path out = path;
+    out.replace_extension(".perturbed.xyz");
+    write_state(out, s);
+    return out;
 }
 
 struct SceneDef {
     std::string name;
-    std::string system;          // [system] body of the full scene
+    std::uint64_t seed = 11;
+    fs::path start;              // state file of the full scene
     std::string stages;          // [[stage]] tables of the full scene
+    double duration = 0.0;       // of the full scene (sets the measurement cadence)
     std::string horizon_system;  // start of the trajectory-error run
     std::string horizon_stages;
     double horizon = 0.0;
+    // The measurement window: rows with column(row) >= from.
+    std::vector<double> Series::*column = &Series::t;
+    double from = 0.0;
 };
 
 std::vector<Setting> settings(const Config& cfg) {
@@ -177,7 +281,10 @@ std::vector<Setting> settings(const Config& cfg) {
                                                                     0.14, 0.2};
     for (Method m : {Method::euler, Method::heun, Method::rk4})
         for (double dt : dts) out.push_back({m, dt, 0.0});
-    for (double tol : {1e-3, 1e-2, 3e-2, 1e-1, 3e-1}) out.push_back({Method::heun_adaptive, 0.02, tol});
+    for (double tol : {1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1}) {
+        out.push_back({Method::heun_adaptive, 0.02, tol});
+        for (double cap : cfg.dt_max) out.push_back({Method::heun_adaptive, 0.02, tol, cap});
+    }
     if (!cfg.filter.empty()) {
         const std::regex re(cfg.filter);
         std::erase_if(out, [&](const Setting& s) { return !std::regex_search(s.label(), re); });
@@ -185,23 +292,62 @@ std::vector<Setting> settings(const Config& cfg) {
     return out;
 }
 
+// Means of p, <z> and e over the window rows of a run.
+Observables window_mean(const SceneDef& sc, const Series& s) {
+    const std::vector<double>& col = s.*sc.column;
+    double p = 0, z = 0, e = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < col.size(); ++k) {
+        if (col[k] < sc.from - 1e-9) continue;
+        p += s.p[k];
+        z += s.z[k];
+        e += s.energy[k];
+        ++n;
+    }
+    if (n == 0) return {};
+    return {p / n, z / n, e / n};
+}
+
+// One CSV row: errors against the reference at the end and over the window.
+void write_row(std::ofstream& csv, const std::string& scene, std::uint64_t seed, const std::string& method, const Setting& set,
+               const Outcome& f, const std::string& status, double dr, double dth, const Observables& o,
+               const Observables& ref, const Observables& m, const Observables& ref_m, const std::string& dt_means,
+               const std::string& dt_ranges) {
+    csv << scene << "," << seed << "," << method << "," << set.dt << "," << set.tolerance << "," << set.dt_max << "," << f.wall << "," << f.evaluations << ","
+        << f.steps << ",\"" << status << "\"," << num(dr) << "," << num(dth) << "," << num(o.p) << "," << num(o.z) << ","
+        << num(o.energy) << "," << num(std::abs(o.p - ref.p)) << "," << num(std::abs(o.z - ref.z)) << ","
+        << num(std::abs(o.energy - ref.energy)) << "," << num(std::abs(m.p - ref_m.p)) << ","
+        << num(std::abs(m.z - ref_m.z)) << "," << num(std::abs(m.energy - ref_m.energy)) << "," << dt_means << ","
+        << dt_ranges << "\n";
+    csv.flush();
+}
+
 void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
-    std::cerr << "== " << sc.name << "\n";
+    std::cerr << "== " << sc.name << " (seed " << sc.seed << ")\n";
     const double ref_dt_traj = 0.0025;
     const double ref_dt_full = cfg.quick ? 0.005 : (sc.name == "relax" ? 0.005 : 0.01);
+    const double every = sc.duration / 200.0;
+    const std::string system = "state = \"" + sc.start.string() + "\"\n";
     const Setting ref_traj{Method::rk4, ref_dt_traj, 0.0}, ref_full{Method::rk4, ref_dt_full, 0.0};
-    const Outcome rt = run(cfg, sc.horizon_system, sc.horizon_stages, ref_traj, sc.name + "_ref_horizon");
-    const Outcome rf = run(cfg, sc.system, sc.stages, ref_full, sc.name + "_ref");
-    if (rt.status != "ok" || rf.status != "ok") {
-        std::cerr << "reference failed: " << rt.status << " / " << rf.status << "\n";
+    const std::string base = sc.name + (sc.seed == 11 ? std::string() : "_seed" + std::to_string(sc.seed));
+    const Outcome rt = run(cfg, sc.horizon_system, sc.horizon_stages, ref_traj, base + "_ref_horizon", 0.0, true);
+    const Outcome rf = run(cfg, system, sc.stages, ref_full, base + "_ref", every, true);
+    const Outcome fl = cfg.floor ? run(cfg, "state = \"" + perturbed(sc.start).string() + "\"\n", sc.stages, ref_full,
+                                       base + "_floor", every, true)
+                                 : rf;
+    if (rt.status != "ok" || rf.status != "ok" || fl.status != "ok") {
+        std::cerr << "reference failed: " << rt.status << " / " << rf.status << " / " << fl.status << "\n";
         return;
     }
-    const Observables ref = observe(rf.final_state);
+    const Observables ref = observe(rf.final_state), ref_m = window_mean(sc, rf.series);
     std::cerr << "reference (rk4 dt=" << ref_dt_full << "): p=" << ref.p << " z=" << ref.z << " e=" << ref.energy
               << " wall=" << rf.wall << " s\n";
-    csv << sc.name << ",reference_rk4," << ref_dt_full << ",0," << rf.wall << "," << rf.evaluations << "," << rf.steps
-        << ",ok,0,0," << num(ref.p) << "," << num(ref.z) << "," << num(ref.energy) << ",0,0,0,,\n";
-    csv.flush();
+    write_row(csv, sc.name, sc.seed, "reference_rk4", ref_full, rf, "ok", 0, 0, ref, ref, ref_m, ref_m, "", "");
+    const Observables fo = observe(fl.final_state), fm = window_mean(sc, fl.series);
+    if (cfg.floor) write_row(csv, sc.name, sc.seed, "floor", ref_full, fl, "ok", NAN, NAN, fo, ref, fm, ref_m, "", "");
+    if (cfg.floor) std::fprintf(stderr, "%-24s |dp| %-10.3g |dz| %-8.3g |de| %-10.3g  window: |dp| %-10.3g |dz| %-8.3g |de| %-10.3g\n",
+                 "floor (1e-9 perturbed)", std::abs(fo.p - ref.p), std::abs(fo.z - ref.z), std::abs(fo.energy - ref.energy),
+                 std::abs(fm.p - ref_m.p), std::abs(fm.z - ref_m.z), std::abs(fm.energy - ref_m.energy));
     Method unstable_from = Method::heun_adaptive;
     bool skip = false;
     for (const Setting& set : settings(cfg)) {
@@ -210,12 +356,14 @@ void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
         // An rk4 run at or below the reference's step is the reference.
         if (set.method == Method::rk4 && set.dt <= ref_dt_full) continue;
         std::ostringstream tag;
-        tag << sc.name << "_" << to_string(set.method) << "_" << (set.method == Method::heun_adaptive ? set.tolerance : set.dt);
+        tag << base << "_" << to_string(set.method) << "_" << (set.method == Method::heun_adaptive ? set.tolerance : set.dt);
+        if (set.dt_max > 0) tag << "_dtmax" << set.dt_max;
         const Outcome h = run(cfg, sc.horizon_system, sc.horizon_stages, set, tag.str() + "_horizon");
-        const Outcome f = run(cfg, sc.system, sc.stages, set, tag.str());
+        const Outcome f = run(cfg, system, sc.stages, set, tag.str(), every);
         const bool ok = h.status == "ok" && f.status == "ok";
         const auto [dr, dth] = h.status == "ok" ? difference(h.final_state, rt.final_state) : std::pair<double, double>{NAN, NAN};
         const Observables o = f.status == "ok" ? observe(f.final_state) : Observables{};
+        const Observables m = f.status == "ok" ? window_mean(sc, f.series) : Observables{};
         // Step sizes per stage (heun_adaptive): dt_mean of each stage, ';'-separated.
         std::string dt_means, dt_ranges;
         for (const auto& st : f.stages) {
@@ -225,15 +373,10 @@ void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
         std::string status = ok ? "ok" : (f.status != "ok" ? f.status : h.status);
         std::replace(status.begin(), status.end(), ',', ';');
         std::replace(status.begin(), status.end(), '"', '\'');
-        csv << sc.name << "," << to_string(set.method) << "," << set.dt << "," << set.tolerance << "," << f.wall << ","
-            << f.evaluations << "," << f.steps << ",\"" << status << "\"," << num(dr) << "," << num(dth) << "," << num(o.p)
-            << "," << num(o.z) << "," << num(o.energy) << "," << num(std::abs(o.p - ref.p)) << ","
-            << num(std::abs(o.z - ref.z)) << "," << num(std::abs(o.energy - ref.energy)) << "," << dt_means << ","
-            << dt_ranges << "\n";
-        csv.flush();
-        std::fprintf(stderr, "%-24s wall %8.2f s  evals %9ld  traj dr %-10.3g dth %-10.3g |dp| %-10.3g |dz| %-8.3g %s\n",
-                     set.label().c_str(), f.wall, f.evaluations, dr, dth, std::abs(o.p - ref.p), std::abs(o.z - ref.z),
-                     ok ? "" : status.c_str());
+        write_row(csv, sc.name, sc.seed, to_string(set.method), set, f, status, dr, dth, o, ref, m, ref_m, dt_means, dt_ranges);
+        std::fprintf(stderr, "%-24s wall %8.2f s  evals %9ld  traj dr %-10.3g |dp| %-10.3g |dz| %-8.3g  window: |dp| %-10.3g |dz| %-8.3g %s\n",
+                     set.label().c_str(), f.wall, f.evaluations, dr, std::abs(o.p - ref.p), std::abs(o.z - ref.z),
+                     std::abs(m.p - ref_m.p), std::abs(m.z - ref_m.z), ok ? "" : status.c_str());
         // Past the stability limit every larger dt of this method fails too.
         if (!ok && set.method != Method::heun_adaptive) {
             skip = true;
@@ -252,34 +395,85 @@ int main(int argc, char** argv) {
         else if (a == "--out" && k + 1 < argc) cfg.out = argv[++k];
         else if (a == "--scene" && k + 1 < argc) cfg.only = argv[++k];
         else if (a == "--filter" && k + 1 < argc) cfg.filter = argv[++k];
+        else if (a == "--no-floor") cfg.floor = false;
+        else if (a == "--reuse") cfg.reuse = true;
+        else if (a == "--dt-max" && k + 1 < argc) {
+            std::istringstream list(argv[++k]);
+            std::string item;
+            while (std::getline(list, item, ',')) {
+                char* end = nullptr;
+                const double v = std::strtod(item.c_str(), &end);
+                if (end == item.c_str() || *end != '\0' || !(v > 0)) {
+                    std::cerr << "bench_accuracy: --dt-max: expected positive numbers, got '" << item << "'\n";
+                    return 2;
+                }
+                cfg.dt_max.push_back(v);
+            }
+        }
+        else if (a == "--first-seed" && k + 1 < argc) cfg.first_seed = std::max(1, std::atoi(argv[++k]));
+        else if (a == "--seeds" && k + 1 < argc) {
+            cfg.seeds = std::atoi(argv[++k]);
+            if (cfg.seeds < 1 || cfg.seeds > 100) {
+                std::cerr << "bench_accuracy: --seeds: expected 1 to 100, got '" << argv[k] << "'\n";
+                return 2;
+            }
+        }
         else {
-            std::cerr << "usage: bench_accuracy [--quick] [--out DIR] [--scene relax|compress|shear] [--filter REGEX]\n";
+            std::cerr << "usage: bench_accuracy [--quick] [--out DIR] [--scene relax|compress|shear] [--filter REGEX] [--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]\n";
             return 2;
         }
     }
     try {
         fs::create_directories(cfg.out / "runs");
-        const fs::path overlapping = cached(cfg, "packing_overlapping_0.70", overlapping_packing, 0.7);
-        const fs::path dense = cached(cfg, "packing_0.55", compressed_packing, 0.55);
         const double eps = cfg.quick ? 1e-3 : 1e-4;
         const double strain = cfg.quick ? 0.2 : 2.0;
-        const std::string dense_sys = "state = \"" + dense.string() + "\"\n";
+        const double gdot = 1e-3;
         std::vector<SceneDef> scenes;
-        scenes.push_back({"relax", "state = \"" + overlapping.string() + "\"\n",
-                          "[[stage]]\nprotocol = \"relax\"\nduration = 50\n", "state = \"" + overlapping.string() + "\"\n",
-                          "[[stage]]\nprotocol = \"relax\"\nduration = 1\n", 1.0});
-        scenes.push_back({"compress", "N = 256\nphi0 = 0.2\nseed = 3\n",
-                          "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) +
-                              "\nuntil_phi = 0.45\n[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) + "\nuntil_phi = 0.6\n",
-                          dense_sys, "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) + "\nduration = 10\n", 10.0});
-        scenes.push_back({"shear", dense_sys, "[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nstrain = " + num(strain) + "\n",
-                          dense_sys, "[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nduration = 10\n", 10.0});
+        for (int k = 0; k < cfg.seeds; ++k) {
+            const std::uint64_t seed = static_cast<std::uint64_t>(cfg.first_seed + k);
+            const bool relax_on = cfg.only.empty() || cfg.only == "relax";
+            const bool compress_on = cfg.only.empty() || cfg.only == "compress";
+            // The dense packing starts the shear scene and every trajectory-error run but relax's.
+            const fs::path dense = cached(cfg, "packing_0.55", compressed_packing, 0.55, seed);
+            const std::string dense_sys = "state = \"" + dense.string() + "\"\n";
+            if (relax_on) {
+                const fs::path overlapping = cached(cfg, "packing_overlapping_0.70", overlapping_packing, 0.7, seed);
+                SceneDef relax{"relax", seed, overlapping, "[[stage]]\nprotocol = \"relax\"\nduration = 50\n", 50.0,
+                               "state = \"" + overlapping.string() + "\"\n",
+                               "[[stage]]\nprotocol = \"relax\"\nduration = 1\n", 1.0};
+                relax.from = 25.0;
+                scenes.push_back(relax);
+            }
+            if (compress_on) {
+                const fs::path rsa = cached(cfg, "packing_rsa_0.20", rsa_packing, 0.2, seed);
+                // phi = phi0 exp(2 eps t): 0.2 -> 0.6 takes ln(3) / (2 eps).
+                SceneDef compress{"compress", seed, rsa,
+                                  "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) +
+                                      "\nuntil_phi = 0.45\n[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) +
+                                      "\nuntil_phi = 0.6\n",
+                                  std::log(3.0) / (2.0 * eps), dense_sys,
+                                  "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) + "\nduration = 10\n", 10.0};
+                compress.column = &Series::phi;
+                compress.from = 0.45;
+                scenes.push_back(compress);
+            }
+            SceneDef shear{"shear", seed, dense,
+                           "[[stage]]\nprotocol = \"shear\"\nrate = " + num(gdot) + "\nstrain = " + num(strain) + "\n",
+                           strain / gdot, dense_sys,
+                           "[[stage]]\nprotocol = \"shear\"\nrate = " + num(gdot) + "\nduration = 10\n", 10.0};
+            shear.column = &Series::strain;
+            shear.from = 0.5 * strain;
+            scenes.push_back(shear);
+        }
+        // Scene by scene, seeds in order within each.
+        auto rank = [](const SceneDef& d) { return d.name == "relax" ? 0 : d.name == "compress" ? 1 : 2; };
+        std::stable_sort(scenes.begin(), scenes.end(), [&](const SceneDef& x, const SceneDef& y) { return rank(x) < rank(y); });
         const fs::path csv_path =
             cfg.out / ((cfg.quick ? std::string("accuracy_quick") : std::string("accuracy")) +
                        (cfg.only.empty() ? "" : "_" + cfg.only) + ".csv");
         std::ofstream csv(csv_path);
-        csv << "scene,method,dt,tolerance,wall_s,force_evaluations,steps,status,traj_dr,traj_dtheta,p,z,energy,"
-               "err_p,err_z,err_energy,stage_dt_mean,stage_dt_range\n";
+        csv << "scene,seed,method,dt,tolerance,dt_max,wall_s,force_evaluations,steps,status,traj_dr,traj_dtheta,p,z,energy,"
+               "err_p,err_z,err_energy,err_p_mean,err_z_mean,err_energy_mean,stage_dt_mean,stage_dt_range\n";
         for (const SceneDef& sc : scenes)
             if (cfg.only.empty() || cfg.only == sc.name) bench_scene(cfg, sc, csv);
         std::cerr << "wrote " << csv_path << "\n";

@@ -8,6 +8,17 @@
 
 namespace staples {
 
+/// Nearest integer to x for |x| < 2^51 (ties to even), in two additions: std::round is a
+/// library call on baseline x86-64, and the force loop rounds twice per pair. Adding and
+/// subtracting 1.5 * 2^52 leaves no fraction bits; the order of IEEE operations is
+/// kept (no -ffast-math here). The nearest image only differs at exact ties, where both
+/// images are equally near.
+inline double round_nearest(double x) {
+    constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
+    if (!(std::abs(x) < 2251799813685248.0)) return std::round(x);  // 2^51
+    return (x + magic) - magic;
+}
+
 /// Box side and accumulated strain at one instant.
 struct Box {
     double L = 0.0;       ///< box side
@@ -33,11 +44,13 @@ struct Box {
     }
 
     /// Nearest-image displacement (the image of the target nearest along y, then x).
-    Eigen::Vector2d nearest_image(Eigen::Vector2d d) const {
-        const double ny = std::round(d.y() / L);
+    Eigen::Vector2d nearest_image(Eigen::Vector2d d) const { return nearest_image(d, 1.0 / L, shift()); }
+    /// The same with 1/L and shift() given (loops over pairs compute them once).
+    Eigen::Vector2d nearest_image(Eigen::Vector2d d, double inv_L, double shift) const {
+        const double ny = round_nearest(d.y() * inv_L);
         d.y() -= ny * L;
-        d.x() -= ny * shift();
-        d.x() -= std::round(d.x() / L) * L;
+        d.x() -= ny * shift;
+        d.x() -= round_nearest(d.x() * inv_L) * L;
         return d;
     }
 

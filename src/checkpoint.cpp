@@ -174,7 +174,7 @@ std::string tokens_until(std::istream& in, const std::string& end) {
 std::string format_checkpoint(const Checkpoint& c) {
     using ckpt::put;
     std::ostringstream out;
-    out << "staples-checkpoint 1\n";
+    out << "staples-checkpoint 2\n";
     out << "version";
     put(out, c.version.empty() ? std::string("unknown") : c.version);
     out << "\nscene_hash";
@@ -192,6 +192,8 @@ std::string format_checkpoint(const Checkpoint& c) {
     put(out, c.durations);
     out << "\nsteps";
     put(out, c.steps);
+    out << " evaluations";
+    put(out, c.evaluations);
     out << "\ncadences";
     put(out, c.run_t0);
     put(out, c.row_k);
@@ -240,7 +242,8 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
     Checkpoint c;
     try {
         expect(in, "staples-checkpoint");
-        if (integer(in, 0, 1000) != 1) throw InputError("checkpoint: unknown format version");
+        const long long format = integer(in, 0, 1000);
+        if (format != 1 && format != 2) throw InputError("checkpoint: unknown format version");
         expect(in, "version");
         c.version = word(in);
         expect(in, "scene_hash");
@@ -258,6 +261,10 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
         get(in, c.durations);
         expect(in, "steps");
         c.steps = integer(in, 0, 1LL << 62);
+        if (format >= 2) {
+            expect(in, "evaluations");
+            c.evaluations = integer(in, 0, 1LL << 62);
+        }
         expect(in, "cadences");
         c.run_t0 = real(in);
         c.row_k = integer(in, 0, 1LL << 62);

@@ -7,13 +7,13 @@
 /// file and renamed into place. Every double is a C99 hexfloat ("%a", e.g. 0x1.47ae147ae147bp-6,
 /// or inf / -inf / nan), so it reloads bit for bit. The layout, in order:
 ///
-///     staples-checkpoint 1
+///     staples-checkpoint 2            (1: as 2 without `evaluations`)
 ///     version <git describe>          scene_hash <FNV-1a-64 of DIR/scene.toml, 16 hex>
 ///     complete <0|1>                  (1: the run finished; resuming does nothing)
 ///     stage <k> <n>                   (n steps of stage k done; n = 0: stage k not begun)
 ///     flow <t0> <L0> <strain0>        (stage k's anchor; meaningful when n > 0)
 ///     durations <count> <T_0> ...     (stage lengths fixed when the run began)
-///     steps <total steps>
+///     steps <total steps> evaluations <force evaluations so far>
 ///     cadences <t0 of the run> <rows k> <trajectory k> <checkpoint k>
 ///     measurement <has_row> <last row time>
 ///     files <bytes of measurements.csv> <bytes of trajectory.xyz>  (truncated back on resume)
@@ -80,6 +80,7 @@ struct Checkpoint {
     double flow_t0 = 0.0, flow_L0 = 0.0, flow_strain0 = 0.0;
     std::vector<double> durations;
     long long steps = 0;
+    long long evaluations = 0;
     double run_t0 = 0.0;
     long long row_k = 0, traj_k = 0, checkpoint_k = 0;
     bool has_row = false;

@@ -23,38 +23,46 @@ void ForceField::prepare(const std::vector<Eigen::Vector2d>& position,
     }
 }
 
-void ForceField::restore_list(const ListOrigin& origin, long rebuilds) {
+void ForceField::restore_list(const ListOrigin& origin, long rebuilds, long evaluations) {
+    evaluations_ = evaluations;
     list_.invalidate();
     origin_ = ListOrigin{};
     if (origin.built) prepare(origin.position, origin.theta, origin.box);
     list_.set_rebuilds(rebuilds);
 }
 
+ForceField::PairFrame::PairFrame(const Box& b, const StapleShape& shape)
+    : box(b), inv_L(1.0 / b.L), shift(b.shift()), D(shape.D) {
+    cutoff = shape.A + shape.D;  // centres of touching rods are closer
+    cutoff2 = cutoff * cutoff;
+    nearest_only = b.L > 2.0 * cutoff;
+}
+
 template <class OnContact>
-void ForceField::pair_contacts(std::size_t k, const Box& box, OnContact&& on_contact) const {
+void ForceField::pair_contacts(std::size_t k, const PairFrame& frame, OnContact&& on_contact) const {
     const std::uint32_t a = list_.rod_a()[k], b = list_.rod_b()[k];
     const Eigen::Vector2d& a0 = rods_.from[a];
     const Eigen::Vector2d& a1 = rods_.to[a];
-    const Eigen::Vector2d d = 0.5 * (rods_.from[b] + rods_.to[b] - a0 - a1);
-    const double cutoff = shape_.A + shape_.D;  // centres of touching rods are closer
-    const Eigen::Vector2d a_lo = a0.cwiseMin(a1), a_hi = a0.cwiseMax(a1);
-    const Eigen::Vector2d b_lo = rods_.from[b].cwiseMin(rods_.to[b]), b_hi = rods_.from[b].cwiseMax(rods_.to[b]);
-    const double D = shape_.D;
+    const Eigen::Vector2d& b0 = rods_.from[b];
+    const Eigen::Vector2d& b1 = rods_.to[b];
+    const Eigen::Vector2d d = 0.5 * (b0 + b1 - a0 - a1);
+    const double D = frame.D;
     auto try_image = [&](const Eigen::Vector2d& offset) {
         // Rods whose bounding boxes are D apart cannot touch.
-        if (b_lo.x() + offset.x() >= a_hi.x() + D || a_lo.x() >= b_hi.x() + offset.x() + D ||
-            b_lo.y() + offset.y() >= a_hi.y() + D || a_lo.y() >= b_hi.y() + offset.y() + D)
+        const Eigen::Vector2d c0 = b0 + offset, c1 = b1 + offset;
+        if (std::min(c0.x(), c1.x()) >= std::max(a0.x(), a1.x()) + D ||
+            std::min(a0.x(), a1.x()) >= std::max(c0.x(), c1.x()) + D ||
+            std::min(c0.y(), c1.y()) >= std::max(a0.y(), a1.y()) + D ||
+            std::min(a0.y(), a1.y()) >= std::max(c0.y(), c1.y()) + D)
             return;
-        if ((d + offset).squaredNorm() >= cutoff * cutoff) return;
+        if ((d + offset).squaredNorm() >= frame.cutoff2) return;
         RodContact c;
-        if (rod_contact(a0, a1, rods_.from[b] + offset, rods_.to[b] + offset, shape_.D, c))
-            on_contact(a, b, offset, c);
+        if (rod_contact(a0, a1, c0, c1, D, c)) on_contact(a, b, offset, c);
     };
-    if (box.L > 2.0 * cutoff) {
-        // Only the nearest image can be within the cutoff.
-        try_image(box.nearest_image(d) - d);
+    if (frame.nearest_only) {
+        try_image(frame.box.nearest_image(d, frame.inv_L, frame.shift) - d);
     } else {
-        box.for_each_image(d, cutoff, try_image);
+        frame.box.for_each_image(d, frame.cutoff, try_image);
     }
 }
 
@@ -65,10 +73,11 @@ void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
     const int n = static_cast<int>(position.size());
     const long npairs = static_cast<long>(list_.size());
     pair_sum_.resize(npairs);
+    const PairFrame frame(box, shape_);
 #pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
     for (long k = 0; k < npairs; ++k) {
         Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-        pair_contacts(k, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
+        pair_contacts(k, frame, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
             const Eigen::Vector2d& ri = position[a / 3];
             const Eigen::Vector2d rj = position[b / 3] + offset;
             sum[0] += c.force_on_a.x();
@@ -113,8 +122,9 @@ ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position,
     rep.forces.torque.assign(n, 0.0);
     rep.contact_number.assign(n, 0);
     rep.staple_energy.assign(n, 0.0);
+    const PairFrame frame(box, shape_);
     for (std::size_t k = 0; k < list_.size(); ++k) {
-        pair_contacts(k, box, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
+        pair_contacts(k, frame, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
             ContactRecord r;
             r.i = a / 3;
             r.j = b / 3;

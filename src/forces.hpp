@@ -83,14 +83,21 @@ public:
         Box box;
     };
     const ListOrigin& list_origin() const { return origin_; }
-    /// Rebuilds the list from `origin` and sets the rebuild counter to `rebuilds`.
-    void restore_list(const ListOrigin& origin, long rebuilds);
+    /// Rebuilds the list from `origin` and sets the rebuild and evaluation counters.
+    void restore_list(const ListOrigin& origin, long rebuilds, long evaluations);
 
 private:
     void prepare(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                  const Box& box);
+    /// What the pair loop needs of the box and the shape, computed once per pass.
+    struct PairFrame {
+        Box box;
+        double inv_L, shift, D, cutoff, cutoff2;
+        bool nearest_only;  ///< box wider than twice the cutoff: one image at most
+        PairFrame(const Box& b, const StapleShape& shape);
+    };
     template <class OnContact>
-    void pair_contacts(std::size_t k, const Box& box, OnContact&& on_contact) const;
+    void pair_contacts(std::size_t k, const PairFrame& frame, OnContact&& on_contact) const;
 
     StapleShape shape_;
     NeighbourList list_;

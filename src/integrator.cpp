@@ -54,7 +54,8 @@ void Integrator::rates(const std::vector<Eigen::Vector2d>& scaled, const std::ve
         // r-dot = F - epsilon r + gamma-dot y x-hat; with s = r/L the compression is exact.
         out.ds[i] = work_forces_.force[i] * inv_L;
         out.ds[i].x() += gdot * scaled[i].y();
-        out.dtheta[i] = work_forces_.torque[i] * inv_I - gdot * shape.rotation_factor(theta[i]);
+        out.dtheta[i] = work_forces_.torque[i] * inv_I;
+        if (gdot != 0.0) out.dtheta[i] -= gdot * shape.rotation_factor(theta[i]);
     }
 }
 
@@ -75,8 +76,10 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
         }
     };
 
-    std::vector<Eigen::Vector2d> s_new(n);
-    std::vector<double> th_new(n);
+    s_new_.resize(n);
+    th_new_.resize(n);
+    std::vector<Eigen::Vector2d>& s_new = s_new_;
+    std::vector<double>& th_new = th_new_;
     rates(s0_, th0, flow, t, k1_);
     switch (method_) {
         case Method::euler:
@@ -127,8 +130,11 @@ double Integrator::largest_move(const State& state, const Flow& flow, double h,
         // The affine background flow is exact; only the motion relative to it is bounded.
         Eigen::Vector2d affine = s0_[i];
         affine.x() += h * flow.shear_rate * s0_[i].y();
-        const double moved = L * (s_new[i] - affine).norm() +
-                             2.0 * std::abs(std::sin(0.5 * (th_new[i] - state.theta[i]))) * state.shape.reach;
+        const double shift = L * (s_new[i] - affine).norm();
+        const double turn = std::abs(th_new[i] - state.theta[i]);
+        // 2 |sin(x/2)| <= |x|: the sine only for a staple that may be the new worst.
+        if (shift + turn * state.shape.reach <= worst) continue;
+        const double moved = shift + 2.0 * std::abs(std::sin(0.5 * turn)) * state.shape.reach;
         if (moved > worst) { worst = moved; which = i; }
     }
     return worst;

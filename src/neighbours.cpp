@@ -23,12 +23,14 @@ bool NeighbourList::needs_rebuild(const StapleShape& shape,
         // with the affine flow, so a staple that crossed the edge needs no extra term.
         const Eigen::Vector2d& sb = scaled_at_build_[i];
         Eigen::Vector2d ds = position[i] / L - Eigen::Vector2d(sb.x() + dgamma * sb.y(), sb.y());
-        const double ny = std::round(ds.y());
+        const double ny = round_nearest(ds.y());
         ds.y() -= ny;
         ds.x() -= ny * g;
-        ds.x() -= std::round(ds.x());
-        // A rotation by dtheta moves a rod end by at most 2 |sin(dtheta/2)| reach.
-        const double moved = L * ds.norm() + 2.0 * std::abs(std::sin(0.5 * (theta[i] - theta_at_build_[i]))) * shape.reach;
+        ds.x() -= round_nearest(ds.x());
+        // A rotation by dtheta moves a rod end by 2 |sin(dtheta/2)| reach <= |dtheta| reach
+        // (the bound spares a sine per staple per evaluation; it is tight for the small
+        // angles between rebuilds).
+        const double moved = L * ds.norm() + std::abs(theta[i] - theta_at_build_[i]) * shape.reach;
         largest = std::max(largest, moved);
     }
     // A pair's distance changes by at most both ends' non-affine motion plus the affine

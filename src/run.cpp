@@ -98,7 +98,15 @@ public:
         write_file_atomic(path_, header + "\n");
     }
 
-    void write(const State& s, const ContactReport* rep, long rebuilds) {
+    /// Counters of the run at a row: rebuilds and force evaluations so far, and the step
+    /// the integrator takes now (heun_adaptive: its controller's step, not a step
+    /// shortened to land on this row).
+    struct Counters {
+        long rebuilds = 0, evaluations = 0;
+        double dt = 0.0;
+    };
+
+    void write(const State& s, const ContactReport* rep, const Counters& counters) {
         std::string row;
         const double n = s.size();
         for (std::size_t k = 0; k < scene_.columns.size(); ++k) {
@@ -108,7 +116,9 @@ public:
             else if (c == "phi") v = s.packing_fraction();
             else if (c == "L") v = s.L;
             else if (c == "strain") v = s.strain;
-            else if (c == "rebuilds") v = static_cast<double>(rebuilds);
+            else if (c == "rebuilds") v = static_cast<double>(counters.rebuilds);
+            else if (c == "evaluations") v = static_cast<double>(counters.evaluations);
+            else if (c == "dt") v = counters.dt;
             else if (c == "energy") v = rep->energy / n;
             else if (c == "p") v = rep->pressure();
             else if (c == "Pxx") v = rep->stress(0, 0);
@@ -275,12 +285,11 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         }
         return *report_cache;
     };
+    const bool adaptive = scene.method == Method::heun_adaptive;
+    double h_adaptive = scene.dt;
     auto measure = [&]() {
-        if (want_contacts) {
-            measurements.write(state, &report_now(), forces.rebuilds());
-        } else {
-            measurements.write(state, nullptr, forces.rebuilds());
-        }
+        const MeasurementWriter::Counters counters{forces.rebuilds(), forces.evaluations(), adaptive ? h_adaptive : scene.dt};
+        measurements.write(state, want_contacts ? &report_now() : nullptr, counters);
     };
     std::unique_ptr<Sampler> sampler;
     if (scene.observables) sampler = make_observables(*scene.observables, scene);
@@ -296,9 +305,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         }
     };
 
-    const bool adaptive = scene.method == Method::heun_adaptive;
     const AdaptiveControl control{scene.tolerance, scene.dt_min, scene.dt_max, scene.skin};
-    double h_adaptive = scene.dt;
     double previous_error = 1.0;
     std::vector<StageStats> stage_stats;
 
@@ -319,6 +326,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         c.flow_strain0 = flow.strain0;
         c.durations = durations;
         c.steps = summary.steps;
+        c.evaluations = forces.evaluations();
         c.run_t0 = run_t0;
         c.row_k = row_cadence.count();
         c.traj_k = traj_cadence.count();
@@ -383,7 +391,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         o.position = ck->list_position;
         o.theta = ck->list_theta;
         o.box = Box{ck->list_L, ck->list_strain};
-        forces.restore_list(o, static_cast<long>(ck->list_rebuilds));
+        forces.restore_list(o, static_cast<long>(ck->list_rebuilds), static_cast<long>(ck->evaluations));
         if (sampler) {
             if (!ck->has_sampler) throw InputError("checkpoint: has no observables to resume");
             std::istringstream in(ck->sampler);

@@ -12,13 +12,14 @@ namespace staples {
 const std::vector<std::string>& measurement_columns() {
     static const std::vector<std::string> names = {
         "t", "phi", "L", "strain", "energy", "p", "Pxx", "Pxy", "Pyx", "Pyy",
-        "z", "contacts", "crossings", "max_overlap", "rebuilds"};
+        "z", "contacts", "crossings", "max_overlap", "rebuilds", "evaluations", "dt"};
     return names;
 }
 
 bool Scene::needs_contacts() const {
     for (const auto& c : columns)
-        if (c != "t" && c != "phi" && c != "L" && c != "strain" && c != "rebuilds") return true;
+        if (c != "t" && c != "phi" && c != "L" && c != "strain" && c != "rebuilds" && c != "evaluations" && c != "dt")
+            return true;
     return false;
 }
 

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 namespace staples {
 namespace {
 
@@ -105,6 +108,42 @@ TEST(Box, WrapByHand) {
     r = b.wrap(Eigen::Vector2d(0.5, -16.0));
     EXPECT_NEAR(r.y(), 4.0, 1e-14);
     EXPECT_NEAR(r.x(), 0.5 + 6.0 - 10.0, 1e-14);
+}
+
+TEST(Box, RoundNearestMatchesStdRoundOffTies) {
+    // The two-addition rounding agrees with std::round everywhere but at exact halves,
+    // where it rounds to even; beyond 2^51 it falls back to std::round.
+    for (double x : {0.0, 0.2, -0.2, 0.49999999999999994, -0.49999999999999994, 0.5000000000000001, 1.7, -1.7,
+                     2.4999, -3.6, 123456.789, -98765.4321, 4.0e15, -4.0e15, 1e300})
+        EXPECT_EQ(round_nearest(x), std::round(x)) << x;
+    EXPECT_EQ(round_nearest(0.5), 0.0);
+    EXPECT_EQ(round_nearest(1.5), 2.0);
+    EXPECT_EQ(round_nearest(2.5), 2.0);
+    EXPECT_EQ(round_nearest(-2.5), -2.0);
+}
+
+TEST(Box, NearestImageIsTheNearestOfAllImages) {
+    // Against a brute-force search over the 7 x 7 nearest images, at several strains.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.6, 1.6);
+    for (double strain : {0.0, 0.25, 0.5, 0.93, -0.61, 1e4 + 0.3}) {
+        const Box b{11.0, strain};
+        for (int k = 0; k < 2000; ++k) {
+            const Eigen::Vector2d d(u(rng) * b.L, u(rng) * b.L);
+            const Eigen::Vector2d n = b.nearest_image(d);
+            double best = INFINITY;
+            for (int ny = -3; ny <= 3; ++ny)
+                for (int nx = -3; nx <= 3; ++nx) {
+                    const Eigen::Vector2d off(ny * b.shift() + nx * b.L, ny * b.L);
+                    best = std::min(best, (d + off).norm());
+                }
+            // Nearest along y first, then x: within a rounding of the true nearest
+            // whenever that is nearer than L/2 in both directions.
+            if (best < 0.45 * b.L) EXPECT_NEAR(n.norm(), best, 1e-9 * b.L) << strain << " " << d.transpose();
+            EXPECT_LE(std::abs(n.y()), 0.5 * b.L + 1e-12);
+            EXPECT_LE(std::abs(n.x()), 0.5 * b.L + 1e-12);
+        }
+    }
 }
 
 }  // namespace

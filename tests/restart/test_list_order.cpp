@@ -76,7 +76,7 @@ TEST(ListOrder, RestoredListRebuildsIdentically) {
     Forces f;
     original.evaluate(s0.position, s0.theta, s0.box(), f);
     ForceField restored(s0.shape, 0.5);
-    restored.restore_list(original.list_origin(), original.rebuilds());
+    restored.restore_list(original.list_origin(), original.rebuilds(), original.evaluations());
     EXPECT_EQ(restored.rebuilds(), original.rebuilds());
     EXPECT_EQ(restored.neighbours().rod_a(), original.neighbours().rod_a());
     EXPECT_EQ(restored.neighbours().rod_b(), original.neighbours().rod_b());

@@ -106,8 +106,8 @@ TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
     EXPECT_GE(fast, 2);
     // Edits apply between steps, never before the frame that made them.
     for (const Row& r : rows) {
-        if (r.frame < 20) EXPECT_EQ(r.shear_rate, 0.01) << "frame " << r.frame;
-        if (r.frame < 60) EXPECT_EQ(r.compression_rate, 0.0) << "frame " << r.frame;
+        if (r.frame < 20) { EXPECT_EQ(r.shear_rate, 0.01) << "frame " << r.frame; }
+        if (r.frame < 60) { EXPECT_EQ(r.compression_rate, 0.0) << "frame " << r.frame; }
     }
 
     // phi reached the target and held it; the strain stopped with the shear.
@@ -179,8 +179,8 @@ TEST(View, SavedSceneIsOneThatStaplesRunAccepts) {
         const staples::Scene scene = staples::ui::save_scene(dir / "saved.toml", snapshot, shape, controls, false);
         EXPECT_EQ(scene.method, staples::Method::rk4);
         ASSERT_EQ(scene.stages.size(), 1u);
-        if (drive == staples::ui::Drive::shear) EXPECT_EQ(scene.stages[0].rate, -2e-3);
-        if (drive == staples::ui::Drive::decompress) EXPECT_LT(scene.stages[0].rate, 0.0);
+        if (drive == staples::ui::Drive::shear) { EXPECT_EQ(scene.stages[0].rate, -2e-3); }
+        if (drive == staples::ui::Drive::decompress) { EXPECT_LT(scene.stages[0].rate, 0.0); }
         const staples::State reloaded = staples::initial_state(scene);
         EXPECT_EQ(reloaded.size(), 32);
         EXPECT_EQ(reloaded.position[7], state.position[7]);
