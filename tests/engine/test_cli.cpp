@@ -180,5 +180,21 @@ TEST(Cli, InfoPrintsTheTable) {
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
 }
 
+// Every sweep the project ships expands into its runs (base scene and overrides valid).
+TEST(Cli, ShippedSweepsExpand) {
+    const std::filesystem::path root = std::filesystem::path(STAPLES_TEST_DATA).parent_path().parent_path();
+    const auto dir = test::scratch_dir("cli_sweeps");
+    int count = 0;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(root / "assets/scenes")) {
+        if (entry.path().extension() != ".toml" || test::slurp(entry.path()).find("\n[grid]") == std::string::npos) continue;
+        const Result r = run(dir, "sweep '" + entry.path().string() + "' --dry-run");
+        EXPECT_EQ(r.code, 0) << entry.path() << ": " << r.err;
+        EXPECT_NE(r.err.find("staples sweep: "), std::string::npos) << entry.path() << ": " << r.err;
+        EXPECT_EQ(r.err.find("staples sweep: 0 runs"), std::string::npos) << entry.path();
+        ++count;
+    }
+    EXPECT_GE(count, 2);
+}
+
 }  // namespace
 }  // namespace staples

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 #include <sstream>
 
@@ -238,6 +239,30 @@ TEST(Scene, DemoSceneParses) {
     EXPECT_EQ(s.N, 256);
     EXPECT_EQ(s.stages.size(), 2u);
     EXPECT_EQ(demo_scene({"system.N=16"}).N, 16);
+}
+
+// Every scene the project ships (assets/scenes, bench/scenes) parses, and the state
+// files they start from exist and read back.
+TEST(Scene, ShippedScenesParse) {
+    const std::filesystem::path root = std::filesystem::path(STAPLES_TEST_DATA).parent_path().parent_path();
+    int count = 0;
+    for (const char* dir : {"assets/scenes", "bench/scenes"}) {
+        for (const auto& entry : std::filesystem::recursive_directory_iterator(root / dir)) {
+            if (entry.path().extension() != ".toml" || entry.path().string().find("/out/") != std::string::npos) continue;
+            // Sweep files ([grid] over a base scene) are checked by Cli.ShippedSweepsExpand.
+            if (test::slurp(entry.path()).find("\n[grid]") != std::string::npos) continue;
+            SCOPED_TRACE(entry.path().string());
+            Scene scene;
+            ASSERT_NO_THROW(scene = load_scene(entry.path()));
+            EXPECT_FALSE(scene.stages.empty());
+            if (scene.state_file) {
+                EXPECT_TRUE(std::filesystem::exists(*scene.state_file)) << scene.state_file->string();
+                EXPECT_NO_THROW(initial_state(scene));
+            }
+            ++count;
+        }
+    }
+    EXPECT_GE(count, 10);
 }
 
 }  // namespace
