@@ -22,7 +22,9 @@ add_library(staples_viewer STATIC
   scene_export.cpp
   view_command.cpp
   view_script.cpp
-  viewer.cpp)
+  viewer.cpp
+  viewer_canvas.cpp
+  viewer_panels.cpp)
 target_include_directories(staples_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE /usr/include/imgui/backends)
 target_compile_definitions(staples_viewer PRIVATE

@@ -1,0 +1,260 @@
+// The viewer's control and plot panels (see viewer_window.hpp).
+#include "viewer_window.hpp"
+
+#include "error.hpp"
+#include "glfw_context.hpp"
+#include "physics_thread.hpp"
+#include "plots.hpp"
+#include "png_writer.hpp"
+#include "presets.hpp"
+#include "scene_export.hpp"
+#include "scene_renderer.hpp"
+#include "video_encoder.hpp"
+#include "view_script.hpp"
+#include "view_transform.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <numbers>
+
+namespace staples::ui::detail {
+namespace {
+
+// A log slider over |value| in [lo, hi] with a sign button in front: true when changed.
+bool signed_log_slider(const char* label, double& value, double lo, double hi) {
+    bool changed = false;
+    ImGui::PushID(label);
+    if (ImGui::Button(value < 0 ? "-" : "+", ImVec2(22, 0))) { value = -value; changed = true; }
+    ImGui::SameLine();
+    float magnitude = float(std::clamp(std::abs(value), lo, hi));
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 110);
+    if (ImGui::SliderFloat(label, &magnitude, float(lo), float(hi), "%.2e", ImGuiSliderFlags_Logarithmic)) {
+        value = std::copysign(double(magnitude), value < 0 ? -1.0 : 1.0);
+        changed = true;
+    }
+    ImGui::PopID();
+    return changed;
+}
+
+}  // namespace
+
+// ---- panels ----
+void Viewer::draw_controls() {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(controls_width, io.DisplaySize.y));
+    ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    const Snapshot& s = frame_.snapshot;
+    ImGui::Text("N = %d   t = %.4g   phi = %.5f", s.N, s.time, s.packing_fraction);
+    ImGui::Text("strain = %.4g   p = %.3e   <z> = %.3f", s.strain, s.pressure, s.mean_contact_number);
+    ImGui::Text("%.0f steps/s   %.0f frames/s   %s", frame_.steps_per_second, ui_fps_,
+                frame_.controls.paused ? "PAUSED" : frame_.holding ? "holding at target" : "running");
+    if (!frame_.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "error: %s", frame_.error.c_str());
+    if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
+
+    if (ImGui::CollapsingHeader("Presets", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::SetNextItemWidth(-1);
+        if (ImGui::BeginCombo("##preset", preset_name_.c_str())) {
+            for (const Preset& p : presets_) {
+                if (ImGui::Selectable(p.name.c_str(), p.name == preset_name_)) apply_preset(p);
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.description.c_str());
+            }
+            ImGui::EndCombo();
+        }
+        if (!programme_.empty())
+            ImGui::Text("programme: stage %zu of %zu (%s)", stage_ + 1, programme_.size(), drive_name(controls_.drive));
+    }
+
+    if (ImGui::CollapsingHeader("Protocol", ImGuiTreeNodeFlags_DefaultOpen)) {
+        int drive = int(controls_.drive);
+        bool changed = false;
+        for (Drive d : {Drive::relax, Drive::compress, Drive::decompress, Drive::shear}) {
+            if (d != Drive::relax) ImGui::SameLine();
+            changed |= ImGui::RadioButton(drive_name(d), &drive, int(d));
+        }
+        controls_.drive = Drive(drive);
+        float target = float(controls_.target_phi);
+        ImGui::SetNextItemWidth(-110);
+        if (ImGui::SliderFloat("target phi", &target, 0.01f, 0.9f, "%.4f")) { controls_.target_phi = target; changed = true; }
+        double epsilon = controls_.drive == Drive::decompress ? -controls_.compression_rate : controls_.compression_rate;
+        if (signed_log_slider("epsilon", epsilon, 1e-7, 1e-1)) {
+            controls_.compression_rate = std::abs(epsilon);
+            if (controls_.drive == Drive::compress || controls_.drive == Drive::decompress)
+                controls_.drive = epsilon < 0 ? Drive::decompress : Drive::compress;
+            changed = true;
+        }
+        changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0);
+        int method = int(controls_.method);
+        ImGui::SetNextItemWidth(100);
+        if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0")) { controls_.method = Method(method); changed = true; }
+        ImGui::SameLine();
+        float dt = float(controls_.dt);
+        ImGui::SetNextItemWidth(80);
+        if (ImGui::InputFloat("dt", &dt, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) && dt > 0) {
+            controls_.dt = dt;
+            changed = true;
+        }
+        if (changed) user_edit();
+
+        bool fastest = controls_.speed == 0.0;
+        if (ImGui::Checkbox("as fast as possible", &fastest)) { controls_.speed = fastest ? 0.0 : 10.0; push_controls(); }
+        if (!fastest) {
+            float speed = float(controls_.speed);
+            ImGui::SetNextItemWidth(-110);
+            if (ImGui::SliderFloat("time / s", &speed, 0.1f, 1e4f, "%.3g", ImGuiSliderFlags_Logarithmic)) {
+                controls_.speed = speed;
+                push_controls();
+            }
+        }
+        if (ImGui::Button(controls_.paused ? "Run (space)" : "Pause (space)")) { controls_.paused = !controls_.paused; push_controls(); }
+        ImGui::SameLine();
+        if (ImGui::Button("Step (S)")) step_once();
+        ImGui::SameLine();
+        if (ImGui::Button("Clear statistics")) physics_->push(ClearStatistics{});
+    }
+
+    if (ImGui::CollapsingHeader("System")) {
+        ImGui::SetNextItemWidth(120);
+        ImGui::InputInt("N", &system_.N);
+        system_.N = std::clamp(system_.N, 1, 65536);
+        float A = float(system_.A), phi0 = float(system_.phi0);
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::SliderFloat("A", &A, 1.0f, 10.0f, "%.2f")) system_.A = A;
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::SliderFloat("phi0", &phi0, 0.01f, 0.4f, "%.3f")) system_.phi0 = phi0;
+        int drag = int(system_.drag);
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::Combo("drag", &drag, "thin_rod\0area\0")) system_.drag = DragModel(drag);
+        int seed = int(system_.seed);
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::InputInt("seed", &seed)) system_.seed = std::uint64_t(std::max(0, seed));
+        if (ImGui::Button("Reset (R)")) reset_system();
+    }
+
+    if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
+        int color = int(style_.color);
+        ImGui::SetNextItemWidth(140);
+        if (ImGui::Combo("colour", &color, "distinct\0orientation\0contacts\0omega\0energy\0")) {
+            style_.color = render::ColorMode(color);
+            style_dirty_ = true;
+        }
+        style_dirty_ |= ImGui::Checkbox("contact network", &style_.contact_network);
+        ImGui::SameLine();
+        style_dirty_ |= ImGui::Checkbox("images", &style_.periodic_images);
+        ImGui::SameLine();
+        style_dirty_ |= ImGui::Checkbox("overlay", &style_.overlay);
+        if (ImGui::Button("Whole box")) { style_.window.reset(); style_dirty_ = true; }
+    }
+
+    if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::SetNextItemWidth(-110);
+        ImGui::InputText("##scene file", scene_file_, sizeof scene_file_);
+        ImGui::SameLine();
+        if (ImGui::Button("Save scene")) save_current_scene();
+        if (ImGui::Button("Screenshot (F)")) screenshot_request_ = next_screenshot_name();
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(120);
+        ImGui::InputText("##video", video_file_, sizeof video_file_);
+        ImGui::SameLine();
+        if (recorder_ ? ImGui::Button("Stop") : ImGui::Button("Record")) {
+            if (recorder_) stop_recording();
+            else start_recording(video_file_);
+        }
+        if (recorder_) ImGui::Text("recording %s: %ld frames", record_file_.string().c_str(), recorder_->frames());
+    }
+
+    if (ImGui::CollapsingHeader("Staple", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (selected_ >= 0 && selected_ < s.N) {
+            const int i = selected_;
+            ImGui::Text("staple %d   r = (%.3f, %.3f)", i, s.position[i].x(), s.position[i].y());
+            ImGui::Text("theta = %.4f (%.1f deg mod 360)", s.theta[i],
+                        std::fmod(std::fmod(s.theta[i] * 180 / std::numbers::pi, 360.0) + 360.0, 360.0));
+            if (i < int(s.contact_number.size())) ImGui::Text("z = %d   energy = %.3e", s.contact_number[i], s.energy[i]);
+            if (i < int(frame_.force.size()))
+                ImGui::Text("F = (%.3e, %.3e)   tau = %.3e", frame_.force[i].x(), frame_.force[i].y(), frame_.torque[i]);
+            if (i < int(s.angular_velocity.size())) ImGui::Text("theta-dot = %.3e", s.angular_velocity[i]);
+        } else {
+            ImGui::TextDisabled("click a staple");
+        }
+    }
+
+    if (ImGui::CollapsingHeader("Help")) {
+        ImGui::TextUnformatted("space  pause / run\nS      single step\nR      reset (new random addition)\n"
+                               "F      screenshot (PNG)\nwheel  zoom about the cursor\ndrag   pan\n"
+                               "click  select a staple (its contacts in red)");
+    }
+    ImGui::End();
+}
+
+void Viewer::draw_plots() {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - plots_width, 0));
+    ImGui::SetNextWindowSize(ImVec2(plots_width, io.DisplaySize.y));
+    ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::Checkbox("against strain", &plot_vs_strain_);
+    ImGui::SameLine();
+    ImGui::Checkbox("compression: against phi", &plot_against_phi_);
+    const float height = 70.0f;
+    auto series = [&](auto value, auto x_of) {
+        Curve c;
+        for (const Sample& sample : history_) {
+            c.x.push_back(float(x_of(sample)));
+            c.y.push_back(float(value(sample)));
+        }
+        return c;
+    };
+    auto x_axis = [&](const Sample& s) { return plot_vs_strain_ ? s.strain : s.time; };
+    auto x_phi = [](const Sample& s) { return s.packing_fraction; };
+    const char* x_name = plot_vs_strain_ ? "strain" : "t";
+    const ReferenceLine isostatic{6.0f, 0xFF4040E0, "z = 6"};
+    if (plot_against_phi_) {
+        plot_xy("p against phi", {series([](const Sample& s) { return s.pressure; }, x_phi)}, {}, height, "phi");
+        plot_xy("<z> against phi", {series([](const Sample& s) { return s.mean_contact_number; }, x_phi)}, {isostatic},
+                height, "phi");
+    } else {
+        plot_xy("p", {series([](const Sample& s) { return s.pressure; }, x_axis)}, {}, height, x_name);
+        plot_xy("<z>", {series([](const Sample& s) { return s.mean_contact_number; }, x_axis)}, {isostatic}, height,
+                x_name);
+    }
+    plot_xy("S2", {series([](const Sample& s) { return s.nematic_order; }, x_axis)}, {}, height, x_name);
+    const float isolated = float(frame_.shape.isolated_rotation_ratio());
+    plot_xy("omega-bar / gamma-dot", {series([](const Sample& s) { return s.rotation_ratio; }, x_axis)},
+            {{isolated, 0xFF40C040, "isolated"}, {0.5f, 0xFF808080, "1/2"}}, height, x_name);
+
+    // P(theta), time-averaged, as a density over [0, 2 pi).
+    const auto& counts = frame_.orientation_counts;
+    double total = 0.0;
+    for (double c : counts) total += c;
+    const double bin = 2.0 * std::numbers::pi / orientation_bins;
+    std::vector<float> density(counts.size(), 0.0f);
+    for (std::size_t k = 0; k < counts.size(); ++k) density[k] = total > 0 ? float(counts[k] / (total * bin)) : 0.0f;
+    std::vector<float> analytic;
+    if (isolated_staple_ || show_analytic_) {
+        for (int k = 0; k <= orientation_bins; ++k)
+            analytic.push_back(float(frame_.shape.isolated_rotation_ratio() /
+                                     (2.0 * std::numbers::pi * frame_.shape.rotation_factor(k * bin))));
+    }
+    plot_histogram_with_curve("P(theta) on [0, 2 pi); red: isolated staple", density, analytic, 90.0f);
+    ImGui::Checkbox("analytic isolated-staple curve", &show_analytic_);
+    const double rate = std::abs(frame_.snapshot.shear_rate);
+    if (rate > 0.0)
+        ImGui::Text("<|theta-dot|>/gamma-dot = %.4f  (isolated: %.4f)", frame_.mean_abs_rotation_rate / rate,
+                    frame_.shape.isolated_rotation_ratio());
+    else
+        ImGui::TextDisabled("<|theta-dot|>/gamma-dot: needs shear");
+    ImGui::Text("statistics over %ld steps", frame_.statistics_steps);
+    ImGui::End();
+}
+
+}  // namespace staples::ui::detail

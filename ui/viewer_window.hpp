@@ -1,0 +1,129 @@
+#pragma once
+/// \file viewer_window.hpp
+/// The viewer's window (internal to ui/). viewer.cpp opens it and runs the frame loop,
+/// the edits, the presets' programmes and the scripts; viewer_panels.cpp draws the
+/// control and plot panels; viewer_canvas.cpp draws the scene and handles the mouse,
+/// screenshots, video recording, scene export and the frame log.
+
+#include "viewer.hpp"
+
+#include "glfw_context.hpp"
+#include "physics_thread.hpp"
+#include "plots.hpp"
+#include "presets.hpp"
+#include "scene_renderer.hpp"
+#include "video_encoder.hpp"
+#include "view_script.hpp"
+#include "view_transform.hpp"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace staples::ui::detail {
+
+constexpr float controls_width = 340.0f;
+constexpr float plots_width = 360.0f;
+constexpr std::size_t history_limit = 4000;
+
+class Viewer {
+public:
+    Viewer(const ViewerOptions& options, GLFWwindow* window);
+    ~Viewer();
+    int run();
+
+private:
+    // ---- edits: widgets and scripts both end here ----
+    void push_controls() { physics_->push(SetControls{controls_}); }
+
+    // A change made by hand (or by a script's `set`): the preset's programme stops.
+    void user_edit();
+    void reset_system();
+    void apply_preset(const Preset& preset, bool rebuild = true);
+    void start_stage(double speed, bool paused);
+
+    // Advances the preset's programme when the frame shows its stage is over.
+    void follow_programme();
+
+    // Sets one named setting as its widget would; false with a message when the value is bad.
+    bool apply_setting(const std::string& key, const std::string& value, std::string& message);
+    void run_script();
+    void step_once();
+    void take_samples();
+    void handle_keys();
+    std::filesystem::path next_screenshot_name();
+
+    // ---- panels ----
+    void draw_controls();
+    void draw_plots();
+
+    // ---- the scene ----
+    void draw_scene();
+    template <class ToPlane>
+    void handle_mouse(const render::ViewTransform& view, ImVec2 origin, ImVec2 corner, ToPlane to_plane);
+    void select_at(const Eigen::Vector2d& point);
+    template <class ToScreen>
+    void draw_selection(const Snapshot& s, ToScreen to_screen);
+
+    // ---- files ----
+    void write_screenshot(const std::filesystem::path& file, int width, int height);
+    void start_recording(const std::filesystem::path& file);
+    void stop_recording();
+    void save_current_scene();
+    void write_log_row();
+
+    ViewerOptions options_;
+    GLFWwindow* window_;
+    GlfwContext context_;
+    render::GlFunctions gl_;
+    GLuint texture_ = 0;
+    std::unique_ptr<render::SceneRenderer> renderer_;
+    render::SceneStyle style_;
+    bool style_dirty_ = true;
+    int render_width_ = 0, render_height_ = 0;
+    long rendered_serial_ = -1;
+    render::RgbaImage image_;
+
+    Controls controls_;
+    SystemSpec system_;
+    std::unique_ptr<PhysicsThread> physics_;
+    ViewFrame frame_;
+    std::vector<Sample> incoming_, history_;
+
+    std::vector<Preset> presets_;
+    std::string preset_name_;
+    std::vector<ProgrammeStage> programme_;
+    std::size_t stage_ = 0;
+    bool stage_started_ = false;
+    double stage_time_ = 0.0, stage_strain_ = 0.0;
+    bool isolated_staple_ = false, show_analytic_ = false, plot_against_phi_ = false, plot_vs_strain_ = false;
+
+    int selected_ = -1;
+    bool dragged_ = false;
+    std::unique_ptr<render::VideoEncoder> recorder_;
+    std::filesystem::path record_file_;
+    char scene_file_[256] = "viewer-scene.toml";
+    char video_file_[256] = "viewer.mp4";
+    std::optional<std::filesystem::path> screenshot_request_;
+    int screenshots_ = 0;
+    std::string status_;
+
+    std::vector<ScriptCommand> script_;
+    std::size_t script_next_ = 0;
+    long frame_number_ = 0;
+    std::ofstream log_;
+    bool quit_ = false;
+    int exit_status_ = 0;
+    double ui_fps_ = 0.0;
+    std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace staples::ui::detail
