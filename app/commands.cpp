@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "checkpoint.hpp"
 #include "error.hpp"
 #include "forces.hpp"
 #include "io.hpp"
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <unistd.h>
@@ -55,14 +57,32 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
 // `staples run --resume DIR`: the scene as run (DIR/scene.toml) from DIR/checkpoint.
 // What every run shares: provenance, progress line, signal flag, and the renderer the
 // scene's [render] table asks for (created here, before any simulation).
-RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet) {
+// A resumed run's renderer numbers its PNGs on from the checkpoint, but a video cannot
+// be appended to: it goes to the first free DIR/<name>.partK<ext> (K = 2, 3, ...), so the
+// video written before the interruption is kept.
+RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet, bool resuming) {
     RunOptions options;
     options.command_line = command_line;
     options.progress = !quiet && isatty(STDERR_FILENO);
     options.stop = &stop_requested;
     if (scene.render) {
 #ifdef STAPLES_HAVE_RENDER
-        options.sinks.push_back(render::make_frame_sink(*scene.render, scene.file, scene.out_dir));
+        render::FrameSettings settings = render::parse_frame_settings(*scene.render, scene.file);
+        if (resuming && settings.video && std::filesystem::exists(scene.out_dir / *settings.video)) {
+            const std::filesystem::path old = *settings.video;
+            for (int part = 2;; ++part) {
+                std::filesystem::path next = old;
+                next.replace_extension(".part" + std::to_string(part) + old.extension().string());
+                if (!std::filesystem::exists(scene.out_dir / next)) {
+                    settings.video = next;
+                    break;
+                }
+            }
+            if (!quiet)
+                std::fprintf(stderr, "staples: resuming: %s is kept; the video goes on in %s\n",
+                             (scene.out_dir / old).string().c_str(), (scene.out_dir / *settings.video).string().c_str());
+        }
+        options.sinks.push_back(render::make_frame_sink(settings, scene.out_dir));
 #else
         throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
 #endif
@@ -84,7 +104,19 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
         origin = first.substr(at + 7, first.size() - at - 8);
     Scene scene = parse_scene(text, origin, dir);
     scene.out_dir = dir;
-    RunOptions options = make_run_options(scene, command_line, args.quiet);
+    // A finished run has nothing to resume: say so before any output is opened (and
+    // refuse an edited scene.toml as a resume inside the run would).
+    const std::filesystem::path checkpoint = dir / "checkpoint";
+    if (std::filesystem::exists(checkpoint)) {
+        const Checkpoint ck = parse_checkpoint(read_file(checkpoint), checkpoint.string());
+        if (hex64(fnv1a64(text)) != ck.scene_hash)
+            throw InputError(located(checkpoint.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
+        if (ck.complete) {
+            if (!args.quiet) std::fprintf(stderr, "staples: %s: the run is complete; nothing to resume\n", dir.string().c_str());
+            return 0;
+        }
+    }
+    RunOptions options = make_run_options(scene, command_line, args.quiet, true);
     options.resume = true;
     return finish_run(scene, options, args.quiet);
 }
@@ -102,7 +134,7 @@ int run_command(const RunArgs& args, const std::string& command_line) {
     }
     if (!args.out.empty()) scene.out_dir = args.out;
 
-    RunOptions options = make_run_options(scene, command_line, args.quiet);
+    RunOptions options = make_run_options(scene, command_line, args.quiet, false);
     return finish_run(scene, options, args.quiet);
 }
 

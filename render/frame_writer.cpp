@@ -1,5 +1,6 @@
 #include "frame_writer.hpp"
 
+#include "checkpoint.hpp"
 #include "error.hpp"
 #include "frame_pattern.hpp"
 #include "gl_context.hpp"
@@ -11,6 +12,8 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <istream>
+#include <ostream>
 #include <optional>
 
 namespace staples::render {
@@ -84,6 +87,26 @@ public:
 
     void finish() override {
         if (video_) video_->finish();
+    }
+
+    // The cadence and the frame count, so that a resumed run keeps the frame grid and
+    // numbers its PNGs on from where the checkpoint was.
+    void save(std::ostream& out) const override {
+        ckpt::put(out, first_clock_.has_value());
+        ckpt::put(out, first_clock_.value_or(0.0));
+        ckpt::put(out, last_slot_);
+        ckpt::put(out, frames_);
+    }
+
+    void load(std::istream& in) override {
+        in >> std::ws;
+        if (in.peek() == std::char_traits<char>::eof()) return;  // a checkpoint from before this was saved
+        bool has_clock = false;
+        ckpt::get(in, has_clock);
+        const double clock = ckpt::real(in);
+        last_slot_ = static_cast<long>(ckpt::integer(in, 0, 1LL << 62));
+        frames_ = static_cast<long>(ckpt::integer(in, 0, 1LL << 62));
+        first_clock_ = has_clock ? std::optional<double>(clock) : std::nullopt;
     }
 
     std::string summary_json() const override {

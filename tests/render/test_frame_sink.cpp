@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <filesystem>
+#include <sstream>
 
 namespace staples::render {
 namespace {
@@ -74,6 +75,38 @@ TEST(FrameSinkCadence, TakesFramesOnTheClockGrid) {
     for (int step = 0; step <= 500; ++step)  // t = 0 .. 10 in steps of 0.02
         if (sink->due(5.0 + 0.02 * step, 0.0, 0.3)) ++frames;
     EXPECT_EQ(frames, 11);  // t = 5, 6, ..., 15
+}
+
+TEST(FrameSinkCadence, SavedCadenceGoesOnAfterLoad) {
+    // A sink restored from a checkpoint keeps the frame grid (no extra "first" frame)
+    // and numbers its PNGs on.
+    const std::filesystem::path out_dir = "sink_out/resume";
+    std::filesystem::remove_all(out_dir);
+    const toml::table table{{"every", 1.0}, {"png", "f_%03d.png"}, {"width", 32}, {"height", 32}, {"gl", "osmesa"}};
+    const Snapshot snapshot = testing::golden_scene();
+    std::ostringstream saved;
+    {
+        auto sink = make_frame_sink(table, "scene.toml", out_dir);
+        for (double t : {5.0, 5.5, 6.0, 6.5})
+            if (sink->due(t, 0.0, 0.3)) sink->consume(snapshot);  // frames at t = 5 and 6
+        sink->save(saved);
+        sink->finish();
+    }
+    auto resumed = make_frame_sink(table, "scene.toml", out_dir);
+    std::istringstream in(saved.str());
+    resumed->load(in);
+    EXPECT_FALSE(resumed->due(6.7, 0.0, 0.3));
+    ASSERT_TRUE(resumed->due(7.0, 0.0, 0.3));
+    resumed->consume(snapshot);
+    resumed->finish();
+    EXPECT_TRUE(std::filesystem::exists(out_dir / "f_002.png"));
+    EXPECT_FALSE(std::filesystem::exists(out_dir / "f_003.png"));
+    EXPECT_EQ(nlohmann::json::parse(resumed->summary_json())["frames"], 3);
+    // A checkpoint written before sinks saved anything: the cadence starts afresh.
+    auto fresh = make_frame_sink(table, "scene.toml", out_dir);
+    std::istringstream empty("");
+    fresh->load(empty);
+    EXPECT_TRUE(fresh->due(100.0, 0.0, 0.3));
 }
 
 TEST(FrameSinkCadence, FollowsStrainAndPackingFraction) {

@@ -25,6 +25,11 @@ add_test(NAME restart_provenance
 set_tests_properties(restart_sigkill_resume restart_sigint_resume restart_adaptive_resume
                      restart_threads_determinism restart_provenance
                      PROPERTIES LABELS restart TIMEOUT 180)
+if(TARGET staples_render)
+  add_test(NAME restart_render_resume
+           COMMAND bash ${_here}/render_resume.sh ${_bin} ${_here}/render.toml ${_tmp}/render)
+  set_tests_properties(restart_render_resume PROPERTIES LABELS restart TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
 # The kill tests time the machine: keep them off each other's cores.
 set_tests_properties(restart_sigkill_resume restart_sigint_resume restart_adaptive_resume
                      PROPERTIES RUN_SERIAL TRUE)
