@@ -140,6 +140,21 @@ std::string num(double x) {
     return s.str();
 }
 
+// What a run left in dir: summary.json (a non-object when missing) and the
+// measurement rows; the counters and stage table of the Outcome come from it.
+nlohmann::json read_outputs(const fs::path& dir, Outcome& o) {
+    std::ifstream in(dir / "summary.json");
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    o.series = read_series(dir / "measurements.csv");
+    if (j.is_object()) {
+        o.wall = j.value("wall_seconds", 0.0);
+        o.evaluations = j.value("force_evaluations", 0L);
+        o.steps = j.value("steps", 0L);
+        if (j.contains("stages")) o.stages = j["stages"];
+    }
+    return j;
+}
+
 // A finished run of the same scene in dir (its scene.toml, below the comment line, is
 // the scene as run), read back instead of run again; nothing when there is none.
 std::optional<Outcome> reused(const fs::path& dir, const Scene& scene) {
@@ -150,17 +165,11 @@ std::optional<Outcome> reused(const fs::path& dir, const Scene& scene) {
     std::ostringstream as_run;
     as_run << scene.as_run << "\n";
     if (rest != as_run.str() || !fs::exists(dir / "final.xyz")) return std::nullopt;
-    std::ifstream in(dir / "summary.json");
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (!j.is_object() || j.value("status", std::string()) != "ok") return std::nullopt;
     Outcome o;
+    const nlohmann::json j = read_outputs(dir, o);
+    if (!j.is_object() || j.value("status", std::string()) != "ok") return std::nullopt;
     o.status = "ok";
-    o.wall = j.value("wall_seconds", 0.0);
-    o.evaluations = j.value("force_evaluations", 0L);
-    o.steps = j.value("steps", 0L);
     o.final_state = read_state(dir / "final.xyz");
-    o.series = read_series(dir / "measurements.csv");
-    if (j.contains("stages")) o.stages = j["stages"];
     return o;
 }
 
@@ -183,15 +192,12 @@ Outcome run(const Config& cfg, const std::string& system, const std::string& sta
     RunOptions options;
     const RunSummary sum = run_scene(scene, options);
     Outcome o;
+    read_outputs(dir, o);
     o.status = sum.status;
     o.wall = sum.wall_seconds;
     o.evaluations = sum.force_evaluations;
     o.steps = sum.steps;
     o.final_state = sum.final_state;
-    o.series = read_series(dir / "measurements.csv");
-    std::ifstream in(dir / "summary.json");
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_object() && j.contains("stages")) o.stages = j["stages"];
     return o;
 }
 
