@@ -21,9 +21,14 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 
+include(${CMAKE_SOURCE_DIR}/cmake/simd.cmake)
+
 add_library(staples_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside std::string (GCC bug 105329).
-target_compile_options(staples_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# -Wno-maybe-uninitialized on GCC < 13: with AVX-512 enabled, every _mm512_undefined_pd
+# inside Eigen's and xsimd's inlined intrinsics is reported (GCC bug 105593).
+target_compile_options(staples_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
 
 # Version string for provenance: git describe when available.
 find_package(Git QUIET)

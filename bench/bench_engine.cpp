@@ -8,6 +8,8 @@
 #include "integrator.hpp"
 #include "io.hpp"
 #include "packing.hpp"
+#include "pair_kernel.hpp"
+#include "rods.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -77,12 +79,65 @@ void BM_HeunStep(benchmark::State& st) {
 void BM_NeighbourBuild(benchmark::State& st) {
     set_threads(st);
     const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
-    NeighbourList list(0.5);
-    RodFrame rods;
-    rods.place(s.shape, s.position, s.theta);
-    for (auto _ : st) list.build(s.shape, s.position, s.theta, rods, s.box());
+    ForceField field(s.shape, 0.5);
+    for (auto _ : st) field.rebuild_list(s.position, s.theta, s.box());
+    st.counters["pairs"] = static_cast<double>(field.neighbours().size());
+}
+
+// The pair loop alone, one thread, on the rods of a packing in the user's order: the
+// kernel's time per listed pair (scalar: arg 0, vector: arg 1).
+void BM_PairKernel(benchmark::State& st) {
+    const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
+    const PairKernel kernel = st.range(2) ? PairKernel::vector : PairKernel::scalar;
+    const std::size_t n = static_cast<std::size_t>(s.size());
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = s.position[i].x();
+        y[i] = s.position[i].y();
+    }
+    RodArrays rods;
+    rods.resize(n, s.shape);
+    std::vector<std::uint32_t> user_rod(rods.size());
+    for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t m = 0; m < rods_per_staple; ++m)
+            user_rod[rods.index(k, m)] = static_cast<std::uint32_t>(rods_per_staple * k + m);
+    std::vector<double> sines(n), cosines(n);
+    place_rods(s.shape, x.data(), y.data(), s.theta.data(), IndexRange{0, n}, rods, sines.data(), cosines.data());
+    NeighbourList list;
+    list.build(Team(), rods, user_rod, s.box(), s.shape.D + 0.5, s.shape.A + s.shape.D + 0.5);
+    PairForces out;
+    out.resize(list.size());
+    const PairFrame frame(s.box(), s.shape);
+    for (auto _ : st) {
+        pair_forces(kernel, rods, list, frame, IndexRange{0, list.size()}, out);
+        benchmark::DoNotOptimize(out.records.data());
+    }
+    st.counters["ns/pair"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(list.size()),
+                                                benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    st.counters["ns/pair"] = st.counters["ns/pair"].value * 1e9;
     st.counters["pairs"] = static_cast<double>(list.size());
 }
+// Placing the rods (sines and cosines, three rods per staple), one thread.
+void BM_PlaceRods(benchmark::State& st) {
+    const State& s = packing(static_cast<int>(st.range(0)), 0.55);
+    const std::size_t n = static_cast<std::size_t>(s.size());
+    std::vector<double> x(n), y(n), sines(n), cosines(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = s.position[i].x();
+        y[i] = s.position[i].y();
+    }
+    RodArrays rods;
+    rods.resize(n, s.shape);
+    for (auto _ : st) {
+        place_rods(s.shape, x.data(), y.data(), s.theta.data(), IndexRange{0, n}, rods, sines.data(), cosines.data());
+        benchmark::DoNotOptimize(rods.axes.data());
+    }
+    st.counters["ns/staple"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(n),
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PlaceRods)->Arg(1024)->ArgName("N");
+
+BENCHMARK(BM_PairKernel)->ArgsProduct({{1024, 16384}, {20, 55, 80}, {0, 1}})->ArgNames({"N", "phi%", "vector"});
 
 void sizes(benchmark::internal::Benchmark* b) {
     for (int threads : {1, 0})

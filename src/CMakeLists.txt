@@ -10,7 +10,10 @@ add_library(staples_engine STATIC
   staple.cpp
   contact.cpp
   state.cpp
+  rods.cpp
+  spatial_order.cpp
   neighbours.cpp
+  pair_kernel.cpp
   forces.cpp
   integrator.cpp
   placement.cpp
@@ -35,3 +38,8 @@ target_link_libraries(staples_engine
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
   PRIVATE nlohmann_json::nlohmann_json staples_warnings)
 set_target_properties(staples_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The SIMD layer (cmake/simd.cmake) stays private: only the kernels' .cpp files see xsimd.
+if(STAPLES_USE_XSIMD)
+  target_include_directories(staples_engine PRIVATE ${XSIMD_INCLUDE_DIR})
+  target_compile_definitions(staples_engine PRIVATE STAPLES_HAVE_XSIMD=1)
+endif()

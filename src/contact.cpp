@@ -1,5 +1,7 @@
 #include "contact.hpp"
 
+#include "contact_kernel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,8 +10,8 @@ namespace {
 
 using Vec = Eigen::Vector2d;
 
-constexpr double parallel_tolerance = 1e-10;  // |a-hat x b-hat| below this: parallel
-constexpr double crossing_distance = 1e-12;   // d below this (in D): crossing rule
+using kernel::crossing_distance;
+using kernel::parallel_tolerance;
 
 double cross(const Vec& u, const Vec& v) { return u.x() * v.y() - u.y() * v.x(); }
 
@@ -37,14 +39,12 @@ double inverse_squared_length(const Vec& v) {
     return vv > 0.0 ? 1.0 / vv : 0.0;
 }
 
-// Generic case: the smallest of the four endpoint-to-segment distances, squared (the
-// caller takes the root only for a contact), with the segments' inverse squared lengths
-// given so that the force loop computes them once per pair (and inlined there: it is
-// the loop's inner kernel).
-[[gnu::always_inline]] inline ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1,
-                                                                  const Vec& u, double inv_uu,
-                                                                  const Vec& b0, const Vec& b1,
-                                                                  const Vec& v, double inv_vv) {
+// The nearest of the four endpoint-to-segment pairs (ties keep the earlier of a0, a1,
+// b0, b1), squared distance: MODEL.md's rule literally, for the cases the branch-free
+// kernel leaves to this file.
+ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
+    const Vec u = a1 - a0, v = b1 - b0;
+    const double inv_uu = inverse_squared_length(u), inv_vv = inverse_squared_length(v);
     ClosestPoints best;
     best.distance = INFINITY;
     auto consider = [&](const Vec& p, const Vec& q) {
@@ -61,11 +61,6 @@ double inverse_squared_length(const Vec& v) {
     consider(nearest_on(b1, a0, u, inv_uu), b1);
     best.kind = ClosestKind::endpoint;
     return best;
-}
-
-ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
-    const Vec u = a1 - a0, v = b1 - b0;
-    return endpoint_pair_squared(a0, a1, u, inverse_squared_length(u), b0, b1, v, inverse_squared_length(v));
 }
 
 ClosestPoints endpoint_pair(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
@@ -95,7 +90,7 @@ ClosestPoints closest_points(const Vec& a0, const Vec& a1, const Vec& b0, const 
     if (la > 0.0 && lb > 0.0) {
         const Vec ea = u / la, eb = v / lb;
         if (std::abs(cross(ea, eb)) < parallel_tolerance) {
-            Vec p, q;
+            Vec p = Vec::Zero(), q = Vec::Zero();
             const bool pa = overlap_midpoint(a0, ea, la, b0, b1, p);
             const bool pb = overlap_midpoint(b0, eb, lb, a0, a1, q);
             if (pa && pb) {
@@ -156,36 +151,30 @@ void harmonic_contact(const ClosestPoints& cp, double D, RodContact& out) {
 
 bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double D,
                  RodContact& out) {
-    // Fast path for the common case (non-parallel, non-crossing axes): squared distances
-    // only, and no root unless the rods touch. It takes the same decisions as
-    // closest_points; every other case goes through closest_points itself.
-    const Vec u = a1 - a0, v = b1 - b0;
-    const double uu = u.squaredNorm(), vv = v.squaredNorm();
-    const double denom = cross(u, v);
-    if (uu > 0.0 && vv > 0.0 &&
-        denom * denom >= parallel_tolerance * parallel_tolerance * uu * vv) {
-        // Orientation tests decide most non-intersections without a division.
-        const Vec w = b0 - a0;
-        const double o0 = cross(u, w), o1 = cross(u, b1 - a0);
-        bool apart = (o0 > 0.0 && o1 > 0.0) || (o0 < 0.0 && o1 < 0.0);
-        if (!apart) {
-            const double s = cross(w, v) / denom, t = -o0 / denom;
-            apart = s < 0.0 || s > 1.0 || t < 0.0 || t > 1.0;
-        }
-        if (apart) {
-            ClosestPoints cp = endpoint_pair_squared(a0, a1, u, 1.0 / uu, b0, b1, v, 1.0 / vv);
-            if (cp.distance >= D * D) return false;
-            cp.distance = std::sqrt(cp.distance);
-            if (cp.distance >= crossing_distance) {
-                harmonic_contact(cp, D, out);
-                return true;
-            }
+    // The common case (axes not parallel, not crossing) through the branch-free kernel
+    // that the vector pair loop runs too (contact_kernel.hpp), so both give the same
+    // bits; every other case through closest_points.
+    kernel::Closest<double> g = kernel::closest_of_ends(a0.x(), a0.y(), a1.x(), a1.y(), b0.x(), b0.y(), b1.x(), b1.y());
+    if (g.generic) {
+        if (!(g.d2 < D * D)) return false;
+        const kernel::Harmonic<double> h = kernel::harmonic(g, D, 1.0 / D);
+        if (g.generic) {
+            const Vec half_pq(0.5 * g.pqx, 0.5 * g.pqy);
+            out.point = a0 + Vec(g.cx, g.cy);
+            out.p = out.point + half_pq;
+            out.q = out.point - half_pq;
+            out.overlap = h.overlap;
+            out.energy = 0.5 * h.overlap * h.overlap;
+            out.force_on_a = Vec(h.fx, h.fy);
+            out.crossing = false;
+            return true;
         }
     }
     const ClosestPoints cp = closest_points(a0, a1, b0, b1);
     if (cp.distance >= D) return false;
     if (cp.kind == ClosestKind::crossing) {
         // MODEL.md's crossing rule: |F| = 1/D, pushing a away from b across a's axis.
+        const Vec u = a1 - a0;
         const double la = u.norm();
         const Vec ea = la > 0.0 ? Vec(u / la) : Vec(1.0, 0.0);
         const Vec between = 0.5 * (a0 + a1) - 0.5 * (b0 + b1);

@@ -1,6 +1,10 @@
 #include "forces.hpp"
 
+#include "simd.hpp"
+
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 
 namespace staples {
 
@@ -9,141 +13,344 @@ double ContactReport::mean_contact_number() const {
     return n ? 2.0 * static_cast<double>(contacts.size()) / static_cast<double>(n) : 0.0;
 }
 
-ForceField::ForceField(const StapleShape& shape, double skin) : shape_(shape), list_(skin) {}
+ForceField::ForceField(const StapleShape& shape, double skin)
+    : shape_(shape), skin_(skin), kernel_(default_pair_kernel()) {}
 
-void ForceField::prepare(const std::vector<Eigen::Vector2d>& position,
-                         const std::vector<double>& theta, const Box& box) {
-    rods_.place(shape_, position, theta);
-    if (list_.needs_rebuild(shape_, position, theta, box)) {
-        list_.build(shape_, position, theta, rods_, box);
+namespace {
+
+// The largest rod-end move of staples [k, k + width) (or one, V = double) since the
+// build: the displacement from the build position carried along by the affine shear, in
+// scaled coordinates, through the nearest Lees-Edwards image (the images move with the
+// affine flow, so a staple that crossed the edge needs no extra term), plus the turn
+// times the reach (a turn by dtheta moves a rod end by 2 |sin(dtheta/2)| reach <=
+// |dtheta| reach).
+template <class V>
+[[gnu::always_inline]] inline V moved(const V& x, const V& y, const V& th, const V& sxb, const V& syb, const V& thb,
+                                      double L, double inv_L, double g, double dgamma, double reach) {
+    V dx = x * V(inv_L) - (sxb + V(dgamma) * syb);
+    V dy = y * V(inv_L) - syb;
+    const V ny = simd::round_nearest(dy);
+    dy = dy - ny;
+    dx = dx - ny * V(g);
+    dx = dx - simd::round_nearest(dx);
+    return V(L) * simd::sqrt(dx * dx + dy * dy) + simd::abs(th - thb) * V(reach);
+}
+
+}  // namespace
+
+IndexRange ForceField::share(const Team& team) const {
+    const std::size_t t = static_cast<std::size_t>(team.rank());
+    if (bounds_.size() == static_cast<std::size_t>(team.size()) + 1 && bounds_.back() == order_.size())
+        return {bounds_[t], bounds_[t + 1]};
+    return team.share(order_.size(), simd::width);
+}
+
+void ForceField::balance(const Team& team) {
+    // Staples [bounds_[t], bounds_[t+1]) for member t, cut where the list's pairs (grouped
+    // by their first staple) split evenly, at whole vectors of staples.
+    if (!team.leader()) return;
+    const std::size_t n = order_.size(), np = list_.size(), members = static_cast<std::size_t>(team.size());
+    const auto& first = list_.first_pair();
+    bounds_.assign(members + 1, n);
+    bounds_[0] = 0;
+    std::size_t k = 0;
+    for (std::size_t t = 1; t < members; ++t) {
+        while (k < n && first[k] < t * np / members) ++k;
+        bounds_[t] = std::max(bounds_[t - 1], std::min(n, k - k % simd::width));
+    }
+}
+
+void ForceField::gather(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                        const std::vector<double>& theta) {
+    const IndexRange own = share(team);
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        const std::uint32_t u = order_[k];
+        x_[k] = position[u].x();
+        y_[k] = position[u].y();
+        theta_[k] = theta[u];
+    }
+}
+
+bool ForceField::beyond_skin(const Team& team, const double* x, const double* y, const double* theta,
+                             const Box& box) {
+    const IndexRange own = share(team);
+    const double L = box.L, inv_L = 1.0 / L, g = box.reduced_strain();
+    const double dgamma = box.strain - box_build_.strain, reach = shape_.reach;
+    double largest = 0.0;
+    std::size_t k = own.begin;
+#if STAPLES_HAVE_XSIMD
+    using simd::vdouble;
+    vdouble most(0.0);
+    for (; k + simd::width <= own.end; k += simd::width) {
+        const vdouble m = moved(vdouble::load_unaligned(x + k), vdouble::load_unaligned(y + k),
+                                vdouble::load_unaligned(theta + k), vdouble::load_unaligned(&sx_build_[k]),
+                                vdouble::load_unaligned(&sy_build_[k]), vdouble::load_unaligned(&theta_build_[k]), L,
+                                inv_L, g, dgamma, reach);
+        most = simd::select(most < m, m, most);
+    }
+    alignas(64) double lanes[simd::width];
+    most.store_aligned(lanes);
+    for (double m : lanes) largest = std::max(largest, m);
+#endif
+    for (; k < own.end; ++k)
+        largest = std::max(largest, moved(x[k], y[k], theta[k], sx_build_[k], sy_build_[k], theta_build_[k], L, inv_L, g,
+                                          dgamma, reach));
+    drift_[team.rank()] = largest;
+    team.barrier();
+    largest = 0.0;
+    for (int t = 0; t < team.size(); ++t) largest = std::max(largest, drift_[t]);
+    // A pair's distance changes by at most both ends' non-affine motion plus the affine
+    // shear and the affine shrink or growth of the separation of two staples that can
+    // touch (at most reach_pair apart).
+    const double ratio = box.L / box_build_.L;
+    const double reach_pair = (2.0 * shape_.reach + shape_.D + skin_) * std::max(1.0, 1.0 / ratio);
+    const double affine = (std::abs(box.strain - box_build_.strain) + std::abs(1.0 - ratio)) * reach_pair;
+    return 2.0 * largest + affine >= skin_;
+}
+
+bool ForceField::update(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                        const std::vector<double>& theta, const Box& box) {
+    if (team.leader()) {
+        if (order_.size() != position.size()) built_ = false;
+        if (drift_.size() < team.size()) drift_.resize(team.size());
+    }
+    team.barrier();
+    if (built_) {
+        gather(team, position, theta);
+        if (!beyond_skin(team, x_.data(), y_.data(), theta_.data(), box)) return false;
+    }
+    resort(team, position, theta, box);
+    return true;
+}
+
+void ForceField::resort(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                        const std::vector<double>& theta, const Box& box) {
+    const std::size_t n = position.size();
+    if (team.leader()) {
+        for (auto* v : {&x_, &y_, &theta_, &cos_, &sin_, &sx_build_, &sy_build_, &theta_build_}) v->resize(n);
+        rods_.resize(n, shape_);
+        user_rod_.assign(rods_.size(), 0);
+        if (spatial_order_) {
+            sorter_.sort(position, box, shape_.A + shape_.D + skin_, order_);
+        } else {
+            order_.resize(n);
+            std::iota(order_.begin(), order_.end(), 0u);
+        }
+        rank_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            rank_[order_[k]] = static_cast<std::uint32_t>(k);
+            for (std::size_t m = 0; m < rods_per_staple; ++m)
+                user_rod_[rods_.index(k, m)] = static_cast<std::uint32_t>(rods_per_staple * order_[k] + m);
+        }
+        origin_.position.resize(n);
+        origin_.theta.resize(n);
+        ++order_version_;
+    }
+    team.barrier();
+    gather(team, position, theta);
+    team.barrier();
+    build(team, x_.data(), y_.data(), theta_.data(), box);
+    balance(team);
+    team.barrier();
+}
+
+void ForceField::build(const Team& team, const double* x, const double* y, const double* theta, const Box& box) {
+    const IndexRange own = share(team);
+    const double inv_L = 1.0 / box.L;
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        sx_build_[k] = x[k] * inv_L;
+        sy_build_[k] = y[k] * inv_L;
+        theta_build_[k] = theta[k];
+        const std::uint32_t u = order_[k];
+        origin_.position[u] = Eigen::Vector2d(x[k], y[k]);
+        origin_.theta[u] = theta[k];
+    }
+    place(team, x, y, theta);
+    if (team.leader()) {
+        box_build_ = box;
         origin_.built = true;
-        origin_.position = position;
-        origin_.theta = theta;
         origin_.box = box;
     }
+    const double list_cutoff = shape_.D + skin_;
+    list_.build(team, rods_, user_rod_, box, list_cutoff, shape_.A + list_cutoff);
+    if (team.leader()) {
+        pair_forces_.resize(list_.size());
+        built_ = true;
+        ++rebuilds_;
+    }
+    team.barrier();
+}
+
+void ForceField::place(const Team& team, const double* x, const double* y, const double* theta) {
+    place_rods(shape_, x, y, theta, share(team), rods_, sin_.data(), cos_.data());
+    team.barrier();
+}
+
+void ForceField::prepare(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                         const std::vector<double>& theta, const Box& box) {
+    if (!update(team, position, theta, box)) place(team, x_.data(), y_.data(), theta_.data());
 }
 
 void ForceField::restore_list(const ListOrigin& origin, long rebuilds, long evaluations) {
     evaluations_ = evaluations;
-    list_.invalidate();
+    built_ = false;
     origin_ = ListOrigin{};
-    if (origin.built) prepare(origin.position, origin.theta, origin.box);
-    list_.set_rebuilds(rebuilds);
+    if (origin.built) {
+        const int n = static_cast<int>(origin.position.size());
+        run_team(team_size(n), [&](const Team& team) { update(team, origin.position, origin.theta, origin.box); });
+    }
+    rebuilds_ = rebuilds;
 }
 
-ForceField::PairFrame::PairFrame(const Box& b, const StapleShape& shape)
-    : box(b), inv_L(1.0 / b.L), shift(b.shift()), D(shape.D) {
-    cutoff = shape.A + shape.D;  // centres of touching rods are closer
-    cutoff2 = cutoff * cutoff;
-    nearest_only = b.L > 2.0 * cutoff;
+void ForceField::rebuild_list(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                              const Box& box) {
+    built_ = false;
+    run_team(team_size(static_cast<int>(position.size())),
+             [&](const Team& team) { update(team, position, theta, box); });
 }
 
-template <class OnContact>
-void ForceField::pair_contacts(std::size_t k, const PairFrame& frame, OnContact&& on_contact) const {
-    const std::uint32_t a = list_.rod_a()[k], b = list_.rod_b()[k];
-    const Eigen::Vector2d& a0 = rods_.from[a];
-    const Eigen::Vector2d& a1 = rods_.to[a];
-    const Eigen::Vector2d& b0 = rods_.from[b];
-    const Eigen::Vector2d& b1 = rods_.to[b];
-    const Eigen::Vector2d d = 0.5 * (b0 + b1 - a0 - a1);
-    const double D = frame.D;
-    auto try_image = [&](const Eigen::Vector2d& offset) {
-        // Rods whose bounding boxes are D apart cannot touch.
-        const Eigen::Vector2d c0 = b0 + offset, c1 = b1 + offset;
-        if (std::min(c0.x(), c1.x()) >= std::max(a0.x(), a1.x()) + D ||
-            std::min(a0.x(), a1.x()) >= std::max(c0.x(), c1.x()) + D ||
-            std::min(c0.y(), c1.y()) >= std::max(a0.y(), a1.y()) + D ||
-            std::min(a0.y(), a1.y()) >= std::max(c0.y(), c1.y()) + D)
-            return;
-        if ((d + offset).squaredNorm() >= frame.cutoff2) return;
-        RodContact c;
-        if (rod_contact(a0, a1, c0, c1, D, c)) on_contact(a, b, offset, c);
-    };
-    if (frame.nearest_only) {
-        try_image(frame.box.nearest_image(d, frame.inv_L, frame.shift) - d);
+void ForceField::evaluate_internal(const Team& team, const double* x, const double* y, const double* theta,
+                                   const Box& box, InternalForces& out) {
+    const std::size_t n = order_.size();
+    if (team.leader()) {
+        out.fx.resize(n);
+        out.fy.resize(n);
+        out.torque.resize(n);
+    }
+    if (beyond_skin(team, x, y, theta, box)) {
+        build(team, x, y, theta, box);
     } else {
-        frame.box.for_each_image(d, frame.cutoff, try_image);
+        place(team, x, y, theta);
     }
+    pair_pass(team, box, out);
+    if (team.leader()) ++evaluations_;
 }
 
-void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position,
-                          const std::vector<double>& theta, const Box& box, Forces& out) {
-    prepare(position, theta, box);
-    ++evaluations_;
-    const int n = static_cast<int>(position.size());
-    const long npairs = static_cast<long>(list_.size());
-    pair_sum_.resize(npairs);
-    const PairFrame frame(box, shape_);
-#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
-    for (long k = 0; k < npairs; ++k) {
-        Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-        pair_contacts(k, frame, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
-            const Eigen::Vector2d& ri = position[a / 3];
-            const Eigen::Vector2d rj = position[b / 3] + offset;
-            sum[0] += c.force_on_a.x();
-            sum[1] += c.force_on_a.y();
-            sum[2] += cross2(c.point - ri, c.force_on_a);
-            sum[3] -= cross2(c.point - rj, c.force_on_a);
-        });
-        pair_sum_[k] = sum;
-    }
-    out.force.resize(n);
-    out.torque.resize(n);
+void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out) {
+    // The pairs whose first staple (internal order) is the member's own, in whole
+    // vectors: it reads mostly the rods it placed itself, and the shares are cut so that
+    // the members have about as many pairs each (balance()).
+    const IndexRange own = share(team);
+    const std::size_t n = order_.size(), np = list_.size();
+    const auto& first = list_.first_pair();
+    auto cut = [&](std::size_t k) { return k >= n ? np : first[k] - first[k] % simd::width; };
+    const IndexRange pairs{cut(own.begin), team.rank() + 1 == team.size() ? np : cut(own.end)};
+    pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), pairs, pair_forces_);
+    team.barrier();
+    // Each staple sums its entries in the list's fixed order: a record holds F on the
+    // pair's first staple and both torques about the staples' reference points. Two
+    // staples at a time, for two independent chains of additions; the shorter adds the
+    // zero record P past its end (x + 0 = x: its sum keeps its bits).
     const auto& start = list_.entry_start();
-    const auto& index = list_.pair_index();
-    const auto& rod_a = list_.rod_a();
-#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
-    for (int i = 0; i < n; ++i) {
-        Eigen::Vector2d f = Eigen::Vector2d::Zero();
-        double t = 0.0;
-        for (std::uint32_t e = start[i]; e < start[i + 1]; ++e) {
-            const std::uint32_t k = index[e];
-            const Eigen::Vector4d& s = pair_sum_[k];
-            if (rod_a[k] / 3 == static_cast<std::uint32_t>(i)) {
-                f += s.head<2>();
-                t += s[2];
-            } else {
-                f -= s.head<2>();
-                t += s[3];
-            }
+    const auto& entries = list_.entries();
+    const double* records = pair_forces_.records.data();
+    const std::uint32_t pad = static_cast<std::uint32_t>(list_.size()) << 1;
+    auto add = [&](std::uint32_t entry, double& Fx, double& Fy, double& T) {
+        const std::uint32_t side = entry & 1u;
+        const double* r = records + 4 * (entry >> 1);
+        const double sign = 1.0 - 2.0 * side;  // rod b feels -F_ab
+        Fx += sign * r[0];
+        Fy += sign * r[1];
+        T += r[2 + side];
+    };
+    std::size_t k = own.begin;
+    for (; k + 1 < own.end; k += 2) {
+        double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
+        const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
+        const std::uint32_t longest = std::max(n0, n1);
+        for (std::uint32_t e = 0; e < longest; ++e) {
+            add(e < n0 ? entries[b0 + e] : pad, Fx0, Fy0, T0);
+            add(e < n1 ? entries[b1 + e] : pad, Fx1, Fy1, T1);
         }
-        out.force[i] = f;
-        out.torque[i] = t;
+        out.fx[k] = Fx0;
+        out.fy[k] = Fy0;
+        out.torque[k] = T0;
+        out.fx[k + 1] = Fx1;
+        out.fy[k + 1] = Fy1;
+        out.torque[k + 1] = T1;
     }
+    if (k < own.end) {
+        double Fx = 0.0, Fy = 0.0, T = 0.0;
+        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(entries[e], Fx, Fy, T);
+        out.fx[k] = Fx;
+        out.fy[k] = Fy;
+        out.torque[k] = T;
+    }
+    team.barrier();
+}
+
+void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                          const Box& box, Forces& out) {
+    run_team(team_size(static_cast<int>(position.size())),
+             [&](const Team& team) { evaluate(team, position, theta, box, out); });
+}
+
+void ForceField::evaluate(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                          const std::vector<double>& theta, const Box& box, Forces& out) {
+    const std::size_t n = position.size();
+    if (team.leader()) {
+        out.force.resize(n);
+        out.torque.resize(n);
+    }
+    update(team, position, theta, box);
+    evaluate_internal(team, x_.data(), y_.data(), theta_.data(), box, internal_);
+    const IndexRange own = share(team);
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        const std::uint32_t u = order_[k];
+        out.force[u] = Eigen::Vector2d(internal_.fx[k], internal_.fy[k]);
+        out.torque[u] = internal_.torque[k];
+    }
+    team.barrier();
 }
 
 ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position,
                                  const std::vector<double>& theta, const Box& box) {
-    prepare(position, theta, box);
-    ++reports_;
     const int n = static_cast<int>(position.size());
+    run_team(team_size(n), [&](const Team& team) { prepare(team, position, theta, box); });
+    ++reports_;
     ContactReport rep;
     rep.forces.force.assign(n, Eigen::Vector2d::Zero());
     rep.forces.torque.assign(n, 0.0);
     rep.contact_number.assign(n, 0);
     rep.staple_energy.assign(n, 0.0);
     const PairFrame frame(box, shape_);
+    std::vector<std::uint64_t> key;
+    ImageContact found[9];
     for (std::size_t k = 0; k < list_.size(); ++k) {
-        pair_contacts(k, frame, [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector2d& offset, const RodContact& c) {
+        const int count = pair_contacts(rods_, list_, frame, k, found);
+        const std::size_t a = static_cast<std::size_t>(list_.rod_a()[k]), b = static_cast<std::size_t>(list_.rod_b()[k]);
+        for (int c = 0; c < count; ++c) {
+            const RodContact& rc = found[c].contact;
             ContactRecord r;
-            r.i = a / 3;
-            r.j = b / 3;
-            r.rod_i = static_cast<std::uint8_t>(a % 3);
-            r.rod_j = static_cast<std::uint8_t>(b % 3);
-            r.p = c.p;
-            r.q = c.q;
-            r.point = c.point;
-            r.force = c.force_on_a;
-            const Eigen::Vector2d rj = position[r.j] + offset;
+            r.i = order_[rods_.staple_of(a)];
+            r.j = order_[rods_.staple_of(b)];
+            r.rod_i = static_cast<std::uint8_t>(rods_.body_rod_of(a));
+            r.rod_j = static_cast<std::uint8_t>(rods_.body_rod_of(b));
+            r.p = rc.p;
+            r.q = rc.q;
+            r.point = rc.point;
+            r.force = rc.force_on_a;
+            const Eigen::Vector2d rj = position[r.j] + found[c].offset;
             r.separation = rj - position[r.i];
-            r.arm_i = c.point - position[r.i];
-            r.arm_j = c.point - rj;
-            r.energy = c.energy;
-            r.overlap = c.overlap;
-            r.crossing = c.crossing;
+            r.arm_i = rc.point - position[r.i];
+            r.arm_j = rc.point - rj;
+            r.energy = rc.energy;
+            r.overlap = rc.overlap;
+            r.crossing = rc.crossing;
             rep.contacts.push_back(r);
-        });
+            key.push_back((std::uint64_t(user_rod_[a]) << 32) | user_rod_[b]);
+        }
     }
+    // The user's order of (rod a, rod b), images of one pair as found: sums that do not
+    // depend on the internal order or the list.
+    std::vector<std::size_t> by_key(rep.contacts.size());
+    std::iota(by_key.begin(), by_key.end(), std::size_t{0});
+    std::stable_sort(by_key.begin(), by_key.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
+    std::vector<ContactRecord> sorted;
+    sorted.reserve(by_key.size());
+    for (std::size_t x : by_key) sorted.push_back(rep.contacts[x]);
+    rep.contacts = std::move(sorted);
+
     const double area = box.L * box.L;
     for (const ContactRecord& r : rep.contacts) {
         rep.forces.force[r.i] += r.force;

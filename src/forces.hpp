@@ -5,7 +5,10 @@
 
 #include "contact.hpp"
 #include "neighbours.hpp"
+#include "pair_kernel.hpp"
+#include "spatial_order.hpp"
 #include "state.hpp"
+#include "team.hpp"
 
 #include <Eigen/Core>
 #include <vector>
@@ -35,7 +38,7 @@ struct Forces {
 
 /// Everything the detailed pass finds.
 struct ContactReport {
-    std::vector<ContactRecord> contacts;  ///< in neighbour-list order
+    std::vector<ContactRecord> contacts;  ///< ascending (rod a, rod b) in the user numbering
     Forces forces;
     double energy = 0.0;                  ///< total elastic energy
     Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();  ///< P_ab (keeps the index order)
@@ -49,28 +52,85 @@ struct ContactReport {
     double mean_contact_number() const;
 };
 
+/// Per-staple forces and torques in the force field's internal order.
+struct InternalForces {
+    std::vector<double> fx, fy, torque;
+};
+
 /// Computes contact forces for configurations of one staple shape, keeping a
 /// neighbour list between calls.
+///
+/// Inside, staples are kept in an internal order along a Hilbert curve through the
+/// cells of the box, renewed when the list is rebuilt from a configuration in the
+/// user's order (update(), evaluate(), report()), so that the rods a pair reads, and the
+/// staples a thread owns, lie near each other in space and in memory (HOOMD's SFC sorter
+/// does the same). The integrator works in that order too (evaluate_internal()), so
+/// that each thread keeps to its own staples. The results do not depend on the order,
+/// on the list's contents beyond the pairs in contact, on the pair kernel or on the
+/// number of threads: each staple's sum runs over its contacts in the order of the
+/// other rods' user numbers.
 class ForceField {
 public:
     /// Shape of the staples and the neighbour list's skin.
     ForceField(const StapleShape& shape, double skin);
 
-    /// Forces and torques at positions r (real, possibly unwrapped) and angles theta.
+    /// Forces and torques at positions r (real, possibly unwrapped) and angles theta,
+    /// on team_size(N) threads.
     void evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                   const Box& box, Forces& out);
+    /// The same as one member of a team: every member calls it with the same arguments
+    /// (out is complete for all of them on return).
+    void evaluate(const Team& team, const std::vector<Eigen::Vector2d>& position,
+                  const std::vector<double>& theta, const Box& box, Forces& out);
 
-    /// The detailed pass: every contact, the energy, the stress tensor, z_i.
+    /// The detailed pass: every contact, the energy, the stress tensor, z_i. Contacts
+    /// come in the user's order of (rod a, rod b).
     ContactReport report(const std::vector<Eigen::Vector2d>& position,
                          const std::vector<double>& theta, const Box& box);
 
+    /// Rebuilds the list, and renews the internal order, when the motion since the last
+    /// build may exceed the skin (always the first time and after invalidate()); true
+    /// when it did. Every team member calls it; an integrator does at the start of each
+    /// step. The configuration is in x_, y_, theta_ afterwards.
+    bool update(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                const Box& box);
+    /// Internal staple k is the user's staple order()[k], and user staple u is internal
+    /// staple rank()[u] (valid after update()).
+    const std::vector<std::uint32_t>& order() const { return order_; }
+    const std::vector<std::uint32_t>& rank() const { return rank_; }
+    /// Counts the renewals of the order: values kept in internal order are stale once it
+    /// has changed.
+    long order_version() const { return order_version_; }
+    /// This member's share of the internal staples: the staples whose rods it places and
+    /// whose forces it gathers, and the range an integrator should give it too.
+    IndexRange share(const Team& team) const;
+    /// Forces and torques, in internal order, at the configuration (x, y, theta) given in
+    /// internal order (after update(); a rebuild it needs keeps the order). Every team
+    /// member calls it; each may read `out` for its share() on return.
+    void evaluate_internal(const Team& team, const double* x, const double* y, const double* theta, const Box& box,
+                           InternalForces& out);
+    /// cos theta and sin theta of the configuration last evaluated, internal order.
+    const std::vector<double>& cosines() const { return cos_; }
+    const std::vector<double>& sines() const { return sin_; }
+
     /// Forgets the neighbour list (after a jump in the configuration).
-    void invalidate() { list_.invalidate(); }
+    void invalidate() { built_ = false; }
+    /// Rebuilds the list (and the internal order) for this configuration now.
+    void rebuild_list(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                      const Box& box);
+
+    /// The pair loop (default: the vector one where the build has SIMD).
+    void set_pair_kernel(PairKernel kernel) { kernel_ = kernel; }
+    PairKernel pair_kernel() const { return kernel_; }
+    /// Whether rebuilds renew the internal spatial order (on by default; off keeps the
+    /// user's order, for benchmarks of its effect).
+    void set_spatial_order(bool on) { spatial_order_ = on; built_ = false; }
 
     const StapleShape& shape() const { return shape_; }
     long evaluations() const { return evaluations_; }
     long reports() const { return reports_; }
-    long rebuilds() const { return list_.rebuilds(); }
+    long rebuilds() const { return rebuilds_; }
+    double skin() const { return skin_; }
     const NeighbourList& neighbours() const { return list_; }
 
     /// The configuration the neighbour list was last built from (empty when it was not
@@ -87,25 +147,47 @@ public:
     void restore_list(const ListOrigin& origin, long rebuilds, long evaluations);
 
 private:
-    void prepare(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+    // The configuration in the user's order into x_, y_, theta_ (this member's share).
+    void gather(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta);
+    // Whether the largest rod-end move of (x, y, theta) since the build, with the affine
+    // terms, may exceed the skin (the same answer on every member).
+    bool beyond_skin(const Team& team, const double* x, const double* y, const double* theta, const Box& box);
+    // A new internal order from the user's configuration, then build().
+    void resort(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                const Box& box);
+    // The list at (x, y, theta), internal order, which stays; places the rods.
+    void build(const Team& team, const double* x, const double* y, const double* theta, const Box& box);
+    void place(const Team& team, const double* x, const double* y, const double* theta);
+    // Cuts the staples into the members' shares at even shares of the pairs.
+    void balance(const Team& team);
+    // The pair loop over this member's pairs, then its staples' sums.
+    void pair_pass(const Team& team, const Box& box, InternalForces& out);
+    // Brings the list and the rods to a configuration in the user's order.
+    void prepare(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                  const Box& box);
-    /// What the pair loop needs of the box and the shape, computed once per pass.
-    struct PairFrame {
-        Box box;
-        double inv_L, shift, D, cutoff, cutoff2;
-        bool nearest_only;  ///< box wider than twice the cutoff: one image at most
-        PairFrame(const Box& b, const StapleShape& shape);
-    };
-    template <class OnContact>
-    void pair_contacts(std::size_t k, const PairFrame& frame, OnContact&& on_contact) const;
 
     StapleShape shape_;
+    double skin_;
+    PairKernel kernel_;
+    bool spatial_order_ = true;
+    bool built_ = false;
+    long evaluations_ = 0, reports_ = 0, rebuilds_ = 0, order_version_ = 0;
+
+    // Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
+    std::vector<std::uint32_t> order_, rank_, user_rod_;
+    std::vector<std::size_t> bounds_;  // the members' shares of the staples (balance())
+    std::vector<double> x_, y_, theta_;  // a configuration gathered from the user's order
+    std::vector<double> cos_, sin_;      // of the configuration last placed
+    RodArrays rods_;
     NeighbourList list_;
-    RodFrame rods_;
+    PairForces pair_forces_;
+    InternalForces internal_;            // evaluate()'s forces before the scatter
+    PerThread<double> drift_;
+    // At the last build: scaled positions and angles (internal order), box.
+    std::vector<double> sx_build_, sy_build_, theta_build_;
+    Box box_build_;
     ListOrigin origin_;
-    std::vector<Eigen::Vector4d> pair_sum_;  // per pair: F on i (x, y), torque on i, torque on j
-    long evaluations_ = 0;
-    long reports_ = 0;
+    SpatialOrder sorter_;
 };
 
 }  // namespace staples

@@ -36,132 +36,179 @@ int evaluations_per_step(Method method) {
 Integrator::Integrator(Method method, ForceField& forces, StepGuard guard)
     : method_(method), forces_(forces), guard_(guard) {}
 
-void Integrator::rates(const std::vector<Eigen::Vector2d>& scaled, const std::vector<double>& theta,
-                       const Flow& flow, double t, Rates& out) {
+void Integrator::resize(int n) {
+    const std::size_t m = static_cast<std::size_t>(n);
+    for (Config* c : {&s0_, &y1_, &new_})
+        for (auto* v : {&c->sx, &c->sy, &c->theta}) v->resize(m);
+    for (auto* v : {&real_x_, &real_y_, &err2_}) v->resize(m);
+    for (Rates* k : {&k1_, &k2_, &k3_, &k4_})
+        for (auto* v : {&k->dsx, &k->dsy, &k->dtheta}) v->resize(m);
+    const int threads = team_size(n);
+    if (moves_.size() < threads) moves_.resize(threads);
+    if (speeds_.size() < threads) speeds_.resize(threads);
+}
+
+void Integrator::begin(const Team& team, const State& state) {
+    const IndexRange own = forces_.share(team);
+    const auto& order = forces_.order();
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        const std::uint32_t u = order[k];
+        s0_.sx[k] = state.position[u].x() / state.L;
+        s0_.sy[k] = state.position[u].y() / state.L;
+        s0_.theta[k] = state.theta[u];
+    }
+}
+
+void Integrator::rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out) {
     const Box box = flow.box_at(t);
-    const int n = static_cast<int>(scaled.size());
-    real_.resize(n);
-    for (int i = 0; i < n; ++i) real_[i] = box.L * scaled[i];
-    forces_.evaluate(real_, theta, box, work_forces_);
-    out.ds.resize(n);
-    out.dtheta.resize(n);
+    const IndexRange own = forces_.share(team);
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        real_x_[k] = box.L * c.sx[k];
+        real_y_[k] = box.L * c.sy[k];
+    }
+    // The force field reads this member's share only until its first barrier.
+    forces_.evaluate_internal(team, real_x_.data(), real_y_.data(), c.theta.data(), box, work_forces_);
     const StapleShape& shape = forces_.shape();
-    const double inv_L = 1.0 / box.L;
-    const double inv_I = 1.0 / shape.moment;
-    const double gdot = flow.shear_rate;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_staples)
-    for (int i = 0; i < n; ++i) {
+    const double inv_L = 1.0 / box.L, inv_I = 1.0 / shape.moment, gdot = flow.shear_rate;
+    const double C = shape.anisotropy;
+    const double* cs = forces_.cosines().data();
+    const double* sn = forces_.sines().data();
+    for (std::size_t k = own.begin; k < own.end; ++k) {
         // r-dot = F - epsilon r + gamma-dot y x-hat; with s = r/L the compression is exact.
-        out.ds[i] = work_forces_.force[i] * inv_L;
-        out.ds[i].x() += gdot * scaled[i].y();
-        out.dtheta[i] = work_forces_.torque[i] * inv_I;
-        if (gdot != 0.0) out.dtheta[i] -= gdot * shape.rotation_factor(theta[i]);
+        out.dsx[k] = work_forces_.fx[k] * inv_L + gdot * c.sy[k];
+        out.dsy[k] = work_forces_.fy[k] * inv_L;
+        // theta-dot = tau / I - gamma-dot f(theta), f = (1 - C cos 2 theta) / 2.
+        out.dtheta[k] = work_forces_.torque[k] * inv_I;
+        if (gdot != 0.0) out.dtheta[k] -= gdot * (0.5 * (1.0 - C * (cs[k] * cs[k] - sn[k] * sn[k])));
+    }
+}
+
+void Integrator::advance(const Team& team, const Rates& k, double h) {
+    const IndexRange own = forces_.share(team);
+    for (std::size_t i = own.begin; i < own.end; ++i) {
+        y1_.sx[i] = s0_.sx[i] + h * k.dsx[i];
+        y1_.sy[i] = s0_.sy[i] + h * k.dsy[i];
+        y1_.theta[i] = s0_.theta[i] + h * k.dtheta[i];
     }
 }
 
 void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
     const int n = state.size();
     const double t = state.time;
-    s0_.resize(n);
-    for (int i = 0; i < n; ++i) s0_[i] = state.position[i] / state.L;
-    const std::vector<double>& th0 = state.theta;
-    s1_.resize(n);
-    th1_.resize(n);
-
-    // y1 = y0 + c * k, into s1_/th1_.
-    auto advance = [&](const Rates& k, double c) {
-        for (int i = 0; i < n; ++i) {
-            s1_[i] = s0_[i] + c * k.ds[i];
-            th1_[i] = th0[i] + c * k.dtheta[i];
+    resize(n);
+    Move move;
+    run_team(team_size(n), [&](const Team& team) {
+        forces_.update(team, state.position, state.theta, state.box());
+        begin(team, state);
+        const IndexRange own = forces_.share(team);
+        rates(team, s0_, flow, t, k1_);
+        switch (method_) {
+            case Method::euler:
+                for (std::size_t i = own.begin; i < own.end; ++i) {
+                    new_.sx[i] = s0_.sx[i] + h * k1_.dsx[i];
+                    new_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
+                    new_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
+                }
+                break;
+            case Method::heun:
+            case Method::heun_adaptive:
+                advance(team, k1_, h);
+                rates(team, y1_, flow, t + h, k2_);
+                for (std::size_t i = own.begin; i < own.end; ++i) {
+                    new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
+                    new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);
+                    new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
+                }
+                break;
+            case Method::rk4:
+                advance(team, k1_, 0.5 * h);
+                rates(team, y1_, flow, t + 0.5 * h, k2_);
+                advance(team, k2_, 0.5 * h);
+                rates(team, y1_, flow, t + 0.5 * h, k3_);
+                advance(team, k3_, h);
+                rates(team, y1_, flow, t + h, k4_);
+                for (std::size_t i = own.begin; i < own.end; ++i) {
+                    const double w = h / 6;
+                    new_.sx[i] = s0_.sx[i] + w * (k1_.dsx[i] + 2 * k2_.dsx[i] + 2 * k3_.dsx[i] + k4_.dsx[i]);
+                    new_.sy[i] = s0_.sy[i] + w * (k1_.dsy[i] + 2 * k2_.dsy[i] + 2 * k3_.dsy[i] + k4_.dsy[i]);
+                    new_.theta[i] = s0_.theta[i] + w * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
+                }
+                break;
         }
-    };
-
-    s_new_.resize(n);
-    th_new_.resize(n);
-    std::vector<Eigen::Vector2d>& s_new = s_new_;
-    std::vector<double>& th_new = th_new_;
-    rates(s0_, th0, flow, t, k1_);
-    switch (method_) {
-        case Method::euler:
-            for (int i = 0; i < n; ++i) {
-                s_new[i] = s0_[i] + h * k1_.ds[i];
-                th_new[i] = th0[i] + h * k1_.dtheta[i];
-            }
-            break;
-        case Method::heun:
-        case Method::heun_adaptive:
-            advance(k1_, h);
-            rates(s1_, th1_, flow, t + h, k2_);
-            for (int i = 0; i < n; ++i) {
-                s_new[i] = s0_[i] + 0.5 * h * (k1_.ds[i] + k2_.ds[i]);
-                th_new[i] = th0[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
-            }
-            break;
-        case Method::rk4:
-            advance(k1_, 0.5 * h);
-            rates(s1_, th1_, flow, t + 0.5 * h, k2_);
-            advance(k2_, 0.5 * h);
-            rates(s1_, th1_, flow, t + 0.5 * h, k3_);
-            advance(k3_, h);
-            rates(s1_, th1_, flow, t + h, k4_);
-            for (int i = 0; i < n; ++i) {
-                s_new[i] = s0_[i] + (h / 6) * (k1_.ds[i] + 2 * k2_.ds[i] + 2 * k3_.ds[i] + k4_.ds[i]);
-                th_new[i] = th0[i] + (h / 6) * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
-            }
-            break;
-    }
-
+        const Move m = largest_move(team, state, flow, h);
+        if (team.leader()) move = m;
+        if (std::isfinite(m.worst) && m.worst <= guard_.max_displacement) commit(team, state, flow, t_new);
+    });
     k1_valid_ = false;
-    commit(state, flow, h, t_new, s_new, th_new);
+    check(move, state);
+    commit_clock(state, flow, t_new);
 }
 
-double Integrator::largest_move(const State& state, const Flow& flow, double h,
-                                const std::vector<Eigen::Vector2d>& s_new,
-                                const std::vector<double>& th_new, int& which) const {
-    const int n = state.size();
+Integrator::Move Integrator::largest_move(const Team& team, const State& state, const Flow& flow, double h) {
+    const IndexRange own = forces_.share(team);
+    const auto& order = forces_.order();
     const double L = flow.box_at(state.time + h).L;
-    double worst = 0.0;
-    which = -1;
-    for (int i = 0; i < n; ++i) {
-        if (!std::isfinite(s_new[i].x()) || !std::isfinite(s_new[i].y()) || !std::isfinite(th_new[i])) {
-            which = i;
-            return INFINITY;
+    const double reach = state.shape.reach;
+    // Ties go to the lower user index, so that the staple named does not depend on the
+    // split of the work.
+    auto worse = [](const Move& a, const Move& b) {
+        return a.worst > b.worst || (a.worst == b.worst && a.which >= 0 && (b.which < 0 || a.which < b.which));
+    };
+    Move m;
+    for (std::size_t i = own.begin; i < own.end; ++i) {
+        const long u = static_cast<long>(order[i]);
+        if (!std::isfinite(new_.sx[i]) || !std::isfinite(new_.sy[i]) || !std::isfinite(new_.theta[i])) {
+            const Move bad{INFINITY, u};
+            if (worse(bad, m)) m = bad;
+            continue;
         }
         // The affine background flow is exact; only the motion relative to it is bounded.
-        Eigen::Vector2d affine = s0_[i];
-        affine.x() += h * flow.shear_rate * s0_[i].y();
-        const double shift = L * (s_new[i] - affine).norm();
-        const double turn = std::abs(th_new[i] - state.theta[i]);
+        const double ax = s0_.sx[i] + h * flow.shear_rate * s0_.sy[i];
+        const double dx = new_.sx[i] - ax, dy = new_.sy[i] - s0_.sy[i];
+        const double shift = L * std::sqrt(dx * dx + dy * dy);
+        const double turn = std::abs(new_.theta[i] - s0_.theta[i]);
         // 2 |sin(x/2)| <= |x|: the sine only for a staple that may be the new worst.
-        if (shift + turn * state.shape.reach <= worst) continue;
-        const double moved = shift + 2.0 * std::abs(std::sin(0.5 * turn)) * state.shape.reach;
-        if (moved > worst) { worst = moved; which = i; }
+        if (shift + turn * reach < m.worst) continue;
+        const Move here{shift + 2.0 * std::abs(std::sin(0.5 * turn)) * reach, u};
+        if (worse(here, m)) m = here;
     }
-    return worst;
+    moves_[team.rank()] = m;
+    team.barrier();
+    Move best;
+    for (int r = 0; r < team.size(); ++r)
+        if (worse(moves_[r], best)) best = moves_[r];
+    return best;
 }
 
-void Integrator::commit(State& state, const Flow& flow, double h, double t_new,
-                        const std::vector<Eigen::Vector2d>& s_new, const std::vector<double>& th_new) {
-    const int n = state.size();
-    int worst_i = -1;
-    const double worst = largest_move(state, flow, h, s_new, th_new, worst_i);
-    if (!std::isfinite(worst)) {
+void Integrator::check(const Move& move, const State& state) const {
+    if (!std::isfinite(move.worst)) {
         std::ostringstream msg;
-        msg << "non-finite position or angle of staple " << worst_i << " in the step from t = " << state.time;
+        msg << "non-finite position or angle of staple " << move.which << " in the step from t = " << state.time;
         throw SimulationError(msg.str());
     }
-    if (worst > guard_.max_displacement) {
+    if (move.worst > guard_.max_displacement) {
         std::ostringstream msg;
-        msg << "unstable step: a rod end of staple " << worst_i << " moved " << worst
-            << " D in one step from t = " << state.time << " (limit " << guard_.max_displacement
-            << "; reduce dt)";
+        msg << "unstable step: a rod end of staple " << move.which << " moved " << move.worst
+            << " D in one step from t = " << state.time << " (limit " << guard_.max_displacement << "; reduce dt)";
         throw SimulationError(msg.str());
     }
+}
+
+void Integrator::commit(const Team& team, State& state, const Flow& flow, double t_new) {
+    // By blocks of the user's order (each member writes its own cache lines of the state),
+    // after the barrier of the move check (new_ is complete).
     const Box box = flow.box_at(t_new);
-    for (int i = 0; i < n; ++i) {
-        state.position[i] = box.wrap(box.L * s_new[i]);
-        state.theta[i] = th_new[i];
+    const IndexRange own = team.share(static_cast<std::size_t>(state.size()));
+    const auto& rank = forces_.rank();
+    for (std::size_t u = own.begin; u < own.end; ++u) {
+        const std::uint32_t i = rank[u];
+        state.position[u] = box.wrap(Eigen::Vector2d(box.L * new_.sx[i], box.L * new_.sy[i]));
+        state.theta[u] = new_.theta[i];
     }
+}
+
+void Integrator::commit_clock(State& state, const Flow& flow, double t_new) const {
+    const Box box = flow.box_at(t_new);
     state.L = box.L;
     state.strain = box.strain;
     state.time = t_new;
@@ -171,59 +218,70 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
                                     const AdaptiveControl& control) {
     const int n = state.size();
     const double t = state.time;
-    s0_.resize(n);
-    for (int i = 0; i < n; ++i) s0_[i] = state.position[i] / state.L;
-    const std::vector<double>& th0 = state.theta;
-    if (!k1_valid_ || k1_time_ != t) rates(s0_, th0, flow, t, k1_);
-    k1_valid_ = true;
-    k1_time_ = t;
-
+    resize(n);
     AdaptiveAttempt out;
-    // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
-    const double L = state.L;
-    const double reach = state.shape.reach;
-    double speed = 0.0;
-    for (int i = 0; i < n; ++i) {
-        Eigen::Vector2d v = k1_.ds[i];
-        v.x() -= flow.shear_rate * s0_[i].y();
-        speed = std::max(speed, L * v.norm() + reach * std::abs(k1_.dtheta[i]));
-    }
-    out.h_skin = speed > 0.0 ? 0.5 * control.skin / speed : INFINITY;
-    if (h > out.h_skin) {
-        out.error = INFINITY;
-        return out;
-    }
+    run_team(team_size(n), [&](const Team& team) {
+        forces_.update(team, state.position, state.theta, state.box());
+        // k1 is kept in internal order: a renewed order makes it useless.
+        const bool have_k1 = k1_valid_ && k1_time_ == t && k1_order_ == forces_.order_version();
+        begin(team, state);
+        const IndexRange own = forces_.share(team);
+        const auto& order = forces_.order();
+        if (!have_k1) rates(team, s0_, flow, t, k1_);
+        // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
+        const double L = state.L;
+        const double reach = state.shape.reach;
+        double speed = 0.0;
+        for (std::size_t i = own.begin; i < own.end; ++i) {
+            const double vx = k1_.dsx[i] - flow.shear_rate * s0_.sy[i], vy = k1_.dsy[i];
+            speed = std::max(speed, L * std::sqrt(vx * vx + vy * vy) + reach * std::abs(k1_.dtheta[i]));
+        }
+        speeds_[team.rank()] = speed;
+        team.barrier();
+        double fastest = 0.0;
+        for (int r = 0; r < team.size(); ++r) fastest = std::max(fastest, speeds_[r]);
+        const double h_skin = fastest > 0.0 ? 0.5 * control.skin / fastest : INFINITY;
+        if (team.leader()) out.h_skin = h_skin;
+        if (h > h_skin) return;  // the same decision on every thread
 
-    s1_.resize(n);
-    th1_.resize(n);
-    for (int i = 0; i < n; ++i) {
-        s1_[i] = s0_[i] + h * k1_.ds[i];
-        th1_[i] = th0[i] + h * k1_.dtheta[i];
+        advance(team, k1_, h);
+        rates(team, y1_, flow, t + h, k2_);
+        for (std::size_t i = own.begin; i < own.end; ++i) {
+            new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
+            new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);
+            new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
+            // Heun minus Euler: h/2 (k2 - k1), as a rod-end displacement.
+            const double ex = k2_.dsx[i] - k1_.dsx[i], ey = k2_.dsy[i] - k1_.dsy[i];
+            const double e = 0.5 * h * (L * std::sqrt(ex * ex + ey * ey) + reach * std::abs(k2_.dtheta[i] - k1_.dtheta[i]));
+            err2_[order[i]] = e * e;  // by user index: the sum below must not depend on the order
+        }
+        const Move m = largest_move(team, state, flow, h);  // its barrier completes err2_
+        // Root mean square over staples (as in Hairer's codes): a few contacts passing
+        // through the kink at parallel axes (MODEL.md) have an error linear in h that no
+        // step size removes, and a max norm would let them pin the step of the whole
+        // packing. The skin cap and the step guard still bound every single staple. Every
+        // thread sums in the user's order: the same bits for any team and internal order.
+        double err = 0.0;
+        for (int i = 0; i < n; ++i) err += err2_[static_cast<std::size_t>(i)];
+        err = std::sqrt(err / std::max(n, 1));
+        if (!std::isfinite(err)) err = INFINITY;
+        const double error = err / control.tolerance;
+        const bool accept = !(error > 1.0) && m.worst <= guard_.max_displacement;
+        if (team.leader()) {
+            out.error = error;
+            out.accepted = accept;
+        }
+        if (accept) commit(team, state, flow, t_new);
+    });
+    if (h > out.h_skin) out.error = INFINITY;
+    if (out.accepted) {
+        k1_valid_ = false;
+        commit_clock(state, flow, t_new);
+    } else {
+        k1_valid_ = true;
+        k1_time_ = t;
+        k1_order_ = forces_.order_version();
     }
-    rates(s1_, th1_, flow, t + h, k2_);
-    s_new_.resize(n);
-    th_new_.resize(n);
-    double err = 0.0;
-    for (int i = 0; i < n; ++i) {
-        s_new_[i] = s0_[i] + 0.5 * h * (k1_.ds[i] + k2_.ds[i]);
-        th_new_[i] = th0[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
-        // Heun minus Euler: h/2 (k2 - k1), as a rod-end displacement.
-        const double e = 0.5 * h * (L * (k2_.ds[i] - k1_.ds[i]).norm() + reach * std::abs(k2_.dtheta[i] - k1_.dtheta[i]));
-        err += e * e;
-    }
-    // Root mean square over staples (as in Hairer's codes): a few contacts passing through
-    // the kink at parallel axes (MODEL.md) have an error linear in h that no step size
-    // removes, and a max norm would let them pin the step of the whole packing. The skin
-    // cap and the step guard still bound every single staple.
-    err = std::sqrt(err / std::max(n, 1));
-    if (!std::isfinite(err)) err = INFINITY;
-    out.error = err / control.tolerance;
-    int which = -1;
-    const double moved = largest_move(state, flow, h, s_new_, th_new_, which);
-    if (out.error > 1.0 || !(moved <= guard_.max_displacement)) return out;
-    out.accepted = true;
-    k1_valid_ = false;
-    commit(state, flow, h, t_new, s_new_, th_new_);
     return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include "forces.hpp"
 #include "state.hpp"
+#include "team.hpp"
 
 #include <string>
 #include <vector>
@@ -77,32 +78,50 @@ public:
     Method method() const { return method_; }
 
 private:
+    // Per-staple values in the force field's internal order (structure of arrays), so
+    // that each thread works on the staples it owns there.
     struct Rates {
-        std::vector<Eigen::Vector2d> ds;  // d(r/L)/dt
+        std::vector<double> dsx, dsy;  // d(r/L)/dt
         std::vector<double> dtheta;
     };
-    void rates(const std::vector<Eigen::Vector2d>& scaled, const std::vector<double>& theta,
-               const Flow& flow, double t, Rates& out);
-
-    // Commits s_new/th_new (checked) as the state at t_new.
-    void commit(State& state, const Flow& flow, double h, double t_new,
-                const std::vector<Eigen::Vector2d>& s_new, const std::vector<double>& th_new);
-    // Largest non-affine rod-end move of the candidate step, and which staple.
-    double largest_move(const State& state, const Flow& flow, double h,
-                        const std::vector<Eigen::Vector2d>& s_new, const std::vector<double>& th_new,
-                        int& which) const;
+    struct Config {
+        std::vector<double> sx, sy;  // r/L
+        std::vector<double> theta;
+    };
+    // The largest non-affine rod-end move of a candidate step (or a non-finite value) and
+    // the user index of the staple that makes it.
+    struct Move {
+        double worst = 0.0;
+        long which = -1;
+    };
+    void resize(int n);
+    // The state in internal order into s0_ (this member's share), after the force
+    // field's update.
+    void begin(const Team& team, const State& state);
+    // Rates at configuration c and time t, this member's share.
+    void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out);
+    // y1_ = s0_ + h k (this member's share).
+    void advance(const Team& team, const Rates& k, double h);
+    // The step's move check over the team (the same answer for all members).
+    Move largest_move(const Team& team, const State& state, const Flow& flow, double h);
+    // Writes new_ (this member's share) into the state at t_new, positions wrapped.
+    void commit(const Team& team, State& state, const Flow& flow, double t_new);
+    void commit_clock(State& state, const Flow& flow, double t_new) const;
+    // Throws SimulationError for a bad move.
+    void check(const Move& move, const State& state) const;
 
     Method method_;
     ForceField& forces_;
     StepGuard guard_;
-    Forces work_forces_;
-    std::vector<Eigen::Vector2d> s0_, s1_, real_;
-    std::vector<double> th1_;
+    InternalForces work_forces_;
+    Config s0_, y1_, new_;
+    std::vector<double> real_x_, real_y_, err2_;
     Rates k1_, k2_, k3_, k4_;
-    std::vector<Eigen::Vector2d> s_new_;
-    std::vector<double> th_new_;
+    PerThread<Move> moves_;
+    PerThread<double> speeds_;
     bool k1_valid_ = false;     // k1_ holds the rates at the current state (after a rejection)
     double k1_time_ = 0.0;
+    long k1_order_ = -1;        // ... in this internal order of the force field
 };
 
 }  // namespace staples

@@ -30,10 +30,6 @@ struct State {
     void wrap_positions();
 };
 
-/// Below this many staples the per-staple loops run on one thread: the work is too
-/// small to pay for waking the others (measured with bench/bench_engine).
-inline constexpr int parallel_min_staples = 2048;
-
 /// Rotation R(theta) of MODEL.md.
 inline Eigen::Matrix2d rotation(double theta) {
     const double c = std::cos(theta), s = std::sin(theta);
@@ -46,16 +42,5 @@ inline Eigen::Matrix2d rotation(double theta) {
 inline double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
     return u.x() * v.y() - u.y() * v.x();
 }
-
-/// Rod axes of every staple in real coordinates, rod k of staple i at index 3 i + k,
-/// placed around the (possibly unwrapped) r_i.
-struct RodFrame {
-    std::vector<Eigen::Vector2d> from;
-    std::vector<Eigen::Vector2d> to;
-
-    /// Places the rods of the given configuration.
-    void place(const StapleShape& shape, const std::vector<Eigen::Vector2d>& position,
-               const std::vector<double>& theta);
-};
 
 }  // namespace staples

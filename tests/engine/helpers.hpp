@@ -132,6 +132,24 @@ inline State random_state(const StapleShape& shape, int N, double L, double spre
     return s;
 }
 
+// A random state in which no contact is ill-conditioned: every contact either uses the
+// crossing rule or has its axes at least min_d apart. Moving a staple by a box vector
+// rounds its coordinates by up to half an ulp of L, a true displacement of ~1e-15 D, and
+// a contact's force turns by that over d: at d = 0.002 the exact forces of the moved and
+// the unmoved input already differ by ~1e-12, whatever the arithmetic.
+inline State conditioned_random_state(const StapleShape& shape, int N, double L, double spread, std::mt19937_64& rng,
+                                      double strain, double min_d = 0.05) {
+    for (int attempt = 0; attempt < 100000; ++attempt) {
+        State s = random_state(shape, N, L, spread, rng, strain);
+        const BruteForces bf = brute_force(s);
+        bool ok = true;
+        for (const auto& k : bf.contacts) ok = ok && (k.c.crossing || 1.0 - k.c.overlap >= min_d);
+        if (ok) return s;
+    }
+    ADD_FAILURE() << "no well-conditioned random state found";
+    return random_state(shape, N, L, spread, rng, strain);
+}
+
 // A random state whose contacts are all smooth and at least `min_contacts` in number.
 inline State smooth_random_state(const StapleShape& shape, int N, double L, double spread, std::mt19937_64& rng,
                                  int min_contacts, double strain = 0.0) {

@@ -47,7 +47,9 @@ TEST_P(LeesEdwards, ShiftingByOneBoxChangesNothing) {
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
     for (double L : {9.0, 14.0, 30.0}) {
         const int N = L < 10 ? 3 : L < 20 ? 8 : 40;
-        const State s = test::random_state(shape, N, L, L, rng, g);
+        // Overlapping staples, but no contact so near-crossing that the rounding of a
+        // coordinate moved by L changes its exact force by 1e-12 (helpers.hpp).
+        const State s = test::conditioned_random_state(shape, N, L, L, rng, g);
         const Eval base = eval(s);
         ASSERT_GT(base.energy, 0.0);
         // The energy is what an independent sum over all images gives.

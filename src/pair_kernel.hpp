@@ -1,0 +1,66 @@
+#pragma once
+/// \file pair_kernel.hpp
+/// The force loop over listed rod pairs: contact force and the torques about both rods'
+/// centres, for a range of pairs at a time. Two kernels compute the same bits: the
+/// portable scalar one, one pair at a time, and the vector one, simd::width pairs at a
+/// time (gathers from the rod arrays, the generic contact rule branch-free, and the rare
+/// parallel, crossing or zero-length pair through the scalar rule in its lane).
+
+#include "box.hpp"
+#include "contact.hpp"
+#include "neighbours.hpp"
+#include "rods.hpp"
+#include "staple.hpp"
+#include "team.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace staples {
+
+/// Which pair loop runs.
+enum class PairKernel {
+    scalar,  ///< one pair at a time (any build)
+    vector,  ///< simd::width pairs at a time (the default where the build has SIMD)
+};
+
+/// The kernel a build runs by default: vector where the build has a SIMD level.
+PairKernel default_pair_kernel();
+/// "scalar", or "vector (avx512bw, 8 doubles)" and the like.
+std::string describe(PairKernel kernel);
+
+/// What a pass over the pairs needs of the box and the shape, once per pass.
+struct PairFrame {
+    Box box;
+    double L = 0.0, inv_L = 0.0, shift = 0.0, D = 1.0, inv_D = 1.0;
+    double cutoff = 0.0;        ///< centres of touching rods are closer than A + D
+    bool nearest_only = false;  ///< L > 2 cutoff: only the nearest image of a rod can touch
+    PairFrame(const Box& b, const StapleShape& shape);
+};
+
+/// Pair results, one record of four doubles per pair (a quarter of a cache line, so
+/// that a gather reads one line per contact): F_ab (x, y), the torque on a about its
+/// first end, the torque on b about the first end of its image; the force on b is
+/// -F_ab. Pairs out of contact hold zeros, and so does record P after the last pair.
+struct PairForces {
+    std::vector<double> records;
+    void resize(std::size_t pairs);
+    const double* record(std::size_t k) const { return records.data() + 4 * k; }
+};
+
+/// Fills the records of pairs [range.begin, range.end) of `list`.
+void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& list, const PairFrame& frame,
+                 IndexRange range, PairForces& out);
+
+/// One contact of a listed pair through one image of rod b.
+struct ImageContact {
+    Eigen::Vector2d offset;  ///< image offset of b's staple
+    RodContact contact;
+};
+
+/// Every contact of pair k (more than one only in a box a few staples wide), for the
+/// detailed pass; returns how many were written to `out` (at most 9).
+int pair_contacts(const RodArrays& rods, const NeighbourList& list, const PairFrame& frame, std::size_t k,
+                  ImageContact* out);
+
+}  // namespace staples

@@ -1,0 +1,93 @@
+#include "rods.hpp"
+
+#include "simd.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace staples {
+
+void RodArrays::resize(std::size_t n, const StapleShape& shape) {
+    staples = n;
+    stride = (n + 7) / 8 * 8 + 8;
+    inv_len2 = shape.A > 0.0 ? 1.0 / (shape.A * shape.A) : 0.0;
+    for (std::size_t m = 0; m < rods_per_staple; ++m) {
+        const Eigen::Vector2d f = shape.body_from[m], b = shape.body_to[m] - shape.body_from[m];
+        const double bb = b.squaredNorm();
+        alpha[m] = bb > 0.0 ? f.dot(b) / bb : 0.0;
+        beta[m] = bb > 0.0 ? (b.x() * f.y() - b.y() * f.x()) / bb : 0.0;  // f . perp(b) / |b|^2
+    }
+    axes.assign(4 * rods_per_staple * stride, 0.0);
+}
+
+namespace {
+
+// Body frame of rod m: end 0 (f) and the axis (b), the constants of the placement.
+struct Body {
+    double fx[rods_per_staple], fy[rods_per_staple], bx[rods_per_staple], by[rods_per_staple];
+    explicit Body(const StapleShape& shape) {
+        for (std::size_t m = 0; m < rods_per_staple; ++m) {
+            fx[m] = shape.body_from[m].x();
+            fy[m] = shape.body_from[m].y();
+            bx[m] = shape.body_to[m].x() - shape.body_from[m].x();
+            by[m] = shape.body_to[m].y() - shape.body_from[m].y();
+        }
+    }
+};
+
+// Rod m of staple k at (x, y) with sine s and cosine c (one staple).
+inline void place_one(const Body& body, double x, double y, double s, double c, std::size_t k, RodArrays& rods) {
+    for (std::size_t m = 0; m < rods_per_staple; ++m) {
+        double* out = rods.axes.data() + 4 * rods.index(k, m);
+        out[0] = x + (c * body.fx[m] - s * body.fy[m]);
+        out[1] = y + (s * body.fx[m] + c * body.fy[m]);
+        out[2] = c * body.bx[m] - s * body.by[m];
+        out[3] = s * body.bx[m] + c * body.by[m];
+    }
+}
+
+}  // namespace
+
+void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta,
+                IndexRange range, RodArrays& rods, double* sines, double* cosines) {
+    const Body body(shape);
+    std::size_t k = range.begin;
+#if STAPLES_HAVE_XSIMD
+    using simd::vdouble;
+    constexpr std::size_t w = simd::width;
+    for (; k + w <= range.end; k += w) {
+        const vdouble vx = vdouble::load_unaligned(x + k), vy = vdouble::load_unaligned(y + k);
+        const auto [s, c] = xsimd::sincos(vdouble::load_unaligned(theta + k));
+        s.store_unaligned(sines + k);
+        c.store_unaligned(cosines + k);
+        for (std::size_t m = 0; m < rods_per_staple; ++m) {
+            const vdouble fx(body.fx[m]), fy(body.fy[m]), bx(body.bx[m]), by(body.by[m]);
+            simd::store_records(rods.axes.data() + 4 * rods.index(k, m), vx + (c * fx - s * fy), vy + (s * fx + c * fy),
+                                c * bx - s * by, s * bx + c * by);
+        }
+    }
+    if (k < range.end) {
+        // The last few through the vector sincos too, so that an angle gets the same bits
+        // wherever a range boundary falls.
+        alignas(64) double t[w] = {}, ss[w], cc[w];
+        std::copy(theta + k, theta + range.end, t);
+        const auto [s, c] = xsimd::sincos(vdouble::load_aligned(t));
+        s.store_aligned(ss);
+        c.store_aligned(cc);
+        for (std::size_t j = 0; k + j < range.end; ++j) {
+            sines[k + j] = ss[j];
+            cosines[k + j] = cc[j];
+            place_one(body, x[k + j], y[k + j], ss[j], cc[j], k + j, rods);
+        }
+    }
+#else
+    for (; k < range.end; ++k) {
+        sines[k] = std::sin(theta[k]);
+        cosines[k] = std::cos(theta[k]);
+        place_one(body, x[k], y[k], sines[k], cosines[k], k, rods);
+    }
+#endif
+}
+
+}  // namespace staples

@@ -1,0 +1,64 @@
+#pragma once
+/// \file rods.hpp
+/// The rod axes of all staples in structure-of-arrays form, as the pair kernel, the
+/// neighbour list and a GPU kernel would read them. Rod m (0 spine, 1 left barb, 2 right
+/// barb) of staple k (the force field's internal order) is rod m N + k: one block of N
+/// per rod of the body, so that placing them is one vector store per quantity.
+
+#include "staple.hpp"
+#include "team.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace staples {
+
+/// Rods per staple.
+inline constexpr std::size_t rods_per_staple = 3;
+
+/// Rod axes from end 0 ("from" of MODEL.md's table) along u to end 1 ("to"), in real
+/// coordinates around the staple's r (which need not be wrapped). End 0 is r + R(theta)
+/// times its body-frame point (one rounding, however far r lies from the origin) and u
+/// is R(theta) times the body-frame axis. The arm from r to end 0 of body rod m is
+/// alpha_m u + beta_m perp(u), perp(x, y) = (-y, x): the body-frame point in the rod's
+/// own frame, which rotates with it.
+struct RodArrays {
+    /// Rod r is axes[4 r .. 4 r + 3] = end 0 (x, y), axis u = end 1 - end 0 (x, y): one
+    /// record of 32 bytes, so that a pair reads two cache lines however its rods lie.
+    std::vector<double> axes;
+    std::size_t staples = 0;     ///< N
+    /// Rods m N' + k for N' = stride >= N: the blocks are padded so that they do not lie
+    /// a multiple of 4 KiB apart (loads and stores at such distances stall on x86, "4K
+    /// aliasing"); the padding rods are never listed.
+    std::size_t stride = 0;
+    double inv_len2 = 0.0;       ///< 1/|u|^2 of every rod (MODEL.md: all three have length A)
+    double alpha[3] = {}, beta[3] = {};  ///< the arm of body rod m, as above
+
+    /// Room for the rods of N staples of this shape.
+    void resize(std::size_t n, const StapleShape& shape);
+    /// Number of rod slots (padding included).
+    std::size_t size() const { return axes.size() / 4; }
+    double x0(std::size_t r) const { return axes[4 * r]; }
+    double y0(std::size_t r) const { return axes[4 * r + 1]; }
+    double ux(std::size_t r) const { return axes[4 * r + 2]; }
+    double uy(std::size_t r) const { return axes[4 * r + 3]; }
+    /// Rod m of staple k.
+    std::size_t index(std::size_t k, std::size_t m) const { return m * stride + k; }
+    /// The body rod and the staple of rod r (two comparisons, no division).
+    std::size_t body_rod_of(std::size_t r) const {
+        static_assert(rods_per_staple == 3);
+        return static_cast<std::size_t>(r >= stride) + static_cast<std::size_t>(r >= 2 * stride);
+    }
+    std::size_t staple_of(std::size_t r) const { return r - body_rod_of(r) * stride; }
+    /// False for a padding slot.
+    bool is_rod(std::size_t r) const { return staple_of(r) < staples; }
+};
+
+/// Places the rods of staples [range.begin, range.end) at positions (x, y) and angles
+/// theta, and writes sin theta and cos theta. Sines and cosines come from the vector
+/// library when the build has one, the same for every staple whatever the range
+/// (results do not depend on the split).
+void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta,
+                IndexRange range, RodArrays& rods, double* sines, double* cosines);
+
+}  // namespace staples

@@ -1,0 +1,164 @@
+#pragma once
+/// \file simd.hpp
+/// The engine's thin SIMD layer (private to the engine's .cpp files: its types depend on
+/// the build's instruction set, cmake/simd.cmake). Kernels are templates over a value
+/// type V that is either `double` (one pair at a time: the portable scalar path) or
+/// `vdouble` (simd_width pairs at once); the few operations below are spelled the same
+/// for both, with the same IEEE semantics, so one kernel source gives both paths and the
+/// two agree bit for bit.
+
+#include <cmath>
+#include <cstdint>
+
+#if STAPLES_HAVE_XSIMD
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace staples::simd {
+
+/// a if m else b (scalar).
+inline double select(bool m, double a, double b) { return m ? a : b; }
+/// True when the (scalar) mask is set.
+inline bool any(bool m) { return m; }
+inline double sqrt(double x) { return std::sqrt(x); }
+inline double abs(double x) { return std::abs(x); }
+
+/// a b + c, rounded once where the build has FMA instructions (and twice where it has
+/// none), the same for both value types.
+inline double fma(double a, double b, double c) {
+#if defined(__FMA__)
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+/// min(a, b) as a < b ? a : b and max(a, b) as b < a ? a : b: the semantics of the x86
+/// minimum and maximum instructions (the second operand for NaN or equal zeros).
+inline double min(double a, double b) { return a < b ? a : b; }
+inline double max(double a, double b) { return b < a ? a : b; }
+
+/// Nearest integer to x for |x| < 2^51, ties to even, in two additions (exact in IEEE
+/// double for either value type; a library call would be needed for std::nearbyint).
+template <class V>
+inline V round_nearest(const V& x) {
+    const V magic(6755399441055744.0);  // 1.5 * 2^52: leaves no fraction bits
+    return (x + magic) - magic;
+}
+
+#if STAPLES_HAVE_XSIMD
+/// A vector of doubles of the build's widest supported width.
+using vdouble = xsimd::batch<double>;
+/// Its lane mask.
+using vmask = vdouble::batch_bool_type;
+/// 64-bit lane indices for gathers.
+using vindex = xsimd::batch<std::int64_t>;
+/// Doubles per vector.
+inline constexpr int width = static_cast<int>(vdouble::size);
+
+inline vdouble select(const vmask& m, const vdouble& a, const vdouble& b) { return xsimd::select(m, a, b); }
+inline vdouble fma(const vdouble& a, const vdouble& b, const vdouble& c) {
+#if defined(__AVX512F__)
+    return _mm512_fmadd_pd(a, b, c);
+#elif defined(__FMA__) && defined(__AVX2__)
+    return _mm256_fmadd_pd(a, b, c);
+#else
+    return a * b + c;  // xsimd 8 has no fused form for every target
+#endif
+}
+inline vdouble min(const vdouble& a, const vdouble& b) { return xsimd::min(a, b); }
+inline vdouble max(const vdouble& a, const vdouble& b) { return xsimd::max(a, b); }
+inline bool any(const vmask& m) { return xsimd::any(m); }
+inline vdouble sqrt(const vdouble& x) { return xsimd::sqrt(x); }
+inline vdouble abs(const vdouble& x) { return xsimd::abs(x); }
+/// The lanes of a mask as bools.
+inline void store_mask(const vmask& m, bool* out) { m.store_unaligned(out); }
+/// base[index[0]], ..., base[index[width - 1]]: the hardware gather where there is one
+/// (xsimd 8 falls back to lane-by-lane inserts for AVX-512).
+inline vdouble gather(const double* base, const std::int64_t* index) {
+#if defined(__AVX512F__)
+    static_assert(width == 8);
+    return _mm512_i64gather_pd(_mm512_loadu_si512(index), base, 8);
+#elif defined(__AVX2__)
+    static_assert(width == 4);
+    return _mm256_i64gather_pd(base, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 8);
+#else
+    alignas(64) double lanes[width];
+    for (int j = 0; j < width; ++j) lanes[j] = base[index[j]];
+    return vdouble::load_aligned(lanes);
+#endif
+}
+
+/// The records of four doubles at base + 4 index[j], as four vectors (a, b, c, d).
+inline void gather_records(const double* base, const std::int64_t* index, vdouble& a, vdouble& b, vdouble& c,
+                           vdouble& d) {
+#if defined(__AVX512F__)
+    const __m512i at = _mm512_slli_epi64(_mm512_loadu_si512(index), 2);
+    a = _mm512_i64gather_pd(at, base, 8);
+    b = _mm512_i64gather_pd(at, base + 1, 8);
+    c = _mm512_i64gather_pd(at, base + 2, 8);
+    d = _mm512_i64gather_pd(at, base + 3, 8);
+#elif defined(__AVX2__)
+    const __m256i at = _mm256_slli_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 2);
+    a = _mm256_i64gather_pd(base, at, 8);
+    b = _mm256_i64gather_pd(base + 1, at, 8);
+    c = _mm256_i64gather_pd(base + 2, at, 8);
+    d = _mm256_i64gather_pd(base + 3, at, 8);
+#else
+    alignas(64) double la[width], lb[width], lc[width], ld[width];
+    for (int j = 0; j < width; ++j) {
+        const double* r = base + 4 * index[j];
+        la[j] = r[0];
+        lb[j] = r[1];
+        lc[j] = r[2];
+        ld[j] = r[3];
+    }
+    a = vdouble::load_aligned(la);
+    b = vdouble::load_aligned(lb);
+    c = vdouble::load_aligned(lc);
+    d = vdouble::load_aligned(ld);
+#endif
+}
+
+/// Writes lane j of (a, b, c, d) to out[4 j .. 4 j + 3]: width records of four doubles
+/// from four vectors (a transpose).
+inline void store_records(double* out, const vdouble& a, const vdouble& b, const vdouble& c, const vdouble& d) {
+#if defined(__AVX512F__)
+    // 128-bit lanes after the unpacks: ab_lo = (a0 b0)(a2 b2)(a4 b4)(a6 b6), cd_lo =
+    // (c0 d0)..., ab_hi = (a1 b1)(a3 b3)..., cd_hi = (c1 d1)...; record j is two of them.
+    const __m512d ab_lo = _mm512_unpacklo_pd(a, b), ab_hi = _mm512_unpackhi_pd(a, b);
+    const __m512d cd_lo = _mm512_unpacklo_pd(c, d), cd_hi = _mm512_unpackhi_pd(c, d);
+    const __m512d p01 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0x44), p23 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0xee);
+    const __m512d q01 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0x44), q23 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0xee);
+    _mm512_storeu_pd(out, _mm512_shuffle_f64x2(p01, q01, 0x88));
+    _mm512_storeu_pd(out + 8, _mm512_shuffle_f64x2(p01, q01, 0xdd));
+    _mm512_storeu_pd(out + 16, _mm512_shuffle_f64x2(p23, q23, 0x88));
+    _mm512_storeu_pd(out + 24, _mm512_shuffle_f64x2(p23, q23, 0xdd));
+#elif defined(__AVX2__)
+    const __m256d ab_lo = _mm256_unpacklo_pd(a, b), ab_hi = _mm256_unpackhi_pd(a, b);
+    const __m256d cd_lo = _mm256_unpacklo_pd(c, d), cd_hi = _mm256_unpackhi_pd(c, d);
+    _mm256_storeu_pd(out, _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20));
+    _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20));
+    _mm256_storeu_pd(out + 8, _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31));
+    _mm256_storeu_pd(out + 12, _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31));
+#else
+    alignas(64) double la[width], lb[width], lc[width], ld[width];
+    a.store_aligned(la);
+    b.store_aligned(lb);
+    c.store_aligned(lc);
+    d.store_aligned(ld);
+    for (int j = 0; j < width; ++j) {
+        out[4 * j] = la[j];
+        out[4 * j + 1] = lb[j];
+        out[4 * j + 2] = lc[j];
+        out[4 * j + 3] = ld[j];
+    }
+#endif
+}
+#else
+inline constexpr int width = 1;
+#endif
+
+/// The instruction set the vector kernel was built for ("scalar" without one).
+const char* instruction_set();
+
+}  // namespace staples::simd
