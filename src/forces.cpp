@@ -110,11 +110,15 @@ bool ForceField::beyond_skin(const Team& team, const double* x, const double* y,
 
 bool ForceField::update(const Team& team, const std::vector<Eigen::Vector2d>& position,
                         const std::vector<double>& theta, const Box& box) {
-    if (team.leader()) {
-        if (order_.size() != position.size()) built_ = false;
-        if (drift_.size() < team.size()) drift_.resize(team.size());
+    // A new N or a larger team: every member has looked before the leader changes it.
+    if (order_.size() != position.size() || drift_.size() < team.size()) {
+        team.barrier();
+        if (team.leader()) {
+            if (order_.size() != position.size()) built_ = false;
+            if (drift_.size() < team.size()) drift_.resize(team.size());
+        }
+        team.barrier();
     }
-    team.barrier();
     if (built_) {
         gather(team, position, theta);
         if (!beyond_skin(team, x_.data(), y_.data(), theta_.data(), box)) return false;
@@ -210,14 +214,18 @@ void ForceField::rebuild_list(const std::vector<Eigen::Vector2d>& position, cons
 }
 
 void ForceField::evaluate_internal(const Team& team, const double* x, const double* y, const double* theta,
-                                   const Box& box, InternalForces& out) {
+                                   const Box& box, InternalForces& out, bool checked) {
     const std::size_t n = order_.size();
-    if (team.leader()) {
-        out.fx.resize(n);
-        out.fy.resize(n);
-        out.torque.resize(n);
+    if (out.fx.size() != n) {
+        team.barrier();  // nobody reads out's old arrays any more
+        if (team.leader()) {
+            out.fx.resize(n);
+            out.fy.resize(n);
+            out.torque.resize(n);
+        }
+        team.barrier();
     }
-    if (beyond_skin(team, x, y, theta, box)) {
+    if (!checked && beyond_skin(team, x, y, theta, box)) {
         build(team, x, y, theta, box);
     } else {
         place(team, x, y, theta);
@@ -276,7 +284,8 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
         out.fy[k] = Fy;
         out.torque[k] = T;
     }
-    team.barrier();
+    // No barrier: each member reads only its own staples' sums, and the next pass that
+    // writes the records waits for all members first (in beyond_skin() or place()).
 }
 
 void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
@@ -293,7 +302,7 @@ void ForceField::evaluate(const Team& team, const std::vector<Eigen::Vector2d>& 
         out.torque.resize(n);
     }
     update(team, position, theta, box);
-    evaluate_internal(team, x_.data(), y_.data(), theta_.data(), box, internal_);
+    evaluate_internal(team, x_.data(), y_.data(), theta_.data(), box, internal_, true);
     const IndexRange own = share(team);
     for (std::size_t k = own.begin; k < own.end; ++k) {
         const std::uint32_t u = order_[k];

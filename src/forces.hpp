@@ -106,9 +106,11 @@ public:
     IndexRange share(const Team& team) const;
     /// Forces and torques, in internal order, at the configuration (x, y, theta) given in
     /// internal order (after update(); a rebuild it needs keeps the order). Every team
-    /// member calls it; each may read `out` for its share() on return.
+    /// member calls it; each may read `out` for its share() on return (the others' shares
+    /// only after a barrier). `checked`: the configuration is the one update() has just
+    /// checked against the skin (up to rounding), so the check is not repeated.
     void evaluate_internal(const Team& team, const double* x, const double* y, const double* theta, const Box& box,
-                           InternalForces& out);
+                           InternalForces& out, bool checked = false);
     /// cos theta and sin theta of the configuration last evaluated, internal order.
     const std::vector<double>& cosines() const { return cos_; }
     const std::vector<double>& sines() const { return sin_; }

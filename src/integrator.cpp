@@ -59,7 +59,7 @@ void Integrator::begin(const Team& team, const State& state) {
     }
 }
 
-void Integrator::rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out) {
+void Integrator::rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked) {
     const Box box = flow.box_at(t);
     const IndexRange own = forces_.share(team);
     for (std::size_t k = own.begin; k < own.end; ++k) {
@@ -67,7 +67,7 @@ void Integrator::rates(const Team& team, const Config& c, const Flow& flow, doub
         real_y_[k] = box.L * c.sy[k];
     }
     // The force field reads this member's share only until its first barrier.
-    forces_.evaluate_internal(team, real_x_.data(), real_y_.data(), c.theta.data(), box, work_forces_);
+    forces_.evaluate_internal(team, real_x_.data(), real_y_.data(), c.theta.data(), box, work_forces_, checked);
     const StapleShape& shape = forces_.shape();
     const double inv_L = 1.0 / box.L, inv_I = 1.0 / shape.moment, gdot = flow.shear_rate;
     const double C = shape.anisotropy;
@@ -101,7 +101,7 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
         forces_.update(team, state.position, state.theta, state.box());
         begin(team, state);
         const IndexRange own = forces_.share(team);
-        rates(team, s0_, flow, t, k1_);
+        rates(team, s0_, flow, t, k1_, true);
         switch (method_) {
             case Method::euler:
                 for (std::size_t i = own.begin; i < own.end; ++i) {
@@ -227,7 +227,7 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         begin(team, state);
         const IndexRange own = forces_.share(team);
         const auto& order = forces_.order();
-        if (!have_k1) rates(team, s0_, flow, t, k1_);
+        if (!have_k1) rates(team, s0_, flow, t, k1_, true);
         // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
         const double L = state.L;
         const double reach = state.shape.reach;

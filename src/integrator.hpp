@@ -98,8 +98,9 @@ private:
     // The state in internal order into s0_ (this member's share), after the force
     // field's update.
     void begin(const Team& team, const State& state);
-    // Rates at configuration c and time t, this member's share.
-    void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out);
+    // Rates at configuration c and time t, this member's share; `checked`: c is the state
+    // the force field's update() has just checked.
+    void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked = false);
     // y1_ = s0_ + h k (this member's share).
     void advance(const Team& team, const Rates& k, double h);
     // The step's move check over the team (the same answer for all members).
