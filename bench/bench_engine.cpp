@@ -67,13 +67,18 @@ void BM_HeunStep(benchmark::State& st) {
     // Slow shear, as in the paper's steady states.
     Flow flow{0.0, 1e-5, s.time, s.L, s.strain};
     long n = 0;
+    // Warm up (first list, first touches of every buffer), so that the rate counts the
+    // steady state: rebuilds at their own frequency.
+    for (; n < 20; ++n) heun.step(s, flow, 0.02, flow.t0 + (n + 1) * 0.02);
+    const long rebuilds_before = field.rebuilds(), steps_before = n;
     for (auto _ : st) {
         ++n;
         heun.step(s, flow, 0.02, flow.t0 + n * 0.02);
     }
     st.counters["staple_steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
     st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
-    st.counters["rebuilds/step"] = static_cast<double>(field.rebuilds()) / std::max<long>(n, 1);
+    st.counters["rebuilds/step"] =
+        static_cast<double>(field.rebuilds() - rebuilds_before) / static_cast<double>(std::max<long>(n - steps_before, 1));
 }
 
 void BM_NeighbourBuild(benchmark::State& st) {
@@ -110,7 +115,7 @@ void BM_PairKernel(benchmark::State& st) {
     const PairFrame frame(s.box(), s.shape);
     for (auto _ : st) {
         pair_forces(kernel, rods, list, frame, IndexRange{0, list.size()}, out);
-        benchmark::DoNotOptimize(out.records.data());
+        benchmark::DoNotOptimize(out.slots.data());
     }
     st.counters["ns/pair"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(list.size()),
                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -141,7 +146,7 @@ BENCHMARK(BM_PairKernel)->ArgsProduct({{1024, 16384}, {20, 55, 80}, {0, 1}})->Ar
 
 void sizes(benchmark::internal::Benchmark* b) {
     for (int threads : {1, 0})
-        for (int N : {256, 1024, 4096, 16384})
+        for (int N : {256, 1024, 4096, 16384, 65536})
             for (int phi : {20, 55, 80}) b->Args({N, phi, threads});
     b->ArgNames({"N", "phi%", "threads(0=all)"});
     b->Unit(benchmark::kMicrosecond);

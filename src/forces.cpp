@@ -245,30 +245,45 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
     const IndexRange pairs{cut(own.begin), team.rank() + 1 == team.size() ? np : cut(own.end)};
     pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), pairs, pair_forces_);
     team.barrier();
-    // Each staple sums its entries in the list's fixed order: a record holds F on the
-    // pair's first staple and both torques about the staples' reference points. Two
-    // staples at a time, for two independent chains of additions; the shorter adds the
-    // zero record P past its end (x + 0 = x: its sum keeps its bits).
+    // Each staple sums its slots, which the kernel wrote in the list's fixed order, with
+    // F and the torque about the staple's own reference point. Two staples at a time,
+    // for two independent chains of additions.
     const auto& start = list_.entry_start();
-    const auto& entries = list_.entries();
-    const double* records = pair_forces_.records.data();
-    const std::uint32_t pad = static_cast<std::uint32_t>(list_.size()) << 1;
-    auto add = [&](std::uint32_t entry, double& Fx, double& Fy, double& T) {
-        const std::uint32_t side = entry & 1u;
-        const double* r = records + 4 * (entry >> 1);
-        const double sign = 1.0 - 2.0 * side;  // rod b feels -F_ab
-        Fx += sign * r[0];
-        Fy += sign * r[1];
-        T += r[2 + side];
+    const double* slots = pair_forces_.slots.data();
+    auto sum = [&](std::size_t k, double& Fx, double& Fy, double& T) {
+        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) {
+            const double* r = slots + 4 * e;
+            Fx += r[0];
+            Fy += r[1];
+            T += r[2];
+        }
     };
     std::size_t k = own.begin;
     for (; k + 1 < own.end; k += 2) {
         double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
         const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
-        const std::uint32_t longest = std::max(n0, n1);
-        for (std::uint32_t e = 0; e < longest; ++e) {
-            add(e < n0 ? entries[b0 + e] : pad, Fx0, Fy0, T0);
-            add(e < n1 ? entries[b1 + e] : pad, Fx1, Fy1, T1);
+        const std::uint32_t both = std::min(n0, n1);
+        for (std::uint32_t e = 0; e < both; ++e) {
+            const double* r0 = slots + 4 * (b0 + e);
+            const double* r1 = slots + 4 * (b1 + e);
+            Fx0 += r0[0];
+            Fy0 += r0[1];
+            T0 += r0[2];
+            Fx1 += r1[0];
+            Fy1 += r1[1];
+            T1 += r1[2];
+        }
+        for (std::uint32_t e = both; e < n0; ++e) {
+            const double* r = slots + 4 * (b0 + e);
+            Fx0 += r[0];
+            Fy0 += r[1];
+            T0 += r[2];
+        }
+        for (std::uint32_t e = both; e < n1; ++e) {
+            const double* r = slots + 4 * (b1 + e);
+            Fx1 += r[0];
+            Fy1 += r[1];
+            T1 += r[2];
         }
         out.fx[k] = Fx0;
         out.fy[k] = Fy0;
@@ -279,7 +294,7 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
     }
     if (k < own.end) {
         double Fx = 0.0, Fy = 0.0, T = 0.0;
-        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(entries[e], Fx, Fy, T);
+        sum(k, Fx, Fy, T);
         out.fx[k] = Fx;
         out.fy[k] = Fy;
         out.torque[k] = T;

@@ -111,6 +111,11 @@ public:
     /// checked against the skin (up to rounding), so the check is not repeated.
     void evaluate_internal(const Team& team, const double* x, const double* y, const double* theta, const Box& box,
                            InternalForces& out, bool checked = false);
+    /// The configuration the last update() gathered from the user's order (internal
+    /// order; each member's share is complete for it on return from update()).
+    const double* gathered_x() const { return x_.data(); }
+    const double* gathered_y() const { return y_.data(); }
+    const double* gathered_theta() const { return theta_.data(); }
     /// cos theta and sin theta of the configuration last evaluated, internal order.
     const std::vector<double>& cosines() const { return cos_; }
     const std::vector<double>& sines() const { return sin_; }

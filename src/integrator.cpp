@@ -1,6 +1,7 @@
 #include "integrator.hpp"
 
 #include "error.hpp"
+#include "simd.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -49,17 +50,21 @@ void Integrator::resize(int n) {
 }
 
 void Integrator::begin(const Team& team, const State& state) {
+    // update() has just gathered the state into the force field's internal order.
     const IndexRange own = forces_.share(team);
-    const auto& order = forces_.order();
+    const double* x = forces_.gathered_x();
+    const double* y = forces_.gathered_y();
+    const double* th = forces_.gathered_theta();
     for (std::size_t k = own.begin; k < own.end; ++k) {
-        const std::uint32_t u = order[k];
-        s0_.sx[k] = state.position[u].x() / state.L;
-        s0_.sy[k] = state.position[u].y() / state.L;
-        s0_.theta[k] = state.theta[u];
+        s0_.sx[k] = x[k] / state.L;
+        s0_.sy[k] = y[k] / state.L;
+        s0_.theta[k] = th[k];
     }
 }
 
-void Integrator::rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked) {
+template <class Finish>
+void Integrator::rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked,
+                       Finish&& finish) {
     const Box box = flow.box_at(t);
     const IndexRange own = forces_.share(team);
     for (std::size_t k = own.begin; k < own.end; ++k) {
@@ -80,15 +85,7 @@ void Integrator::rates(const Team& team, const Config& c, const Flow& flow, doub
         // theta-dot = tau / I - gamma-dot f(theta), f = (1 - C cos 2 theta) / 2.
         out.dtheta[k] = work_forces_.torque[k] * inv_I;
         if (gdot != 0.0) out.dtheta[k] -= gdot * (0.5 * (1.0 - C * (cs[k] * cs[k] - sn[k] * sn[k])));
-    }
-}
-
-void Integrator::advance(const Team& team, const Rates& k, double h) {
-    const IndexRange own = forces_.share(team);
-    for (std::size_t i = own.begin; i < own.end; ++i) {
-        y1_.sx[i] = s0_.sx[i] + h * k.dsx[i];
-        y1_.sy[i] = s0_.sy[i] + h * k.dsy[i];
-        y1_.theta[i] = s0_.theta[i] + h * k.dtheta[i];
+        finish(k);
     }
 }
 
@@ -100,39 +97,41 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
     run_team(team_size(n), [&](const Team& team) {
         forces_.update(team, state.position, state.theta, state.box());
         begin(team, state);
-        const IndexRange own = forces_.share(team);
-        rates(team, s0_, flow, t, k1_, true);
+        // Each stage's combination is made for a staple as soon as its rate is known.
+        auto advance = [&](const Rates& k, double c) {
+            return [&, c](std::size_t i) {
+                y1_.sx[i] = s0_.sx[i] + c * k.dsx[i];
+                y1_.sy[i] = s0_.sy[i] + c * k.dsy[i];
+                y1_.theta[i] = s0_.theta[i] + c * k.dtheta[i];
+            };
+        };
         switch (method_) {
             case Method::euler:
-                for (std::size_t i = own.begin; i < own.end; ++i) {
+                rates(team, s0_, flow, t, k1_, true, [&](std::size_t i) {
                     new_.sx[i] = s0_.sx[i] + h * k1_.dsx[i];
                     new_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
                     new_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
-                }
+                });
                 break;
             case Method::heun:
             case Method::heun_adaptive:
-                advance(team, k1_, h);
-                rates(team, y1_, flow, t + h, k2_);
-                for (std::size_t i = own.begin; i < own.end; ++i) {
+                rates(team, s0_, flow, t, k1_, true, advance(k1_, h));
+                rates(team, y1_, flow, t + h, k2_, false, [&](std::size_t i) {
                     new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
                     new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);
                     new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
-                }
+                });
                 break;
             case Method::rk4:
-                advance(team, k1_, 0.5 * h);
-                rates(team, y1_, flow, t + 0.5 * h, k2_);
-                advance(team, k2_, 0.5 * h);
-                rates(team, y1_, flow, t + 0.5 * h, k3_);
-                advance(team, k3_, h);
-                rates(team, y1_, flow, t + h, k4_);
-                for (std::size_t i = own.begin; i < own.end; ++i) {
+                rates(team, s0_, flow, t, k1_, true, advance(k1_, 0.5 * h));
+                rates(team, y1_, flow, t + 0.5 * h, k2_, false, advance(k2_, 0.5 * h));
+                rates(team, y1_, flow, t + 0.5 * h, k3_, false, advance(k3_, h));
+                rates(team, y1_, flow, t + h, k4_, false, [&](std::size_t i) {
                     const double w = h / 6;
                     new_.sx[i] = s0_.sx[i] + w * (k1_.dsx[i] + 2 * k2_.dsx[i] + 2 * k3_.dsx[i] + k4_.dsx[i]);
                     new_.sy[i] = s0_.sy[i] + w * (k1_.dsy[i] + 2 * k2_.dsy[i] + 2 * k3_.dsy[i] + k4_.dsy[i]);
                     new_.theta[i] = s0_.theta[i] + w * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
-                }
+                });
                 break;
         }
         const Move m = largest_move(team, state, flow, h);
@@ -146,30 +145,60 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
 
 Integrator::Move Integrator::largest_move(const Team& team, const State& state, const Flow& flow, double h) {
     const IndexRange own = forces_.share(team);
-    const auto& order = forces_.order();
     const double L = flow.box_at(state.time + h).L;
     const double reach = state.shape.reach;
-    // Ties go to the lower user index, so that the staple named does not depend on the
-    // split of the work.
+    // A bound first: a rod end moves at most the non-affine shift plus |dtheta| reach
+    // (2 |sin(x/2)| <= |x|); the affine background flow is exact. A vector pass; only when
+    // the bound or a value fails does the exact move, and the staple, matter.
+    auto shift = [&](auto sx, auto sy, auto s0x, auto s0y) {
+        const auto dx = sx - (s0x + decltype(sx)(h * flow.shear_rate) * s0y), dy = sy - s0y;
+        return decltype(sx)(L) * simd::sqrt(dx * dx + dy * dy);
+    };
+    double bound = 0.0;
+    bool finite = true;
+    std::size_t i = own.begin;
+#if STAPLES_HAVE_XSIMD
+    using simd::vdouble;
+    vdouble most(0.0), sane(1.0);
+    for (; i + simd::width <= own.end; i += simd::width) {
+        auto load = [&](const std::vector<double>& v) { return vdouble::load_unaligned(v.data() + i); };
+        const vdouble b = shift(load(new_.sx), load(new_.sy), load(s0_.sx), load(s0_.sy)) +
+                          simd::abs(load(new_.theta) - load(s0_.theta)) * vdouble(reach);
+        most = simd::select(most < b, b, most);
+        sane = simd::select(b < vdouble(INFINITY), sane, vdouble(0.0));  // NaN and infinity fail
+    }
+    alignas(64) double lanes[simd::width], ok[simd::width];
+    most.store_aligned(lanes);
+    sane.store_aligned(ok);
+    for (int j = 0; j < simd::width; ++j) {
+        bound = std::max(bound, lanes[j]);
+        finite = finite && ok[j] != 0.0;
+    }
+#endif
+    for (; i < own.end; ++i) {
+        const double b = shift(new_.sx[i], new_.sy[i], s0_.sx[i], s0_.sy[i]) + std::abs(new_.theta[i] - s0_.theta[i]) * reach;
+        bound = std::max(bound, b);
+        finite = finite && b < INFINITY;
+    }
+    moves_[team.rank()] = Move{finite ? bound : INFINITY, -1};
+    team.barrier();
+    double largest = 0.0;
+    for (int r = 0; r < team.size(); ++r) largest = std::max(largest, moves_[r].worst);
+    if (largest <= guard_.max_displacement) return Move{largest, -1};
+    team.barrier();  // all have read the slots
+
+    // The exact move and the first staple (in the user's order) that makes it.
+    const auto& order = forces_.order();
     auto worse = [](const Move& a, const Move& b) {
         return a.worst > b.worst || (a.worst == b.worst && a.which >= 0 && (b.which < 0 || a.which < b.which));
     };
     Move m;
-    for (std::size_t i = own.begin; i < own.end; ++i) {
-        const long u = static_cast<long>(order[i]);
-        if (!std::isfinite(new_.sx[i]) || !std::isfinite(new_.sy[i]) || !std::isfinite(new_.theta[i])) {
-            const Move bad{INFINITY, u};
-            if (worse(bad, m)) m = bad;
-            continue;
-        }
-        // The affine background flow is exact; only the motion relative to it is bounded.
-        const double ax = s0_.sx[i] + h * flow.shear_rate * s0_.sy[i];
-        const double dx = new_.sx[i] - ax, dy = new_.sy[i] - s0_.sy[i];
-        const double shift = L * std::sqrt(dx * dx + dy * dy);
-        const double turn = std::abs(new_.theta[i] - s0_.theta[i]);
-        // 2 |sin(x/2)| <= |x|: the sine only for a staple that may be the new worst.
-        if (shift + turn * reach < m.worst) continue;
-        const Move here{shift + 2.0 * std::abs(std::sin(0.5 * turn)) * reach, u};
+    for (std::size_t k = own.begin; k < own.end; ++k) {
+        const long u = static_cast<long>(order[k]);
+        Move here{INFINITY, u};
+        if (std::isfinite(new_.sx[k]) && std::isfinite(new_.sy[k]) && std::isfinite(new_.theta[k]))
+            here.worst = shift(new_.sx[k], new_.sy[k], s0_.sx[k], s0_.sy[k]) +
+                         2.0 * std::abs(std::sin(0.5 * std::abs(new_.theta[k] - s0_.theta[k]))) * reach;
         if (worse(here, m)) m = here;
     }
     moves_[team.rank()] = m;
@@ -227,7 +256,7 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         begin(team, state);
         const IndexRange own = forces_.share(team);
         const auto& order = forces_.order();
-        if (!have_k1) rates(team, s0_, flow, t, k1_, true);
+        if (!have_k1) rates(team, s0_, flow, t, k1_, true, [](std::size_t) {});
         // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
         const double L = state.L;
         const double reach = state.shape.reach;
@@ -244,8 +273,12 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         if (team.leader()) out.h_skin = h_skin;
         if (h > h_skin) return;  // the same decision on every thread
 
-        advance(team, k1_, h);
-        rates(team, y1_, flow, t + h, k2_);
+        for (std::size_t i = own.begin; i < own.end; ++i) {
+            y1_.sx[i] = s0_.sx[i] + h * k1_.dsx[i];
+            y1_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
+            y1_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
+        }
+        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t) {});
         for (std::size_t i = own.begin; i < own.end; ++i) {
             new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
             new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);

@@ -95,14 +95,15 @@ private:
         long which = -1;
     };
     void resize(int n);
-    // The state in internal order into s0_ (this member's share), after the force
-    // field's update.
+    // The state in internal order into s0_ (this member's share), from what the force
+    // field's update() has just gathered.
     void begin(const Team& team, const State& state);
-    // Rates at configuration c and time t, this member's share; `checked`: c is the state
-    // the force field's update() has just checked.
-    void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked = false);
-    // y1_ = s0_ + h k (this member's share).
-    void advance(const Team& team, const Rates& k, double h);
+    // Rates at configuration c and time t, this member's share, calling finish(k) for
+    // each of its staples once its rate is known; `checked`: c is the state the force
+    // field's update() has just checked.
+    template <class Finish>
+    void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked,
+               Finish&& finish);
     // The step's move check over the team (the same answer for all members).
     Move largest_move(const Team& team, const State& state, const Flow& flow, double h);
     // Writes new_ (this member's share) into the state at t_new, positions wrapped.

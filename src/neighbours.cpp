@@ -372,21 +372,23 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
             add(a, b, k, 0);
             add(b, a, k, 1);
         }
-        entries_.resize(2 * np);
+        slot_a_.resize(np);
+        slot_b_.resize(np);
     }
     team.barrier();
     // Each staple's few entries by key: an entry's place is the number of smaller keys
-    // among them (keys are unique), counted without a branch.
+    // among them (keys are unique), counted without a branch; the place becomes the
+    // pair's slot for this side.
     const IndexRange share = team.share(ns);
     const std::uint64_t* words = sort_key_.data();
-    std::uint32_t* out = entries_.data();
     for (std::size_t i = share.begin; i < share.end; ++i) {
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
         for (std::uint32_t e = begin; e < end; ++e) {
             const std::uint64_t word = words[e];
             std::uint32_t rank = 0;
             for (std::uint32_t f = begin; f < end; ++f) rank += words[f] < word ? 1u : 0u;
-            out[begin + rank] = static_cast<std::uint32_t>(word);
+            const std::uint32_t entry = static_cast<std::uint32_t>(word);
+            (entry & 1u ? slot_b_ : slot_a_)[entry >> 1] = begin + rank;
         }
     }
     team.barrier();

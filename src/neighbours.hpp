@@ -42,11 +42,12 @@ public:
     /// Staple k's group (the pairs whose lower staple it is): [first_pair()[k],
     /// first_pair()[k+1]).
     const std::vector<std::uint32_t>& first_pair() const { return first_pair_; }
-    /// Staple i's entries: entries()[entry_start()[i] .. entry_start()[i+1]), each
-    /// k << 1 | s for pair k, with s = 1 where the staple holds the pair's rod b, sorted
-    /// by the user number of the other rod (then the staple's own rod).
+    /// Staple i's slots in the pair output: [entry_start()[i], entry_start()[i+1]), one
+    /// per pair it takes part in, sorted by the user number of the other rod (then the
+    /// staple's own rod); pair k's slots for its rods a and b.
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
-    const std::vector<std::uint32_t>& entries() const { return entries_; }
+    const std::vector<std::uint32_t>& slot_a() const { return slot_a_; }
+    const std::vector<std::uint32_t>& slot_b() const { return slot_b_; }
 
 private:
     // One member's part of a build: candidates that passed the centre and bounding-box
@@ -66,7 +67,7 @@ private:
 
     std::vector<std::int64_t> rod_a_, rod_b_;
     std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;
-    std::vector<std::uint32_t> entry_start_, entries_, first_pair_;
+    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_, first_pair_;
 
     // Build scratch, kept so that rebuilds do not allocate.
     double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;

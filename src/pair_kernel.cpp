@@ -35,10 +35,7 @@ PairFrame::PairFrame(const Box& b, const StapleShape& shape)
     nearest_only = b.L > 2.0 * cutoff;
 }
 
-void PairForces::resize(std::size_t pairs) {
-    records.resize(4 * (pairs + 1));
-    std::fill(records.end() - 4, records.end(), 0.0);  // the zero record P
-}
+void PairForces::resize(std::size_t pairs) { slots.resize(8 * pairs); }
 
 namespace {
 
@@ -199,17 +196,22 @@ Slot<double> scalar_pair(const RodArrays& rods, const NeighbourList& list, std::
     return sum;
 }
 
-void store_slot(const Slot<double>& s, std::size_t k, PairForces& out) {
-    double* r = out.records.data() + 4 * k;
-    r[0] = s.fx;
-    r[1] = s.fy;
-    r[2] = s.ta;
-    r[3] = s.tb;
+void store_slot(const Slot<double>& s, const NeighbourList& list, std::size_t k, PairForces& out) {
+    double* a = out.slots.data() + 4 * list.slot_a()[k];
+    double* b = out.slots.data() + 4 * list.slot_b()[k];
+    a[0] = s.fx;
+    a[1] = s.fy;
+    a[2] = s.ta;
+    a[3] = 0.0;
+    b[0] = -s.fx;
+    b[1] = -s.fy;
+    b[2] = s.tb;
+    b[3] = 0.0;
 }
 
 void scalar_range(const RodArrays& rods, const NeighbourList& list, const PairFrame& f, std::size_t begin,
                   std::size_t end, PairForces& out) {
-    for (std::size_t k = begin; k < end; ++k) store_slot(scalar_pair(rods, list, k, f), k, out);
+    for (std::size_t k = begin; k < end; ++k) store_slot(scalar_pair(rods, list, k, f), list, k, out);
 }
 
 #if STAPLES_HAVE_XSIMD
@@ -228,7 +230,7 @@ constexpr std::size_t w = simd::width;
     bool lane[w];
     simd::store_mask(s.fallback, lane);
     for (std::size_t j = 0; j < w; ++j)
-        if (lane[j]) store_slot(scalar_pair(rods, list, at + j, f), at + j, out);
+        if (lane[j]) store_slot(scalar_pair(rods, list, at + j, f), list, at + j, out);
 }
 
 // The geometry of pairs [at, at + width), nearest images.
@@ -249,7 +251,9 @@ constexpr std::size_t w = simd::width;
 [[gnu::always_inline]] inline void vector_forces(Geometry<vdouble>& g, std::size_t at, const RodArrays& rods,
                                                  const NeighbourList& list, const PairFrame& f, PairForces& out) {
     const Slot<vdouble> s = contact(g, f);
-    simd::store_records(out.records.data() + 4 * at, s.fx, s.fy, s.ta, s.tb);
+    const vdouble zero(0.0);
+    simd::scatter_records(out.slots.data(), list.slot_a().data() + at, s.fx, s.fy, s.ta, zero);
+    simd::scatter_records(out.slots.data(), list.slot_b().data() + at, zero - s.fx, zero - s.fy, s.tb, zero);
     if (simd::any(s.fallback)) fallback_lanes(s, rods, list, at, f, out);
 }
 

@@ -38,17 +38,18 @@ struct PairFrame {
     PairFrame(const Box& b, const StapleShape& shape);
 };
 
-/// Pair results, one record of four doubles per pair (a quarter of a cache line, so
-/// that a gather reads one line per contact): F_ab (x, y), the torque on a about its
-/// first end, the torque on b about the first end of its image; the force on b is
-/// -F_ab. Pairs out of contact hold zeros, and so does record P after the last pair.
+/// Pair results in the order in which the staples sum them: staple i's records are
+/// slots [entry_start()[i], entry_start()[i+1]) of the list, each four doubles (force x,
+/// force y, torque about the staple's reference point, 0): pair k's record for its rod
+/// a (F_ab) at the list's slot_a()[k], for rod b (-F_ab) at slot_b()[k]. Pairs out of
+/// contact leave zeros.
 struct PairForces {
-    std::vector<double> records;
+    std::vector<double> slots;
     void resize(std::size_t pairs);
-    const double* record(std::size_t k) const { return records.data() + 4 * k; }
+    const double* slot(std::size_t e) const { return slots.data() + 4 * e; }
 };
 
-/// Fills the records of pairs [range.begin, range.end) of `list`.
+/// Fills the slots of pairs [range.begin, range.end) of `list`.
 void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& list, const PairFrame& frame,
                  IndexRange range, PairForces& out);
 

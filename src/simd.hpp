@@ -119,6 +119,48 @@ inline void gather_records(const double* base, const std::int64_t* index, vdoubl
 #endif
 }
 
+/// Writes lane j of (a, b, c, d) to base[4 slot[j] .. 4 slot[j] + 3]: width records of
+/// four doubles from four vectors, each to its own place (a transpose and a scatter).
+inline void scatter_records(double* base, const std::uint32_t* slot, const vdouble& a, const vdouble& b,
+                            const vdouble& c, const vdouble& d) {
+#if defined(__AVX512F__)
+    const __m512d ab_lo = _mm512_unpacklo_pd(a, b), ab_hi = _mm512_unpackhi_pd(a, b);
+    const __m512d cd_lo = _mm512_unpacklo_pd(c, d), cd_hi = _mm512_unpackhi_pd(c, d);
+    const __m512d p01 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0x44), p23 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0xee);
+    const __m512d q01 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0x44), q23 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0xee);
+    const __m512d r01 = _mm512_shuffle_f64x2(p01, q01, 0x88), r23 = _mm512_shuffle_f64x2(p01, q01, 0xdd);
+    const __m512d r45 = _mm512_shuffle_f64x2(p23, q23, 0x88), r67 = _mm512_shuffle_f64x2(p23, q23, 0xdd);
+    _mm256_storeu_pd(base + 4 * slot[0], _mm512_castpd512_pd256(r01));
+    _mm256_storeu_pd(base + 4 * slot[1], _mm512_extractf64x4_pd(r01, 1));
+    _mm256_storeu_pd(base + 4 * slot[2], _mm512_castpd512_pd256(r23));
+    _mm256_storeu_pd(base + 4 * slot[3], _mm512_extractf64x4_pd(r23, 1));
+    _mm256_storeu_pd(base + 4 * slot[4], _mm512_castpd512_pd256(r45));
+    _mm256_storeu_pd(base + 4 * slot[5], _mm512_extractf64x4_pd(r45, 1));
+    _mm256_storeu_pd(base + 4 * slot[6], _mm512_castpd512_pd256(r67));
+    _mm256_storeu_pd(base + 4 * slot[7], _mm512_extractf64x4_pd(r67, 1));
+#elif defined(__AVX2__)
+    const __m256d ab_lo = _mm256_unpacklo_pd(a, b), ab_hi = _mm256_unpackhi_pd(a, b);
+    const __m256d cd_lo = _mm256_unpacklo_pd(c, d), cd_hi = _mm256_unpackhi_pd(c, d);
+    _mm256_storeu_pd(base + 4 * slot[0], _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20));
+    _mm256_storeu_pd(base + 4 * slot[1], _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20));
+    _mm256_storeu_pd(base + 4 * slot[2], _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31));
+    _mm256_storeu_pd(base + 4 * slot[3], _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31));
+#else
+    alignas(64) double la[width], lb[width], lc[width], ld[width];
+    a.store_aligned(la);
+    b.store_aligned(lb);
+    c.store_aligned(lc);
+    d.store_aligned(ld);
+    for (int j = 0; j < width; ++j) {
+        double* out = base + 4 * slot[j];
+        out[0] = la[j];
+        out[1] = lb[j];
+        out[2] = lc[j];
+        out[3] = ld[j];
+    }
+#endif
+}
+
 /// Writes lane j of (a, b, c, d) to out[4 j .. 4 j + 3]: width records of four doubles
 /// from four vectors (a transpose).
 inline void store_records(double* out, const vdouble& a, const vdouble& b, const vdouble& c, const vdouble& d) {
