@@ -4,5 +4,7 @@ target_link_libraries(bench_engine PRIVATE staples_engine benchmark::benchmark s
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
 endif()
+add_executable(kernel_passes kernel_passes.cpp)
+target_link_libraries(kernel_passes PRIVATE staples_engine staples_warnings)
 add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE staples_engine nlohmann_json::nlohmann_json staples_warnings)

@@ -59,10 +59,11 @@ void BM_ForceEvaluation(benchmark::State& st) {
     st.counters["pairs"] = static_cast<double>(field.neighbours().size());
 }
 
-void BM_HeunStep(benchmark::State& st) {
+// One Heun step of shear at gamma-dot = 1e-5 with the given skin.
+void heun_steps(benchmark::State& st, double skin) {
     set_threads(st);
     State s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
-    ForceField field(s.shape, 0.5);
+    ForceField field(s.shape, skin);
     Integrator heun(Method::heun, field);
     // Slow shear, as in the paper's steady states.
     Flow flow{0.0, 1e-5, s.time, s.L, s.strain};
@@ -80,6 +81,10 @@ void BM_HeunStep(benchmark::State& st) {
     st.counters["rebuilds/step"] =
         static_cast<double>(field.rebuilds() - rebuilds_before) / static_cast<double>(std::max<long>(n - steps_before, 1));
 }
+
+void BM_HeunStep(benchmark::State& st) { heun_steps(st, 0.5); }
+// range(3): the skin in hundredths of D.
+void BM_HeunStepSkin(benchmark::State& st) { heun_steps(st, st.range(3) / 100.0); }
 
 void BM_NeighbourBuild(benchmark::State& st) {
     set_threads(st);
@@ -154,6 +159,11 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_ForceEvaluation)->Apply(sizes);
 BENCHMARK(BM_HeunStep)->Apply(sizes);
+// The skin's trade (fewer pairs against more rebuilds) at N = 1024, phi = 0.55, both cores.
+BENCHMARK(BM_HeunStepSkin)
+    ->ArgsProduct({{1024}, {55}, {0}, {20, 30, 40, 50, 70, 100}})
+    ->ArgNames({"N", "phi%", "threads(0=all)", "skin%"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NeighbourBuild)->Apply(sizes);
 
 }  // namespace
