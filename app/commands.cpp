@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include "team.hpp"
+
 #include "checkpoint.hpp"
 #include "error.hpp"
 #include "forces.hpp"
@@ -8,7 +10,6 @@
 #include "scene.hpp"
 
 #include <nlohmann/json.hpp>
-#include <omp.h>
 
 #include <atomic>
 #include <csignal>
@@ -93,7 +94,7 @@ RunOptions make_run_options(const Scene& scene, const std::string& command_line,
 int resume_command(const RunArgs& args, const std::string& command_line) {
     if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty())
         throw InputError(located("--resume", 0, "", "takes no scene, --set, --out or --gl: it runs DIR/scene.toml into DIR"));
-    if (args.threads > 0) omp_set_num_threads(args.threads);
+    if (args.threads > 0) set_threads(args.threads);
     const std::filesystem::path dir = args.resume;
     const std::filesystem::path file = dir / "scene.toml";
     const std::string text = read_file(file);
@@ -122,7 +123,7 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
 }
 
 int run_command(const RunArgs& args, const std::string& command_line) {
-    if (args.threads > 0) omp_set_num_threads(args.threads);
+    if (args.threads > 0) set_threads(args.threads);
     std::vector<std::string> sets = args.sets;
     if (!args.resume.empty()) return resume_command(args, command_line);
     Scene scene = args.scene.empty() ? demo_scene(sets) : load_scene(args.scene, sets);

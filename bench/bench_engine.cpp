@@ -12,7 +12,6 @@
 #include "rods.hpp"
 
 #include <benchmark/benchmark.h>
-#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -41,13 +40,13 @@ const State& packing(int N, double phi) {
     return it->second;
 }
 
-void set_threads(benchmark::State& st) {
+void use_threads(benchmark::State& st) {
     const int threads = static_cast<int>(st.range(2));
-    omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
+    staples::set_threads(threads);  // 0: all cores
 }
 
 void BM_ForceEvaluation(benchmark::State& st) {
-    set_threads(st);
+    use_threads(st);
     const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
     ForceField field(s.shape, 0.5);
     Forces out;
@@ -61,7 +60,7 @@ void BM_ForceEvaluation(benchmark::State& st) {
 
 // One Heun step of shear at gamma-dot = 1e-5 with the given skin.
 void heun_steps(benchmark::State& st, double skin) {
-    set_threads(st);
+    use_threads(st);
     State s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
     ForceField field(s.shape, skin);
     Integrator heun(Method::heun, field);
@@ -87,7 +86,7 @@ void BM_HeunStep(benchmark::State& st) { heun_steps(st, 0.5); }
 void BM_HeunStepSkin(benchmark::State& st) { heun_steps(st, st.range(3) / 100.0); }
 
 void BM_NeighbourBuild(benchmark::State& st) {
-    set_threads(st);
+    use_threads(st);
     const State& s = packing(static_cast<int>(st.range(0)), st.range(1) / 100.0);
     ForceField field(s.shape, 0.5);
     for (auto _ : st) field.rebuild_list(s.position, s.theta, s.box());

@@ -7,6 +7,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp.in
 
 add_library(staples_engine STATIC
   error.cpp
+  team.cpp
   staple.cpp
   contact.cpp
   state.cpp
@@ -35,7 +36,7 @@ target_include_directories(staples_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(staples_engine
-  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json staples_warnings)
 set_target_properties(staples_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The SIMD layer (cmake/simd.cmake) stays private: only the kernels' .cpp files see xsimd.

@@ -47,7 +47,7 @@ template <class V>
     const V denom = simd::fma(ux, vy, zero - uy * vx);  // u x v
     Closest<V> c;
     // Parallel when denom^2 < tol^2 |u|^2 |v|^2, i.e. |a-hat x b-hat| < tol.
-    const auto skew = (zero < uu) & (zero < vv) & !(denom * denom < V(parallel_tolerance * parallel_tolerance) * uu * vv);
+    const auto skew = (zero < uu) & (zero < vv) & (V(parallel_tolerance * parallel_tolerance) * uu * vv <= denom * denom);
     // Do the axes cross? The lines meet at s u = w + t v with s = (w x v) / (u x v) and
     // t = (w x u) / (u x v): they cross when both lie in [0, 1], tested without a
     // division on the numerators signed like the denominator.
@@ -55,8 +55,8 @@ template <class V>
     const V sn = simd::fma(wx, vy, zero - wy * vx), tn = simd::fma(wx, uy, zero - wy * ux);
     const V s_num = simd::select(flip, zero - sn, sn), t_num = simd::select(flip, zero - tn, tn);
     const V span = simd::abs(denom);
-    const auto meet = !(s_num < zero) & !(span < s_num) & !(t_num < zero) & !(span < t_num);
-    c.generic = skew & !meet;
+    const auto meet = (zero <= s_num) & (s_num <= span) & (zero <= t_num) & (t_num <= span);
+    c.generic = skew & (!meet);
     c.crossing = skew & meet;
 
     const V wv = simd::fma(wx, vx, wy * vy), wu = simd::fma(wx, ux, wy * uy), uv = simd::fma(ux, vx, uy * vy);
@@ -125,7 +125,7 @@ template <class V>
     const V Dv(D), inv_D(inv_D_), one(1.0);
     h.touch = c.d2 < Dv * Dv;
     const V d = simd::sqrt(c.d2);
-    c.generic = c.generic & !(d < V(crossing_distance));
+    c.generic = c.generic & (V(crossing_distance) <= d);
     h.overlap = simd::fma(V(0.0) - d, inv_D, one);
     // (1/D)(1 - d/D) / d, with one division.
     const V scale = h.overlap * inv_D * (one / d);

@@ -124,7 +124,7 @@ template <class V>
     const kernel::Harmonic<V> h = kernel::harmonic(g.c, f.D, f.inv_D);
     Slot<V> s;
     s.ok = g.close & h.touch & g.c.generic;
-    s.fallback = g.close & !g.c.generic & (h.touch | g.c.crossing);
+    s.fallback = g.close & (!g.c.generic) & (h.touch | g.c.crossing);
     s.fx = simd::select(s.ok, h.fx, zero);
     s.fy = simd::select(s.ok, h.fy, zero);
     s.ta = simd::select(s.ok, simd::fma(g.cix, s.fy, zero - g.ciy * s.fx), zero);

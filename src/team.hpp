@@ -1,15 +1,19 @@
 #pragma once
 /// \file team.hpp
-/// One team of threads for a whole integrator step (OpenMP underneath). A step opens one
-/// parallel region; the force passes, the integrator's loops and the rebuild test run
-/// in it as shares of fixed index ranges with barriers between them, so no loop pays
-/// for waking threads. Every result is a function of the index ranges, never of the
-/// thread count: each thread writes its own slots, and reductions combine per-thread
-/// values that are order-free (max) or sum in a fixed order.
+/// One team of threads for a whole integrator step. A step hands one job to a pool of
+/// persistent threads; the force passes, the integrator's loops and the rebuild test run
+/// in it as shares of fixed index ranges with barriers between them, so no loop pays for
+/// waking threads. Every result is a function of the index ranges, never of the thread
+/// count: each thread writes its own slots, and reductions combine per-thread values
+/// that are order-free (max) or sum in a fixed order.
+///
+/// The barrier spins for a few tens of microseconds and then sleeps (a futex), so that a
+/// machine shared with other programs (more threads than cores) degrades gracefully
+/// instead of spinning away the time slice a late thread needs.
 
 #include <algorithm>
 #include <cstddef>
-#include <omp.h>
+#include <functional>
 #include <vector>
 
 namespace staples {
@@ -18,22 +22,26 @@ namespace staples {
 /// the barriers (measured with bench/bench_engine, README "Speed").
 inline constexpr int parallel_min_staples = 192;
 
-/// Threads the engine uses for n staples: all that OpenMP offers (OMP_NUM_THREADS,
-/// `--threads`) from parallel_min_staples on, else one.
-inline int team_size(int n) { return n >= parallel_min_staples ? omp_get_max_threads() : 1; }
+/// Threads the engine may use: set_threads() if called, else OMP_NUM_THREADS or
+/// STAPLES_THREADS from the environment, else the number of cores.
+int max_threads();
+/// Sets the threads the engine may use; 0 goes back to the default.
+void set_threads(int threads);
+/// Threads for work on n staples: max_threads() from parallel_min_staples on, else one.
+inline int team_size(int n) { return n >= parallel_min_staples ? max_threads() : 1; }
 
 /// A half-open index range.
 struct IndexRange {
     std::size_t begin = 0, end = 0;
 };
 
-/// The calling thread's place in the team of the enclosing parallel region.
+class TeamPool;
+
+/// The calling thread's place in the team running the current job.
 class Team {
 public:
-    /// A team of one (no parallel region).
+    /// A team of one (no job).
     Team() = default;
-    /// The team of the enclosing OpenMP region.
-    static Team current() { return Team(omp_get_thread_num(), omp_get_num_threads()); }
 
     int rank() const { return rank_; }
     int size() const { return size_; }
@@ -43,37 +51,33 @@ public:
     /// except the last, so that vector loops keep whole vectors.
     IndexRange share(std::size_t n, std::size_t grain = 1) const {
         const std::size_t blocks = (n + grain - 1) / grain;
-        const std::size_t per = (blocks + static_cast<std::size_t>(size_) - 1) / static_cast<std::size_t>(size_);
+        const std::size_t members = static_cast<std::size_t>(size_);
+        const std::size_t per = (blocks + members - 1) / members;
         const std::size_t r = static_cast<std::size_t>(rank_);
         const std::size_t b = std::min(n, r * per * grain), e = std::min(n, (r + 1) * per * grain);
         return {b, e};
     }
 
-    /// Waits for the whole team.
-    void barrier() const {
-        if (size_ > 1) {
-#pragma omp barrier
-        }
-    }
+    /// Waits for the whole team; what a member wrote before is visible to all after.
+    void barrier() const;
 
 private:
-    Team(int rank, int size) : rank_(rank), size_(size) {}
+    friend class TeamPool;
+    Team(int rank, int size, TeamPool* pool) : rank_(rank), size_(size), pool_(pool) {}
     int rank_ = 0, size_ = 1;
+    TeamPool* pool_ = nullptr;
 };
 
-/// Runs body(team) on `threads` threads, or as a member of the current team when called
-/// inside one. body must not throw (a parallel region cannot pass an exception on):
-/// it records failures and the caller reports them after the region.
+/// Runs job(team) on a team of `threads` threads of this thread's pool (this thread
+/// being member 0), or as a member of the current team when called inside a job. The
+/// job must not throw (a worker could not pass an exception on): it records failures
+/// and the caller reports them after the job.
+void run_job(int threads, const std::function<void(const Team&)>& job);
+
+/// run_job for any callable.
 template <class Body>
 void run_team(int threads, Body&& body) {
-    if (omp_in_parallel()) {
-        body(Team::current());
-    } else if (threads <= 1) {
-        body(Team());
-    } else {
-#pragma omp parallel num_threads(threads)
-        body(Team::current());
-    }
+    run_job(threads, std::function<void(const Team&)>(std::ref(body)));
 }
 
 /// One value per thread on its own cache line: each thread writes its slot, and after a

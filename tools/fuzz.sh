@@ -25,7 +25,7 @@ for h in scene set state; do
   src=tests/fuzz/fuzz_$h.cpp bin=$build/fuzz_$h
   if [ ! -x "$bin" ] || [ "$src" -nt "$bin" ] || [ "$build/src/libstaples_engine.a" -nt "$bin" ]; then
     echo "fuzz: building $bin"
-    clang++ -std=c++20 $san -fsanitize=fuzzer -fopenmp "${includes[@]}" "$src" \
+    clang++ -std=c++20 $san -fsanitize=fuzzer -pthread "${includes[@]}" "$src" \
       "$build/src/libstaples_engine.a" -ltomlplusplus -o "$bin"
   fi
 done

@@ -12,7 +12,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Sanitize \
   -DCMAKE_CXX_FLAGS="-O1 -g $san" -DCMAKE_EXE_LINKER_FLAGS="$san" \
   -DSTAPLES_RENDER=OFF -DSTAPLES_VIEWER=OFF -DSTAPLES_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$jobs"
-# Leak checking stays on; OpenMP's runtime keeps its thread pool until exit.
+# Leak checking stays on.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 labels=engine

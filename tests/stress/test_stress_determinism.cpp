@@ -3,7 +3,7 @@
 // N = 4096 is above parallel_min_staples, so two threads really split the loops.
 #include "stress_helpers.hpp"
 
-#include <omp.h>
+#include "team.hpp"
 
 #include <cstring>
 
@@ -16,7 +16,7 @@ struct Result {
 };
 
 Result compute(const State& start, int threads) {
-    omp_set_num_threads(threads);
+    set_threads(threads);
     Result r;
     ForceField field(start.shape, 0.5);
     field.evaluate(start.position, start.theta, start.box(), r.forces);
@@ -37,7 +37,8 @@ TEST(StressDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
     ASSERT_GE(start.size(), parallel_min_staples);
     const Result one = compute(start, 1);
     const Result two = compute(start, 2);
-    ASSERT_EQ(omp_get_max_threads(), 2);
+    ASSERT_EQ(max_threads(), 2);
+    set_threads(0);
     double largest = 0.0;
     for (const auto& f : one.forces.force) largest = std::max(largest, f.norm());
     ASSERT_GT(largest, 0.1);  // there are contacts

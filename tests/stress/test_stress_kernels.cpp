@@ -7,7 +7,6 @@
 #include "spatial_order.hpp"
 #include "stress_helpers.hpp"
 
-#include <omp.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -197,7 +196,7 @@ TEST(Kernels, OneAndTwoThreadsAtN1024) {
     const State start = stress::compressed(1024, 0.55, 11, 2e-2, 2.0);
     ASSERT_GE(start.size(), parallel_min_staples);
     auto run = [&](int threads) {
-        omp_set_num_threads(threads);
+        set_threads(threads);
         State s = start;
         ForceField field(s.shape, 0.5);
         Integrator heun(Method::heun, field);
@@ -207,7 +206,7 @@ TEST(Kernels, OneAndTwoThreadsAtN1024) {
         return s;
     };
     const State one = run(1), two = run(2);
-    omp_set_num_threads(omp_get_num_procs());
+    set_threads(0);
     EXPECT_EQ(std::memcmp(one.position.data(), two.position.data(), one.position.size() * sizeof(Eigen::Vector2d)), 0);
     EXPECT_EQ(std::memcmp(one.theta.data(), two.theta.data(), one.theta.size() * sizeof(double)), 0);
 }
