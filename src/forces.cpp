@@ -46,16 +46,17 @@ IndexRange ForceField::share(const Team& team) const {
 }
 
 void ForceField::balance(const Team& team) {
-    // Staples [bounds_[t], bounds_[t+1]) for member t, cut where the list's pairs (grouped
-    // by their first staple) split evenly, at whole vectors of staples.
+    // Staples [bounds_[t], bounds_[t+1]) for member t, cut where the staples' entries
+    // (the slots their gather sums) split evenly, at whole vectors of staples.
     if (!team.leader()) return;
-    const std::size_t n = order_.size(), np = list_.size(), members = static_cast<std::size_t>(team.size());
-    const auto& first = list_.first_pair();
+    const std::size_t n = order_.size(), members = static_cast<std::size_t>(team.size());
+    const auto& start = list_.entry_start();
+    const std::size_t entries = start[n];
     bounds_.assign(members + 1, n);
     bounds_[0] = 0;
     std::size_t k = 0;
     for (std::size_t t = 1; t < members; ++t) {
-        while (k < n && first[k] < t * np / members) ++k;
+        while (k < n && start[k] < t * entries / members) ++k;
         bounds_[t] = std::max(bounds_[t - 1], std::min(n, k - k % simd::width));
     }
 }
@@ -235,15 +236,9 @@ void ForceField::evaluate_internal(const Team& team, const double* x, const doub
 }
 
 void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out) {
-    // The pairs whose first staple (internal order) is the member's own, in whole
-    // vectors: it reads mostly the rods it placed itself, and the shares are cut so that
-    // the members have about as many pairs each (balance()).
+    // The pairs found from the member's staples, which it placed itself.
     const IndexRange own = share(team);
-    const std::size_t n = order_.size(), np = list_.size();
-    const auto& first = list_.first_pair();
-    auto cut = [&](std::size_t k) { return k >= n ? np : first[k] - first[k] % simd::width; };
-    const IndexRange pairs{cut(own.begin), team.rank() + 1 == team.size() ? np : cut(own.end)};
-    pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), pairs, pair_forces_);
+    pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), list_.pair_share(team, simd::width), pair_forces_);
     team.barrier();
     // Each staple sums its slots, which the kernel wrote in the list's fixed order, with
     // F and the torque about the staple's own reference point. Two staples at a time,
@@ -318,9 +313,12 @@ void ForceField::evaluate(const Team& team, const std::vector<Eigen::Vector2d>& 
     }
     update(team, position, theta, box);
     evaluate_internal(team, x_.data(), y_.data(), theta_.data(), box, internal_, true);
-    const IndexRange own = share(team);
-    for (std::size_t k = own.begin; k < own.end; ++k) {
-        const std::uint32_t u = order_[k];
+    team.barrier();
+    // Into the user's order by blocks of user indices: each member writes lines of its own
+    // (written by internal shares, the lines of the user's arrays would be shared).
+    const IndexRange mine = team.share(n, 8);
+    for (std::size_t u = mine.begin; u < mine.end; ++u) {
+        const std::uint32_t k = rank_[u];
         out.force[u] = Eigen::Vector2d(internal_.fx[k], internal_.fy[k]);
         out.torque[u] = internal_.torque[k];
     }

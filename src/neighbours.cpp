@@ -4,14 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace staples {
 namespace {
 
-// Grows v to at least n elements without shrinking (the buffers keep their capacity).
+// Sets v's size to n, growing its capacity geometrically, so that a list that grows by
+// a few pairs now and then does not allocate at every rebuild.
 template <class T>
-void ensure(std::vector<T>& v, std::size_t n) {
-    if (v.size() < n) v.resize(std::max(n, 2 * v.size()));
+void set_size(std::vector<T>& v, std::size_t n) {
+    if (v.capacity() < n) v.reserve(std::max(n, 2 * v.capacity()));
+    v.resize(n);
 }
 
 // The exact test (V a vector, or one pair as double): do the axes of rods centred at a
@@ -27,58 +30,118 @@ auto within_cutoff(const V& ax, const V& ay, const V& hax, const V& hay, const V
     return c.crossing | (c.d2 < V(cutoff * cutoff));
 }
 
+// Member `rank`'s counts, row `rank` of `hist` (`buckets` wide), become its first slot in
+// each bucket: buckets in order, and within a bucket the members in rank order, so that a
+// counting sort filled by shares comes out as the serial one would. `start` gets each
+// bucket's first slot and, last, the total.
+void member_offsets(std::vector<std::uint32_t>& hist, std::size_t members, std::size_t buckets,
+                    std::vector<std::uint32_t>& start) {
+    start.resize(buckets + 1);
+    std::uint32_t run = 0;
+    for (std::size_t k = 0; k < buckets; ++k) {
+        start[k] = run;
+        for (std::size_t t = 0; t < members; ++t) {
+            const std::uint32_t c = hist[t * buckets + k];
+            hist[t * buckets + k] = run;
+            run += c;
+        }
+    }
+    start[buckets] = run;
+}
+
 }  // namespace
 
 // Wrapped rod centres and their cells (one image offset then serves a whole rod), then
-// the rods in cell order.
+// the rods in cell order: a counting sort, each member counting and placing the rods of
+// its share of the staples (the rods of a cell are near in space, so mostly one member's).
 void NeighbourList::bin(const Team& team, const RodArrays& rods, const Box& box) {
-    const std::size_t nr = rods.size();
     const double L = box.L, inv_L = 1.0 / L, half = 0.5 * L, shift = box.shift();
     const int nc = nc_;
-    const bool cells = nc >= 3;
     const double inv_w = 1.0 / cell_width_;
-    const IndexRange share = team.share(nr);
-    for (std::size_t r = share.begin; r < share.end; ++r) {
-        hx_[r] = 0.5 * rods.ux(r);
-        hy_[r] = 0.5 * rods.uy(r);
-        double x = rods.x0(r) + hx_[r], y = rods.y0(r) + hy_[r];
-        const double ny = std::floor((y + half) * inv_L);
-        y -= ny * L;
-        x -= ny * shift;
-        x -= std::floor((x + half) * inv_L) * L;
-        wx_[r] = x;
-        wy_[r] = y;
-        if (cells) {
-            const int col = std::clamp(static_cast<int>(std::floor((x + half) * inv_w)), 0, nc - 1);
-            const int row = std::clamp(static_cast<int>(std::floor((y + half) * inv_w)), 0, nc - 1);
-            // Padding slots go to a bucket after the last cell, which no search reads.
-            cell_of_[r] = rods.is_rod(r) ? static_cast<std::uint32_t>(row * nc + col) : static_cast<std::uint32_t>(nc * nc);
+    const IndexRange share = team.share(rods.staples, simd::width);
+    const double top = static_cast<double>(std::max(nc - 1, 0));
+    // Rod r's centre wrapped into the box, its half axis and its cell (row, column).
+    auto wrap = [&](const auto& x0, const auto& y0, const auto& ux, const auto& uy, auto& hx, auto& hy, auto& x, auto& y,
+                    auto& row, auto& col) {
+        using std::floor, std::min, std::max;
+        using V = std::decay_t<decltype(x0)>;
+        hx = V(0.5) * ux;
+        hy = V(0.5) * uy;
+        x = x0 + hx;
+        y = y0 + hy;
+        const V ny = floor((y + V(half)) * V(inv_L));
+        y = y - ny * V(L);
+        x = x - ny * V(shift);
+        x = x - floor((x + V(half)) * V(inv_L)) * V(L);
+        col = max(min(floor((x + V(half)) * V(inv_w)), V(top)), V(0.0));
+        row = max(min(floor((y + V(half)) * V(inv_w)), V(top)), V(0.0));
+    };
+    auto cell = [nc](double row, double col) {
+        return static_cast<std::uint32_t>(row) * static_cast<std::uint32_t>(nc) + static_cast<std::uint32_t>(col);
+    };
+    for (std::size_t m = 0; m < rods_per_staple; ++m) {
+        const std::size_t end = rods.index(share.end, m);
+        std::size_t r = rods.index(share.begin, m);
+#if STAPLES_HAVE_XSIMD
+        using simd::vdouble;
+        constexpr std::size_t w = simd::width;
+        alignas(64) std::int64_t iota[w];
+        for (; r + w <= end; r += w) {
+            for (std::size_t q = 0; q < w; ++q) iota[q] = static_cast<std::int64_t>(r + q);
+            vdouble x0, y0, ux, uy, hx, hy, x, y, row, col;
+            simd::gather_records(rods.axes.data(), iota, x0, y0, ux, uy);
+            wrap(x0, y0, ux, uy, hx, hy, x, y, row, col);
+            hx.store_unaligned(&hx_[r]);
+            hy.store_unaligned(&hy_[r]);
+            x.store_unaligned(&wx_[r]);
+            y.store_unaligned(&wy_[r]);
+            alignas(64) double rows[w], cols[w];
+            row.store_aligned(rows);
+            col.store_aligned(cols);
+            for (std::size_t q = 0; q < w; ++q) cell_of_[r + q] = cell(rows[q], cols[q]);
+        }
+#endif
+        for (; r < end; ++r) {
+            double hx, hy, x, y, row, col;
+            wrap(rods.x0(r), rods.y0(r), rods.ux(r), rods.uy(r), hx, hy, x, y, row, col);
+            hx_[r] = hx;
+            hy_[r] = hy;
+            wx_[r] = x;
+            wy_[r] = y;
+            cell_of_[r] = cell(row, col);
         }
     }
+    if (nc < 3) return;
+    const std::size_t buckets = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc);
+    std::uint32_t* count = hist_cell_.data() + static_cast<std::size_t>(team.rank()) * buckets;
+    std::fill(count, count + buckets, 0u);
+    for (std::size_t k = share.begin; k < share.end; ++k)
+        for (std::size_t m = 0; m < rods_per_staple; ++m) ++count[cell_of_[rods.index(k, m)]];
     team.barrier();
-    if (!cells || !team.leader()) return;
-    // Counting sort by cell, ascending internal index within a cell.
-    const std::size_t ncells = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc);
-    cell_start_.assign(ncells + 2, 0);
-    for (std::size_t r = 0; r < nr; ++r) ++cell_start_[cell_of_[r] + 1];
-    for (std::size_t c = 0; c <= ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t r = 0; r < nr; ++r) {
-        const std::uint32_t at = fill_[cell_of_[r]]++;
-        sx_[at] = wx_[r];
-        sy_[at] = wy_[r];
-        shx_[at] = hx_[r];
-        shy_[at] = hy_[r];
-        sid_[at] = static_cast<std::int64_t>(r);
-        sowner_[at] = static_cast<double>(rods.staple_of(r));
-    }
+    if (team.leader()) member_offsets(hist_cell_, static_cast<std::size_t>(team.size()), buckets, cell_start_);
+    team.barrier();
+    // Within a cell by staple (internal order), then body rod: the same for any team size.
+    for (std::size_t k = share.begin; k < share.end; ++k)
+        for (std::size_t m = 0; m < rods_per_staple; ++m) {
+            const std::size_t r = rods.index(k, m);
+            const std::uint32_t at = count[cell_of_[r]]++;
+            sx_[at] = wx_[r];
+            sy_[at] = wy_[r];
+            shx_[at] = hx_[r];
+            shy_[at] = hy_[r];
+            sid_[at] = static_cast<std::int64_t>(r);
+            pos_of_[r] = at;
+            sowner_[at] = static_cast<double>(k);
+        }
 }
 
-// Each rod of the cells of rows [rows) against the later rods of its cell, the rods of
-// the next cell to the right and those of the cells of the row above that it can reach
-// (across an edge: the image one box over, shifted by the strain across the top): each
-// pair of rods in neighbouring cells once, the other half from the other rod.
-void NeighbourList::search(IndexRange rows, Part& part) const {
+// Each rod of staples [staples) (internal order) against the later rods of its cell, the
+// rods of the next cell to the right and those of the cells of the row above that it can
+// reach (across an edge: the image one box over, shifted by the strain across the top):
+// each pair of rods in neighbouring cells once, the other half from the other rod. The
+// pairs come in the internal order of the rod that found them, so a member's part holds
+// pairs of its own staples.
+void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part) const {
     const int nc = nc_;
     const double L = box_.L, shift = box_.shift();
     const double cc2 = centre_cutoff_ * centre_cutoff_, lc = list_cutoff_;
@@ -88,9 +151,15 @@ void NeighbourList::search(IndexRange rows, Part& part) const {
     std::int64_t *out_a = nullptr, *out_b = nullptr;
     double *out_ox = nullptr, *out_oy = nullptr;
     auto reserve = [&](std::size_t more) {
-        if (part.a.size() < n + more + 8) {
-            for (auto* v : {&part.a, &part.b}) v->resize(std::max(n + more + 8, 2 * v->size()));
-            for (auto* v : {&part.ox, &part.oy}) v->resize(part.a.size());
+        const std::size_t need = n + more + 8;
+        if (part.a.size() < need) {
+            // Up to the capacity there is (the size was cut to the last build's count).
+            const std::size_t cap = part.a.capacity();
+            const std::size_t size = cap >= need ? cap : std::max(need, 2 * cap);
+            set_size(part.a, size);
+            set_size(part.b, size);
+            set_size(part.ox, size);
+            set_size(part.oy, size);
         }
         out_a = part.a.data();
         out_b = part.b.data();
@@ -171,30 +240,31 @@ void NeighbourList::search(IndexRange rows, Part& part) const {
             cx += run + 1;
         }
     };
-    for (std::size_t row = rows.begin; row < rows.end; ++row) {
-        // The row above: across the top edge, the image one box up, shifted by +shift.
-        const int above = static_cast<int>(row) + 1 == nc ? 0 : static_cast<int>(row) + 1;
-        const double ux = above == 0 ? shift : 0.0, uy = above == 0 ? L : 0.0;
-        // Its columns that the rods of a cell [x0, x1) can reach: those meeting
-        // [x0 - w, x1 + w) shifted by the image offset.
-        const double shifted = ux / cell_width_;
-        for (int col = 0; col < nc; ++col) {
-            const std::uint32_t cell = static_cast<std::uint32_t>(static_cast<int>(row) * nc + col);
-            const std::uint32_t a0 = cell_start_[cell], a1 = cell_start_[cell + 1];
-            if (a0 == a1) continue;
+    for (std::size_t k = staples.begin; k < staples.end; ++k)
+        for (std::size_t m = 0; m < rods_per_staple; ++m) {
+            const std::size_t r = rods.index(k, m);
+            const std::uint32_t cell = cell_of_[r], a = pos_of_[r];
+            const int row = static_cast<int>(cell) / nc, col = static_cast<int>(cell) % nc;
+            // The row above: across the top edge, the image one box up, shifted by +shift;
+            // its columns that the rods of a cell [x0, x1) can reach: those meeting
+            // [x0 - w, x1 + w) shifted by the image offset.
+            const int above = row + 1 == nc ? 0 : row + 1;
+            const double ux = above == 0 ? shift : 0.0, uy = above == 0 ? L : 0.0;
+            const double shifted = ux / cell_width_;
             Range ranges[6];
             int count = 0;
             std::size_t reach = 0;
-            columns(static_cast<int>(row), col + 1, col + 1, 0.0, 0.0, ranges, count, reach);
+            // The later rods of its cell and those of the cell to its right: one range
+            // unless the right one is across the edge.
+            const bool inner = col + 1 < nc;
+            const std::uint32_t same_end = cell_start_[cell + (inner ? 2 : 1)];
+            if (!inner) columns(row, col + 1, col + 1, 0.0, 0.0, ranges, count, reach);
             columns(above, static_cast<int>(std::floor(col - 1 - shifted)), static_cast<int>(std::floor(col + 2 - shifted - 1e-12)),
                     ux, uy, ranges, count, reach);
-            reserve((a1 - a0) * (reach + a1 - a0 + 8 * static_cast<std::size_t>(count + 1)));
-            for (std::uint32_t a = a0; a < a1; ++a) {
-                scan(a, a + 1, a1, 0.0, 0.0);
-                for (int q = 0; q < count; ++q) scan(a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy);
-            }
+            reserve(reach + same_end - a + 8 * static_cast<std::size_t>(count + 1));
+            scan(a, a + 1, same_end, 0.0, 0.0);
+            for (int q = 0; q < count; ++q) scan(a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy);
         }
-    }
     part.a.resize(n);
     part.b.resize(n);
     part.ox.resize(n);
@@ -203,15 +273,12 @@ void NeighbourList::search(IndexRange rows, Part& part) const {
 
 void NeighbourList::exact_test(Part& part) const {
     const std::size_t n = part.a.size();
-    part.pair_a.resize(n);
-    part.pair_b.resize(n);
+    set_size(part.pair_a, n);
+    set_size(part.pair_b, n);
     std::size_t kept = 0;
-    // The rod of the lower staple first (the pair's group).
     auto keep = [&](std::size_t c, bool in) {
-        const std::size_t a = static_cast<std::size_t>(part.a[c]), b = static_cast<std::size_t>(part.b[c]);
-        const bool lower = sowner_[a] < sowner_[b];
-        part.pair_a[kept] = sid_[lower ? a : b];
-        part.pair_b[kept] = sid_[lower ? b : a];
+        part.pair_a[kept] = sid_[static_cast<std::size_t>(part.a[c])];
+        part.pair_b[kept] = sid_[static_cast<std::size_t>(part.b[c])];
         kept += in ? 1 : 0;
     };
     std::size_t c = 0;
@@ -240,12 +307,10 @@ void NeighbourList::exact_test(Part& part) const {
     part.pair_b.resize(kept);
 }
 
-// A box only a few cells wide: every pair of rods of different staples, every image, in
-// the order of the lower staple.
-void NeighbourList::all_pairs(const RodArrays& rods, const Box& box) {
+// A box only a few cells wide: every pair of rods of different staples, every image.
+void NeighbourList::all_pairs(const RodArrays& rods, const Box& box, Part& part) const {
     const std::size_t n = rods.staples;
     const double cc = centre_cutoff_;
-    first_pair_.assign(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t mi = 0; mi < rods_per_staple; ++mi) {
             const std::size_t a = rods.index(i, mi);
@@ -260,18 +325,18 @@ void NeighbourList::all_pairs(const RodArrays& rods, const Box& box) {
                                               hx_[b], hy_[b], list_cutoff_, inv_len2_);
                     });
                     if (close) {
-                        rod_a_.push_back(static_cast<std::int64_t>(a));
-                        rod_b_.push_back(static_cast<std::int64_t>(b));
+                        part.pair_a.push_back(static_cast<std::int64_t>(a));
+                        part.pair_b.push_back(static_cast<std::int64_t>(b));
                     }
                 }
         }
-        first_pair_[i + 1] = static_cast<std::uint32_t>(rod_a_.size());
     }
 }
 
 void NeighbourList::build(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                           const Box& box, double list_cutoff, double centre_cutoff) {
     const std::size_t nr = rods.size(), n = rods.staples;
+    const std::size_t members = static_cast<std::size_t>(team.size());
     if (team.leader()) {
         list_cutoff_ = list_cutoff;
         centre_cutoff_ = centre_cutoff;
@@ -279,8 +344,6 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
         box_ = box;
         nc_ = static_cast<int>(std::floor(box.L / centre_cutoff));
         cell_width_ = box.L / std::max(nc_, 1);
-        rod_a_.clear();
-        rod_b_.clear();
         for (auto* v : {&wx_, &wy_, &hx_, &hy_}) v->resize(nr);
         // The cell-order arrays one vector longer than needed: vector loads past a range.
         for (auto* v : {&sx_, &sy_, &shx_, &shy_, &sowner_}) {
@@ -289,104 +352,115 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
         }
         sid_.resize(nr);
         cell_of_.resize(nr);
-        parts_.resize(static_cast<std::size_t>(team.size()));
+        pos_of_.resize(nr);
+        parts_.resize(members);
+        const std::size_t ncells = static_cast<std::size_t>(std::max(nc_, 0)) * static_cast<std::size_t>(std::max(nc_, 0));
+        hist_cell_.resize(members * ncells);
+        hist_entry_.resize(members * n);
     }
     team.barrier();
     bin(team, rods, box);
     team.barrier();
+    Part& part = parts_[static_cast<std::size_t>(team.rank())];
     if (nc_ < 3) {
-        if (team.leader()) all_pairs(rods, box);
+        part.pair_a.clear();
+        part.pair_b.clear();
+        if (team.leader()) all_pairs(rods, box, part);
     } else {
-        // Each member searches an equal share of the cell rows.
-        Part& part = parts_[static_cast<std::size_t>(team.rank())];
-        search(team.share(static_cast<std::size_t>(nc_)), part);
+        // Each member searches from the rods of an equal share of the staples.
+        search(rods, team.share(n, simd::width), part);
         exact_test(part);
-        team.barrier();
-        if (team.leader()) {
-            // Grouped by the lower staple (a stable counting sort over all the parts).
-            first_pair_.assign(n + 1, 0);
-            std::size_t total = 0;
-            for (const Part& p : parts_) {
-                total += p.pair_a.size();
-                for (std::int64_t a : p.pair_a) ++first_pair_[rods.staple_of(static_cast<std::size_t>(a)) + 1];
-            }
-            for (std::size_t k = 0; k < n; ++k) first_pair_[k + 1] += first_pair_[k];
-            rod_a_.resize(total);
-            rod_b_.resize(total);
-            fill_.assign(first_pair_.begin(), first_pair_.end() - 1);
-            for (const Part& p : parts_)
-                for (std::size_t q = 0; q < p.pair_a.size(); ++q) {
-                    const std::uint32_t at = fill_[rods.staple_of(static_cast<std::size_t>(p.pair_a[q]))]++;
-                    rod_a_[at] = p.pair_a[q];
-                    rod_b_[at] = p.pair_b[q];
-                }
-        }
     }
-    team.barrier();
-    orient(team, rods, user_rod);
-    index_entries(team, rods, user_rod);
+    concatenate(team, rods, user_rod, part);
+    index_entries(team, rods, user_rod, part);
 }
 
-// MODEL.md's orientation (a on the staple with the lower user index) and the rods' arm
-// coefficients.
-void NeighbourList::orient(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod) {
-    const std::size_t np = rod_a_.size();
-    if (team.leader())
-        for (auto* v : {&alpha_a_, &beta_a_, &alpha_b_, &beta_b_}) v->resize(np);
+// The members' parts one after the other, in rank order, which is the internal order of
+// the rods that found them, so the list does not depend on the team size. On the way each pair gets MODEL.md's
+// orientation (a on the staple with the lower user index) and its rods' arm
+// coefficients, and each member counts the per-staple entries of its pairs.
+void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
+                                Part& part) {
+    const std::size_t n = rods.staples, rank = static_cast<std::size_t>(team.rank());
     team.barrier();
-    const IndexRange share = team.share(np);
-    for (std::size_t k = share.begin; k < share.end; ++k) {
-        if (user_rod[static_cast<std::size_t>(rod_a_[k])] > user_rod[static_cast<std::size_t>(rod_b_[k])])
-            std::swap(rod_a_[k], rod_b_[k]);
-        const std::size_t ma = rods.body_rod_of(static_cast<std::size_t>(rod_a_[k]));
-        const std::size_t mb = rods.body_rod_of(static_cast<std::size_t>(rod_b_[k]));
-        alpha_a_[k] = rods.alpha[ma];
-        beta_a_[k] = rods.beta[ma];
-        alpha_b_[k] = rods.alpha[mb];
-        beta_b_[k] = rods.beta[mb];
-    }
-    team.barrier();
-}
-
-void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod) {
-    const std::size_t np = rod_a_.size();
-    const std::size_t ns = rods.staples;
+    std::size_t first = 0;
+    for (std::size_t t = 0; t < rank; ++t) first += parts_[t].pair_a.size();
     if (team.leader()) {
-        entry_start_.assign(ns + 1, 0);
-        for (std::size_t k = 0; k < np; ++k) {
-            ++entry_start_[rods.staple_of(static_cast<std::size_t>(rod_a_[k])) + 1];
-            ++entry_start_[rods.staple_of(static_cast<std::size_t>(rod_b_[k])) + 1];
-        }
-        for (std::size_t i = 0; i < ns; ++i) entry_start_[i + 1] += entry_start_[i];
-        sort_key_.resize(2 * np);
-        fill_.assign(entry_start_.begin(), entry_start_.end() - 1);
-        // Each entry with its key in one word: the key (the other rod's user number, then
-        // the staple's own rod: unique within a staple) above, the entry (pair << 1 |
-        // side, 1 where the staple holds rod b) below.
-        auto add = [&](std::size_t own, std::size_t other, std::size_t pair, std::uint64_t side) {
-            const std::uint64_t key = static_cast<std::uint64_t>(user_rod[other]) * rods_per_staple + rods.body_rod_of(own);
-            sort_key_[fill_[rods.staple_of(own)]++] = (key << 32) | (static_cast<std::uint64_t>(pair) << 1) | side;
-        };
-        for (std::size_t k = 0; k < np; ++k) {
-            const std::size_t a = static_cast<std::size_t>(rod_a_[k]), b = static_cast<std::size_t>(rod_b_[k]);
-            add(a, b, k, 0);
-            add(b, a, k, 1);
-        }
-        slot_a_.resize(np);
-        slot_b_.resize(np);
+        std::size_t np = 0;
+        for (const Part& p : parts_) np += p.pair_a.size();
+        for (auto* v : {&rod_a_, &rod_b_}) set_size(*v, np);
+        for (auto* v : {&alpha_a_, &beta_a_, &alpha_b_, &beta_b_}) set_size(*v, np);
+        for (auto* v : {&slot_a_, &slot_b_}) set_size(*v, np);
+        set_size(sort_key_, 2 * np);
+        part_first_.resize(parts_.size() + 1);
+        part_first_[parts_.size()] = np;
+    }
+    std::uint32_t* entries = hist_entry_.data() + rank * n;
+    std::fill(entries, entries + n, 0u);
+    team.barrier();
+    part.first = first;
+    part_first_[rank] = first;
+    for (std::size_t q = 0; q < part.pair_a.size(); ++q) {
+        std::size_t a = static_cast<std::size_t>(part.pair_a[q]), b = static_cast<std::size_t>(part.pair_b[q]);
+        ++entries[rods.staple_of(a)];
+        ++entries[rods.staple_of(b)];
+        if (user_rod[a] > user_rod[b]) std::swap(a, b);
+        const std::size_t at = first + q;
+        rod_a_[at] = static_cast<std::int64_t>(a);
+        rod_b_[at] = static_cast<std::int64_t>(b);
+        const std::size_t ma = rods.body_rod_of(a), mb = rods.body_rod_of(b);
+        alpha_a_[at] = rods.alpha[ma];
+        beta_a_[at] = rods.beta[ma];
+        alpha_b_[at] = rods.alpha[mb];
+        beta_b_[at] = rods.beta[mb];
     }
     team.barrier();
-    // Each staple's few entries by key: an entry's place is the number of smaller keys
-    // among them (keys are unique), counted without a branch; the place becomes the
-    // pair's slot for this side.
+}
+
+// Each staple's entries sorted by key (the other rod's user number, then the staple's
+// own rod): the entries placed by a counting sort over the staples, each member placing
+// those of its part, then each staple's few entries ranked; an entry's rank becomes the
+// pair's slot for its side.
+void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
+                                  const Part& part) {
+    const std::size_t ns = rods.staples, members = static_cast<std::size_t>(team.size());
+    std::uint32_t* fill = hist_entry_.data() + static_cast<std::size_t>(team.rank()) * ns;
+    if (team.leader()) member_offsets(hist_entry_, members, ns, entry_start_);
+    team.barrier();
+    // Each entry with its key in one word: the key (unique within a staple) above, the
+    // entry (pair << 1 | side, 1 where the staple holds rod b) below.
+    std::uint64_t* words = sort_key_.data();
+    auto add = [&](std::size_t own, std::size_t other, std::size_t pair, std::uint64_t side) {
+        const std::uint64_t key = static_cast<std::uint64_t>(user_rod[other]) * rods_per_staple + rods.body_rod_of(own);
+        words[fill[rods.staple_of(own)]++] = (key << 32) | (static_cast<std::uint64_t>(pair) << 1) | side;
+    };
+    for (std::size_t k = part.first; k < part.first + part.pair_a.size(); ++k) {
+        const std::size_t a = static_cast<std::size_t>(rod_a_[k]), b = static_cast<std::size_t>(rod_b_[k]);
+        add(a, b, k, 0);
+        add(b, a, k, 1);
+    }
+    team.barrier();
+    // An entry's place is the number of smaller keys among its staple's (keys are
+    // unique), counted without a branch (a vector of keys at a time; the words are padded
+    // past the last staple's).
     const IndexRange share = team.share(ns);
-    const std::uint64_t* words = sort_key_.data();
     for (std::size_t i = share.begin; i < share.end; ++i) {
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
         for (std::uint32_t e = begin; e < end; ++e) {
             const std::uint64_t word = words[e];
             std::uint32_t rank = 0;
-            for (std::uint32_t f = begin; f < end; ++f) rank += words[f] < word ? 1u : 0u;
+            std::uint32_t f = begin;
+#if STAPLES_HAVE_XSIMD
+            using vword = xsimd::batch<std::uint64_t>;
+            constexpr std::uint32_t w = static_cast<std::uint32_t>(vword::size);
+            if (f + w <= end) {
+                vword smaller(0);
+                for (; f + w <= end; f += w)
+                    smaller += xsimd::select(vword::load_unaligned(words + f) < vword(word), vword(1), vword(0));
+                rank = static_cast<std::uint32_t>(xsimd::hadd(smaller));
+            }
+#endif
+            for (; f < end; ++f) rank += words[f] < word ? 1u : 0u;
             const std::uint32_t entry = static_cast<std::uint32_t>(word);
             (entry & 1u ? slot_b_ : slot_a_)[entry >> 1] = begin + rank;
         }

@@ -14,15 +14,16 @@
 
 namespace staples {
 
-/// Rod pairs, grouped by their first staple, and each staple's entries into them.
+/// Rod pairs, in the internal order of the rods that found them, and each staple's
+/// entries into them.
 class NeighbourList {
 public:
     /// Lists the pairs of `rods` (internal order) closer than `list_cutoff` through some
     /// image in `box`; `centre_cutoff` bounds the centre distance of such rods (longest
     /// axis + list_cutoff). Pair k runs from rod a to rod b with a of the staple lower in
-    /// `user_rod` (the user's rod numbering): MODEL.md's i < j. Pairs come grouped by the
-    /// lower of their two staples in internal order. Each staple's entries are sorted by
-    /// the user number of the other rod, so that the gathered sums do not depend on the
+    /// `user_rod` (the user's rod numbering): MODEL.md's i < j. Pairs come in the internal
+    /// order of the rod that found them (staples, then body rods), which follows space.
+    /// Each staple's entries are sorted by the user number of the other rod, so that the gathered sums do not depend on the
     /// internal order, on the traversal or on extra pairs out of contact. The whole team
     /// calls it; the list is the same for any team size.
     void build(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, const Box& box,
@@ -39,15 +40,21 @@ public:
     /// Rod b's.
     const std::vector<double>& arm_alpha_b() const { return alpha_b_; }
     const std::vector<double>& arm_beta_b() const { return beta_b_; }
-    /// Staple k's group (the pairs whose lower staple it is): [first_pair()[k],
-    /// first_pair()[k+1]).
-    const std::vector<std::uint32_t>& first_pair() const { return first_pair_; }
     /// Staple i's slots in the pair output: [entry_start()[i], entry_start()[i+1]), one
     /// per pair it takes part in, sorted by the user number of the other rod (then the
     /// staple's own rod); pair k's slots for its rods a and b.
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
     const std::vector<std::uint32_t>& slot_a() const { return slot_a_; }
     const std::vector<std::uint32_t>& slot_b() const { return slot_b_; }
+    /// Member t's pairs when the team has as many members as built the list: the pairs
+    /// found from its staples (most of them touch its own rods), whole vectors but the
+    /// last; otherwise an equal share.
+    IndexRange pair_share(const Team& team, std::size_t grain) const {
+        const std::size_t t = static_cast<std::size_t>(team.rank());
+        if (part_first_.size() != static_cast<std::size_t>(team.size()) + 1) return team.share(size(), grain);
+        auto cut = [&](std::size_t k) { return k == 0 || k == part_first_.size() - 1 ? part_first_[k] : part_first_[k] - part_first_[k] % grain; };
+        return {cut(t), cut(t + 1)};
+    }
 
 private:
     // One member's part of a build: candidates that passed the centre and bounding-box
@@ -57,24 +64,28 @@ private:
         std::vector<std::int64_t> a, b;
         std::vector<double> ox, oy;
         std::vector<std::int64_t> pair_a, pair_b;
+        std::size_t first = 0;  // the place of its first pair in the list
     };
     void bin(const Team& team, const RodArrays& rods, const Box& box);
-    void search(IndexRange rows, Part& part) const;
+    void search(const RodArrays& rods, IndexRange staples, Part& part) const;
     void exact_test(Part& part) const;
-    void all_pairs(const RodArrays& rods, const Box& box);
-    void orient(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod);
-    void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod);
+    void all_pairs(const RodArrays& rods, const Box& box, Part& part) const;
+    void concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, Part& part);
+    void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
+                       const Part& part);
 
     std::vector<std::int64_t> rod_a_, rod_b_;
     std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;
-    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_, first_pair_;
+    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;
+    std::vector<std::size_t> part_first_;
 
     // Build scratch, kept so that rebuilds do not allocate.
     double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;
     Box box_;
     int nc_ = 0;
     double cell_width_ = 0.0;
-    std::vector<std::uint32_t> cell_of_, cell_start_, fill_;
+    std::vector<std::uint32_t> cell_of_, cell_start_, pos_of_;
+    std::vector<std::uint32_t> hist_cell_, hist_entry_;  // per-member counts, then offsets
     std::vector<double> wx_, wy_, hx_, hy_;    // wrapped centres, half axes: internal order
     std::vector<double> sx_, sy_, shx_, shy_;  // the same in cell order (padded by a vector)
     std::vector<double> sowner_;               // staple of each, cell order (exact as double)

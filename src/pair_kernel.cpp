@@ -35,7 +35,11 @@ PairFrame::PairFrame(const Box& b, const StapleShape& shape)
     nearest_only = b.L > 2.0 * cutoff;
 }
 
-void PairForces::resize(std::size_t pairs) { slots.resize(8 * pairs); }
+void PairForces::resize(std::size_t pairs) {
+    // Geometric growth: a list a few pairs longer than the last does not allocate.
+    if (slots.capacity() < 8 * pairs) slots.reserve(std::max(8 * pairs, 2 * slots.capacity()));
+    slots.resize(8 * pairs);
+}
 
 namespace {
 
