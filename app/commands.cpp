@@ -61,7 +61,7 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
 // A resumed run's renderer numbers its PNGs on from the checkpoint, but a video cannot
 // be appended to: it goes to the first free DIR/<name>.partK<ext> (K = 2, 3, ...), so the
 // video written before the interruption is kept.
-RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet, bool resuming) {
+RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet, [[maybe_unused]] bool resuming) {
     RunOptions options;
     options.command_line = command_line;
     options.progress = !quiet && isatty(STDERR_FILENO);

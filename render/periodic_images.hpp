@@ -1,7 +1,7 @@
 #pragma once
 /// \file periodic_images.hpp
 /// Which periodic images of an object fall inside the view, under Lees-Edwards
-/// boundaries (MODEL.md: the image of the box at y +- L is shifted by +- gamma L along x).
+/// boundaries (docs/physics.md: the image of the box at y +- L is shifted by +- gamma L along x).
 
 #include "view_transform.hpp"
 
@@ -11,7 +11,7 @@
 namespace staples::render {
 
 /// The Lees-Edwards shift S = (gamma mod 1) L with floor-mod, so S is in [0, L) for any
-/// strain, as in MODEL.md's state files.
+/// strain, as in docs/physics.md's state files.
 double lees_edwards_shift(double box_side, double strain);
 
 /// Offsets (k_x L + k_y S, k_y L) of every image, the original (0, 0) included, of an

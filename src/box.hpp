@@ -1,7 +1,7 @@
 #pragma once
 /// \file box.hpp
 /// The periodic box [-L/2, L/2)^2 with Lees-Edwards images: the image of the box at
-/// y + n L is shifted by n (gamma mod 1) L along x (MODEL.md, "Equations of motion").
+/// y + n L is shifted by n (gamma mod 1) L along x (docs/physics.md, "Equations of motion").
 
 #include <Eigen/Core>
 #include <cmath>

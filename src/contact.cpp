@@ -40,7 +40,7 @@ double inverse_squared_length(const Vec& v) {
 }
 
 // The nearest of the four endpoint-to-segment pairs (ties keep the earlier of a0, a1,
-// b0, b1), squared distance: MODEL.md's rule literally, for the cases the branch-free
+// b0, b1), squared distance: docs/physics.md's rule literally, for the cases the branch-free
 // kernel leaves to this file.
 ClosestPoints endpoint_pair_squared(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1) {
     const Vec u = a1 - a0, v = b1 - b0;
@@ -173,7 +173,7 @@ bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, dou
     const ClosestPoints cp = closest_points(a0, a1, b0, b1);
     if (cp.distance >= D) return false;
     if (cp.kind == ClosestKind::crossing) {
-        // MODEL.md's crossing rule: |F| = 1/D, pushing a away from b across a's axis.
+        // docs/physics.md's crossing rule: |F| = 1/D, pushing a away from b across a's axis.
         const Vec u = a1 - a0;
         const double la = u.norm();
         const Vec ea = la > 0.0 ? Vec(u / la) : Vec(1.0, 0.0);

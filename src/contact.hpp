@@ -1,7 +1,7 @@
 #pragma once
 /// \file contact.hpp
 /// Closest points of two rod axes and the harmonic contact between two rods
-/// (MODEL.md, "Contacts"), exact for parallel, collinear, crossing and zero-length axes.
+/// (docs/physics.md, "Contacts"), exact for parallel, collinear, crossing and zero-length axes.
 
 #include <Eigen/Core>
 
@@ -23,7 +23,7 @@ struct ClosestPoints {
     Eigen::Vector2d crossing_point;  ///< contact point when kind == crossing
 };
 
-/// Closest points of segments a0-a1 and b0-b1 following MODEL.md's rule.
+/// Closest points of segments a0-a1 and b0-b1 following docs/physics.md's rule.
 ClosestPoints closest_points(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
                              const Eigen::Vector2d& b0, const Eigen::Vector2d& b1);
 

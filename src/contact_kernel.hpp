@@ -1,6 +1,6 @@
 #pragma once
 /// \file contact_kernel.hpp
-/// The generic case of MODEL.md's contact rule, branch-free, written once for one rod
+/// The generic case of docs/physics.md's contact rule, branch-free, written once for one rod
 /// pair (V = double) and for a vector of pairs (V = simd::vdouble): the scalar and the
 /// vector pair loops both run this code, so they agree bit for bit. It applies to
 /// "generic" pairs: axes of non-zero length, not parallel (|a-hat x b-hat| >= 1e-10),
@@ -17,9 +17,9 @@
 
 namespace staples::kernel {
 
-/// |a-hat x b-hat| below this: parallel axes (MODEL.md).
+/// |a-hat x b-hat| below this: parallel axes (docs/physics.md).
 inline constexpr double parallel_tolerance = 1e-10;
-/// d below this (in D): the crossing rule (MODEL.md).
+/// d below this (in D): the crossing rule (docs/physics.md).
 inline constexpr double crossing_distance = 1e-12;
 
 /// The closest pair of two segments in the generic case, relative to a0.
@@ -31,7 +31,7 @@ struct Closest {
     V d2;        ///< |p - q|^2
     M generic;   ///< false: parallel, zero-length or crossing axes; p - q and d2 are then
                  ///< only the smallest endpoint-to-segment pair (still the true distance
-                 ///< when the axes do not cross), not MODEL.md's closest pair.
+                 ///< when the axes do not cross), not docs/physics.md's closest pair.
     M crossing;  ///< non-parallel axes of non-zero length that intersect
 };
 

@@ -290,7 +290,7 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         }
         const Move m = largest_move(team, state, flow, h);  // its barrier completes err2_
         // Root mean square over staples (as in Hairer's codes): a few contacts passing
-        // through the kink at parallel axes (MODEL.md) have an error linear in h that no
+        // through the kink at parallel axes (docs/physics.md) have an error linear in h that no
         // step size removes, and a max norm would let them pin the step of the whole
         // packing. The skin cap and the step guard still bound every single staple. Every
         // thread sums in the user's order: the same bits for any team and internal order.

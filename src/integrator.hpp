@@ -1,6 +1,6 @@
 #pragma once
 /// \file integrator.hpp
-/// Overdamped equations of motion (MODEL.md) and the fixed-step integrators that
+/// Overdamped equations of motion (docs/physics.md) and the fixed-step integrators that
 /// advance them: euler, heun (the paper's), rk4, and heun_adaptive (Heun with its Euler
 /// predictor as an embedded error estimate and a PI step-size controller).
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file io.hpp
-/// State files and trajectories in extended XYZ (MODEL.md, "State files").
+/// State files and trajectories in extended XYZ (docs/physics.md, "State files").
 
 #include "state.hpp"
 

@@ -376,7 +376,7 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
 }
 
 // The members' parts one after the other, in rank order, which is the internal order of
-// the rods that found them, so the list does not depend on the team size. On the way each pair gets MODEL.md's
+// the rods that found them, so the list does not depend on the team size. On the way each pair gets docs/physics.md's
 // orientation (a on the staple with the lower user index) and its rods' arm
 // coefficients, and each member counts the per-staple entries of its pairs.
 void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,

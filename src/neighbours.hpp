@@ -21,7 +21,7 @@ public:
     /// Lists the pairs of `rods` (internal order) closer than `list_cutoff` through some
     /// image in `box`; `centre_cutoff` bounds the centre distance of such rods (longest
     /// axis + list_cutoff). Pair k runs from rod a to rod b with a of the staple lower in
-    /// `user_rod` (the user's rod numbering): MODEL.md's i < j. Pairs come in the internal
+    /// `user_rod` (the user's rod numbering): docs/physics.md's i < j. Pairs come in the internal
     /// order of the rod that found them (staples, then body rods), which follows space.
     /// Each staple's entries are sorted by the user number of the other rod, so that the gathered sums do not depend on the
     /// internal order, on the traversal or on extra pairs out of contact. The whole team

@@ -1,7 +1,7 @@
 #pragma once
 /// \file observables_angles.hpp
 /// Orientations: the distribution P(theta) on [0, 2 pi) and the order parameters
-/// S_m = |<e^{i m theta}>|, theta_m = arg<e^{i m theta}> / m (MODEL.md, "Observables";
+/// S_m = |<e^{i m theta}>|, theta_m = arg<e^{i m theta}> / m (docs/physics.md, "Observables";
 /// the paper's Sec. 4.2 and Fig. 8).
 
 #include "staple.hpp"

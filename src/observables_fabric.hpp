@@ -1,6 +1,6 @@
 #pragma once
 /// \file observables_fabric.hpp
-/// The fabric tensor (MODEL.md, "Observables"; the paper's Fig. 12). The paper writes
+/// The fabric tensor (docs/physics.md, "Observables"; the paper's Fig. 12). The paper writes
 /// R = (1/N) sum_i sum_ab r_iab (x) r_iab and says Tr R = <z>, which holds only for unit
 /// arms, so both are computed:
 ///   R-hat with n-hat = (c_ab - r_i) / |c_ab - r_i| (Tr R-hat = <z>; a zero-length arm

@@ -1,6 +1,6 @@
 #pragma once
 /// \file observables_rotation.hpp
-/// Rotation under shear (MODEL.md, "Observables"; the paper's Fig. 11): each staple's
+/// Rotation under shear (docs/physics.md, "Observables"; the paper's Fig. 11): each staple's
 /// angular velocity theta-dot_i = tau_i / I - gamma-dot f(theta_i), and the averages
 /// omega-bar = |<theta-dot_i>|, <f(theta_i)>, <|theta-dot_i|>, the variance, and the
 /// elastic part -<tau_i>/I, whose sum with <f> (times -gamma-dot) is <theta-dot>.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file observables_stress.hpp
-/// Stress series (MODEL.md, "Observables"; the paper's Figs. 3-5): p(gamma) averaged in
+/// Stress series (docs/physics.md, "Observables"; the paper's Figs. 3-5): p(gamma) averaged in
 /// strain windows of width Delta-gamma (paper: 5), with sigma = -P_xy and mu = sigma / p.
 
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file placement.hpp
-/// Initial states by random sequential addition (MODEL.md, "Initial states").
+/// Initial states by random sequential addition (docs/physics.md, "Initial states").
 
 #include "state.hpp"
 
@@ -15,7 +15,7 @@ bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vect
 /// Places N staples one by one at uniform random positions and angles in the box of
 /// packing fraction phi, rejecting overlaps; at most 10^4 N attempts in all. Throws
 /// SimulationError saying how many were placed and what phi that is when it gives up,
-/// and InputError when the box would be smaller than MODEL.md allows.
+/// and InputError when the box would be smaller than docs/physics.md allows.
 State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed);
 
 }  // namespace staples

@@ -16,7 +16,7 @@ namespace staples {
 /// Rods per staple.
 inline constexpr std::size_t rods_per_staple = 3;
 
-/// Rod axes from end 0 ("from" of MODEL.md's table) along u to end 1 ("to"), in real
+/// Rod axes from end 0 ("from" of docs/physics.md's table) along u to end 1 ("to"), in real
 /// coordinates around the staple's r (which need not be wrapped). End 0 is r + R(theta)
 /// times its body-frame point (one rounding, however far r lies from the origin) and u
 /// is R(theta) times the body-frame axis. The arm from r to end 0 of body rod m is
@@ -31,7 +31,7 @@ struct RodArrays {
     /// a multiple of 4 KiB apart (loads and stores at such distances stall on x86, "4K
     /// aliasing"); the padding rods are never listed.
     std::size_t stride = 0;
-    double inv_len2 = 0.0;       ///< 1/|u|^2 of every rod (MODEL.md: all three have length A)
+    double inv_len2 = 0.0;       ///< 1/|u|^2 of every rod (docs/physics.md: all three have length A)
     double alpha[3] = {}, beta[3] = {};  ///< the arm of body rod m, as above
 
     /// Room for the rods of N staples of this shape.

@@ -10,7 +10,7 @@
 
 namespace staples {
 
-/// One rod axis in real coordinates (from -> to, as in MODEL.md's body-frame table).
+/// One rod axis in real coordinates (from -> to, as in docs/physics.md's body-frame table).
 struct RodAxis {
     Eigen::Vector2d from;
     Eigen::Vector2d to;
@@ -27,7 +27,7 @@ struct ContactSegment {
     std::uint32_t j = 0;  ///< the other staple
 };
 
-/// Engine state at one instant, in the words of MODEL.md.
+/// Engine state at one instant, in the words of docs/physics.md.
 struct Snapshot {
     int N = 0;
     double A = 4.0;            ///< rod axis length

@@ -1,6 +1,6 @@
 #pragma once
 /// \file staple.hpp
-/// Geometry of one staple (MODEL.md, "Geometry of one staple"): three spherocylinders
+/// Geometry of one staple (docs/physics.md, "Geometry of one staple"): three spherocylinders
 /// of axis length A and diameter D, and the drag model that fixes the reference point
 /// r_i, the moment I and the anisotropy C of f(theta).
 
@@ -10,7 +10,7 @@
 
 namespace staples {
 
-/// How the drag is spread over a staple (MODEL.md's table).
+/// How the drag is spread over a staple (docs/physics.md's table).
 enum class DragModel { thin_rod, area };
 
 /// "thin_rod" or "area".
@@ -37,7 +37,7 @@ struct StapleShape {
     /// The shape with axis length A > 0 under the given drag model.
     static StapleShape make(double A, DragModel drag);
 
-    /// f(theta) of MODEL.md: the shear flow's rotation rate factor.
+    /// f(theta) of docs/physics.md: the shear flow's rotation rate factor.
     double rotation_factor(double theta) const;
     /// <|theta-dot|>/gamma-dot of an isolated staple in shear: sqrt(1 - C^2) / 2.
     double isolated_rotation_ratio() const;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file state.hpp
 /// A configuration of N staples: reference points r_i, unwrapped angles theta_i, the box
-/// side, the accumulated strain and the time (MODEL.md, "State files").
+/// side, the accumulated strain and the time (docs/physics.md, "State files").
 
 #include "box.hpp"
 #include "staple.hpp"
@@ -30,7 +30,7 @@ struct State {
     void wrap_positions();
 };
 
-/// Rotation R(theta) of MODEL.md.
+/// Rotation R(theta) of docs/physics.md.
 inline Eigen::Matrix2d rotation(double theta) {
     const double c = std::cos(theta), s = std::sin(theta);
     Eigen::Matrix2d R;

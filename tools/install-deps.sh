@@ -2,7 +2,7 @@
 # Installs every Debian 12 package Staples needs. Safe to run again.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config libeigen3-dev clang libclang-rt-14-dev libomp-14-dev
+  build-essential cmake pkg-config libeigen3-dev libxsimd-dev clang libclang-rt-14-dev
   libosmesa6-dev libegl-dev libglfw3-dev libimgui-dev libstb-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev

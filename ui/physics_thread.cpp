@@ -75,7 +75,7 @@ struct PhysicsThread::Simulation {
         statistics_steps = 0;
     }
 
-    // The largest phi the box may reach for this N (MODEL.md: no staple may reach its own image).
+    // The largest phi the box may reach for this N (docs/physics.md: no staple may reach its own image).
     double densest_phi() const { return state.shape.packing_fraction(state.size(), state.shape.min_box * 1.001); }
 
     // Re-anchors the flow at the current state: the new rates start from here.

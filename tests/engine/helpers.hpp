@@ -20,7 +20,7 @@ namespace staples::test {
 
 inline constexpr double pi = 3.14159265358979323846;
 
-// Rod k of a staple at r, theta, in real coordinates, built from MODEL.md's table
+// Rod k of a staple at r, theta, in real coordinates, built from docs/physics.md's table
 // (not from StapleShape's body frame): spine (-A/2, c)-(A/2, c), barbs at x = -+h
 // from y = c down to c - A, with c the drag model's offset below the spine.
 struct Rod {
@@ -102,7 +102,7 @@ inline double rod_sine(const Rod& a, const Rod& b) {
 }
 
 // True when every contact is smooth: no crossing, axes well apart and far from parallel
-// (MODEL.md: U has kinks at parallel overlapping rods and at crossings).
+// (docs/physics.md: U has kinks at parallel overlapping rods and at crossings).
 inline bool smooth_contacts(const State& s, const BruteForces& bf, double min_sine = 0.15, double min_d = 0.15) {
     for (const auto& k : bf.contacts) {
         if (k.c.crossing) return false;

@@ -1,4 +1,4 @@
-// Compression (MODEL.md): L(t) = L0 exp(-epsilon t), phi(t) = phi0 exp(2 epsilon t),
+// Compression (docs/physics.md): L(t) = L0 exp(-epsilon t), phi(t) = phi0 exp(2 epsilon t),
 // exact after 10^6 steps because the scaled positions carry the affine part.
 #include "forces.hpp"
 #include "helpers.hpp"

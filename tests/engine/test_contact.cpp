@@ -1,4 +1,4 @@
-// Closest points of two rod axes and the rod-rod contact (MODEL.md, "Contacts"),
+// Closest points of two rod axes and the rod-rod contact (docs/physics.md, "Contacts"),
 // against brute-force minimisation over both segments and hand-worked cases.
 #include "contact.hpp"
 #include "helpers.hpp"

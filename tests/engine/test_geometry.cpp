@@ -1,4 +1,4 @@
-// The staple's constants (MODEL.md, "Geometry of one staple"): the table's digits for
+// The staple's constants (docs/physics.md, "Geometry of one staple"): the table's digits for
 // both drag models, the thin-rod moments by direct integration along the backbone and
 // the area model's moments by Monte Carlo integration over the three spherocylinders.
 #include "helpers.hpp"
@@ -13,7 +13,7 @@ namespace {
 
 using test::pi;
 
-// Half a unit in the last digit given in MODEL.md's table.
+// Half a unit in the last digit given in docs/physics.md's table.
 constexpr double half_ulp5 = 0.5e-5, half_ulp6 = 0.5e-6;
 
 TEST(Geometry, AreaAndBox) {
@@ -106,7 +106,7 @@ double to_segment(const Eigen::Vector2d& x, const Eigen::Vector2d& s0, const Eig
 
 TEST(Geometry, AreaModelMomentsByMonteCarlo) {
     // Jittered (stratified) Monte Carlo over a box around the staple, body frame about
-    // r_i: spine axis at y = +c, barbs from y = c to c - A at x = -+h (MODEL.md).
+    // r_i: spine axis at y = +c, barbs from y = c to c - A at x = -+h (docs/physics.md).
     const double A = 4.0, h = 3.0, R = 0.5;
     const StapleShape s = StapleShape::make(A, DragModel::area);
     const double c = s.offset;

@@ -1,4 +1,4 @@
-// State files (MODEL.md, "State files"): bit-for-bit round trips, wrapping on reading,
+// State files (docs/physics.md, "State files"): bit-for-bit round trips, wrapping on reading,
 // drag conversion that keeps the rods in place, and InputErrors that name file and line.
 #include "error.hpp"
 #include "helpers.hpp"

@@ -1,4 +1,4 @@
-// Lees-Edwards images (MODEL.md): moving a staple by one box along y with the strain
+// Lees-Edwards images (docs/physics.md): moving a staple by one box along y with the strain
 // offset gamma L along x, or by one box along x, and evaluating at strain g + 1 instead
 // of g, change no energy, force or torque.
 #include "forces.hpp"

@@ -1,4 +1,4 @@
-// Random sequential addition (MODEL.md, "Initial states"): zero energy, no rods within
+// Random sequential addition (docs/physics.md, "Initial states"): zero energy, no rods within
 // D of each other through any image, the requested phi, and a clear failure message
 // when phi0 cannot be reached.
 #include "error.hpp"

@@ -1,4 +1,4 @@
-// An isolated staple in shear (MODEL.md): theta-dot = -gamma-dot f(theta), so it turns
+// An isolated staple in shear (docs/physics.md): theta-dot = -gamma-dot f(theta), so it turns
 // with <|theta-dot|>/gamma-dot = sqrt(1 - C^2)/2 and spends time P(theta) ~ 1/f(theta)
 // at each angle. Checked for both drag models against the table's values.
 #include "forces.hpp"
@@ -16,8 +16,8 @@ using test::pi;
 
 struct Expect {
     DragModel drag;
-    double C;      // MODEL.md's table
-    double ratio;  // MODEL.md's table: sqrt(1 - C^2) / 2
+    double C;      // docs/physics.md's table
+    double ratio;  // docs/physics.md's table: sqrt(1 - C^2) / 2
 };
 
 class IsolatedShear : public ::testing::TestWithParam<Expect> {};

@@ -1,4 +1,4 @@
-// The stress tensor (MODEL.md, "Observables"): the pair form -(1/L^2) sum (r_j' - r_i) F
+// The stress tensor (docs/physics.md, "Observables"): the pair form -(1/L^2) sum (r_j' - r_i) F
 // and the contact form -(1/L^2) sum_i sum_ab (c_ab - r_i) F_ab agree; the antisymmetric
 // part balances the torques, sum tau_i = -L^2 (P_xy - P_yx).
 #include "forces.hpp"

@@ -1,4 +1,4 @@
-// The observables inside a run: an isolated staple in shear against MODEL.md's analytic
+// The observables inside a run: an isolated staple in shear against docs/physics.md's analytic
 // P(theta) and <|theta-dot|>, and the [observables] table's error messages.
 #include "error.hpp"
 #include "observables.hpp"
@@ -56,7 +56,7 @@ std::map<std::string, std::string> quantities(const fs::path& path) {
 
 // One staple in a big box rotates with theta-dot = -gamma-dot f(theta); sampled at every
 // step over exactly two turns, P(theta) = omega-bar / (2 pi gamma-dot f(theta)) and
-// <|theta-dot|> / gamma-dot = sqrt(1 - C^2) / 2 = 0.409537 (MODEL.md).
+// <|theta-dot|> / gamma-dot = sqrt(1 - C^2) / 2 = 0.409537 (docs/physics.md).
 TEST(ObservablesRun, IsolatedStapleMatchesAnalyticForms) {
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
     const double ratio = shape.isolated_rotation_ratio();

@@ -16,7 +16,8 @@ add_executable(render_tests
   test_video.cpp
   video_probe.cpp)
 target_compile_definitions(render_tests PRIVATE
-  STAPLES_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+  STAPLES_RENDER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  STAPLES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(render_tests PRIVATE
   staples_render staples_warnings GTest::gtest_main PkgConfig::RENDER_TEST_FFMPEG nlohmann_json::nlohmann_json)

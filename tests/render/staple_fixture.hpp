@@ -1,6 +1,6 @@
 #pragma once
 /// \file staple_fixture.hpp
-/// Hand-made snapshots for the renderer's tests and benchmark, built with MODEL.md's
+/// Hand-made snapshots for the renderer's tests and benchmark, built with docs/physics.md's
 /// geometry (thin-rod drag, A = 4, D = 1) without the engine.
 
 #include "snapshot.hpp"

@@ -12,12 +12,20 @@
 
 #include <filesystem>
 #include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 namespace staples::render {
 namespace {
 
+// A scratch directory of this test program under the build tree (never the source tree).
+std::filesystem::path sink_dir(const std::string& name) {
+    return std::filesystem::path(STAPLES_TEST_TMP) / ("frame_sink." + std::to_string(::getpid())) / name;
+}
+
 // Creates a sink from the [render] table of `scene` and returns the InputError's message.
-std::string creation_error(const std::string& scene, const std::filesystem::path& out_dir = "sink_out") {
+std::string creation_error(const std::string& scene, const std::filesystem::path& out_dir = sink_dir("errors")) {
     const toml::table parsed = toml::parse(std::string_view(scene), std::string_view("scene.toml"));
     try {
         make_frame_sink(*parsed["render"].as_table(), "scene.toml", out_dir);
@@ -70,7 +78,7 @@ TEST(FrameSinkErrors, UnwritableOutputs) {
 
 TEST(FrameSinkCadence, TakesFramesOnTheClockGrid) {
     const toml::table table{{"every", 1.0}, {"png", "f%d.png"}, {"gl", "osmesa"}};
-    auto sink = make_frame_sink(table, "scene.toml", "sink_out/cadence");
+    auto sink = make_frame_sink(table, "scene.toml", sink_dir("cadence"));
     int frames = 0;
     for (int step = 0; step <= 500; ++step)  // t = 0 .. 10 in steps of 0.02
         if (sink->due(5.0 + 0.02 * step, 0.0, 0.3)) ++frames;
@@ -80,7 +88,7 @@ TEST(FrameSinkCadence, TakesFramesOnTheClockGrid) {
 TEST(FrameSinkCadence, SavedCadenceGoesOnAfterLoad) {
     // A sink restored from a checkpoint keeps the frame grid (no extra "first" frame)
     // and numbers its PNGs on.
-    const std::filesystem::path out_dir = "sink_out/resume";
+    const std::filesystem::path out_dir = sink_dir("resume");
     std::filesystem::remove_all(out_dir);
     const toml::table table{{"every", 1.0}, {"png", "f_%03d.png"}, {"width", 32}, {"height", 32}, {"gl", "osmesa"}};
     const Snapshot snapshot = testing::golden_scene();
@@ -111,19 +119,19 @@ TEST(FrameSinkCadence, SavedCadenceGoesOnAfterLoad) {
 
 TEST(FrameSinkCadence, FollowsStrainAndPackingFraction) {
     const toml::table by_strain{{"every_strain", 0.5}, {"png", "f%d.png"}, {"gl", "osmesa"}};
-    auto sink = make_frame_sink(by_strain, "scene.toml", "sink_out/strain");
+    auto sink = make_frame_sink(by_strain, "scene.toml", sink_dir("strain"));
     EXPECT_TRUE(sink->due(0.0, 1.0, 0.3));
     EXPECT_FALSE(sink->due(100.0, 1.4, 0.3));
     EXPECT_TRUE(sink->due(101.0, 1.5, 0.3));
     const toml::table by_phi{{"every_phi", 0.01}, {"png", "f%d.png"}, {"gl", "osmesa"}};
-    auto compressing = make_frame_sink(by_phi, "scene.toml", "sink_out/phi");
+    auto compressing = make_frame_sink(by_phi, "scene.toml", sink_dir("phi"));
     EXPECT_TRUE(compressing->due(0.0, 0.0, 0.30));
     EXPECT_FALSE(compressing->due(1.0, 0.0, 0.305));
     EXPECT_TRUE(compressing->due(2.0, 0.0, 0.3101));
 }
 
 TEST(FrameSinkOutput, WritesNumberedPngsAndSummary) {
-    const std::filesystem::path out_dir = "sink_out/png";
+    const std::filesystem::path out_dir = sink_dir("png");
     std::filesystem::remove_all(out_dir);
     const toml::table table{{"every", 1.0},   {"png", "frames/frame_%05d.png"}, {"width", 96},
                             {"height", 64},   {"color", "contacts"},           {"gl", "osmesa"}};
