@@ -164,6 +164,17 @@ BENCHMARK(BM_HeunStepSkin)
     ->ArgNames({"N", "phi%", "threads(0=all)", "skin%"})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NeighbourBuild)->Apply(sizes);
+// Where two threads start to pay (team.hpp's parallel_min_staples): Heun steps for
+// N = 256 ... 1024 on one thread and on two, whatever the threshold says.
+void BM_HeunStepTeam(benchmark::State& st) {
+    staples::set_parallel_min_staples(0);
+    heun_steps(st, 0.5);
+    staples::set_parallel_min_staples(-1);
+}
+BENCHMARK(BM_HeunStepTeam)
+    ->ArgsProduct({{256, 384, 512, 768, 1024}, {20, 55, 80}, {1, 2}})
+    ->ArgNames({"N", "phi%", "threads"})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -72,6 +72,16 @@ int max_threads() {
 
 void set_threads(int threads) { threads_set.store(std::max(0, threads), std::memory_order_relaxed); }
 
+namespace {
+std::atomic<int> parallel_threshold{default_parallel_min_staples};
+}
+
+int parallel_min_staples() { return parallel_threshold.load(std::memory_order_relaxed); }
+
+void set_parallel_min_staples(int n) {
+    parallel_threshold.store(n < 0 ? default_parallel_min_staples : n, std::memory_order_relaxed);
+}
+
 // The persistent workers of one calling thread: they wait for a job (a new value of
 // `start_`), run it as members 1.., and meet the caller at the job's end. Every worker
 // takes part in every job (a job of another size builds a new pool), so no worker can

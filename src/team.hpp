@@ -19,8 +19,13 @@
 namespace staples {
 
 /// Below this many staples a step runs on one thread: its work is too small to pay for
-/// the barriers (measured with bench/bench_engine, README "Speed").
-inline constexpr int parallel_min_staples = 192;
+/// the barriers (measured with bench/bench_engine's BM_HeunStepTeam, README "Speed").
+inline constexpr int default_parallel_min_staples = 512;
+/// The threshold in use (default_parallel_min_staples unless set).
+int parallel_min_staples();
+/// Sets the threshold (benchmarks; 0 always uses max_threads()); a negative value goes
+/// back to the default.
+void set_parallel_min_staples(int n);
 
 /// Threads the engine may use: set_threads() if called, else OMP_NUM_THREADS or
 /// STAPLES_THREADS from the environment, else the number of cores.
@@ -28,7 +33,7 @@ int max_threads();
 /// Sets the threads the engine may use; 0 goes back to the default.
 void set_threads(int threads);
 /// Threads for work on n staples: max_threads() from parallel_min_staples on, else one.
-inline int team_size(int n) { return n >= parallel_min_staples ? max_threads() : 1; }
+inline int team_size(int n) { return n >= parallel_min_staples() ? max_threads() : 1; }
 
 /// A half-open index range.
 struct IndexRange {

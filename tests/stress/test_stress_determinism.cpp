@@ -34,7 +34,7 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 
 TEST(StressDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
     const State start = stress::lattice(64, 7.5, 21);  // 4096 overlapping staples
-    ASSERT_GE(start.size(), parallel_min_staples);
+    ASSERT_GE(static_cast<int>(start.size()), parallel_min_staples());
     const Result one = compute(start, 1);
     const Result two = compute(start, 2);
     ASSERT_EQ(max_threads(), 2);

@@ -194,7 +194,7 @@ TEST(Kernels, SpatialOrderChangesNoBit) {
 // rebuilds (and renewals of the internal order) included.
 TEST(Kernels, OneAndTwoThreadsAtN1024) {
     const State start = stress::compressed(1024, 0.55, 11, 2e-2, 2.0);
-    ASSERT_GE(start.size(), parallel_min_staples);
+    ASSERT_GE(static_cast<int>(start.size()), parallel_min_staples());
     auto run = [&](int threads) {
         set_threads(threads);
         State s = start;
