@@ -1,6 +1,10 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE staples_engine benchmark::benchmark staples_warnings)
+if(STAPLES_USE_XSIMD)  # BM_PeakFlops: the machine's vector peak beside the kernel
+  target_include_directories(bench_engine PRIVATE ${XSIMD_INCLUDE_DIR})
+  target_compile_definitions(bench_engine PRIVATE STAPLES_HAVE_XSIMD=1)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
 endif()

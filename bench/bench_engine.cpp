@@ -3,7 +3,7 @@
 // phi = 0.2 (cached in the working directory as bench_packing_N_phi.xyz).
 //
 //   ./build/bench/bench_engine --benchmark_counters_tabular=true
-//   OMP_NUM_THREADS=1 ./build/bench/bench_engine
+//   STAPLES_THREADS=1 ./build/bench/bench_engine
 #include "forces.hpp"
 #include "integrator.hpp"
 #include "io.hpp"
@@ -12,6 +12,9 @@
 #include "rods.hpp"
 
 #include <benchmark/benchmark.h>
+#if STAPLES_HAVE_XSIMD
+#include "simd.hpp"
+#endif
 
 #include <cmath>
 #include <cstdio>
@@ -121,9 +124,9 @@ void BM_PairKernel(benchmark::State& st) {
         pair_forces(kernel, rods, list, frame, IndexRange{0, list.size()}, out);
         benchmark::DoNotOptimize(out.slots.data());
     }
-    st.counters["ns/pair"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(list.size()),
-                                                benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-    st.counters["ns/pair"] = st.counters["ns/pair"].value * 1e9;
+    // Seconds of CPU time per pair (printed with an SI prefix: "7.1n" is 7.1 ns).
+    st.counters["s/pair"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(list.size()),
+                                               benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
     st.counters["pairs"] = static_cast<double>(list.size());
 }
 // Placing the rods (sines and cosines, three rods per staple), one thread.
@@ -175,6 +178,32 @@ BENCHMARK(BM_HeunStepTeam)
     ->ArgsProduct({{256, 384, 512, 768, 1024}, {20, 55, 80}, {1, 2}})
     ->ArgNames({"N", "phi%", "threads"})
     ->Unit(benchmark::kMicrosecond);
+
+#if STAPLES_HAVE_XSIMD
+// The machine's peak on one core, against which the pair kernel is measured (README
+// "Speed"): ten independent chains of fused multiply-adds on the build's widest vectors,
+// two flops per lane each (simd::fma, the kernel's fused multiply-add). No memory traffic, no dependency stalls.
+void BM_PeakFlops(benchmark::State& st) {
+    using V = simd::vdouble;
+    constexpr int chains = 10;
+    V acc[chains];
+    for (int c = 0; c < chains; ++c) acc[c] = V(1.0 + 1e-3 * c);
+    const V m(0.9999999), a(1e-9);
+    constexpr int rounds = 1000;
+    for (auto _ : st) {
+        V reg[chains];  // its address never escapes, so it stays in registers
+        for (int c = 0; c < chains; ++c) reg[c] = acc[c];
+        for (int r = 0; r < rounds; ++r)
+            for (int c = 0; c < chains; ++c) reg[c] = simd::fma(reg[c], m, a);
+        for (int c = 0; c < chains; ++c) acc[c] = reg[c];
+        benchmark::DoNotOptimize(acc);
+    }
+    st.counters["flop/s"] = benchmark::Counter(2.0 * V::size * chains * rounds * static_cast<double>(st.iterations()),
+                                               benchmark::Counter::kIsRate);
+    st.counters["lanes"] = static_cast<double>(V::size);
+}
+BENCHMARK(BM_PeakFlops);
+#endif
 
 }  // namespace
 
