@@ -1,7 +1,9 @@
 #include "sweep.hpp"
+#include "sweep_grid.hpp"
 
 #include "error.hpp"
 #include "io.hpp"
+#include "checkpoint.hpp"
 #include "scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,7 +18,10 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <cstring>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -28,28 +33,16 @@ namespace fs = std::filesystem;
 std::atomic<bool> sweep_stop{false};
 extern "C" void on_sweep_signal(int) { sweep_stop.store(true); }
 
-struct Axis {
-    std::string name;                 // as written in [grid]
-    std::vector<std::string> keys;    // scene keys it sets
-    std::vector<std::string> values;  // TOML text of each value
-};
-
-struct Sweep {
-    std::string file;
-    fs::path scene;
-    fs::path out;
-    int jobs = 0;
-    int threads = 1;
-    std::vector<std::string> sets;
-    std::vector<Axis> axes;
-};
-
-struct Point {
-    std::string name;                        // directory name
-    std::vector<std::string> labels;         // value per axis, as text
-    std::vector<std::string> overrides;      // --set strings
-    fs::path dir;
-};
+// SIGINT and SIGTERM set sweep_stop and interrupt a blocking waitpid (no SA_RESTART), so
+// that the sweep forwards them to its runs at once.
+void catch_stop_signals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_sweep_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
 
 std::string toml_text(const toml::node& n) {
     std::ostringstream os;
@@ -81,6 +74,8 @@ std::string sanitize(const std::string& s) {
     for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+') ? c : '_';
     return out;
 }
+
+}  // namespace
 
 Sweep read_sweep(const fs::path& path) {
     Sweep sw;
@@ -121,7 +116,7 @@ Sweep read_sweep(const fs::path& path) {
     const fs::path scene = string("scene", true);
     sw.scene = scene.is_absolute() ? scene : dir / scene;
     const fs::path out = string("out", true);
-    sw.out = out.is_absolute() ? out : dir / out;
+    sw.out = (out.is_absolute() ? out : dir / out).lexically_normal();
     sw.jobs = integer("jobs", 1, 1024);
     sw.threads = integer("threads", 1, 1024);
     if (sw.threads == 0) sw.threads = 1;
@@ -193,6 +188,7 @@ std::vector<Point> grid_points(const Sweep& sw) {
             p.labels.push_back(label);
             name += "_" + sanitize(ax.name) + "-" + sanitize(label);
         }
+        p.index = points.size();
         p.name = name;
         p.dir = sw.out / name;
         points.push_back(std::move(p));
@@ -208,6 +204,8 @@ std::vector<Point> grid_points(const Sweep& sw) {
     }
 }
 
+namespace {
+
 std::string run_status(const fs::path& dir) {
     std::ifstream in(dir / "summary.json");
     if (!in) return "";
@@ -216,31 +214,170 @@ std::string run_status(const fs::path& dir) {
     return j["status"].get<std::string>();
 }
 
-pid_t launch(const Sweep& sw, const Point& p) {
-    std::vector<std::string> args = {"/proc/self/exe", "run", sw.scene.string()};
-    for (const auto& s : sw.sets) { args.push_back("--set"); args.push_back(s); }
-    for (const auto& s : p.overrides) { args.push_back("--set"); args.push_back(s); }
-    args.insert(args.end(), {"--out", p.dir.string(), "--quiet", "--threads", std::to_string(sw.threads)});
+nlohmann::json read_json(const fs::path& path) {
+    std::ifstream in(path);
+    if (!in) return nlohmann::json();
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    return j.is_discarded() ? nlohmann::json() : j;
+}
+
+}  // namespace
+
+// Where a point stands, from the files in its directory (sweep.hpp).
+PointState point_state(const fs::path& dir) {
+    PointState st;
+    if (run_status(dir) == "ok") {
+        st.kind = PointState::finished;
+        return st;
+    }
+    const nlohmann::json e = read_json(dir / "exit.json");
+    if (e.is_object() && e.value("exit_code", 0) != 0 && e.value("exit_code", 0) != 130) {
+        st.kind = PointState::failed;
+        st.exit_code = e.value("exit_code", 1);
+        st.error = e.value("error", std::string());
+        return st;
+    }
+    std::error_code ec;
+    st.kind = fs::exists(dir / "checkpoint", ec) ? PointState::interrupted : PointState::missing;
+    return st;
+}
+
+namespace {
+
+// The last line of a run's log that says what went wrong.
+std::string error_line(const fs::path& log) {
+    std::ifstream in(log);
+    std::string line, found, last;
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        last = line;
+        if (line.find("error") != std::string::npos) found = line;
+    }
+    return found.empty() ? last : found;
+}
+
+void write_exit(const fs::path& dir, int code, const std::string& error) {
+    nlohmann::json j;
+    j["exit_code"] = code;
+    j["status"] = code == 0 ? "ok" : code == 130 ? "interrupted" : "failed";
+    j["error"] = error;
+    write_file_atomic(dir / "exit.json", j.dump(2) + "\n");
+}
+
+}  // namespace
+
+// Gets point p ready to run: its scene is loaded (a bad value is recorded as the point's
+// failure), statepoint.json written, and the command chosen: a fresh run, or a resume
+// where the directory holds a checkpoint of this same point.
+std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
+    std::vector<std::string> all = sw.sets;
+    all.insert(all.end(), p.overrides.begin(), p.overrides.end());
     std::error_code ec;
     fs::create_directories(p.dir, ec);
-    const std::string log = (p.dir / "log.txt").string();
-    // Resolve our own executable before forking ("/proc/self/exe" in the child is the same binary).
-    const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error("fork failed");
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
-        std::signal(SIGINT, SIG_DFL);
-        std::signal(SIGTERM, SIG_DFL);
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv("/proc/self/exe", argv.data());
-        std::fprintf(stderr, "staples sweep: cannot exec /proc/self/exe\n");
-        _exit(127);
+    if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + p.dir.string() + ": " + ec.message()));
+    auto fail = [&](const std::string& what) {
+        const std::string msg = "staples: error: " + what;
+        write_file_atomic(p.dir / "log.txt", msg + "\n");
+        write_exit(p.dir, 1, msg);
+        return std::nullopt;
+    };
+    std::string as_run;
+    try {
+        std::ostringstream os;
+        os << load_scene(sw.scene, all).as_run;
+        as_run = os.str();
+    } catch (const InputError& e) {
+        return fail(e.what());
     }
+    const std::string hash = hex64(fnv1a64(as_run));
+    // The run in the directory, if any, must be this point's: its scene.toml is the
+    // scene as run under a first comment line.
+    const bool has_run = fs::exists(p.dir / "checkpoint", ec) || fs::exists(p.dir / "summary.json", ec);
+    if (fs::exists(p.dir / "scene.toml", ec) && has_run) {
+        const std::string text = read_file(p.dir / "scene.toml");
+        const std::size_t eol = text.find('\n');
+        if (eol == std::string::npos || text.compare(eol + 1, std::string::npos, as_run + "\n") != 0)
+            throw InputError(located(sw.file, 0, "point " + std::to_string(p.index),
+                                     p.dir.string() + " holds a run of another scene (its scene.toml differs from point " +
+                                         std::to_string(p.index) + "'s); remove that directory or choose another `out`"));
+    }
+    // A checkpoint of an unfinished run is resumed; a bad one fails the point (it is
+    // kept, not overwritten).
+    bool resume = false;
+    if (fs::exists(p.dir / "checkpoint", ec)) {
+        try {
+            const fs::path ck = p.dir / "checkpoint";
+            resume = !parse_checkpoint(read_file(ck), ck.string()).complete;
+        } catch (const InputError& e) {
+            return fail(e.what());
+        }
+    }
+    nlohmann::json sp;
+    sp["point"] = p.index;
+    sp["name"] = p.name;
+    sp["sweep"] = fs::absolute(sw.file).lexically_normal().string();
+    sp["scene"] = fs::absolute(sw.scene).lexically_normal().string();
+    sp["scene_hash"] = hash;
+    nlohmann::json grid = nlohmann::json::object();
+    for (std::size_t a = 0; a < sw.axes.size(); ++a) grid[sw.axes[a].name] = p.labels[a];
+    sp["grid"] = grid;
+    sp["overrides"] = all;
+    write_file_atomic(p.dir / "statepoint.json", sp.dump(2) + "\n");
+    fs::remove(p.dir / "exit.json", ec);
+
+    PointLaunch l;
+    l.resume = resume;
+    if (l.resume) {
+        l.args = {"run", "--resume", p.dir.string()};
+    } else {
+        l.args = {"run", sw.scene.string()};
+        for (const auto& s : all) { l.args.push_back("--set"); l.args.push_back(s); }
+        l.args.insert(l.args.end(), {"--out", p.dir.string()});
+    }
+    l.args.insert(l.args.end(), {"--quiet", "--threads", std::to_string(sw.threads)});
+    return l;
+}
+
+pid_t spawn_point(const Point& p, const PointLaunch& l) {
+    std::vector<std::string> args = {"/proc/self/exe"};
+    args.insert(args.end(), l.args.begin(), l.args.end());
+    const std::string log = (p.dir / "log.txt").string();
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    // A resumed point appends to the log of its earlier part.
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | (l.resume ? O_APPEND : O_TRUNC), 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none, dflt;
+    sigemptyset(&none);
+    sigemptyset(&dflt);
+    sigaddset(&dflt, SIGINT);
+    sigaddset(&dflt, SIGTERM);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &dflt);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, &attr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) throw std::runtime_error("cannot start `staples run` for " + p.name + ": " + std::strerror(rc));
     return pid;
 }
+
+int finish_point(const Point& p, int wait_status) {
+    const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 128 + WTERMSIG(wait_status);
+    const std::string st = run_status(p.dir);
+    // A run stopped by a signal checkpoints and says "interrupted": resumable, not failed.
+    const int recorded = st == "ok" ? 0 : st == "interrupted" ? 130 : (code == 0 ? 1 : code);
+    write_exit(p.dir, recorded, recorded == 0 || recorded == 130 ? std::string() : error_line(p.dir / "log.txt"));
+    return recorded;
+}
+
+namespace {
 
 // Last row of measurements.csv as column -> value.
 std::map<std::string, std::string> last_measurement(const fs::path& dir) {
@@ -262,12 +399,18 @@ std::map<std::string, std::string> last_measurement(const fs::path& dir) {
     return out;
 }
 
+}  // namespace
+
 void write_combined(const Sweep& sw, const std::vector<Point>& points) {
     std::vector<std::map<std::string, std::string>> rows;
     std::set<std::string> obs_keys;
     for (const Point& p : points) {
         std::map<std::string, std::string> r;
-        r["status"] = run_status(p.dir);
+        const PointState ps = point_state(p.dir);
+        r["status"] = ps.kind == PointState::finished      ? "ok"
+                      : ps.kind == PointState::failed      ? "failed"
+                      : ps.kind == PointState::interrupted ? "interrupted"
+                                                           : "missing";
         std::ifstream in(p.dir / "summary.json");
         nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
         if (s.is_object() && s.contains("final")) {
@@ -306,37 +449,147 @@ void write_combined(const Sweep& sw, const std::vector<Point>& points) {
     write_file_atomic(sw.out / "sweep.csv", text);
 }
 
+namespace {
+
+// The indices as Slurm's --array takes them: "0-3,5,7-9".
+std::string index_ranges(const std::vector<std::size_t>& idx) {
+    std::string out;
+    for (std::size_t i = 0; i < idx.size();) {
+        std::size_t j = i;
+        while (j + 1 < idx.size() && idx[j + 1] == idx[j] + 1) ++j;
+        if (!out.empty()) out += ",";
+        out += std::to_string(idx[i]);
+        if (j > i) out += "-" + std::to_string(idx[j]);
+        i = j + 1;
+    }
+    return out;
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+std::string self_executable() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("staples") : p.string();
+}
+
 struct SweepArgs {
     std::string file;
     int jobs = 0;
     long max_runs = -1;
+    long point = -1;
     bool dry_run = false;
     bool quiet = false;
+    bool slurm = false;
+    bool submit = false;
+    bool collect = false;
+    bool mpi = false;
+    std::vector<std::string> sbatch;
 };
 
-int sweep_command(const SweepArgs& args) {
-    Sweep sw = read_sweep(args.file);
-    if (args.jobs > 0) sw.jobs = args.jobs;
-    if (sw.jobs <= 0) sw.jobs = std::max(1u, std::thread::hardware_concurrency());
-    const std::vector<Point> points = grid_points(sw);
-    // Every point is checked before anything runs, so a bad value fails fast.
+// OUT/sweep.sbatch: a job array over the unfinished points, each task one `--point`.
+int slurm_command(const Sweep& sw, const std::vector<Point>& points, const SweepArgs& args) {
+    std::vector<std::size_t> todo;
+    for (const Point& p : points)
+        if (point_state(p.dir).kind != PointState::finished) todo.push_back(p.index);
+    std::error_code ec;
+    fs::create_directories(sw.out / "slurm", ec);
+    if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + (sw.out / "slurm").string() + ": " + ec.message()));
+    const fs::path script = sw.out / "sweep.sbatch";
+    if (todo.empty()) {
+        std::fprintf(stderr, "staples sweep: all %zu points are finished; nothing to submit\n", points.size());
+        if (!args.collect) write_combined(sw, points);
+        return 0;
+    }
+    const int throttle = args.jobs > 0 ? args.jobs : (sw.jobs > 0 ? sw.jobs : static_cast<int>(todo.size()));
+    const std::string out = fs::absolute(sw.out).lexically_normal().string();
+    const std::string file = fs::absolute(sw.file).lexically_normal().string();
+    std::string name = fs::path(sw.file).stem().string();
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+    std::string t;
+    t += "#!/bin/bash\n";
+    t += "# Written by `staples sweep " + file + " --slurm`: one array task per unfinished point\n";
+    t += "# (" + std::to_string(todo.size()) + " of " + std::to_string(points.size()) +
+         "). Run that command again to resubmit what is still unfinished or failed;\n";
+    t += "# finished points are skipped, interrupted ones resume from their checkpoint.\n";
+    t += "#SBATCH --job-name=staples-" + name.substr(0, 40) + "\n";
+    t += "#SBATCH --array=" + index_ranges(todo) + "%" + std::to_string(throttle) + "\n";
+    t += "#SBATCH --ntasks=1\n";
+    t += "#SBATCH --cpus-per-task=" + std::to_string(sw.threads) + "\n";
+    t += "#SBATCH --output=" + out + "/slurm/%A_%a.log\n";
+    t += "#SBATCH --open-mode=append\n";
+    t += "# Two minutes before the time limit Slurm sends USR1: the point checkpoints, stops\n";
+    t += "# and the task is requeued to resume. Preemption (SIGTERM) checkpoints too.\n";
+    t += "#SBATCH --signal=B:USR1@120\n";
+    t += "#SBATCH --requeue\n";
+    for (const auto& o : args.sbatch) t += "#SBATCH " + o + "\n";
+    t += "\n";
+    t += "staples=" + shell_quote(self_executable()) + "\n";
+    t += "\"$staples\" sweep " + shell_quote(file) + " --point \"$SLURM_ARRAY_TASK_ID\" &\n";
+    t += "child=$!\n";
+    t += "requeue=0\n";
+    t += "trap 'requeue=1; kill -TERM \"$child\" 2>/dev/null' USR1\n";
+    t += "trap 'kill -TERM \"$child\" 2>/dev/null' TERM INT\n";
+    t += "# wait returns early when a trapped signal arrives: wait again until the point has stopped\n";
+    t += "while :; do wait \"$child\"; rc=$?; kill -0 \"$child\" 2>/dev/null || break; done\n";
+    t += "if [ \"$requeue\" = 1 ] && [ \"$rc\" = 130 ]; then\n";
+    t += "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n";
+    t += "fi\n";
+    t += "exit \"$rc\"\n";
+    write_file_atomic(script, t);
+    fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+    if (!args.quiet)
+        std::fprintf(stderr, "staples sweep: wrote %s (%zu of %zu points, at most %d at once)\n", script.string().c_str(),
+                     todo.size(), points.size(), throttle);
+    if (!args.submit) return 0;
+    const std::string cmd = "sbatch --parsable " + shell_quote(script.string());
+    std::FILE* f = popen(cmd.c_str(), "r");
+    if (!f) throw InputError(located("--submit", 0, "", "cannot run sbatch"));
+    std::string reply;
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, f)) reply += buf;
+    const int rc = pclose(f);
+    while (!reply.empty() && (reply.back() == '\n' || reply.back() == '\r')) reply.pop_back();
+    if (rc != 0 || reply.empty())
+        throw InputError(located("--submit", 0, "", "sbatch failed (exit " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) +
+                                                        ")" + (reply.empty() ? std::string() : ": " + reply)));
+    const std::string job = reply.substr(0, reply.find(';'));
+    std::printf("%s\n", job.c_str());
+    if (!args.quiet) std::fprintf(stderr, "staples sweep: submitted job array %s\n", job.c_str());
+    return 0;
+}
+
+// sweep.csv, and the points that are not finished with their error lines.
+int collect_command(const Sweep& sw, const std::vector<Point>& points) {
+    write_combined(sw, points);
+    long finished = 0;
+    std::vector<std::string> lines;
     for (const Point& p : points) {
-        std::vector<std::string> all = sw.sets;
-        all.insert(all.end(), p.overrides.begin(), p.overrides.end());
-        try {
-            (void)load_scene(sw.scene, all);
-        } catch (const InputError& e) {
-            throw InputError(located(sw.file, 0, "run " + p.name, e.what()));
+        const PointState st = point_state(p.dir);
+        switch (st.kind) {
+            case PointState::finished: ++finished; break;
+            case PointState::failed:
+                lines.push_back("failed (exit " + std::to_string(st.exit_code) + "): " + p.name + ": " + st.error);
+                break;
+            case PointState::interrupted: lines.push_back("interrupted (resumable): " + p.name); break;
+            case PointState::missing: lines.push_back("missing: " + p.name); break;
         }
     }
-    std::error_code ec;
-    fs::create_directories(sw.out, ec);
-    if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + sw.out.string()));
+    std::printf("%ld of %zu points finished; table in %s\n", finished, points.size(), (sw.out / "sweep.csv").string().c_str());
+    for (const auto& l : lines) std::printf("  %s\n", l.c_str());
+    return finished == static_cast<long>(points.size()) ? 0 : 3;
+}
 
+int local_command(const Sweep& sw, const std::vector<Point>& points, const SweepArgs& args) {
     std::vector<const Point*> todo;
     long skipped = 0;
     for (const Point& p : points) {
-        if (run_status(p.dir) == "ok") ++skipped;
+        if (point_state(p.dir).kind == PointState::finished) ++skipped;
         else todo.push_back(&p);
     }
     if (args.max_runs >= 0 && static_cast<long>(todo.size()) > args.max_runs) todo.resize(args.max_runs);
@@ -352,8 +605,7 @@ int sweep_command(const SweepArgs& args) {
         return 0;
     }
 
-    std::signal(SIGINT, on_sweep_signal);
-    std::signal(SIGTERM, on_sweep_signal);
+    catch_stop_signals();
     std::map<pid_t, const Point*> running;
     std::size_t next = 0;
     long ran = 0, failed = 0;
@@ -365,8 +617,16 @@ int sweep_command(const SweepArgs& args) {
         }
         while (!sweep_stop.load() && next < todo.size() && static_cast<int>(running.size()) < sw.jobs) {
             const Point* p = todo[next++];
-            running[launch(sw, *p)] = p;
-            if (!args.quiet) std::fprintf(stderr, "staples sweep: started %s\n", p->name.c_str());
+            const std::optional<PointLaunch> l = prepare_point(sw, *p);
+            if (!l) {
+                ++ran;
+                ++failed;
+                if (!args.quiet)
+                    std::fprintf(stderr, "staples sweep: %s: failed: %s\n", p->name.c_str(), point_state(p->dir).error.c_str());
+                continue;
+            }
+            running[spawn_point(*p, *l)] = p;
+            if (!args.quiet) std::fprintf(stderr, "staples sweep: %s %s\n", l->resume ? "resumed" : "started", p->name.c_str());
         }
         if (running.empty()) break;
         int status = 0;
@@ -380,10 +640,13 @@ int sweep_command(const SweepArgs& args) {
         const Point* p = it->second;
         running.erase(it);
         ++ran;
-        const std::string st = run_status(p->dir);
-        if (st != "ok") ++failed;
-        if (!args.quiet)
-            std::fprintf(stderr, "staples sweep: %s: %s\n", p->name.c_str(), st.empty() ? "no summary (see log.txt)" : st.c_str());
+        const int code = finish_point(*p, status);
+        if (code != 0) ++failed;
+        if (!args.quiet) {
+            const PointState st = point_state(p->dir);
+            std::fprintf(stderr, "staples sweep: %s: %s\n", p->name.c_str(),
+                         code == 0 ? "ok" : code == 130 ? "interrupted" : ("failed (exit " + std::to_string(code) + "): " + st.error).c_str());
+        }
         write_combined(sw, points);
     }
     write_combined(sw, points);
@@ -394,15 +657,86 @@ int sweep_command(const SweepArgs& args) {
     return failed ? 3 : 0;
 }
 
+int sweep_command(const SweepArgs& args) {
+    const int modes = (args.point >= 0) + args.slurm + args.collect + args.mpi;
+    if (modes > 1) throw InputError(located("--point", 0, "", "--point, --slurm, --collect and --mpi exclude each other"));
+    if (args.submit && !args.slurm) throw InputError(located("--submit", 0, "", "goes with --slurm"));
+    if (!args.sbatch.empty() && !args.slurm) throw InputError(located("--sbatch", 0, "", "goes with --slurm"));
+    Sweep sw = read_sweep(args.file);
+    if (args.jobs > 0) sw.jobs = args.jobs;
+    if (sw.jobs <= 0 && !args.slurm) sw.jobs = std::max(1u, std::thread::hardware_concurrency());
+    const std::vector<Point> points = grid_points(sw);
+    std::error_code ec;
+    fs::create_directories(sw.out, ec);
+    if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + sw.out.string() + ": " + ec.message()));
+    if (args.point >= 0) {
+        if (args.point >= static_cast<long>(points.size()))
+            throw InputError(located("--point", 0, "", std::to_string(args.point) + " is past the grid's last point (" +
+                                                          std::to_string(points.size() - 1) + ")"));
+        return run_point(sw, points[static_cast<std::size_t>(args.point)], args.quiet);
+    }
+    if (args.slurm) return slurm_command(sw, points, args);
+    if (args.collect) return collect_command(sw, points);
+    if (args.mpi) return sweep_mpi(sw, points, args.quiet);
+    return local_command(sw, points, args);
+}
+
 }  // namespace
+
+int run_point(const Sweep& sw, const Point& p, bool quiet) {
+    if (point_state(p.dir).kind == PointState::finished) {
+        if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s) is finished; nothing to do\n", p.index, p.name.c_str());
+        return 0;
+    }
+    const std::optional<PointLaunch> l = prepare_point(sw, p);
+    if (!l) {
+        std::fprintf(stderr, "staples sweep: point %zu (%s) failed: %s\n", p.index, p.name.c_str(), point_state(p.dir).error.c_str());
+        return 1;
+    }
+    if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(), l->resume ? "resuming" : "starting");
+    catch_stop_signals();
+    const pid_t pid = spawn_point(p, *l);
+    bool forwarded = false;
+    int status = 0;
+    for (;;) {
+        if (sweep_stop.load() && !forwarded) {
+            kill(pid, SIGTERM);
+            forwarded = true;
+        }
+        const pid_t r = waitpid(pid, &status, 0);
+        if (r == pid) break;
+        if (r < 0 && errno != EINTR) throw std::runtime_error("waitpid failed for " + p.name);
+    }
+    const int code = finish_point(p, status);
+    if (!quiet)
+        std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(),
+                     code == 0 ? "ok" : code == 130 ? "interrupted (run the same command to resume)"
+                                                   : ("failed: " + point_state(p.dir).error).c_str());
+    return code;
+}
+
+#if !STAPLES_HAVE_MPI
+int sweep_mpi(const Sweep&, const std::vector<Point>&, bool) {
+    throw InputError(located("--mpi", 0, "", "this build has no MPI (install libopenmpi-dev and configure again)"));
+}
+#endif
 
 void add_sweep_subcommand(CLI::App& app) {
     auto args = std::make_shared<SweepArgs>();
     CLI::App* sw = app.add_subcommand("sweep", "Run a grid of scenes (SWEEP.toml), resumably, and tabulate their summaries");
     sw->add_option("sweep", args->file, "Sweep file (TOML)")->required();
-    sw->add_option("--jobs,-j", args->jobs, "Runs at once (default: the file's jobs, else all cores)")->check(CLI::Range(1, 1024));
+    sw->add_option("--jobs,-j", args->jobs, "Runs at once (default: the file's jobs, else all cores; with --slurm the array's throttle)")
+        ->check(CLI::Range(1, 1024));
     sw->add_option("--max-runs", args->max_runs, "Start at most this many runs now (the rest on a later call)")
         ->check(CLI::Range(0L, 1L << 40));
+    sw->add_option("--point", args->point, "Run only point K of the grid (0-based, the grid's fixed order); idempotent")
+        ->check(CLI::Range(0L, 1L << 40));
+    sw->add_flag("--slurm", args->slurm, "Write OUT/sweep.sbatch, a Slurm job array over the unfinished points");
+    sw->add_flag("--submit", args->submit, "With --slurm: submit it with sbatch and print the job id");
+    sw->add_option("--sbatch", args->sbatch, "With --slurm: an extra #SBATCH option, e.g. --sbatch=--time=4:00:00 (repeatable)")
+        ->expected(1);
+    sw->add_flag("--collect", args->collect, "Write OUT/sweep.csv from the finished points; list the missing and failed ones");
+    sw->add_flag("--mpi", args->mpi, "Under mpirun: hand the points out to the ranks; rank 0 writes sweep.csv");
     sw->add_flag("--dry-run", args->dry_run, "List the runs still to do and their overrides; run nothing");
     sw->add_flag("--quiet,-q", args->quiet, "No progress lines");
     sw->callback([args]() { throw CLI::RuntimeError(sweep_command(*args)); });

@@ -20,6 +20,18 @@
 /// Grid keys are aliases or scene key paths as `--set` takes them; they vary in
 /// alphabetical order (the last one fastest). Each run goes to
 /// out/NNNN_key-value_..., its log to log.txt there; out/sweep.csv has one row per run.
+///
+/// Ways to run the grid (sweep_grid.hpp holds what they share):
+///   staples sweep FILE                 all unfinished points, `jobs` at a time, here
+///   staples sweep FILE --point K       point K only (idempotent: finished does nothing,
+///                                      interrupted resumes from its checkpoint)
+///   staples sweep FILE --slurm [--submit] [--sbatch OPT]...
+///                                      OUT/sweep.sbatch, a job array of --point tasks
+///   staples sweep FILE --collect       OUT/sweep.csv, and what is missing or failed
+///   mpirun -np R staples sweep FILE --mpi
+///                                      the points handed out to R ranks as they free up
+/// A point that fails (a bad value, a blow-up) is recorded in its exit.json and the
+/// others go on; every later call runs again only what is unfinished or failed.
 
 #include <CLI/CLI.hpp>
 
