@@ -13,6 +13,10 @@
 namespace staples {
 namespace {
 
+// The species of every row: ASE's dummy element (a chemical symbol it accepts; OVITO
+// takes any name). Readers of this project ignore the species column.
+constexpr const char* species = "X";
+
 std::string number(double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -82,24 +86,50 @@ std::vector<std::string> split(const std::string& text, char sep) {
     return out;
 }
 
+// The cell that readers see is the parallelogram O + u (L, 0) + v (S, L), u, v in [0, 1),
+// with O = (-(L + S)/2, -L/2): centred on the origin like the engine's box, and the same
+// cell as a HOOMD box of tilt S/L (GSD). r lies in the rectangle [-L/2, L/2)^2, which has
+// the cell's y range, so its x moves by one box side at most: up where the tilt has
+// pushed the cell's left edge past r, down where r lies beyond its right edge.
+double cell_left_edge(const Box& box, double y) {
+    const double S = box.shift();
+    return -0.5 * (box.L + S) + (y + 0.5 * box.L) / box.L * S;
+}
+
 }  // namespace
+
+double cell_x(const Box& box, const Eigen::Vector2d& r) {
+    const double edge = cell_left_edge(box, r.y());
+    double x = r.x();
+    if (x < edge) x += box.L;
+    else if (x >= edge + box.L) x -= box.L;
+    return x;
+}
 
 std::string format_frame(const State& state, const ExtraColumns& extra) {
     const int n = state.size();
     const Box box = state.box();
+    const double S = box.shift();
+    // Tilted (S != 0): pos is r_i moved into the declared cell, which changes x by L for
+    // some staples and rounds it, so the exact x of r_i is kept in x_le.
+    const bool with_x_le = S != 0.0;
     std::string out = std::to_string(n) + "\n";
-    out += "Lattice=\"" + number(state.L) + " 0 0 " + number(box.shift()) + " " + number(state.L) +
-           " 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1";
+    out += "Lattice=\"" + number(state.L) + " 0 0 " + number(S) + " " + number(state.L) + " 0 0 0 1\" Origin=\"" +
+           number(-0.5 * (state.L + S)) + " " + number(-0.5 * state.L) + " -0.5\" pbc=\"T T F\"" +
+           " Properties=species:S:1:pos:R:3:theta:R:1";
     const bool with_omega = static_cast<int>(extra.angular_velocity.size()) == n && n > 0;
     const bool with_z = static_cast<int>(extra.contact_number.size()) == n && n > 0;
+    if (with_x_le) out += ":x_le:R:1";
     if (with_omega) out += ":omega:R:1";
     if (with_z) out += ":z:I:1";
     out += " Time=" + number(state.time) + " Strain=" + number(state.strain) +
            " A=" + number(state.shape.A) + " D=" + number(state.shape.D) +
            " Drag=" + to_string(state.shape.drag) + "\n";
     for (int i = 0; i < n; ++i) {
-        out += "St " + number(state.position[i].x()) + " " + number(state.position[i].y()) + " 0 " +
-               number(state.theta[i]);
+        const Eigen::Vector2d& r = state.position[i];
+        out += std::string(species) + " " + number(with_x_le ? cell_x(box, r) : r.x()) + " " + number(r.y()) +
+               " 0 " + number(state.theta[i]);
+        if (with_x_le) out += " " + number(r.x());
         if (with_omega) out += " " + number(extra.angular_velocity[i]);
         if (with_z) out += " " + std::to_string(extra.contact_number[i]);
         out += "\n";
@@ -188,6 +218,12 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         if (!(L > 0) || m[1] != 0 || m[2] != 0 || m[4] != L || m[5] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
             throw InputError(located(name, comment_line, "Lattice", "expected \"L 0 0 S L 0 0 0 1\" with L > 0"));
         const double S = m[3];
+        if (auto it = kv.find("Origin"); it != kv.end()) {
+            // Where the cell starts; positions are absolute, so only checked.
+            const auto origin = split_ws(it->second);
+            if (origin.size() != 3) throw InputError(located(name, comment_line, "Origin", "expected 3 numbers"));
+            for (const auto& w : origin) parse_double(w, name, comment_line, "Origin");
+        }
 
         double A = 4.0;
         if (auto it = kv.find("A"); it != kv.end()) A = parse_double(it->second, name, comment_line, "A");
@@ -200,7 +236,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         if (auto it = kv.find("Drag"); it != kv.end() && !parse_drag_model(it->second, file_drag))
             throw InputError(located(name, comment_line, "Drag", "unknown drag model '" + it->second + "'"));
         State s;
-        s.shape = StapleShape::make(A, drag.value_or(file_drag));
+        s.shape = StapleShape::make(A, file_drag);
         s.L = L;
         s.time = 0.0;
         if (auto it = kv.find("Time"); it != kv.end()) s.time = parse_double(it->second, name, comment_line, "Time");
@@ -210,7 +246,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             s.strain = S / L;
 
         // Column layout from Properties.
-        int pos_col = -1, theta_col = -1, ncols = 0;
+        int pos_col = -1, theta_col = -1, x_le_col = -1, ncols = 0;
         {
             auto it = kv.find("Properties");
             if (it == kv.end()) throw InputError(located(name, comment_line, "Properties", "missing"));
@@ -227,6 +263,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
                     pos_col = ncols;
                 }
                 if (parts[p] == "theta") theta_col = ncols;
+                if (parts[p] == "x_le") x_le_col = ncols;
                 ncols += width;
             }
             if (pos_col < 0 || theta_col < 0)
@@ -245,20 +282,34 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             if (static_cast<int>(words.size()) < ncols)
                 throw InputError(located(name, lineno, "", "expected " + std::to_string(ncols) + " columns, found " +
                                                                std::to_string(words.size())));
-            s.position.emplace_back(parse_double(words[pos_col], name, lineno, "pos"),
-                                    parse_double(words[pos_col + 1], name, lineno, "pos"));
+            double x = parse_double(words[pos_col], name, lineno, "pos");
+            if (x_le_col >= 0) {
+                // The exact x of r_i; pos.x is the same point moved into the declared cell.
+                const double x_le = parse_double(words[x_le_col], name, lineno, "x_le");
+                const double d = x - x_le;
+                if (!(std::abs(d - std::round(d / L) * L) <= 1e-9 * std::max(1.0, std::abs(x) + L)))
+                    throw InputError(located(name, lineno, "x_le", "differs from pos by more than a whole box side"));
+                x = x_le;
+            }
+            s.position.emplace_back(x, parse_double(words[pos_col + 1], name, lineno, "pos"));
             s.theta.push_back(parse_double(words[theta_col], name, lineno, "theta"));
         }
-        if (drag && *drag != file_drag) {
-            // Keep the rods in place: the spine axis sits at R(theta) (0, c) from r_i.
-            const double dc = StapleShape::make(A, file_drag).offset - s.shape.offset;
-            for (long long i = 0; i < count; ++i) s.position[i] += rotation(s.theta[i]) * Eigen::Vector2d(0.0, dc);
-        }
-        s.wrap_positions();
+        convert_drag(s, drag.value_or(file_drag));
         frames.push_back(std::move(s));
     }
     if (frames.empty()) throw InputError(located(name, lineno, "", "no frame found"));
     return frames;
+}
+
+void convert_drag(State& state, DragModel drag) {
+    if (state.shape.drag != drag) {
+        // Keep the rods in place: the spine axis sits at R(theta) (0, c) from r_i.
+        const double dc = state.shape.offset - StapleShape::make(state.shape.A, drag).offset;
+        state.shape = StapleShape::make(state.shape.A, drag);
+        for (int i = 0; i < state.size(); ++i)
+            state.position[i] += rotation(state.theta[i]) * Eigen::Vector2d(0.0, dc);
+    }
+    state.wrap_positions();
 }
 
 State read_state(const std::filesystem::path& path, std::optional<DragModel> drag) {

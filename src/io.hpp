@@ -17,6 +17,11 @@ struct ExtraColumns {
     std::vector<int> contact_number;       ///< written as z:I:1 when not empty
 };
 
+/// x of r moved by a box side, if need be, into the cell that state files declare:
+/// Origin + u (L, 0) + v (S, L), u, v in [0, 1), Origin = (-(L + S)/2, -L/2)
+/// (docs/physics.md, "State files"); r must lie in [-L/2, L/2)^2.
+double cell_x(const Box& box, const Eigen::Vector2d& r);
+
 /// One frame as text, numbers with 17 significant digits so that it reloads bit for bit.
 std::string format_frame(const State& state, const ExtraColumns& extra = {});
 
@@ -27,6 +32,10 @@ void write_state(const std::filesystem::path& path, const State& state,
 /// Appends one whole frame to a trajectory file.
 void append_frame(const std::filesystem::path& path, const State& state,
                   const ExtraColumns& extra = {});
+
+/// Moves every r_i to the reference point of `drag` so that the rods stay where they
+/// are (r_new = r_old + (c_old - c_new) R(theta) (0, 1)), then wraps the positions.
+void convert_drag(State& state, DragModel drag);
 
 /// Reads the first frame of a state file. With `drag` set, a file written under another
 /// drag model is converted so that the rods stay where they are. Throws InputError

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 namespace staples {
 namespace {
 
@@ -54,6 +56,76 @@ TEST(StateIO, RoundTripIsBitForBit) {
         std::snprintf(buf, sizeof buf, "%.17g", S);
         EXPECT_NE(text.find(std::string(" 0 0 ") + buf + " "), std::string::npos) << text.substr(0, 200);
     }
+}
+
+// Readers (OVITO, ASE) place pos in the cell Origin + u (L, 0) + v (S, L): every row must
+// lie inside it, the species must be a chemical symbol, pbc declared; x_le keeps the
+// exact x of a tilted frame.
+TEST(StateIO, PositionsLieInTheDeclaredCell) {
+    std::mt19937_64 rng(83);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (double strain : {0.0, 0.3, -0.7, 0.999, 12.25}) {
+        State s;
+        s.L = 17.0;
+        s.strain = strain;
+        for (int i = 0; i < 400; ++i) {
+            s.position.emplace_back(s.L * u(rng), s.L * u(rng));
+            s.theta.push_back(u(rng));
+        }
+        s.position.emplace_back(-0.5 * s.L, -0.5 * s.L);  // corners of the rectangle
+        s.theta.push_back(0.0);
+        s.position.emplace_back(0.5 * s.L * (1.0 - 1e-12), 0.5 * s.L * (1.0 - 1e-12));
+        s.theta.push_back(0.0);
+        s.wrap_positions();
+        const std::string text = format_frame(s);
+        std::istringstream in(text);
+        std::string line;
+        std::getline(in, line);
+        std::getline(in, line);
+        const double S = s.box().shift();
+        char origin[96];
+        std::snprintf(origin, sizeof origin, "Origin=\"%.17g -8.5 -0.5\"", -0.5 * (s.L + S));
+        EXPECT_NE(line.find(origin), std::string::npos) << line;
+        EXPECT_NE(line.find("pbc=\"T T F\""), std::string::npos) << line;
+        EXPECT_EQ(line.find("x_le") != std::string::npos, S != 0.0) << line;
+        int outside = 0, moved = 0;
+        for (int i = 0; i < s.size(); ++i) {
+            std::getline(in, line);
+            std::istringstream row(line);
+            std::string sp;
+            double x, y, z, th;
+            row >> sp >> x >> y >> z >> th;
+            EXPECT_EQ(sp, "X");
+            const double v = (y + 0.5 * s.L) / s.L;
+            const double uu = (x + 0.5 * (s.L + S) - v * S) / s.L;
+            if (!(uu >= -1e-12 && uu < 1.0 + 1e-12 && v >= 0.0 && v < 1.0)) ++outside;
+            if (x != s.position[i].x()) {
+                ++moved;
+                EXPECT_NEAR(std::abs(x - s.position[i].x()), s.L, 1e-12);
+            }
+        }
+        EXPECT_EQ(outside, 0) << "strain " << strain;
+        if (S > 1.0) EXPECT_GT(moved, 0) << "strain " << strain;
+        const State r = parse_frames(text, "t.xyz", {}, 1).front();
+        for (int i = 0; i < s.size(); ++i) {
+            EXPECT_EQ(r.position[i].x(), s.position[i].x()) << i;
+            EXPECT_EQ(r.position[i].y(), s.position[i].y()) << i;
+        }
+    }
+}
+
+TEST(StateIO, OldSpeciesAndExactColumn) {
+    // Files written before Origin/pbc/x_le (species St) still load; an x_le that is not
+    // pos moved by whole box sides is refused.
+    const State s = parse_frames("1\nLattice=\"10 0 0 3 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 1 2 0 0.5\n",
+                                 "old.xyz", {}, 1).front();
+    EXPECT_EQ(s.position[0], Eigen::Vector2d(1, 2));
+    const std::string h = "1\nLattice=\"10 0 0 3 10 0 0 0 1\" Origin=\"-6.5 -5 -0.5\" pbc=\"T T F\" "
+                          "Properties=species:S:1:pos:R:3:theta:R:1:x_le:R:1\n";
+    EXPECT_EQ(parse_frames(h + "X 11.25 2 0 0.5 1.25\n", "a.xyz", {}, 1).front().position[0].x(), 1.25);
+    EXPECT_THROW(parse_frames(h + "X 11.5 2 0 0.5 1.25\n", "b.xyz", {}, 1), InputError);
+    EXPECT_THROW(parse_frames("1\nLattice=\"10 0 0 0 10 0 0 0 1\" Origin=\"-5 -5\" Properties=species:S:1:pos:R:3:theta:R:1\nX 0 0 0 0\n",
+                              "c.xyz", {}, 1), InputError);
 }
 
 TEST(StateIO, TrajectoryAndExtraColumns) {
