@@ -1,4 +1,4 @@
-add_executable(staples main.cpp commands.cpp sweep.cpp)
+add_executable(staples main.cpp commands.cpp sweep.cpp export_command.cpp)
 target_link_libraries(staples PRIVATE staples_engine CLI11::CLI11 nlohmann_json::nlohmann_json staples_warnings)
 if(TARGET staples_render)
   target_link_libraries(staples PRIVATE staples_render)

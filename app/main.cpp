@@ -1,6 +1,7 @@
 // staples: simulate, measure and render soft U-shaped particles in two dimensions.
 #include "commands.hpp"
 #include "error.hpp"
+#include "export_command.hpp"
 #include "sweep.hpp"
 
 #ifdef STAPLES_HAVE_RENDER
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     staples::cli::add_engine_commands(app, command_line);
     staples::cli::add_sweep_subcommand(app);
+    staples::cli::add_export_subcommand(app);
 #ifdef STAPLES_HAVE_RENDER
     staples::render::add_render_subcommand(app);
 #endif

@@ -31,6 +31,7 @@ add_library(staples_engine STATIC
   snapshot_builder.cpp
   run.cpp
   checkpoint.cpp
+  trajectory_export.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
 target_include_directories(staples_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

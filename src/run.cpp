@@ -8,6 +8,7 @@
 #include "observables.hpp"
 #include "placement.hpp"
 #include "snapshot_builder.hpp"
+#include "trajectory_export.hpp"
 #include "version.hpp"
 
 #include <nlohmann/json.hpp>
@@ -509,6 +510,10 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     if (sampler) sampler->finish(scene.out_dir);
 
     write_state(scene.out_dir / "final.xyz", state);
+    if (scene.trajectory_every > 0)
+        for (const std::string& format : scene.trajectory_formats)
+            write_trajectory_as(read_trajectory(trajectory), format,
+                                scene.out_dir / (format == "gsd" ? "trajectory.gsd" : "trajectory.ovito.xyz"));
     summary.force_evaluations = forces.evaluations();
     summary.neighbour_rebuilds = forces.rebuilds();
     summary.observable_passes = forces.reports();

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include <algorithm>
+
 #include "demo_scene_text.hpp"
 #include "error.hpp"
 #include "io.hpp"
@@ -296,7 +298,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     scene.columns = measurement_columns();
     if (const toml::table* out = rd.table(root, "output")) {
         rd.only(*out, "output.", {"dir", "every", "trajectory_every", "columns", "checkpoint_every",
-                                  "checkpoint_every_time"});
+                                  "checkpoint_every_time", "trajectory_format"});
         if (auto d = rd.string(*out, "output.", "dir")) {
             if (d->empty()) rd.fail(out->get("dir"), "output.dir", "must not be empty");
             std::filesystem::path p(*d);
@@ -312,6 +314,29 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         scene.checkpoint_every_time = rd.number(*out, "output.", "checkpoint_every_time").value_or(0.0);
         if (scene.checkpoint_every_time < 0)
             rd.fail(out->get("checkpoint_every_time"), "output.checkpoint_every_time", "must be >= 0 (0: none)");
+        // trajectory_format: "xyz" (default), "gsd", "ovito", or an array of them.
+        // trajectory.xyz is always written (the exact, resumable record); the others
+        // are made from it when the run ends (trajectory_export.hpp).
+        if (const toml::node* tf = out->get("trajectory_format")) {
+            std::vector<const toml::node*> items;
+            if (const toml::array* a = tf->as_array()) {
+                for (const auto& e : *a) items.push_back(&e);
+            } else {
+                items.push_back(tf);
+            }
+            for (const toml::node* e : items) {
+                auto name = e->as_string();
+                if (!name) rd.fail(e, "output.trajectory_format", "expected \"xyz\", \"gsd\" or \"ovito\" (or an array of them)");
+                const std::string f = name->get();
+                if (f != "xyz" && f != "gsd" && f != "ovito")
+                    rd.fail(e, "output.trajectory_format", "unknown format '" + f + "' (xyz, gsd or ovito)");
+                if (f != "xyz" && std::find(scene.trajectory_formats.begin(), scene.trajectory_formats.end(), f) ==
+                                      scene.trajectory_formats.end())
+                    scene.trajectory_formats.push_back(f);
+            }
+            if (!scene.trajectory_formats.empty() && !(scene.trajectory_every > 0))
+                rd.fail(tf, "output.trajectory_format", "needs output.trajectory_every > 0 (no trajectory is written)");
+        }
         if (const toml::node* cols = out->get("columns")) {
             const toml::array* a = cols->as_array();
             if (!a) rd.fail(cols, "output.columns", "expected an array of column names");

@@ -11,6 +11,8 @@
 /// [[stage]]     protocol ("relax" | "compress" | "shear"), rate, and one of
 ///               until_phi (compress), strain (shear), duration (any)
 /// [output]      dir, every, trajectory_every, columns,
+///               trajectory_format ("xyz" | "gsd" | "ovito" or an array: files made
+///               from trajectory.xyz at the end of the run, trajectory_export.hpp),
 ///               checkpoint_every (wall-clock seconds between checkpoints, default 600,
 ///               0: none), checkpoint_every_time (simulation time between checkpoints,
 ///               default 0: none). A checkpoint (DIR/checkpoint, checkpoint.hpp) is also
@@ -78,6 +80,9 @@ struct Scene {
     std::vector<std::string> columns;   ///< measurement columns, in order
     double checkpoint_every = 600.0;    ///< wall-clock seconds between checkpoints (0: none)
     double checkpoint_every_time = 0.0; ///< simulation time between checkpoints (0: none)
+    /// Trajectory files made from trajectory.xyz when the run ends: "gsd"
+    /// (trajectory.gsd), "ovito" (trajectory.ovito.xyz); from [output] trajectory_format.
+    std::vector<std::string> trajectory_formats;
 
     std::optional<toml::table> render;       ///< the [render] table, if any
     std::optional<toml::table> observables;  ///< the [observables] table, if any
