@@ -7,6 +7,7 @@ packages=(
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth ffmpeg python3-numpy python3-matplotlib fonts-dejavu-core
+  pybind11-dev python3-dev python3-venv python3-pytest mesa-vulkan-drivers
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,27 @@
+# The `staples` Python package: build/python/staples/ holds __init__.py and the pybind11
+# extension _core, so `PYTHONPATH=build/python python3 -c "import staples"` works from
+# the build tree; `pip install .` (pyproject.toml) installs the same two files.
+pybind11_add_module(staples_python MODULE staples_module.cpp)
+set_target_properties(staples_python PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/staples)
+target_link_libraries(staples_python PRIVATE staples_engine staples_warnings)
+if(TARGET staples_render)
+  # The renderer is a static library: position-independent so that it links into the module.
+  set_target_properties(staples_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(staples_python PRIVATE staples_render)
+  target_compile_definitions(staples_python PRIVATE STAPLES_HAVE_RENDER=1)
+endif()
+add_custom_command(TARGET staples_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/staples/__init__.py
+          ${CMAKE_BINARY_DIR}/python/staples/__init__.py
+  COMMENT "Python package in ${CMAKE_BINARY_DIR}/python/staples")
+# Re-copy __init__.py when only it changed.
+add_custom_target(staples_python_files ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/staples/__init__.py
+          ${CMAKE_BINARY_DIR}/python/staples/__init__.py
+  DEPENDS staples_python)
+if(SKBUILD)
+  install(TARGETS staples_python LIBRARY DESTINATION staples)
+  install(FILES staples/__init__.py DESTINATION staples)
+endif()

@@ -1,0 +1,410 @@
+// The `staples` Python module (pybind11): state files, the force evaluation of `staples
+// eval`, simulations of scenes, and the headless renderer. Arrays are views of the
+// engine's own storage wherever one exists (positions, angles, forces, images).
+#include "error.hpp"
+#include "forces.hpp"
+#include "integrator.hpp"
+#include "io.hpp"
+#include "run.hpp"
+#include "scene.hpp"
+#include "snapshot_builder.hpp"
+#include "trajectory_export.hpp"
+
+#ifdef STAPLES_HAVE_RENDER
+#include "gl_context.hpp"
+#include "scene_renderer.hpp"
+#endif
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace staples;
+
+namespace {
+
+// Owns a vector that a NumPy array views.
+template <class T>
+py::capsule owner(std::vector<T>* v) {
+    return py::capsule(v, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+}
+
+DragModel drag_from(const std::string& name, const char* key) {
+    DragModel d;
+    if (!parse_drag_model(name, d))
+        throw InputError(located(key, 0, "", "unknown drag model '" + name + "' (thin_rod or area)"));
+    return d;
+}
+
+// r_i as an N x 2 view of the state's own storage (kept alive by `base`).
+py::array positions_view(State& s, py::handle base) {
+    static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+    return py::array_t<double>({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}},
+                               {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
+                               s.position.empty() ? nullptr : s.position.front().data(), base);
+}
+
+py::array vector_view(std::vector<double>& v, py::handle base) {
+    return py::array_t<double>({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(double))},
+                               v.data(), base);
+}
+
+State make_state(py::array_t<double, py::array::c_style | py::array::forcecast> positions,
+                 py::array_t<double, py::array::c_style | py::array::forcecast> theta, double L, double strain,
+                 double time, double A, const std::string& drag) {
+    if (positions.ndim() != 2 || positions.shape(1) != 2)
+        throw InputError(located("positions", 0, "", "must be an N x 2 array"));
+    if (theta.ndim() != 1 || theta.shape(0) != positions.shape(0))
+        throw InputError(located("theta", 0, "", "must hold one angle per staple"));
+    if (!(L > 0) || !std::isfinite(L)) throw InputError(located("L", 0, "", "must be a finite number > 0"));
+    if (!(A > 0) || !std::isfinite(A)) throw InputError(located("A", 0, "", "must be a finite number > 0"));
+    State s;
+    s.shape = StapleShape::make(A, drag_from(drag, "drag"));
+    s.L = L;
+    s.strain = strain;
+    s.time = time;
+    const auto p = positions.unchecked<2>();
+    const auto t = theta.unchecked<1>();
+    for (py::ssize_t i = 0; i < positions.shape(0); ++i) {
+        if (!std::isfinite(p(i, 0)) || !std::isfinite(p(i, 1)) || !std::isfinite(t(i)))
+            throw InputError(located("positions", 0, "", "staple " + std::to_string(i) + " is not finite"));
+        s.position.emplace_back(p(i, 0), p(i, 1));
+        s.theta.push_back(t(i));
+    }
+    s.wrap_positions();
+    return s;
+}
+
+// What `staples eval` prints, with arrays for force, torque and stress.
+py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
+    State s = input;
+    if (drag) convert_drag(s, drag_from(*drag, "--drag"));
+    if (s.L < s.shape.min_box)
+        throw InputError(located("state", 0, "L", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
+    auto report = std::make_unique<ContactReport>();
+    {
+        py::gil_scoped_release release;
+        ForceField field(s.shape, 0.5);
+        *report = field.report(s.position, s.theta, s.box());
+    }
+    py::dict j;
+    j["N"] = s.size();
+    j["L"] = s.L;
+    j["strain"] = s.strain;
+    j["phi"] = s.packing_fraction();
+    j["drag"] = to_string(s.shape.drag);
+    j["energy"] = report->energy;
+    j["pressure"] = report->pressure();
+    py::array_t<double> stress({2, 2});
+    auto st = stress.mutable_unchecked<2>();
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) st(a, b) = report->stress(a, b);
+    j["stress"] = stress;
+    j["contacts"] = report->contacts.size();
+    j["crossings"] = report->crossings;
+    j["z"] = report->mean_contact_number();
+    j["max_overlap"] = report->max_overlap;
+    auto* force = new std::vector<Eigen::Vector2d>(std::move(report->forces.force));
+    auto* torque = new std::vector<double>(std::move(report->forces.torque));
+    py::capsule force_owner(force, [](void* p) { delete static_cast<std::vector<Eigen::Vector2d>*>(p); });
+    j["force"] = py::array_t<double>({static_cast<py::ssize_t>(force->size()), py::ssize_t{2}},
+                                     {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
+                                     force->empty() ? nullptr : force->front().data(), force_owner);
+    j["torque"] = py::array_t<double>({static_cast<py::ssize_t>(torque->size())}, {static_cast<py::ssize_t>(sizeof(double))},
+                                      torque->data(), owner(torque));
+    return j;
+}
+
+// Rod axes (N x 3 x 2 x 2: staple, rod, end, xy) around r_i, from the engine's geometry.
+py::array rod_axes(const State& s) {
+    const Snapshot snap = make_snapshot(s, nullptr);
+    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}, py::ssize_t{2}, py::ssize_t{2}});
+    auto o = out.mutable_unchecked<4>();
+    for (int i = 0; i < s.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const RodAxis& a = snap.rods[i][k];
+            o(i, k, 0, 0) = a.from.x();
+            o(i, k, 0, 1) = a.from.y();
+            o(i, k, 1, 0) = a.to.x();
+            o(i, k, 1, 1) = a.to.y();
+        }
+    return out;
+}
+
+// A scene's simulation: run() as `staples run`, or step(n) fixed steps through its stages.
+class Simulation {
+public:
+    Simulation(const std::string& scene_path, const std::vector<std::string>& overrides,
+               const std::optional<std::string>& out)
+        : scene_(load_scene(scene_path, overrides)) {
+        if (out) scene_.out_dir = *out;
+        state_ = initial_state(scene_);
+    }
+
+    py::dict run() {
+        RunOptions options;
+        options.command_line = "python: staples.Simulation(" + scene_.file + ").run()";
+        RunSummary summary;
+        {
+            py::gil_scoped_release release;
+            summary = run_scene(scene_, options);
+        }
+        state_ = summary.final_state;
+        ran_ = true;
+        // step() goes on from the final state, relaxing, with rows after the run's.
+        rows_.clear();
+        steps_ = 0;
+        stage_ = scene_.stages.size();
+        in_stage_ = false;
+        if (forces_) forces_->invalidate();
+        if (summary.status.rfind("failed: ", 0) == 0)
+            throw SimulationError(summary.status.substr(8) + "; the last good state is in " +
+                                  (scene_.out_dir / "final.xyz").string());
+        py::dict d;
+        d["status"] = summary.status;
+        d["steps"] = summary.steps;
+        d["force_evaluations"] = summary.force_evaluations;
+        d["wall_seconds"] = summary.wall_seconds;
+        d["out_dir"] = scene_.out_dir.string();
+        return d;
+    }
+
+    void step(long n) {
+        if (scene_.method == Method::heun_adaptive)
+            throw InputError(located(scene_.origin("integrator.method"), 0, "integrator.method",
+                                     "step() takes fixed steps: use euler, heun or rk4 (or run())"));
+        if (n < 0) throw InputError(located("step", 0, "n", "must be >= 0"));
+        py::gil_scoped_release release;
+        if (!forces_) {
+            forces_ = std::make_unique<ForceField>(state_.shape, scene_.skin);
+            integrator_ = std::make_unique<Integrator>(scene_.method, *forces_, StepGuard{scene_.max_displacement});
+        }
+        for (long k = 0; k < n; ++k) {
+            if (!in_stage_) begin_stage();
+            if (stage_ < scene_.stages.size() && !(t_end_ > state_.time)) {  // an empty stage, as run() skips it
+                ++stage_;
+                in_stage_ = false;
+                --k;
+                continue;
+            }
+            const double dt = scene_.dt;
+            double t_next = flow_.t0 + static_cast<double>(++stage_step_) * dt;
+            bool last = false;
+            if (stage_ < scene_.stages.size() && t_next >= t_end_ - 1e-9 * dt) {
+                t_next = t_end_;
+                last = true;
+            }
+            integrator_->step(state_, flow_, t_next - state_.time, t_next);
+            ++steps_;
+            if (last) {
+                ++stage_;
+                in_stage_ = false;
+            }
+        }
+        py::gil_scoped_acquire acquire;
+        record_row();
+    }
+
+    State state() const { return state_; }
+    const std::vector<std::string>& columns() const { return scene_.columns; }
+    py::array rows() const {
+        py::array_t<double> out({static_cast<py::ssize_t>(rows_.size() / std::max<std::size_t>(1, scene_.columns.size())),
+                                 static_cast<py::ssize_t>(scene_.columns.size())});
+        std::copy(rows_.begin(), rows_.end(), out.mutable_data());
+        return out;
+    }
+    std::string out_dir() const { return scene_.out_dir.string(); }
+    bool ran() const { return ran_; }
+    long steps() const { return steps_; }
+    std::size_t stage() const { return stage_; }
+
+private:
+    // The flow of the next stage, anchored at the state now (relaxation after the last).
+    void begin_stage() {
+        flow_ = Flow{};
+        flow_.t0 = state_.time;
+        flow_.L0 = state_.L;
+        flow_.strain0 = state_.strain;
+        stage_step_ = 0;
+        t_end_ = INFINITY;
+        if (stage_ < scene_.stages.size()) {
+            const Stage& st = scene_.stages[stage_];
+            flow_.compression_rate = st.protocol == Protocol::compress ? st.rate : 0.0;
+            flow_.shear_rate = st.protocol == Protocol::shear ? st.rate : 0.0;
+            double T = 0.0;
+            if (st.duration) T = *st.duration;
+            else if (st.strain) T = *st.strain / std::abs(st.rate);
+            else if (st.until_phi) T = std::log(*st.until_phi / state_.packing_fraction()) / (2.0 * st.rate);
+            t_end_ = state_.time + std::max(T, 0.0);
+        }
+        in_stage_ = true;
+    }
+
+    void record_row() {
+        std::optional<ContactReport> rep;
+        if (scene_.needs_contacts()) rep = forces_->report(state_.position, state_.theta, state_.box());
+        const double n = state_.size();
+        for (const std::string& c : scene_.columns) {
+            double v = 0;
+            if (c == "t") v = state_.time;
+            else if (c == "phi") v = state_.packing_fraction();
+            else if (c == "L") v = state_.L;
+            else if (c == "strain") v = state_.strain;
+            else if (c == "rebuilds") v = static_cast<double>(forces_->rebuilds());
+            else if (c == "evaluations") v = static_cast<double>(forces_->evaluations());
+            else if (c == "dt") v = scene_.dt;
+            else if (c == "energy") v = rep->energy / n;
+            else if (c == "p") v = rep->pressure();
+            else if (c == "Pxx") v = rep->stress(0, 0);
+            else if (c == "Pxy") v = rep->stress(0, 1);
+            else if (c == "Pyx") v = rep->stress(1, 0);
+            else if (c == "Pyy") v = rep->stress(1, 1);
+            else if (c == "z") v = rep->mean_contact_number();
+            else if (c == "contacts") v = static_cast<double>(rep->contacts.size());
+            else if (c == "crossings") v = static_cast<double>(rep->crossings);
+            else if (c == "max_overlap") v = rep->max_overlap;
+            rows_.push_back(v);
+        }
+    }
+
+    Scene scene_;
+    State state_;
+    std::unique_ptr<ForceField> forces_;
+    std::unique_ptr<Integrator> integrator_;
+    std::size_t stage_ = 0;
+    bool in_stage_ = false;
+    long long stage_step_ = 0;
+    double t_end_ = INFINITY;
+    Flow flow_;
+    long steps_ = 0;
+    bool ran_ = false;
+    std::vector<double> rows_;
+};
+
+#ifdef STAPLES_HAVE_RENDER
+py::array render_state(const State& state, int width, int height, const std::string& color, bool contacts, bool images,
+                 bool overlay, const std::optional<std::vector<double>>& window, const std::string& gl) {
+    if (width < 16 || height < 16 || width > 8192 || height > 8192)
+        throw InputError(located("render", 0, "size", "must be WxH with 16 <= W, H <= 8192"));
+    render::SceneStyle style;
+    const auto mode = render::parse_color_mode(color);
+    if (!mode)
+        throw InputError(located("render", 0, "color", "unknown colour mode '" + color + "' (" + render::color_mode_names() + ")"));
+    style.color = *mode;
+    style.contact_network = contacts;
+    style.periodic_images = images;
+    style.overlay = overlay;
+    if (window) {
+        if (window->size() != 3 || !((*window)[2] > 0.0))
+            throw InputError(located("render", 0, "window", "must be CX,CY,W with W > 0"));
+        style.window = render::ViewWindow{(*window)[0], (*window)[1], (*window)[2]};
+    }
+    auto* pixels = new std::vector<std::uint8_t>();
+    py::capsule keep(pixels, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+    {
+        py::gil_scoped_release release;
+        // One context per process and backend, made on first use.
+        static std::unique_ptr<render::GlContext> context;
+        static std::string context_backend;
+        if (!context || context_backend != gl) {
+            context.reset();
+            context = render::make_gl_context(gl);
+            context_backend = gl;
+        }
+        context->make_current();
+        const bool need = render::color_mode_needs_contacts(style.color) || style.contact_network || style.overlay;
+        const Snapshot snapshot = make_snapshot(state, need);
+        render::SceneRenderer renderer(*context, width, height, style);
+        render::RgbaImage image = renderer.render(snapshot);
+        *pixels = std::move(image.pixels);
+    }
+    return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{4}},
+                                     {static_cast<py::ssize_t>(4 * width), py::ssize_t{4}, py::ssize_t{1}}, pixels->data(), keep);
+}
+#endif
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "Staples engine: state files, forces, simulations and the headless renderer";
+    m.attr("__version__") = version();
+    auto input_error = py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+    py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+    (void)input_error;
+
+    py::class_<State, std::shared_ptr<State>>(m, "State", "N staples: positions r_i, angles theta_i, box side L, strain, time")
+        .def(py::init(&make_state), py::arg("positions"), py::arg("theta"), py::arg("L"), py::arg("strain") = 0.0,
+             py::arg("time") = 0.0, py::arg("A") = 4.0, py::arg("drag") = "thin_rod")
+        .def_property_readonly("positions", [](py::object self) { return positions_view(self.cast<State&>(), self); },
+                               "N x 2 view of the reference points r_i (wrapped into [-L/2, L/2)^2)")
+        .def_property_readonly("theta", [](py::object self) { return vector_view(self.cast<State&>().theta, self); },
+                               "N view of the angles (radians, unwrapped)")
+        .def_readwrite("L", &State::L)
+        .def_readwrite("strain", &State::strain)
+        .def_readwrite("time", &State::time)
+        .def_property_readonly("N", &State::size)
+        .def_property_readonly("A", [](const State& s) { return s.shape.A; })
+        .def_property_readonly("drag", [](const State& s) { return to_string(s.shape.drag); })
+        .def_property_readonly("phi", &State::packing_fraction)
+        .def("wrap", &State::wrap_positions, "Wraps the positions into the box (Lees-Edwards shift included)")
+        .def("write", [](const State& s, const std::filesystem::path& path) { write_state(path, s); }, py::arg("path"),
+             "Writes the state file (extended XYZ, reloads bit for bit)")
+        .def("copy", [](const State& s) { return s; })
+        .def("__len__", &State::size)
+        .def("__repr__", [](const State& s) {
+            return "<staples.State N=" + std::to_string(s.size()) + " L=" + std::to_string(s.L) +
+                   " phi=" + std::to_string(s.packing_fraction()) + " strain=" + std::to_string(s.strain) +
+                   " time=" + std::to_string(s.time) + ">";
+        });
+
+    m.def("read_state", [](const std::filesystem::path& path, const std::optional<std::string>& drag) {
+              std::optional<DragModel> d;
+              if (drag) d = drag_from(*drag, "--drag");
+              return read_state(path, d);
+          }, py::arg("path"), py::arg("drag") = py::none(),
+          "Reads the first frame of a state file (converted to `drag` when given)");
+    m.def("read_trajectory", [](const std::filesystem::path& path) { return read_trajectory(path); }, py::arg("path"),
+          "Reads every frame of an extended-XYZ trajectory");
+    m.def("write_state", [](const std::filesystem::path& path, const State& s) { write_state(path, s); },
+          py::arg("path"), py::arg("state"));
+    m.def("evaluate", &evaluate, py::arg("state"), py::arg("drag") = py::none(),
+          "Energy, stress, contacts, forces and torques: the keys of `staples eval`");
+    m.def("rod_axes", &rod_axes, py::arg("state"),
+          "Rod axis end points, N x 3 x 2 x 2 (staple, rod: spine/left/right, end: from/to, xy)");
+    m.def("export_trajectory", [](const std::filesystem::path& in, const std::string& to, const std::filesystem::path& out) {
+              py::gil_scoped_release release;
+              export_trajectory(in, to, out);
+          }, py::arg("trajectory"), py::arg("to"), py::arg("out"),
+          "Writes an extended-XYZ trajectory as `to` = 'ovito' (rods as spherocylinders) or 'gsd'");
+
+    py::class_<Simulation>(m, "_Simulation")
+        .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&>(),
+             py::arg("scene"), py::arg("overrides"), py::arg("out"))
+        .def("run", &Simulation::run)
+        .def("step", &Simulation::step, py::arg("n"))
+        .def_property_readonly("state", &Simulation::state)
+        .def_property_readonly("columns", &Simulation::columns)
+        .def_property_readonly("rows", &Simulation::rows)
+        .def_property_readonly("out_dir", &Simulation::out_dir)
+        .def_property_readonly("ran", &Simulation::ran)
+        .def_property_readonly("steps", &Simulation::steps)
+        .def_property_readonly("stage", &Simulation::stage);
+
+#ifdef STAPLES_HAVE_RENDER
+    m.def("render", &render_state, py::arg("state"), py::arg("width") = 512, py::arg("height") = 512,
+          py::arg("color") = "distinct", py::arg("contacts") = false, py::arg("images") = true,
+          py::arg("overlay") = true, py::arg("window") = py::none(), py::arg("gl") = "auto",
+          "Draws the state with the headless renderer: an H x W x 4 uint8 array (rows from the top)");
+    m.attr("has_render") = true;
+#else
+    m.attr("has_render") = false;
+#endif
+}
