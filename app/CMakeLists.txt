@@ -9,3 +9,13 @@ if(TARGET staples_viewer)
   target_compile_definitions(staples PRIVATE STAPLES_HAVE_VIEWER=1)
 endif()
 set_target_properties(staples PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# What `staples --version` reports about this build (a generated header: the values hold
+# characters a compile definition would not survive).
+string(REPLACE ";" " " _staples_arch "${STAPLES_ARCH_FLAGS}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.hpp CONTENT
+"#pragma once
+#define STAPLES_BUILD_SIMD \"${_simd} (flags: ${_staples_arch}, xsimd: ${STAPLES_USE_XSIMD})\"
+#define STAPLES_BUILD_TYPE \"${CMAKE_BUILD_TYPE}\"
+#define STAPLES_BUILD_COMPILER \"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"
+")
+target_include_directories(staples PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

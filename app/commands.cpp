@@ -8,6 +8,7 @@
 #include "io.hpp"
 #include "run.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -38,18 +39,34 @@ struct RunArgs {
     std::string resume;
     bool quiet = false;
     int threads = 0;
+    bool overwrite = false;
+    bool from_previous = false;
+    std::string progress = "auto";
+    double progress_every = 30.0;
 };
 
 int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const RunSummary summary = run_scene(scene, options);
+    const std::string dir = scene.out_dir.string();
+    if (summary.status == "complete") {
+        if (!quiet)
+            std::fprintf(stderr, "staples: %s already holds this run, finished (same scene and seed); nothing to do "
+                                 "(--overwrite runs it again)\n", dir.c_str());
+        return 0;
+    }
+    if (summary.status == "interrupted") {
+        // Said even with --quiet: it is what to do next.
+        std::fprintf(stderr, "staples: interrupted; continue with: staples run --resume %s (stopped after %ld steps, %.2f s)\n",
+                     dir.c_str(), summary.steps, summary.wall_seconds);
+        return 130;
+    }
     if (!quiet) {
         std::fprintf(stderr, "staples: %s after %ld steps (%.2f s); outputs in %s\n", summary.status.c_str(),
-                     summary.steps, summary.wall_seconds, scene.out_dir.string().c_str());
+                     summary.steps, summary.wall_seconds, dir.c_str());
     }
     if (summary.status == "ok") return 0;
-    if (summary.status == "interrupted") return 130;
     std::fprintf(stderr, "staples: error: %s; the last good state is in %s\n", summary.status.c_str() + 8,
                  (scene.out_dir / "final.xyz").string().c_str());
     return 3;
@@ -61,29 +78,40 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
 // A resumed run's renderer numbers its PNGs on from the checkpoint, but a video cannot
 // be appended to: it goes to the first free DIR/<name>.partK<ext> (K = 2, 3, ...), so the
 // video written before the interruption is kept.
-RunOptions make_run_options(const Scene& scene, const std::string& command_line, bool quiet, [[maybe_unused]] bool resuming) {
+RunOptions make_run_options(const Scene& scene, const std::string& command_line, const RunArgs& args, [[maybe_unused]] bool resuming) {
     RunOptions options;
     options.command_line = command_line;
-    options.progress = !quiet && isatty(STDERR_FILENO);
+    const bool tty = isatty(STDERR_FILENO);
+    const bool shown = args.progress == "always" || (args.progress == "auto" && !args.quiet);
+    options.progress_mode = !shown ? ProgressMode::none : tty ? ProgressMode::terminal : ProgressMode::lines;
+    options.progress_every = args.progress_every;
     options.stop = &stop_requested;
+    options.overwrite = args.overwrite;
+    options.out_key = args.out.empty() ? "output.dir" : "--out";
     if (scene.render) {
 #ifdef STAPLES_HAVE_RENDER
-        render::FrameSettings settings = render::parse_frame_settings(*scene.render, scene.file);
-        if (resuming && settings.video && std::filesystem::exists(scene.out_dir / *settings.video)) {
-            const std::filesystem::path old = *settings.video;
-            for (int part = 2;; ++part) {
-                std::filesystem::path next = old;
-                next.replace_extension(".part" + std::to_string(part) + old.extension().string());
-                if (!std::filesystem::exists(scene.out_dir / next)) {
-                    settings.video = next;
-                    break;
+        // Parsed (every value checked) now; the sink is opened by the run once the scene,
+        // the state and the output directory have been validated.
+        render::FrameSettings settings = render::parse_frame_settings(*scene.render, scene.file, scene.overridden);
+        if (settings.png_pattern) options.output_patterns.push_back(*settings.png_pattern);
+        const bool quiet = args.quiet;
+        options.open_sinks = [settings, resuming, quiet, out_dir = scene.out_dir](RunOptions& o) mutable {
+            if (resuming && settings.video && std::filesystem::exists(out_dir / *settings.video)) {
+                const std::filesystem::path old = *settings.video;
+                for (int part = 2;; ++part) {
+                    std::filesystem::path next = old;
+                    next.replace_extension(".part" + std::to_string(part) + old.extension().string());
+                    if (!std::filesystem::exists(out_dir / next)) {
+                        settings.video = next;
+                        break;
+                    }
                 }
+                if (!quiet)
+                    std::fprintf(stderr, "staples: resuming: %s is kept; the video goes on in %s\n",
+                                 (out_dir / old).string().c_str(), (out_dir / *settings.video).string().c_str());
             }
-            if (!quiet)
-                std::fprintf(stderr, "staples: resuming: %s is kept; the video goes on in %s\n",
-                             (scene.out_dir / old).string().c_str(), (scene.out_dir / *settings.video).string().c_str());
-        }
-        options.sinks.push_back(render::make_frame_sink(settings, scene.out_dir));
+            o.sinks.push_back(render::make_frame_sink(settings, out_dir));
+        };
 #else
         throw InputError(located(scene.file, 0, "render", "this staples was built without the renderer"));
 #endif
@@ -92,8 +120,8 @@ RunOptions make_run_options(const Scene& scene, const std::string& command_line,
 }
 
 int resume_command(const RunArgs& args, const std::string& command_line) {
-    if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty())
-        throw InputError(located("--resume", 0, "", "takes no scene, --set, --out or --gl: it runs DIR/scene.toml into DIR"));
+    if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty() || args.overwrite)
+        throw InputError(located("--resume", 0, "", "takes no scene, --set, --out, --gl or --overwrite: it runs DIR/scene.toml into DIR"));
     if (args.threads > 0) set_threads(args.threads);
     const std::filesystem::path dir = args.resume;
     const std::filesystem::path file = dir / "scene.toml";
@@ -107,9 +135,22 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
     scene.out_dir = dir;
     // A finished run has nothing to resume: say so before any output is opened (and
     // refuse an edited scene.toml as a resume inside the run would).
-    const std::filesystem::path checkpoint = dir / "checkpoint";
+    const std::string from = args.from_previous ? "checkpoint.prev" : "checkpoint";
+    const std::filesystem::path checkpoint = dir / from;
+    if (args.from_previous && !std::filesystem::exists(checkpoint))
+        throw InputError(located(checkpoint.string(), 0, "", "no previous checkpoint to resume from"));
     if (std::filesystem::exists(checkpoint)) {
-        const Checkpoint ck = parse_checkpoint(read_file(checkpoint), checkpoint.string());
+        // A damaged checkpoint is refused; the one before it is kept as checkpoint.prev.
+        const std::string ck_text = read_file(checkpoint);
+        if (const std::string damage = checkpoint_damage(ck_text); !damage.empty()) {
+            std::string hint;
+            const std::filesystem::path prev = dir / "checkpoint.prev";
+            if (!args.from_previous && std::filesystem::exists(prev) && checkpoint_damage(read_file(prev)).empty())
+                hint = "; the previous checkpoint " + prev.string() +
+                       " is whole: continue from it with: staples run --resume " + dir.string() + " --from-previous";
+            throw InputError(located(checkpoint.string(), 0, "", damage + hint));
+        }
+        const Checkpoint ck = parse_checkpoint(ck_text, checkpoint.string());
         if (hex64(fnv1a64(text)) != ck.scene_hash)
             throw InputError(located(checkpoint.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
         if (ck.complete) {
@@ -117,8 +158,9 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
             return 0;
         }
     }
-    RunOptions options = make_run_options(scene, command_line, args.quiet, true);
+    RunOptions options = make_run_options(scene, command_line, args, true);
     options.resume = true;
+    options.resume_from = from;
     return finish_run(scene, options, args.quiet);
 }
 
@@ -134,8 +176,9 @@ int run_command(const RunArgs& args, const std::string& command_line) {
         scene = args.scene.empty() ? demo_scene(sets) : load_scene(args.scene, sets);
     }
     if (!args.out.empty()) scene.out_dir = args.out;
+    if (args.from_previous) throw InputError(located("--from-previous", 0, "", "goes with --resume DIR"));
 
-    RunOptions options = make_run_options(scene, command_line, args.quiet, false);
+    RunOptions options = make_run_options(scene, command_line, args, false);
     return finish_run(scene, options, args.quiet);
 }
 
@@ -176,7 +219,7 @@ int eval_command(const std::string& path, const std::string& drag_name) {
     return 0;
 }
 
-int info_command(double A, const std::string& drag_name) {
+int info_command(double A, const std::string& drag_name, bool explain) {
     DragModel drag = DragModel::thin_rod;
     if (!parse_drag_model(drag_name, drag))
         throw InputError(located("--drag", 0, "", "unknown drag model '" + drag_name + "' (thin_rod or area)"));
@@ -193,7 +236,33 @@ int info_command(double A, const std::string& drag_name) {
     j["isolated_rotation_ratio"] = s.isolated_rotation_ratio();
     j["strain_per_half_turn"] = std::numbers::pi / s.isolated_rotation_ratio();
     j["min_box"] = s.min_box;
-    std::cout << j.dump(2) << "\n";
+    if (!explain) {
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    // One line per number: name, value, unit, meaning (docs/physics.md has the derivations).
+    struct Line {
+        const char* key;
+        const char* unit;
+        const char* meaning;
+    };
+    const Line lines[] = {
+        {"A", "D", "rod axis length of each of the three rods (spine and two barbs)"},
+        {"D", "D", "rod diameter, the unit of length"},
+        {"drag", "", "drag model: where the reference point r_i sits and how drag is spread"},
+        {"area", "D^2", "area of one staple (the three spherocylinders, overlaps counted once)"},
+        {"offset_c", "D", "c: distance of r_i below the spine axis, along the symmetry axis"},
+        {"I", "D^2", "moment of the drag about r_i divided by the total drag (I = int r^2 / int 1)"},
+        {"C", "1", "anisotropy of the isolated staple's rotation, f(theta) = (1 - C cos 2theta) / 2"},
+        {"isolated_rotation_ratio", "1", "<|dtheta/dt|> / shear rate of an isolated staple = sqrt(1 - C^2) / 2"},
+        {"strain_per_half_turn", "1", "strain over which an isolated staple turns by pi = pi / the ratio above"},
+        {"min_box", "D", "smallest box side allowed: the staple's longest chord + D (no staple meets its own image)"},
+    };
+    for (const Line& l : lines) {
+        const nlohmann::json& v = j[l.key];
+        const std::string value = v.is_string() ? v.get<std::string>() : v.dump();
+        std::printf("%-24s %-20s %-4s %s\n", l.key, value.c_str(), l.unit, l.meaning);
+    }
     return 0;
 }
 
@@ -206,9 +275,21 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     run->add_option("--set", run_args->sets, "Override a scene value: key.path=value (e.g. system.N=256, stage.0.rate=1e-4)");
     run->add_option("--out", run_args->out, "Output directory (overrides output.dir)");
     run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")->check(CLI::IsMember({"osmesa", "egl", "auto"}));
-    run->add_option("--threads", run_args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--threads", run_args->threads, "Worker threads, 1 .. 1024 (default: all cores)")->check(CLI::Range(1, 1024));
     run->add_option("--resume", run_args->resume, "Continue the run in DIR from DIR/checkpoint (scene: DIR/scene.toml)");
-    run->add_flag("--quiet,-q", run_args->quiet, "No progress line or closing message");
+    run->add_flag("--quiet,-q", run_args->quiet, "No progress (unless --progress always) and no closing message");
+    run->add_flag("--overwrite", run_args->overwrite,
+                  "Replace the run in the output directory: first remove the files its manifest.json lists");
+    run->add_option("--progress", run_args->progress,
+                    "auto: a live line on a terminal, else a line every --progress-every seconds (not with --quiet); "
+                    "always: also with --quiet; never")
+        ->check(CLI::IsMember({"auto", "always", "never"}))
+        ->capture_default_str();
+    run->add_option("--progress-every", run_args->progress_every, "Seconds between progress lines off a terminal")
+        ->check(CLI::Range(0.01, 1e9))
+        ->capture_default_str();
+    run->add_flag("--from-previous", run_args->from_previous,
+                  "With --resume: continue from DIR/checkpoint.prev (the checkpoint before the last one)");
     run->callback([run_args, command_line]() { throw CLI::RuntimeError(run_command(*run_args, command_line)); });
 
     auto eval_path = std::make_shared<std::string>();
@@ -223,7 +304,19 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     CLI::App* info = app.add_subcommand("info", "Geometry constants of a staple: area, c, I, C, isolated rotation");
     info->add_option("--A", *info_A, "Rod axis length A (in D)");
     info->add_option("--drag", *info_drag, "Drag model: thin_rod or area");
-    info->callback([info_A, info_drag]() { throw CLI::RuntimeError(info_command(*info_A, *info_drag)); });
+    auto info_explain = std::make_shared<bool>(false);
+    info->add_flag("--explain", *info_explain, "One line per number: value, unit and meaning (instead of JSON)");
+    info->callback([info_A, info_drag, info_explain]() {
+        throw CLI::RuntimeError(info_command(*info_A, *info_drag, *info_explain));
+    });
+
+    auto keys_markdown = std::make_shared<bool>(false);
+    CLI::App* keys = app.add_subcommand("keys", "Every scene key with type, default, unit and meaning (docs/scenes.md)");
+    keys->add_flag("--markdown", *keys_markdown, "As docs/scenes.md (the default is the same text)");
+    keys->callback([]() {
+        std::cout << scene_keys_markdown();
+        throw CLI::RuntimeError(0);
+    });
 }
 
 }  // namespace staples::cli

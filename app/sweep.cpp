@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -95,9 +96,10 @@ Sweep read_sweep(const fs::path& path) {
     auto fail = [&](const toml::node* n, const std::string& key, const std::string& msg) {
         throw InputError(located(sw.file, n ? static_cast<int>(n->source().begin.line) : 0, key, msg));
     };
-    const std::set<std::string> known = {"title", "description", "scene", "out", "jobs", "threads", "set", "alias", "grid"};
+    const std::vector<std::string> known = {"title", "description", "scene", "out", "jobs", "threads", "set", "alias", "grid"};
     for (auto&& [k, v] : root)
-        if (!known.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+        if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
+            fail(&v, std::string(k.str()), "unknown key" + did_you_mean(std::string(k.str()), known));
     fs::path dir = path.parent_path();
     if (dir.empty()) dir = ".";
     auto string = [&](const char* key, bool required) -> std::string {
@@ -220,7 +222,10 @@ pid_t launch(const Sweep& sw, const Point& p) {
     std::vector<std::string> args = {"/proc/self/exe", "run", sw.scene.string()};
     for (const auto& s : sw.sets) { args.push_back("--set"); args.push_back(s); }
     for (const auto& s : p.overrides) { args.push_back("--set"); args.push_back(s); }
-    args.insert(args.end(), {"--out", p.dir.string(), "--quiet", "--threads", std::to_string(sw.threads)});
+    // The point's directory is the sweep's: a run that did not finish is replaced (its
+    // files removed first), and log.txt gets a progress line every 30 s.
+    args.insert(args.end(), {"--out", p.dir.string(), "--quiet", "--progress", "always", "--overwrite", "--threads",
+                             std::to_string(sw.threads)});
     std::error_code ec;
     fs::create_directories(p.dir, ec);
     const std::string log = (p.dir / "log.txt").string();

@@ -1,9 +1,11 @@
 #include "frame_settings.hpp"
 
 #include "error.hpp"
+#include "scene_keys.hpp"
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace staples::render {
@@ -69,14 +71,20 @@ void set_cadence(FrameSettings& settings, const TableReader& reader, const std::
 }  // namespace
 
 std::string FrameSettings::located_message(const std::string& key, const std::string& message) const {
+    if (const auto name = origin.names.find(key); name != origin.names.end())
+        return located(origin.source, 0, origin.key_prefix + name->second, message);
     const auto line = origin.lines.find(key);
+    if (origin.from_set.count(key)) return located("--set", 0, origin.key_prefix + key, message);
     return located(origin.source, line != origin.lines.end() ? line->second : 0,
                    key.empty() ? origin.table_key : origin.key_prefix + key, message);
 }
 
-FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file) {
+FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file,
+                                   const std::set<std::string>& overridden) {
     FrameSettings settings;
     settings.origin.source = scene_file;
+    for (const std::string& key : overridden)
+        if (key.rfind("render.", 0) == 0) settings.origin.from_set.insert(key.substr(7));
     settings.origin.key_prefix = "render.";
     settings.origin.table_key = "render";
     settings.origin.lines[""] = int(render_table.source().begin.line);
@@ -85,8 +93,11 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
     const TableReader reader(settings);
 
     bool cadence_seen = false;
+    const std::vector<std::string> known = section_keys("render");  // scene_keys.hpp
     for (auto&& [toml_key, node] : render_table) {
         const std::string key(toml_key.str());
+        if (std::find(known.begin(), known.end(), key) == known.end())
+            reader.fail(key, "unknown key" + did_you_mean(key, known));
         if (key == "every") set_cadence(settings, reader, key, node, CadenceClock::time, cadence_seen);
         else if (key == "every_strain") set_cadence(settings, reader, key, node, CadenceClock::strain, cadence_seen);
         else if (key == "every_phi")
@@ -124,9 +135,7 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
             if (settings.gl != "auto" && settings.gl != "osmesa" && settings.gl != "egl")
                 reader.fail(key, "must be auto, osmesa or egl");
         } else
-            reader.fail(key, "unknown key (every, every_strain, every_phi, width, height, color, "
-                             "color_range, contacts, images, overlay, window, png, video, fps, crf, "
-                             "preset, bitrate, gl)");
+            reader.fail(key, "unknown key" + did_you_mean(key, known));
     }
     if (!cadence_seen) reader.fail("", "needs a cadence: every, every_strain or every_phi");
     if (!settings.png_pattern && !settings.video) reader.fail("", "nothing to write: give png or video");

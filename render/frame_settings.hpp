@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 
@@ -31,6 +32,8 @@ struct SettingsOrigin {
     std::string key_prefix;             ///< "render." for scenes, "--" for options
     std::string table_key;              ///< names the whole table in errors ("render")
     std::map<std::string, int> lines;   ///< line of each key given (scenes only)
+    std::set<std::string> from_set;     ///< keys given with --set (reported as "--set")
+    std::map<std::string, std::string> names;  ///< key -> the option that carried it ("width" -> "size")
 };
 
 /// Everything a frame writer needs.
@@ -52,6 +55,9 @@ struct FrameSettings {
 /// Reads a [render] table; throws InputError at the first unknown key, wrong type or
 /// value out of range. Checks that need the outputs (writable paths, a codec that
 /// accepts the frame rate) are the frame writer's, when it is created.
-FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file);
+/// `overridden` holds the scene keys given with --set ("render.fps"): their errors
+/// name "--set" instead of the scene file.
+FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file,
+                                   const std::set<std::string>& overridden = {});
 
 }  // namespace staples::render

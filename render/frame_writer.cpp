@@ -4,6 +4,7 @@
 #include "error.hpp"
 #include "frame_pattern.hpp"
 #include "gl_context.hpp"
+#include "output_dir.hpp"
 #include "png_writer.hpp"
 #include "scene_renderer.hpp"
 
@@ -152,6 +153,7 @@ private:
             if (video_file_.has_parent_path()) check_directory_writable(video_file_.parent_path());
             video_ = std::make_unique<VideoEncoder>(video_file_, settings_.width, settings_.height,
                                                     settings_.video_settings);
+            note_output(video_file_);
         } catch (const std::invalid_argument& error) {
             const std::string message = error.what();
             const bool about_size = message.find("even width") != std::string::npos;

@@ -1,5 +1,7 @@
 #include "png_writer.hpp"
 
+#include "output_dir.hpp"
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -8,8 +10,17 @@
 namespace staples::render {
 
 void write_png(const std::filesystem::path& file, const RgbaImage& image) {
-    if (!stbi_write_png(file.c_str(), image.width, image.height, 4, image.pixels.data(), 4 * image.width))
+    // Under a temporary name, renamed into place: a frame is whole or absent.
+    const std::filesystem::path tmp = file.string() + ".tmp";
+    if (!stbi_write_png(tmp.c_str(), image.width, image.height, 4, image.pixels.data(), 4 * image.width)) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
         throw std::runtime_error("cannot write " + file.string());
+    }
+    std::error_code error;
+    std::filesystem::rename(tmp, file, error);
+    if (error) throw std::runtime_error("cannot rename " + tmp.string() + " into place: " + error.message());
+    note_output(file);
 }
 
 RgbaImage read_png(const std::filesystem::path& file) {

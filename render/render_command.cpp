@@ -33,6 +33,7 @@ FrameSettings settings_from(const RenderOptions& options) {
     settings.origin.source = "staples render";
     settings.origin.key_prefix = "--";
     settings.origin.table_key = "render";
+    settings.origin.names = {{"width", "size"}, {"height", "size"}};  // --size WxH carries both
     auto fail = [&](const std::string& key, const std::string& message) {
         throw InputError(settings.located_message(key, message));
     };

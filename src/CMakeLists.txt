@@ -28,6 +28,8 @@ add_library(staples_engine STATIC
   observables_stress.cpp
   io.cpp
   scene.cpp
+  scene_keys.cpp
+  output_dir.cpp
   snapshot_builder.cpp
   run.cpp
   checkpoint.cpp

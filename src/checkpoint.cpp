@@ -174,7 +174,7 @@ std::string tokens_until(std::istream& in, const std::string& end) {
 std::string format_checkpoint(const Checkpoint& c) {
     using ckpt::put;
     std::ostringstream out;
-    out << "staples-checkpoint 2\n";
+    out << "staples-checkpoint 3\n";
     out << "version";
     put(out, c.version.empty() ? std::string("unknown") : c.version);
     out << "\nscene_hash";
@@ -233,17 +233,33 @@ std::string format_checkpoint(const Checkpoint& c) {
     out << '\n';
     for (const auto& s : c.sinks) out << "sink\n" << s << "\nend-sink\n";
     out << "end\n";
-    return out.str();
+    std::string text = out.str();
+    text += "checksum " + hex64(fnv1a64(text)) + "\n";
+    return text;
+}
+
+std::string checkpoint_damage(const std::string& text) {
+    const std::string head = "staples-checkpoint 3";
+    if (text.compare(0, head.size(), head) != 0) return "";  // formats 1 and 2 carry no checksum
+    const auto at = text.rfind("\nchecksum ");
+    if (at == std::string::npos) return "damaged: no checksum line (the file is truncated)";
+    std::string stored = text.substr(at + 10);
+    while (!stored.empty() && (stored.back() == '\n' || stored.back() == '\r')) stored.pop_back();
+    if (stored != hex64(fnv1a64(text.substr(0, at + 1))))
+        return "damaged: its checksum does not match its contents (the file was truncated or altered)";
+    return "";
 }
 
 Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
     using namespace ckpt;
+    if (const std::string damage = checkpoint_damage(text); !damage.empty())
+        throw InputError(located(name, 0, "", damage));
     std::istringstream in(text);
     Checkpoint c;
     try {
         expect(in, "staples-checkpoint");
         const long long format = integer(in, 0, 1000);
-        if (format != 1 && format != 2) throw InputError("checkpoint: unknown format version");
+        if (format < 1 || format > 3) throw InputError("checkpoint: unknown format version");
         expect(in, "version");
         c.version = word(in);
         expect(in, "scene_hash");

@@ -7,7 +7,7 @@
 /// file and renamed into place. Every double is a C99 hexfloat ("%a", e.g. 0x1.47ae147ae147bp-6,
 /// or inf / -inf / nan), so it reloads bit for bit. The layout, in order:
 ///
-///     staples-checkpoint 2            (1: as 2 without `evaluations`)
+///     staples-checkpoint 3            (2: as 3 without `checksum`; 1: as 2 without `evaluations`)
 ///     version <git describe>          scene_hash <FNV-1a-64 of DIR/scene.toml, 16 hex>
 ///     complete <0|1>                  (1: the run finished; resuming does nothing)
 ///     stage <k> <n>                   (n steps of stage k done; n = 0: stage k not begun)
@@ -26,6 +26,10 @@
 ///     sampler <0|1> <the sampler's own tokens> end-sampler
 ///     sinks <count> { sink <the sink's own tokens> end-sink } ...
 ///     end
+///     checksum <FNV-1a-64 of every byte before this line, 16 hex>
+///
+/// A truncated or altered checkpoint fails the checksum and is refused. The run keeps the
+/// checkpoint before the current one as `checkpoint.prev` (`--resume DIR --from-previous`).
 
 #include "state.hpp"
 
@@ -102,7 +106,10 @@ struct Checkpoint {
 
 /// The checkpoint as text.
 std::string format_checkpoint(const Checkpoint& c);
-/// Parses a checkpoint; throws InputError naming `name` on anything malformed.
+/// "" when the text's checksum matches (or it is an older format without one), else
+/// what is wrong with it.
+std::string checkpoint_damage(const std::string& text);
+/// Parses a checkpoint; throws InputError naming `name` on anything malformed or damaged.
 Checkpoint parse_checkpoint(const std::string& text, const std::string& name);
 
 }  // namespace staples

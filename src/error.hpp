@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace staples {
 
@@ -24,5 +25,20 @@ public:
 /// Formats "file:line: key: message" (line omitted when 0, key omitted when empty).
 std::string located(const std::string& file, int line, const std::string& key,
                     const std::string& message);
+
+}  // namespace staples
+
+namespace staples {
+
+/// The candidate nearest to `word` by edit distance (case-insensitive), or "" when none
+/// is close enough to be a likely typo (distance at most 1 for short words, else a third
+/// of the word's length, at most 3).
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
+
+/// "; did you mean `x`?" for the nearest candidate, or "" when none is close.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
+
+/// The operating system's reason for the last failed call (strerror(errno)).
+std::string os_reason();
 
 }  // namespace staples

@@ -1,14 +1,19 @@
 #include "io.hpp"
 
 #include "error.hpp"
+#include "output_dir.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace staples {
 namespace {
@@ -107,22 +112,53 @@ std::string format_frame(const State& state, const ExtraColumns& extra) {
     return out;
 }
 
-void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+void write_file_atomic(const std::filesystem::path& path, const std::string& text, bool durable) {
+    // POSIX calls, so that the data can be fsync'd before the rename makes it visible.
     const std::filesystem::path tmp = path.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw InputError(located(path.string(), 0, "", "cannot write file"));
-        out << text;
-        out.flush();
-        if (!out) throw InputError(located(path.string(), 0, "", "write failed"));
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError(located(path.string(), 0, "", "cannot write file: " + os_reason()));
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const std::string reason = os_reason();
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            throw InputError(located(path.string(), 0, "", "write failed: " + reason));
+        }
+        done += static_cast<std::size_t>(n);
     }
+    if (durable && ::fsync(fd) != 0) {
+        const std::string reason = os_reason();
+        ::close(fd);
+        throw InputError(located(path.string(), 0, "", "fsync failed: " + reason));
+    }
+    if (::close(fd) != 0) throw InputError(located(path.string(), 0, "", "write failed: " + os_reason()));
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) throw InputError(located(path.string(), 0, "", "cannot rename into place: " + ec.message()));
+    if (durable) sync_directory_of(path);
+    note_output(path);
+}
+
+void sync_file(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    ::fsync(fd);
+    ::close(fd);
+}
+
+void sync_directory_of(const std::filesystem::path& path) {
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    ::fsync(fd);
+    ::close(fd);
 }
 
 void write_state(const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
-    write_file_atomic(path, format_frame(state, extra));
+    write_file_atomic(path, format_frame(state, extra), true);
 }
 
 void append_frame(const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
@@ -132,11 +168,16 @@ void append_frame(const std::filesystem::path& path, const State& state, const E
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     std::fclose(f);
     if (!ok) throw InputError(located(path.string(), 0, "", "write failed"));
+    note_output(path);
 }
 
 std::string read_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(located(path.string(), 0, "", "cannot read: it is a directory"));
+    errno = 0;
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(located(path.string(), 0, "", "cannot open file"));
+    if (!in) throw InputError(located(path.string(), 0, "", "cannot open file: " + (errno ? os_reason() : std::string("unreadable"))));
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();

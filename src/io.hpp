@@ -20,7 +20,7 @@ struct ExtraColumns {
 /// One frame as text, numbers with 17 significant digits so that it reloads bit for bit.
 std::string format_frame(const State& state, const ExtraColumns& extra = {});
 
-/// Writes one frame to a temporary file beside `path` and renames it into place.
+/// Writes one frame to a temporary file beside `path`, fsync'd, and renames it into place.
 void write_state(const std::filesystem::path& path, const State& state,
                  const ExtraColumns& extra = {});
 
@@ -41,10 +41,19 @@ std::vector<State> read_trajectory(const std::filesystem::path& path,
 std::vector<State> parse_frames(const std::string& text, const std::string& name,
                                 std::optional<DragModel> drag, std::size_t max_frames);
 
-/// Writes text to a temporary file beside `path` and renames it into place.
-void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+/// Writes text to a temporary file beside `path` (`path`.tmp) and renames it into
+/// place, so a reader never sees half a file; with `durable`, the data is fsync'd before
+/// the rename and the directory after it (for files whose loss would lose work). The path
+/// is noted as an output of the run (output_dir.hpp). Errors name the OS reason.
+void write_file_atomic(const std::filesystem::path& path, const std::string& text, bool durable = false);
 
-/// Reads a whole file; throws InputError when it cannot.
+/// fsync of a file written in place (appended rows), so a checkpoint that counts its
+/// bytes never counts bytes a crash could lose. Silently does nothing when it cannot.
+void sync_file(const std::filesystem::path& path);
+/// fsync of the directory holding `path` (makes a rename durable).
+void sync_directory_of(const std::filesystem::path& path);
+
+/// Reads a whole file; throws InputError with the OS reason when it cannot.
 std::string read_file(const std::filesystem::path& path);
 
 }  // namespace staples

@@ -24,6 +24,7 @@
 #include "checkpoint.hpp"
 #include "error.hpp"
 #include "io.hpp"
+#include "scene_keys.hpp"
 #include "observables_angles.hpp"
 #include "observables_blocks.hpp"
 #include "observables_correlations.hpp"
@@ -33,6 +34,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -126,11 +128,10 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
         return i->get();
     };
 
-    const std::set<std::string> known = {"select", "every", "every_strain", "start_time", "end_time",
-                                          "start_strain", "end_strain", "during", "block", "theta_bins",
-                                          "bin_width", "r_max", "strip", "strain_window"};
+    const std::vector<std::string> known = section_keys("observables");  // scene_keys.hpp
     for (auto&& [k, v] : table)
-        if (!known.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+        if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
+            fail(&v, std::string(k.str()), "unknown key" + did_you_mean(std::string(k.str()), known));
 
     if (const toml::node* n = table.get("select")) {
         const toml::array* a = n->as_array();
@@ -331,7 +332,7 @@ public:
         if (on("c_omega")) write_c_omega(dir, j, rate);
         if (on("fabric")) write_fabric(dir, j);
         if (on("stress")) write_stress(dir, j, rate);
-        write_file_atomic(dir / "observables.json", j.dump(2) + "\n");
+        write_file_atomic(dir / "observables.json", j.dump(2) + "\n", true);
     }
 
     long samples() const override { return samples_; }
@@ -435,7 +436,7 @@ private:
             if (on("stress")) text += "," + fmt(p_[i]) + "," + fmt(sigma_[i]) + "," + fmt(z_[i]) + "," + fmt(energy_[i]);
             text += "\n";
         }
-        write_file_atomic(dir / "samples.csv", text);
+        write_file_atomic(dir / "samples.csv", text, true);
     }
 
     void write_p_theta(const std::filesystem::path& dir) const {
@@ -450,7 +451,7 @@ private:
             const BlockEstimate e = avg(col);
             text += row({k * width, (k + 1) * width, (k + 0.5) * width, e.mean, e.error, iso[k]});
         }
-        write_file_atomic(dir / "p_theta.csv", text);
+        write_file_atomic(dir / "p_theta.csv", text, true);
     }
 
     // S_m, theta_m of the complex mean over all samples; errors from per-block values.
@@ -494,7 +495,7 @@ private:
             j["theta" + m + "_deg"] = json_number(r.angle * deg);
             j["theta" + m + "_deg_err"] = json_number(r.angle_err * deg);
         }
-        write_file_atomic(dir / "order.csv", text);
+        write_file_atomic(dir / "order.csv", text, true);
     }
 
     // Rows: separation 0 (the i = j term), then the bin centres.
@@ -515,7 +516,7 @@ private:
             const OrderResult r = order_result(k + 1);  // m = 2, 4
             const double S2 = r.S * r.S;
             const std::string name = k == 0 ? "g2" : "g4";
-            write_file_atomic(dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0));
+            write_file_atomic(dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0), true);
             j[name + "_S_squared"] = json_number(S2);
         }
     }
@@ -532,7 +533,7 @@ private:
             text += row({x.back(), e.mean, e.error, e.mean / s0.mean,
                          static_cast<double>(k < c_y_.pairs.size() ? c_y_.pairs[k] : 0)});
         }
-        write_file_atomic(dir / "c_y.csv", text);
+        write_file_atomic(dir / "c_y.csv", text, true);
         // xi: the minimum of the mean curve; its error from the minima of block curves.
         const double xi = minimum_position(x, y);
         std::vector<double> block_xi;
@@ -546,7 +547,7 @@ private:
             block_xi.push_back(minimum_position(x, yb));
         }
         const BlockEstimate xe = plain_average(block_xi);
-        write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}));
+        write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}), true);
         j["xi"] = json_number(xi);
         j["xi_err"] = json_number(xe.error);
     }
@@ -570,13 +571,13 @@ private:
         line("variance_over_rate2", v.mean / (g * g), v.error / (g * g));
         line("mean_rate", w.mean, w.error);
         line("isolated_ratio", has_shape_ ? shape_.isolated_rotation_ratio() : nan, 0.0);
-        write_file_atomic(dir / "omega.csv", text);
+        write_file_atomic(dir / "omega.csv", text, true);
     }
 
     void write_c_omega(const std::filesystem::path& dir, nlohmann::json& j, double rate) const {
         const BlockEstimate w = avg(w_mean_);
         const double scale = rate > 0 ? 1.0 / (rate * rate) : 1.0;
-        write_file_atomic(dir / "c_omega.csv", curve_text(c_w_, "C_omega", w.mean * w.mean, scale));
+        write_file_atomic(dir / "c_omega.csv", curve_text(c_w_, "C_omega", w.mean * w.mean, scale), true);
         const BlockEstimate s0 = avg(c_w_.self);
         j["c_omega_0"] = json_number((s0.mean - w.mean * w.mean) * scale);
         j["c_omega_0_err"] = json_number(s0.error * scale);
@@ -624,7 +625,7 @@ private:
         }
         const BlockEstimate z = avg(fabric_z_);
         line("z", z.mean, z.error);
-        write_file_atomic(dir / "fabric.csv", text);
+        write_file_atomic(dir / "fabric.csv", text, true);
     }
 
     void write_stress(const std::filesystem::path& dir, nlohmann::json& j, double rate) const {
@@ -645,13 +646,13 @@ private:
         line("Pxy", avg(pxy_));
         line("Pyx", avg(pyx_));
         line("Pyy", avg(pyy_));
-        write_file_atomic(dir / "stress.csv", text);
+        write_file_atomic(dir / "stress.csv", text, true);
 
         std::string w = "strain_lo,strain_hi,strain,samples,p,p_err,sigma,sigma_err,z,z_err,mu\n";
         for (const StrainWindow& s : strain_windows(strain_, {p_, sigma_, z_}, s_.strain_window))
             w += row({s.lo, s.hi, 0.5 * (s.lo + s.hi), static_cast<double>(s.count), s.mean[0], s.error[0], s.mean[1],
                       s.error[1], s.mean[2], s.error[2], s.mean[1] / s.mean[0]});
-        write_file_atomic(dir / "stress_windows.csv", w);
+        write_file_atomic(dir / "stress_windows.csv", w, true);
     }
 
     Settings s_;

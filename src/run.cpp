@@ -186,48 +186,82 @@ struct StageStats {
     }
 };
 
+// Progress on stderr: a live line redrawn in place on a terminal; elsewhere (nohup, Slurm,
+// CI logs) a plain line when the run starts and one every `every` seconds after.
 class Progress {
 public:
-    explicit Progress(bool on) : on_(on), start_(clock::now()), last_(start_) {}
+    Progress(ProgressMode mode, double every) : mode_(mode), every_(every), start_(clock::now()), last_(start_) {}
+    void started(const std::string& what) {
+        if (mode_ != ProgressMode::lines) return;
+        std::fprintf(stderr, "staples: started %s\n", what.c_str());
+        std::fflush(stderr);
+    }
     void update(double fraction, const State& s, long steps, bool shear) {
-        if (!on_) return;
+        if (mode_ == ProgressMode::none) return;
         const auto now = clock::now();
-        if (std::chrono::duration<double>(now - last_).count() < 0.5) return;
+        const double since = std::chrono::duration<double>(now - last_).count();
+        if (since < (mode_ == ProgressMode::terminal ? 0.5 : every_)) return;
         last_ = now;
         const double wall = std::chrono::duration<double>(now - start_).count();
         const double eta = fraction > 0 ? wall * (1 - fraction) / fraction : 0;
-        std::fprintf(stderr, "\r%5.1f%%  ETA %6.0fs  t=%-10.4g %s=%-8.5g  %6.0f steps/s   ", 100 * fraction, eta,
-                     s.time, shear ? "strain" : "phi", shear ? s.strain : s.packing_fraction(), steps / std::max(wall, 1e-9));
+        const double rate = (steps - first_steps_) / std::max(wall, 1e-9);
+        if (mode_ == ProgressMode::terminal) {
+            std::fprintf(stderr, "\r%5.1f%%  ETA %6.0fs  t=%-10.4g %s=%-8.5g  %6.0f steps/s   ", 100 * fraction, eta,
+                         s.time, shear ? "strain" : "phi", shear ? s.strain : s.packing_fraction(), rate);
+            shown_ = true;
+        } else {
+            std::fprintf(stderr, "staples: %.1f%% done, ETA %s, t = %.6g, %s = %.6g, %.0f steps/s, %.0f s elapsed\n",
+                         100 * fraction, duration_text(eta).c_str(), s.time, shear ? "strain" : "phi",
+                         shear ? s.strain : s.packing_fraction(), rate, wall);
+        }
         std::fflush(stderr);
-        shown_ = true;
     }
+    void first_steps(long steps) { first_steps_ = steps; }
     ~Progress() {
         if (shown_) std::fprintf(stderr, "\n");
     }
 
 private:
+    static std::string duration_text(double seconds) {
+        char buf[64];
+        if (seconds < 120) std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+        else if (seconds < 7200) std::snprintf(buf, sizeof buf, "%.0f min", seconds / 60);
+        else std::snprintf(buf, sizeof buf, "%.1f h", seconds / 3600);
+        return buf;
+    }
     using clock = std::chrono::steady_clock;
-    bool on_;
+    ProgressMode mode_;
+    double every_;
     bool shown_ = false;
+    long first_steps_ = 0;
     clock::time_point start_, last_;
 };
 
 }  // namespace
 
+RunIdentity run_identity(const Scene& scene) {
+    std::ostringstream text;
+    text << scene.as_run;
+    std::string bytes = text.str();
+    if (scene.state_file) {
+        std::error_code ec;
+        if (std::filesystem::exists(*scene.state_file, ec)) bytes += "\n# state\n" + read_file(*scene.state_file);
+    }
+    return RunIdentity{hex64(fnv1a64(bytes)), scene.seed, scene.file};
+}
+
 RunSummary run_scene(const Scene& scene, RunOptions& options) {
     const auto wall_start = std::chrono::steady_clock::now();
     namespace fs = std::filesystem;
     std::error_code ec;
-    fs::create_directories(scene.out_dir, ec);
-    if (ec || !fs::is_directory(scene.out_dir))
-        throw InputError(located(scene.origin("output.dir"), 0, "output.dir",
-                                 "cannot create directory " + scene.out_dir.string()));
+    const fs::path checkpoint_path = scene.out_dir / "checkpoint";
+    const fs::path previous_checkpoint = scene.out_dir / "checkpoint.prev";
     // A resumed run (issue 7) keeps the scene.toml it was started with; the checkpoint
     // names its hash, so a scene edited since is refused.
     std::optional<Checkpoint> ck;
-    std::string scene_hash;
+    std::string scene_hash, scene_text;
     if (options.resume) {
-        const fs::path path = scene.out_dir / "checkpoint";
+        const fs::path path = scene.out_dir / options.resume_from;
         ck = parse_checkpoint(read_file(path), path.string());
         scene_hash = hex64(fnv1a64(read_file(scene.out_dir / "scene.toml")));
         if (scene_hash != ck->scene_hash)
@@ -238,10 +272,12 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     } else {
         std::ostringstream text;
         text << "# scene as run by staples " << version() << " (from " << scene.file << ")\n" << scene.as_run << "\n";
-        write_file_atomic(scene.out_dir / "scene.toml", text.str());
-        scene_hash = hex64(fnv1a64(text.str()));
+        scene_text = text.str();
+        scene_hash = hex64(fnv1a64(scene_text));
     }
 
+    // Everything is validated before anything is written: the state, the stage lengths,
+    // the observables, the output directory (issue 16).
     State state = ck ? ck->state : initial_state(scene);
     const StapleShape shape = state.shape;
     // Stage lengths are checked up front so that no run fails after hours on bad input.
@@ -261,6 +297,61 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     }
     double total_time = 0.0;
     for (double T : durations) total_time += T;
+    std::unique_ptr<Sampler> sampler;
+    if (scene.observables) sampler = make_observables(*scene.observables, scene);
+
+    RunSummary summary;
+    Manifest manifest;
+    manifest.version = version();
+    manifest.identity = run_identity(scene);
+    manifest.patterns = options.output_patterns;
+    const bool dir_existed = fs::exists(scene.out_dir, ec);
+    if (!ck) {
+        if (scene.state_file && fs::equivalent(*scene.state_file, scene.out_dir / "final.xyz", ec))
+            throw InputError(located(options.out_key, 0, "", "the run would overwrite its own state file " +
+                                                                 scene.state_file->string()));
+        if (!scene.file.empty() && fs::equivalent(scene.file, scene.out_dir / "scene.toml", ec))
+            throw InputError(located(options.out_key, 0, "", "the run would overwrite its scene file " + scene.file +
+                                                                 " (DIR/scene.toml is the scene as run): give another output directory"));
+        if (claim_output_dir(scene.out_dir, manifest.identity, options.overwrite, options.out_key) == Claim::same_complete) {
+            summary.status = "complete";
+            summary.final_state = state;
+            return summary;
+        }
+    } else if (const auto old = read_manifest(scene.out_dir)) {
+        manifest.identity = old->identity;
+        manifest.files = old->files;
+        for (const auto& p : old->patterns)
+            if (std::find(manifest.patterns.begin(), manifest.patterns.end(), p) == manifest.patterns.end())
+                manifest.patterns.push_back(p);
+    }
+    fs::create_directories(scene.out_dir, ec);
+    if (ec || !fs::is_directory(scene.out_dir))
+        throw InputError(located(options.out_key == "output.dir" ? scene.origin("output.dir") : options.out_key, 0,
+                                 options.out_key == "output.dir" ? "output.dir" : "",
+                                 "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
+    if (options.open_sinks) {
+        try {
+            options.open_sinks(options);
+        } catch (...) {
+            // The sinks are the last check (a GL context, a codec): leave no directory
+            // behind that this run made.
+            options.sinks.clear();
+            if (!dir_existed) fs::remove_all(scene.out_dir, ec);
+            throw;
+        }
+    }
+    take_noted_outputs(scene.out_dir);  // only what this run writes from here on
+    auto update_manifest = [&](bool complete) {
+        for (auto& f : take_noted_outputs(scene.out_dir)) manifest.files.push_back(std::move(f));
+        manifest.files.push_back(manifest_name);
+        manifest.complete = complete;
+        write_manifest(scene.out_dir, manifest);
+    };
+    if (!ck) {
+        write_file_atomic(scene.out_dir / "scene.toml", scene_text, true);
+        update_manifest(false);
+    }
 
     ForceField forces(shape, scene.skin);
     Integrator integrator(scene.method, forces, StepGuard{scene.max_displacement});
@@ -269,7 +360,6 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     if (scene.trajectory_every > 0 && !ck) write_file_atomic(trajectory, "");
     const bool want_contacts = scene.needs_contacts();
 
-    RunSummary summary;
     const double run_t0 = ck ? ck->run_t0 : state.time;
     Cadence row_cadence(run_t0, scene.every), traj_cadence(run_t0, scene.trajectory_every);
     double shear_rate = 0.0, compression_rate = 0.0;
@@ -291,8 +381,6 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         const MeasurementWriter::Counters counters{forces.rebuilds(), forces.evaluations(), adaptive ? h_adaptive : scene.dt};
         measurements.write(state, want_contacts ? &report_now() : nullptr, counters);
     };
-    std::unique_ptr<Sampler> sampler;
-    if (scene.observables) sampler = make_observables(*scene.observables, scene);
     auto feed_sampler = [&]() {
         if (!sampler || !sampler->due(state.time, state.strain, state.packing_fraction())) return;
         sampler->sample(SampleContext{state, report_now(), shear_rate, compression_rate});
@@ -356,7 +444,18 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             sink->save(out);
             c.sinks.push_back(out.str());
         }
-        write_file_atomic(scene.out_dir / "checkpoint", format_checkpoint(c));
+        // The rows the checkpoint counts are on disk before it is; the checkpoint before
+        // this one is kept as checkpoint.prev (when it is whole), so a damaged checkpoint
+        // never leaves a run without a good one.
+        sync_file(scene.out_dir / "measurements.csv");
+        if (scene.trajectory_every > 0) sync_file(trajectory);
+        std::error_code e;
+        if (fs::exists(checkpoint_path, e) && checkpoint_damage(read_file(checkpoint_path)).empty()) {
+            fs::rename(checkpoint_path, previous_checkpoint, e);
+            if (!e) note_output(previous_checkpoint);
+        }
+        write_file_atomic(checkpoint_path, format_checkpoint(c), true);
+        update_manifest(complete);
         checkpoint_wall = std::chrono::steady_clock::now();
     };
     auto checkpoint_due = [&](double h) {
@@ -403,7 +502,19 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         }
     }
 
-    Progress progress(options.progress);
+    Progress progress(options.progress_mode != ProgressMode::none ? options.progress_mode
+                      : options.progress                         ? ProgressMode::terminal
+                                                                 : ProgressMode::none,
+                      options.progress_every);
+    progress.first_steps(summary.steps);
+    {
+        std::ostringstream what;
+        what << scene.file << " -> " << scene.out_dir.string() << ": " << state.size() << " staples, "
+             << scene.stages.size() << (scene.stages.size() == 1 ? " stage" : " stages") << ", t = " << state.time
+             << " to " << state.time + total_time << (ck ? " (resumed)" : "") << "; a line every "
+             << options.progress_every << " s";
+        progress.started(what.str());
+    }
     double done_time = 0.0;
     const std::size_t first_stage = ck ? static_cast<std::size_t>(ck->stage) : 0;
     for (std::size_t k = 0; k < first_stage; ++k) done_time += durations[k];
@@ -549,8 +660,9 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
                           {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
     j["stages"] = stages;
     j["renderers"] = sinks;
-    write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n");
+    write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n", true);
     if (summary.status == "ok") save_checkpoint(scene.stages.size(), 0, Flow{}, true);
+    else update_manifest(false);
     summary.final_state = state;
     return summary;
 }

@@ -5,19 +5,44 @@
 /// summary.json at the end of every run, also a failed or interrupted one.
 
 #include "frame_sink.hpp"
+#include "output_dir.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace staples {
 
+/// How progress is shown on stderr.
+enum class ProgressMode {
+    none,      ///< nothing
+    terminal,  ///< a live line, redrawn in place (stderr is a terminal)
+    lines,     ///< plain lines: one when the run starts, then one every `progress_every` seconds
+};
+
 /// How a run is carried out (not part of the physics).
 struct RunOptions {
-    bool progress = false;                          ///< progress line on stderr
+    bool progress = false;                          ///< live progress line on stderr (as ProgressMode::terminal)
+    ProgressMode progress_mode = ProgressMode::none;  ///< overrides `progress` when not none
+    double progress_every = 30.0;                   ///< seconds between lines (ProgressMode::lines)
+    /// A directory holding another run's outputs (output_dir.hpp): true removes that run's
+    /// files first (the library's default, and `staples run --overwrite`); false refuses it
+    /// with an InputError, and an identical finished run gives status "complete".
+    bool overwrite = true;
+    /// What named the output directory, for messages ("--out" or "output.dir").
+    std::string out_key = "output.dir";
+    /// Opens the frame sinks once the scene, the state and the output directory have been
+    /// validated and the directory exists (so that nothing is written for a bad run).
+    std::function<void(RunOptions&)> open_sinks;
+    /// Numbered files the sinks write ("frames/f_%05d.png"), listed in the manifest.
+    std::vector<std::string> output_patterns;
+    /// The checkpoint a resumed run starts from: "checkpoint", or "checkpoint.prev" (the
+    /// one before it, kept by every checkpoint write) when the last one is damaged.
+    std::string resume_from = "checkpoint";
     std::string command_line;                       ///< recorded in summary.json
     std::vector<std::unique_ptr<FrameSink>> sinks;  ///< renderers, if any
     const std::atomic<bool>* stop = nullptr;        ///< set by a signal: stop cleanly
@@ -28,7 +53,8 @@ struct RunOptions {
 
 /// What a run did.
 struct RunSummary {
-    std::string status = "ok";   ///< "ok", "interrupted" or "failed: ..."
+    std::string status = "ok";   ///< "ok", "interrupted", "failed: ..." or "complete" (the
+                                 ///< directory already held this run, finished: nothing done)
     long steps = 0;
     long force_evaluations = 0;
     long neighbour_rebuilds = 0;
@@ -36,6 +62,9 @@ struct RunSummary {
     double wall_seconds = 0.0;
     State final_state;
 };
+
+/// The identity of a run (output_dir.hpp): the scene as run, its state file, the seed.
+RunIdentity run_identity(const Scene& scene);
 
 /// The initial state of a scene: its state file, or random sequential addition.
 State initial_state(const Scene& scene);

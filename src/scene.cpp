@@ -3,6 +3,9 @@
 #include "demo_scene_text.hpp"
 #include "error.hpp"
 #include "io.hpp"
+#include "scene_keys.hpp"
+
+#include <algorithm>
 
 #include <cmath>
 #include <sstream>
@@ -42,12 +45,15 @@ public:
         throw InputError(located(from_set ? "--set" : scene_.file, line, key, msg));
     }
 
-    // Rejects keys outside `allowed`.
-    void only(const toml::table& t, const std::string& prefix, std::initializer_list<const char*> allowed) const {
+    // Rejects keys outside the section's entries of the key table (scene_keys.hpp),
+    // naming the nearest valid key.
+    void only(const toml::table& t, const std::string& prefix, const std::string& section) const {
+        const std::vector<std::string> allowed = section_keys(section);
         for (auto&& [k, v] : t) {
-            bool ok = false;
-            for (const char* a : allowed) ok = ok || k.str() == a;
-            if (!ok) fail(&v, prefix + std::string(k.str()), "unknown key");
+            const std::string key(k.str());
+            if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+            // The key as written: stage.0.rte -> suggest stage.0.rate.
+            fail(&v, prefix + key, "unknown key" + did_you_mean(key, allowed));
         }
     }
 
@@ -176,14 +182,14 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     }
     scene.as_run = root;
     Reader rd(scene);
-    rd.only(root, "", {"title", "description", "system", "integrator", "neighbours", "stage", "output", "render", "observables"});
+    rd.only(root, "", "");
     rd.string(root, "", "title");  // checked for type only
     rd.string(root, "", "description");
 
     // [system]
     const toml::table* sys = rd.table(root, "system");
     if (!sys) rd.fail(nullptr, "system", "missing [system] table");
-    rd.only(*sys, "system.", {"N", "A", "drag", "phi0", "seed", "state"});
+    rd.only(*sys, "system.", "system");
     if (auto st = rd.string(*sys, "system.", "state")) {
         std::filesystem::path p(*st);
         scene.state_file = p.is_absolute() ? p : dir / p;
@@ -220,7 +226,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
 
     // [integrator]
     if (const toml::table* in = rd.table(root, "integrator")) {
-        rd.only(*in, "integrator.", {"method", "dt", "max_displacement", "tolerance", "dt_min", "dt_max"});
+        rd.only(*in, "integrator.", "integrator");
         if (auto m = rd.string(*in, "integrator.", "method"); m && !parse_method(*m, scene.method))
             rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun, rk4 or heun_adaptive)");
         scene.dt = rd.number(*in, "integrator.", "dt").value_or(0.02);
@@ -240,7 +246,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         if (!(scene.dt_max >= scene.dt_min)) rd.fail(in->get("dt_max"), "integrator.dt_max", "must be >= dt_min");
     }
     if (const toml::table* nb = rd.table(root, "neighbours")) {
-        rd.only(*nb, "neighbours.", {"skin"});
+        rd.only(*nb, "neighbours.", "neighbours");
         scene.skin = rd.number(*nb, "neighbours.", "skin").value_or(0.5);
         if (!(scene.skin > 0) || scene.skin > 100) rd.fail(nb->get("skin"), "neighbours.skin", "must be in (0, 100]");
     }
@@ -255,7 +261,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         const toml::node* node = arr->get(k);
         const toml::table* st = node->as_table();
         if (!st) rd.fail(node, "stage." + std::to_string(k), "expected a table");
-        rd.only(*st, prefix, {"protocol", "rate", "until_phi", "strain", "duration"});
+        rd.only(*st, prefix, "stage");
         Stage stage;
         stage.line = static_cast<int>(st->source().begin.line);
         auto proto = rd.string(*st, prefix, "protocol");
@@ -292,15 +298,14 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     }
 
     // [output]
-    scene.out_dir = dir / "out";
+    scene.out_dir = (dir / "out").lexically_normal();
     scene.columns = measurement_columns();
     if (const toml::table* out = rd.table(root, "output")) {
-        rd.only(*out, "output.", {"dir", "every", "trajectory_every", "columns", "checkpoint_every",
-                                  "checkpoint_every_time"});
+        rd.only(*out, "output.", "output");
         if (auto d = rd.string(*out, "output.", "dir")) {
             if (d->empty()) rd.fail(out->get("dir"), "output.dir", "must not be empty");
             std::filesystem::path p(*d);
-            scene.out_dir = p.is_absolute() ? p : dir / p;
+            scene.out_dir = (p.is_absolute() ? p : dir / p).lexically_normal();
         }
         scene.every = rd.number(*out, "output.", "every").value_or(0.0);
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
@@ -321,7 +326,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
                 if (!s) rd.fail(&c, "output.columns", "expected column names as strings");
                 bool known = false;
                 for (const auto& name : measurement_columns()) known = known || name == s->get();
-                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'");
+                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'" + did_you_mean(s->get(), measurement_columns()));
                 scene.columns.push_back(s->get());
             }
         }

@@ -1,5 +1,6 @@
 #include "view_command.hpp"
 
+#include "view_script.hpp"
 #include "viewer.hpp"
 
 #include <cstdio>
@@ -24,6 +25,21 @@ void add_view_subcommand(CLI::App& app) {
     view->add_flag("--exit", options->exit, "Quit after --frames frames (or the script's last command)");
     view->add_option("--log", *log, "CSV of every frame: frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall");
     view->add_option("--size", *size, "Window size WxH");
+    {
+        std::string keys;
+        for (const auto& k : setting_keys()) keys += (keys.empty() ? "" : ", ") + k;
+        view->footer(
+            "Script (--script FILE): one command a line, `#` starts a comment, FRAME counts UI frames from 0:\n"
+            "  at FRAME set KEY VALUE     the edit a widget makes; KEY is one of:\n"
+            "                             " + keys + "\n"
+            "  at FRAME pause | resume | step | reset | clear\n"
+            "  at FRAME preset NAME       a teaching preset or a scene file of assets/scenes/\n"
+            "  at FRAME screenshot FILE   the whole window as PNG\n"
+            "  at FRAME record FILE       start recording the scene (.mp4 or .mpg)\n"
+            "  at FRAME stop              stop recording\n"
+            "  at FRAME quit\n"
+            "Without a display it exits with code 2 (try `xvfb-run -a staples view ...`).");
+    }
     view->callback([=]() {
         ViewerOptions o = *options;
         if (!scene->empty()) o.scene = *scene;

@@ -44,8 +44,10 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record") want = 1;
         else if (c.verb != "pause" && c.verb != "resume" && c.verb != "step" && c.verb != "reset" &&
                  c.verb != "clear" && c.verb != "stop" && c.verb != "quit")
-            fail("unknown command '" + c.verb +
-                 "' (set, pause, resume, step, reset, clear, preset, screenshot, record, stop, quit)");
+            fail("unknown command '" + c.verb + "'" +
+                 did_you_mean(c.verb, {"set", "pause", "resume", "step", "reset", "clear", "preset", "screenshot",
+                                       "record", "stop", "quit"}) +
+                 " (set, pause, resume, step, reset, clear, preset, screenshot, record, stop, quit)");
         if (c.verb == "preset") {
             // Preset names have spaces: the rest of the line is the name.
             std::string name;
@@ -57,7 +59,7 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         if (c.verb == "set" && std::find(setting_keys().begin(), setting_keys().end(), c.args[0]) == setting_keys().end()) {
             std::string keys;
             for (const auto& k : setting_keys()) keys += (keys.empty() ? "" : ", ") + k;
-            fail("unknown setting '" + c.args[0] + "' (" + keys + ")");
+            fail("unknown setting '" + c.args[0] + "'" + did_you_mean(c.args[0], setting_keys()) + " (" + keys + ")");
         }
         commands.push_back(std::move(c));
     }

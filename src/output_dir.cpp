@@ -1,0 +1,212 @@
+#include "output_dir.hpp"
+
+#include "error.hpp"
+#include "io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <mutex>
+#include <set>
+#include <unistd.h>
+
+namespace staples {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::mutex noted_mutex;
+std::set<std::string>& noted() {
+    static std::set<std::string> paths;
+    return paths;
+}
+
+// A manifest entry is safe to remove when it is a plain relative path inside DIR.
+bool inside(const std::string& relative) {
+    const fs::path p(relative);
+    if (relative.empty() || p.is_absolute() || p.has_root_name()) return false;
+    for (const auto& part : p)
+        if (part == "..") return false;
+    return true;
+}
+
+// The files of a run written by a staples older than the manifest: refused as another
+// run's, removed by --overwrite.
+const std::vector<std::string>& legacy_outputs() {
+    static const std::vector<std::string> names = {"summary.json",  "checkpoint",    "measurements.csv",
+                                                   "trajectory.xyz", "final.xyz",     "last_good.xyz",
+                                                   "observables.json", "samples.csv", "checkpoint.prev"};
+    return names;
+}
+
+std::string describe(const RunIdentity& id) {
+    return "scene " + id.scene + ", seed " + std::to_string(id.seed) + ", scene hash " + id.hash;
+}
+
+}  // namespace
+
+void note_output(const fs::path& path) {
+    const std::lock_guard<std::mutex> lock(noted_mutex);
+    noted().insert(path.lexically_normal().string());
+}
+
+std::vector<std::string> take_noted_outputs(const fs::path& dir) {
+    const std::lock_guard<std::mutex> lock(noted_mutex);
+    const fs::path base = dir.lexically_normal();
+    std::vector<std::string> out;
+    for (auto it = noted().begin(); it != noted().end();) {
+        const std::string rel = fs::path(*it).lexically_relative(base).string();
+        if (!rel.empty() && rel != "." && inside(rel)) {
+            out.push_back(rel);
+            it = noted().erase(it);
+        } else {
+            ++it;
+        }
+    }
+    return out;
+}
+
+std::optional<Manifest> read_manifest(const fs::path& dir) {
+    const fs::path path = dir / manifest_name;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return std::nullopt;
+    const nlohmann::json j = nlohmann::json::parse(read_file(path), nullptr, false);
+    auto bad = [&](const std::string& what) -> InputError {
+        return InputError(located(path.string(), 0, "", "not a staples manifest (" + what + ")"));
+    };
+    if (!j.is_object()) throw bad("not a JSON object");
+    Manifest m;
+    try {
+        m.version = j.value("version", "");
+        m.identity.hash = j.at("scene_hash").get<std::string>();
+        m.identity.seed = j.at("seed").get<std::uint64_t>();
+        m.identity.scene = j.value("scene", "");
+        m.complete = j.at("complete").get<bool>();
+        m.files = j.at("files").get<std::vector<std::string>>();
+        m.patterns = j.value("patterns", std::vector<std::string>{});
+    } catch (const nlohmann::json::exception& e) {
+        throw bad(e.what());
+    }
+    return m;
+}
+
+void write_manifest(const fs::path& dir, const Manifest& m) {
+    nlohmann::json j;
+    j["about"] = "files written by this run of staples; `staples run --overwrite` removes exactly these";
+    j["version"] = m.version;
+    j["scene"] = m.identity.scene;
+    j["scene_hash"] = m.identity.hash;
+    j["seed"] = m.identity.seed;
+    j["complete"] = m.complete;
+    std::vector<std::string> files = m.files;
+    std::sort(files.begin(), files.end());
+    files.erase(std::unique(files.begin(), files.end()), files.end());
+    j["files"] = files;
+    j["patterns"] = m.patterns;
+    write_file_atomic(dir / manifest_name, j.dump(2) + "\n", true);
+}
+
+bool matches_pattern(const std::string& pattern, const std::string& name) {
+    const std::string file = fs::path(pattern).filename().string();
+    const auto percent = file.find('%');
+    if (percent == std::string::npos) return false;
+    auto d = file.find('d', percent);
+    if (d == std::string::npos) return false;
+    for (auto k = percent + 1; k < d; ++k)
+        if (!std::isdigit(static_cast<unsigned char>(file[k]))) return false;
+    const std::string prefix = file.substr(0, percent), suffix = file.substr(d + 1);
+    if (name.size() <= prefix.size() + suffix.size()) return false;
+    if (name.compare(0, prefix.size(), prefix) != 0) return false;
+    if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (digits.front() == '-') return digits.size() > 1 && digits.find_first_not_of("0123456789", 1) == std::string::npos;
+    return digits.find_first_not_of("0123456789") == std::string::npos;
+}
+
+long remove_run_files(const fs::path& dir, const Manifest& m) {
+    long removed = 0;
+    std::set<fs::path> parents;
+    auto remove_file = [&](const fs::path& p) {
+        std::error_code ec;
+        if (!fs::is_regular_file(fs::symlink_status(p, ec))) return;
+        if (fs::remove(p, ec)) {
+            ++removed;
+            parents.insert(p.parent_path());
+        }
+    };
+    for (const std::string& f : m.files) {
+        if (!inside(f)) continue;
+        remove_file(dir / f);
+        remove_file(dir / (f + ".tmp"));  // a write cut short
+    }
+    for (const std::string& pattern : m.patterns) {
+        if (!inside(pattern)) continue;
+        const fs::path folder = (dir / pattern).parent_path();
+        std::error_code ec;
+        if (!fs::is_directory(folder, ec)) continue;
+        std::vector<fs::path> matches;
+        for (const auto& entry : fs::directory_iterator(folder, ec))
+            if (matches_pattern(pattern, entry.path().filename().string()) ||
+                matches_pattern(pattern + ".tmp", entry.path().filename().string()))
+                matches.push_back(entry.path());
+        for (const auto& p : matches) remove_file(p);
+    }
+    // Directories the run made and left empty now (frames/), up to DIR itself.
+    const fs::path top = dir.lexically_normal();
+    for (fs::path p : parents) {
+        std::error_code ec;
+        while (!p.empty() && p.lexically_normal() != top && fs::is_directory(p, ec) && fs::is_empty(p, ec)) {
+            fs::remove(p, ec);
+            p = p.parent_path();
+        }
+    }
+    std::error_code ec;
+    if (fs::remove(dir / manifest_name, ec)) ++removed;
+    return removed;
+}
+
+Claim claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrite, const std::string& key) {
+    std::error_code ec;
+    const std::string where = dir.string();
+    auto fail = [&](const std::string& message) { throw InputError(located(key, 0, "", where + ": " + message)); };
+    if (!fs::exists(dir, ec)) {
+        // It will be created: its nearest existing ancestor must be a writable directory.
+        fs::path up = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+        while (!up.empty() && !fs::exists(up, ec)) up = up.parent_path();
+        if (up.empty()) up = ".";
+        if (!fs::is_directory(up, ec)) fail("cannot be created: " + up.string() + " is not a directory");
+        if (::access(up.c_str(), W_OK | X_OK) != 0) fail("cannot be created in " + up.string() + ": " + os_reason());
+        return Claim::fresh;
+    }
+    if (!fs::is_directory(dir, ec)) fail("exists and is not a directory");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0) fail("cannot write there: " + os_reason());
+
+    if (const std::optional<Manifest> m = read_manifest(dir)) {
+        const bool same = m->identity.hash == id.hash && m->identity.seed == id.seed;
+        if (overwrite) {
+            remove_run_files(dir, *m);
+            return Claim::fresh;
+        }
+        if (same && m->complete) return Claim::same_complete;
+        if (same)
+            fail("holds an unfinished run of this scene (seed " + std::to_string(id.seed) +
+                 "); continue it with: staples run --resume " + where + " (or start it again with --overwrite)");
+        fail("holds the outputs of another run (" + describe(m->identity) + "; this run: " + describe(id) +
+             "); give another --out, or --overwrite to remove that run's files first");
+    }
+    std::vector<std::string> found;
+    for (const std::string& name : legacy_outputs())
+        if (fs::exists(dir / name, ec)) found.push_back(name);
+    if (found.empty()) return Claim::fresh;
+    if (!overwrite)
+        fail("holds the outputs of an earlier run without a manifest (" + found.front() +
+             (found.size() > 1 ? ", ..." : "") + "); give another --out, or --overwrite to remove them first");
+    Manifest legacy;
+    legacy.files = legacy_outputs();
+    legacy.files.push_back("scene.toml");
+    remove_run_files(dir, legacy);
+    return Claim::fresh;
+}
+
+}  // namespace staples

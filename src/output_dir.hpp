@@ -1,0 +1,73 @@
+#pragma once
+/// \file output_dir.hpp
+/// An output directory belongs to one run. Every file the project writes into a run
+/// directory is noted (note_output); the run lists them in DIR/manifest.json together
+/// with the run's identity (a hash of the scene as run and of its state file, and the
+/// seed). A new run into a directory that holds another run's outputs is refused unless
+/// it is given --overwrite, which first removes exactly the files the manifest lists (and
+/// the numbered PNG frames of its patterns), so nothing stale stays behind.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace staples {
+
+/// Records that `path` was written (by write_file_atomic, append_frame, the PNG writer,
+/// the video encoder, ...). Thread-safe; each path is kept once.
+void note_output(const std::filesystem::path& path);
+
+/// The noted paths that lie inside `dir`, relative to it (and forgets them).
+std::vector<std::string> take_noted_outputs(const std::filesystem::path& dir);
+
+/// What makes two runs the same run.
+struct RunIdentity {
+    std::string hash;         ///< FNV-1a-64 of the scene as run (after --set) and its state file
+    std::uint64_t seed = 1;
+    std::string scene;        ///< the scene file, for messages
+};
+
+/// DIR/manifest.json.
+struct Manifest {
+    std::string version;
+    RunIdentity identity;
+    bool complete = false;
+    std::vector<std::string> files;     ///< relative to DIR
+    std::vector<std::string> patterns;  ///< numbered files ("frames/f_%05d.png"), relative to DIR
+};
+
+inline constexpr const char* manifest_name = "manifest.json";
+
+/// Reads DIR/manifest.json; nullopt when there is none. Throws InputError when it is
+/// not a manifest.
+std::optional<Manifest> read_manifest(const std::filesystem::path& dir);
+
+/// Writes DIR/manifest.json (atomically, fsync'd).
+void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
+
+/// What claim_output_dir found.
+enum class Claim {
+    fresh,          ///< nothing of another run is there (now): the run may write
+    same_complete,  ///< the same run, finished: nothing to do
+};
+
+/// Decides whether a run with `identity` may write into `dir`; writes nothing except the
+/// removals --overwrite asks for. `key` names what gave the directory in messages
+/// ("--out" or "output.dir"). Throws InputError (exit 1) when the directory holds another
+/// run's outputs (or an unfinished run of this scene) and `overwrite` is false, or when
+/// it cannot be created or written.
+Claim claim_output_dir(const std::filesystem::path& dir, const RunIdentity& identity, bool overwrite,
+                       const std::string& key);
+
+/// Removes the files of the manifest in `dir` (only regular files inside `dir`), the
+/// numbered files of its patterns, directories left empty by that, and the manifest.
+/// Returns how many files were removed.
+long remove_run_files(const std::filesystem::path& dir, const Manifest& manifest);
+
+/// Whether `name` is a file name of `pattern`'s numbering ("f_%05d.png" matches
+/// "f_00012.png"); only the file name part of the pattern is compared.
+bool matches_pattern(const std::string& pattern, const std::string& name);
+
+}  // namespace staples

@@ -1,0 +1,111 @@
+#include "scene_keys.hpp"
+
+namespace staples {
+
+const std::vector<SceneKey>& scene_keys() {
+    static const std::vector<SceneKey> keys = {
+        {"", "title", "string", "none", "", "what the scene is (checked for type only)"},
+        {"", "description", "string", "none", "", "a longer description (checked for type only)"},
+        {"", "system", "table", "required", "", "the staples: [system]"},
+        {"", "integrator", "table", "defaults below", "", "the time stepping: [integrator]"},
+        {"", "neighbours", "table", "defaults below", "", "the neighbour list: [neighbours]"},
+        {"", "stage", "array of tables", "required", "", "the protocol, one [[stage]] after another"},
+        {"", "output", "table", "defaults below", "", "what is written where: [output]"},
+        {"", "render", "table", "none (nothing rendered, no GL context)", "", "frames and video while simulating: [render]"},
+        {"", "observables", "table", "none", "", "the paper's measurements: [observables]"},
+
+        {"system", "N", "integer", "required unless `state`", "staples", "number of staples, 1 .. 5e7"},
+        {"system", "A", "number", "4.0", "D", "rod axis length A of each of the three rods (spine and barbs)"},
+        {"system", "drag", "string", "\"thin_rod\"", "", "drag model defining the reference point r_i: `thin_rod` or `area`"},
+        {"system", "phi0", "number", "0.2", "1", "packing fraction of the random sequential addition, in (0, 1); not with `state`"},
+        {"system", "seed", "integer", "1", "", "seed of the random sequential addition, >= 0"},
+        {"system", "state", "string (path)", "none", "", "start from this state file (extended XYZ, relative to the scene file) instead of N and phi0"},
+
+        {"integrator", "method", "string", "\"heun\"", "", "`euler`, `heun`, `rk4` or `heun_adaptive`"},
+        {"integrator", "dt", "number", "0.02", "time", "fixed step (heun_adaptive: the first step), > 0"},
+        {"integrator", "max_displacement", "number", "1.0", "D", "safety bound: largest non-affine rod-end move in one step before the run stops (exit 3)"},
+        {"integrator", "tolerance", "number", "1e-4", "D", "heun_adaptive only: RMS local rod-end error per step"},
+        {"integrator", "dt_min", "number", "1e-9", "time", "heun_adaptive only: smallest step before the run stops"},
+        {"integrator", "dt_max", "number", "1.0", "time", "heun_adaptive only: largest step, >= dt_min"},
+
+        {"neighbours", "skin", "number", "0.5", "D", "Verlet skin of the neighbour list, in (0, 100]"},
+
+        {"stage", "protocol", "string", "required", "", "`relax`, `compress`, `decompress` (a compress stage with negative rate) or `shear`"},
+        {"stage", "rate", "number", "required (not for relax)", "1/time", "compression rate ε (negative: decompress) or shear rate γ̇ (either sign); |rate| <= 10"},
+        {"stage", "until_phi", "number", "none", "1", "compress until this packing fraction (one of until_phi, strain, duration)"},
+        {"stage", "strain", "number", "none", "1", "shear for this much strain (magnitude; one of until_phi, strain, duration)"},
+        {"stage", "duration", "number", "none", "time", "run the stage for this long (one of until_phi, strain, duration)"},
+
+        {"output", "dir", "string (path)", "\"out\"", "", "output directory, relative to the scene file (`--out DIR` overrides it, relative to the shell)"},
+        {"output", "every", "number", "0", "time", "time between rows of measurements.csv (0: the first row and a row at each stage end)"},
+        {"output", "trajectory_every", "number", "0", "time", "time between frames of trajectory.xyz (0: no trajectory)"},
+        {"output", "columns", "array of strings", "all", "", "the columns of measurements.csv, in order (docs/outputs.md)"},
+        {"output", "checkpoint_every", "number", "600", "wall-clock seconds", "seconds between checkpoints (0: none besides start, stop signal and end)"},
+        {"output", "checkpoint_every_time", "number", "0", "time", "simulation time between checkpoints (0: none)"},
+
+        {"render", "every", "number", "one cadence required", "time", "take a frame each time t advanced by this since the first frame"},
+        {"render", "every_strain", "number", "", "1", "... or each time the strain advanced by this"},
+        {"render", "every_phi", "number", "", "1", "... or each time φ changed by this (exactly one of every, every_strain, every_phi)"},
+        {"render", "width", "integer", "1024", "pixels", "image width, 16 .. 8192 (even for .mp4)"},
+        {"render", "height", "integer", "1024", "pixels", "image height, 16 .. 8192 (even for .mp4)"},
+        {"render", "color", "string", "\"distinct\"", "", "`distinct`, `orientation` (θ), `contacts` (z_i), `omega` (θ̇_i) or `energy`"},
+        {"render", "color_range", "array of 2 numbers", "each frame's own range", "", "fixed colour scale [lo, hi] of omega or energy"},
+        {"render", "contacts", "boolean", "false", "", "draw the contact network (width ∝ |F|)"},
+        {"render", "images", "boolean", "true", "", "draw the periodic (Lees-Edwards) images of staples crossing the box edge"},
+        {"render", "overlay", "boolean", "true", "", "t, φ, γ, p, ⟨z⟩ and a colour bar or legend"},
+        {"render", "window", "array of 3 numbers", "the whole box", "D", "[cx, cy, w]: show a window of width w centred at (cx, cy)"},
+        {"render", "png", "string (pattern)", "none", "", "numbered PNG files relative to the output directory, e.g. \"frames/f_%05d.png\""},
+        {"render", "video", "string (path)", "none", "", "video file relative to the output directory: .mp4 (H.264) or .mpg (MPEG-1); png and/or video required"},
+        {"render", "fps", "number", "30", "frames/s", "video frame rate (MPEG-1 takes only 23.976, 24, 25, 29.97, 30, 50, 59.94, 60)"},
+        {"render", "crf", "integer", "20", "", "H.264 quality, 0 (lossless) .. 51 (worst)"},
+        {"render", "preset", "string", "\"veryfast\"", "", "x264 speed preset"},
+        {"render", "bitrate", "integer", "from size and fps", "kbit/s", "MPEG-1 bit rate, 100 .. 1000000"},
+        {"render", "gl", "string", "\"auto\"", "", "GL context: `auto` (EGL, then OSMesa), `egl` or `osmesa` (`--gl` overrides it)"},
+
+        {"observables", "select", "array of strings", "all", "", "`p_theta`, `order`, `g_m`, `c_y`, `omega`, `c_omega`, `fabric`, `stress`"},
+        {"observables", "every", "number", "one of every, every_strain required", "time", "time between samples (0: every step)"},
+        {"observables", "every_strain", "number", "", "1", "|strain| between samples (0: every step)"},
+        {"observables", "start_time", "number", "-inf", "time", "sampling window start in time"},
+        {"observables", "end_time", "number", "inf", "time", "sampling window end in time"},
+        {"observables", "start_strain", "number", "0", "1", "sampling window start in |strain| (accumulated, unreduced)"},
+        {"observables", "end_strain", "number", "inf", "1", "sampling window end in |strain|"},
+        {"observables", "during", "string", "\"any\"", "", "`shear`, `compress`, `relax` or `any`: samples taken while another protocol runs are dropped"},
+        {"observables", "block", "integer", "0 (20 blocks)", "samples", "samples per block of the error bars"},
+        {"observables", "theta_bins", "integer", "72", "bins", "bins of P(θ) on [0, 2π)"},
+        {"observables", "bin_width", "number", "2", "D", "width of the correlation bins"},
+        {"observables", "r_max", "number", "0 (L/2)", "D", "largest separation of the correlations"},
+        {"observables", "strip", "number", "1", "D", "half-width in y of the pairs C_y(x) uses"},
+        {"observables", "strain_window", "number", "5", "1", "width of the p(γ) windows"},
+    };
+    return keys;
+}
+
+std::vector<std::string> section_keys(const std::string& section) {
+    std::vector<std::string> out;
+    for (const SceneKey& k : scene_keys())
+        if (section == k.section) out.emplace_back(k.name);
+    return out;
+}
+
+std::string scene_keys_markdown() {
+    std::string md =
+        "# Scene keys\n\n"
+        "Generated by `staples keys --markdown` from the table the scene parser uses (src/scene_keys.cpp);\n"
+        "a test checks that this file is its output. Units: lengths in D (the rod diameter), time in\n"
+        "D² k_d 𝒜 / k_e (docs/physics.md, \"Units\"); `1` means dimensionless. Any key can be set from the\n"
+        "command line with `--set section.key=value` (`--set stage.0.rate=1e-4` for the first [[stage]]).\n"
+        "An unknown key is an error that names the nearest valid one.\n";
+    const char* sections[] = {"", "system", "integrator", "neighbours", "stage", "output", "render", "observables"};
+    for (const char* s : sections) {
+        const std::string name = s;
+        md += "\n## " + (name.empty() ? std::string("Top level") : name == "stage" ? std::string("[[stage]]") : "[" + name + "]") + "\n\n";
+        md += "| key | type | default | unit | meaning |\n| --- | --- | --- | --- | --- |\n";
+        for (const SceneKey& k : scene_keys()) {
+            if (name != k.section) continue;
+            md += "| `" + std::string(k.name) + "` | " + k.type + " | " + k.default_value + " | " + k.unit + " | " + k.meaning + " |\n";
+        }
+    }
+    return md;
+}
+
+}  // namespace staples

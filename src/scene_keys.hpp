@@ -1,0 +1,33 @@
+#pragma once
+/// \file scene_keys.hpp
+/// The table of every scene key: type, default, unit and meaning. The scene parser takes
+/// its allowed keys from it (scene.cpp, observables.cpp, render/frame_settings.cpp), and
+/// docs/scenes.md is generated from it (`staples keys --markdown`), so the two cannot
+/// drift; a test compares them.
+
+#include <string>
+#include <vector>
+
+namespace staples {
+
+/// One scene key. `section` is "" (top level), "system", "integrator", "neighbours",
+/// "stage" (each [[stage]] table), "output", "render" or "observables".
+struct SceneKey {
+    const char* section;
+    const char* name;
+    const char* type;
+    const char* default_value;
+    const char* unit;
+    const char* meaning;
+};
+
+/// Every key, in the order of docs/scenes.md.
+const std::vector<SceneKey>& scene_keys();
+
+/// The key names of one section, in table order.
+std::vector<std::string> section_keys(const std::string& section);
+
+/// docs/scenes.md as text.
+std::string scene_keys_markdown();
+
+}  // namespace staples
