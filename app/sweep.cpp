@@ -83,10 +83,9 @@ std::string sanitize(const std::string& s) {
     return out;
 }
 
-Sweep read_sweep(const fs::path& path) {
+Sweep parse_sweep(const std::string& text, const fs::path& path) {
     Sweep sw;
     sw.file = path.string();
-    const std::string text = read_file(path);
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(sw.file));
@@ -177,7 +176,13 @@ Sweep read_sweep(const fs::path& path) {
     return sw;
 }
 
+Sweep read_sweep(const fs::path& path) { return parse_sweep(read_file(path), path); }
+
 std::vector<Point> grid_points(const Sweep& sw) {
+    // A grid is the product of its axes: refuse one too large to be meant.
+    double total = 1;
+    for (const Axis& ax : sw.axes) total *= static_cast<double>(ax.values.size() / 2);
+    if (total > 100000) throw InputError(located(sw.file, 0, "grid", "more than 100000 runs"));
     std::vector<Point> points;
     std::vector<std::size_t> index(sw.axes.size(), 0);
     for (;;) {
@@ -400,6 +405,10 @@ int sweep_command(const SweepArgs& args) {
 }
 
 }  // namespace
+
+std::size_t expand_sweep(const std::string& text, const std::string& file) {
+    return grid_points(parse_sweep(text, file)).size();
+}
 
 void add_sweep_subcommand(CLI::App& app) {
     auto args = std::make_shared<SweepArgs>();

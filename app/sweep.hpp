@@ -23,7 +23,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstddef>
+#include <string>
+
 namespace staples::cli {
+
+/// Parses sweep text (`file` names it in messages) and expands its grid, without reading
+/// the base scene or running anything; returns the number of runs. Throws InputError.
+std::size_t expand_sweep(const std::string& text, const std::string& file);
 
 /// Registers `sweep` on the app.
 void add_sweep_subcommand(CLI::App& app);

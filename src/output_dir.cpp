@@ -189,6 +189,12 @@ Claim claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrit
             return Claim::fresh;
         }
         if (same && m->complete) return Claim::same_complete;
+        if (same && !fs::exists(dir / "checkpoint", ec) && !fs::exists(dir / "checkpoint.prev", ec)) {
+            // Stopped before its first checkpoint: there is nothing to resume, so it
+            // starts again (its files removed first).
+            remove_run_files(dir, *m);
+            return Claim::fresh;
+        }
         if (same)
             fail("holds an unfinished run of this scene (seed " + std::to_string(id.seed) +
                  "); continue it with: staples run --resume " + where + " (or start it again with --overwrite)");

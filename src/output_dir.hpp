@@ -57,7 +57,9 @@ enum class Claim {
 /// removals --overwrite asks for. `key` names what gave the directory in messages
 /// ("--out" or "output.dir"). Throws InputError (exit 1) when the directory holds another
 /// run's outputs (or an unfinished run of this scene) and `overwrite` is false, or when
-/// it cannot be created or written.
+/// it cannot be created or written. An unfinished run of the same scene without any
+/// checkpoint (killed before its first) cannot be resumed: its files are removed and the
+/// run starts again.
 Claim claim_output_dir(const std::filesystem::path& dir, const RunIdentity& identity, bool overwrite,
                        const std::string& key);
 

@@ -449,9 +449,15 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         // never leaves a run without a good one.
         sync_file(scene.out_dir / "measurements.csv");
         if (scene.trajectory_every > 0) sync_file(trajectory);
+        // checkpoint.prev is a second link to the current file, renamed into place, and
+        // the new checkpoint replaces `checkpoint` by a rename: at every moment both
+        // names hold a whole checkpoint (a kill between the steps loses neither).
         std::error_code e;
         if (fs::exists(checkpoint_path, e) && checkpoint_damage(read_file(checkpoint_path)).empty()) {
-            fs::rename(checkpoint_path, previous_checkpoint, e);
+            const fs::path link = previous_checkpoint.string() + ".tmp";
+            fs::remove(link, e);
+            fs::create_hard_link(checkpoint_path, link, e);
+            if (!e) fs::rename(link, previous_checkpoint, e);
             if (!e) note_output(previous_checkpoint);
         }
         write_file_atomic(checkpoint_path, format_checkpoint(c), true);

@@ -16,7 +16,11 @@ const std::vector<std::string>& setting_keys() {
 }
 
 std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
-    std::istringstream text(read_file(file));
+    return parse_script(read_file(file), file.string());
+}
+
+std::vector<ScriptCommand> parse_script(const std::string& script, const std::string& file) {
+    std::istringstream text(script);
     std::vector<ScriptCommand> commands;
     std::string line;
     for (int number = 1; std::getline(text, line); ++number) {
@@ -25,7 +29,7 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         std::vector<std::string> w;
         for (std::string word; words >> word;) w.push_back(word);
         if (w.empty()) continue;
-        const std::string where = file.string() + ":" + std::to_string(number);
+        const std::string where = file + ":" + std::to_string(number);
         auto fail = [&](const std::string& message) { throw InputError(where + ": " + message); };
         if (w.size() < 3 || w[0] != "at") fail("expected 'at FRAME COMMAND ...'");
         ScriptCommand c;

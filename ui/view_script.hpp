@@ -31,5 +31,7 @@ const std::vector<std::string>& setting_keys();
 
 /// Reads a script, sorted by frame (stable); throws InputError naming file and line.
 std::vector<ScriptCommand> read_script(const std::filesystem::path& file);
+/// The same for script text; `file` names it in messages.
+std::vector<ScriptCommand> parse_script(const std::string& text, const std::string& file);
 
 }  // namespace staples::ui

@@ -264,9 +264,9 @@ TEST(Cli16, RenderErrorsNameTheOptionThatCarriedTheValue) {
 
 TEST(Cli16, ProgressLinesOffATerminal) {
     const auto dir = test::scratch_dir("cli16_progress");
-    // About 12000 steps of 64 staples: long enough for a few lines 0.05 s apart.
+    // 60000 steps of 64 staples (about 0.3 s or more): long enough for lines 0.05 s apart.
     test::write_text(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.3\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\n"
-                                         "duration = 240\n[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
+                                         "duration = 1200\n[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
     Result r = run(dir, "run scene.toml --progress-every 0.05");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(contains(r.err, "staples: started scene.toml -> out: 64 staples")) << r.err;
