@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (tests/fuzz/fuzz_*.cpp) with clang, ASan and UBSan in
 # build-fuzz/, and runs each for a bounded time on its seed corpus
-# (tests/fuzz/corpus/{scene,set,state}/). Any crash, sanitizer report, uncaught
+# (tests/fuzz/corpus/{scene,set,state,sweep,checkpoint}/: scene files, --set values,
+# state files, sweep files and viewer scripts, checkpoints). Any crash, sanitizer report, uncaught
 # exception other than InputError, hang (-timeout) or runaway allocation (-rss_limit_mb,
 # -malloc_limit_mb) fails the script; the reproducer is left in build-fuzz/artifacts/.
 #
@@ -21,11 +22,16 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Fuzz \
   -DSTAPLES_RENDER=OFF -DSTAPLES_VIEWER=OFF -DSTAPLES_BENCH=OFF -DSTAPLES_TESTS=OFF >/dev/null
 cmake --build "$build" -j2 --target staples_engine
 includes=(-Isrc -I"$build/src/generated" -I/usr/include/eigen3)
-for h in scene set state; do
+harnesses="scene set state sweep checkpoint"
+for h in $harnesses; do
   src=tests/fuzz/fuzz_$h.cpp bin=$build/fuzz_$h
-  if [ ! -x "$bin" ] || [ "$src" -nt "$bin" ] || [ "$build/src/libstaples_engine.a" -nt "$bin" ]; then
+  # The sweep harness also compiles the sweep reader and the viewer's script reader.
+  extra=()
+  [ "$h" = sweep ] && extra=(-Iapp -Iui app/sweep.cpp ui/view_script.cpp)
+  if [ ! -x "$bin" ] || [ "$src" -nt "$bin" ] || [ "$build/src/libstaples_engine.a" -nt "$bin" ] ||
+     { [ "$h" = sweep ] && { [ app/sweep.cpp -nt "$bin" ] || [ ui/view_script.cpp -nt "$bin" ]; }; }; then
     echo "fuzz: building $bin"
-    clang++ -std=c++20 $san -fsanitize=fuzzer -pthread "${includes[@]}" "$src" \
+    clang++ -std=c++20 $san -fsanitize=fuzzer -pthread "${includes[@]}" "$src" "${extra[@]}" \
       "$build/src/libstaples_engine.a" -ltomlplusplus -o "$bin"
   fi
 done
@@ -46,7 +52,7 @@ start=$(date +%s)
 status=0
 pids=()
 names=()
-for h in scene set state; do
+for h in $harnesses; do
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 1; done
   run_one "$h" &
   pids+=($!) names+=("$h")
