@@ -27,7 +27,8 @@ for h in $harnesses; do
   src=tests/fuzz/fuzz_$h.cpp bin=$build/fuzz_$h
   # The sweep harness also compiles the sweep reader and the viewer's script reader.
   extra=()
-  [ "$h" = sweep ] && extra=(-Iapp -Iui app/sweep.cpp ui/view_script.cpp)
+  # (As the engine's CMake target does, they use the toml++ shared library, not its headers.)
+  [ "$h" = sweep ] && extra=(-DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -Iapp -Iui app/sweep.cpp ui/view_script.cpp)
   if [ ! -x "$bin" ] || [ "$src" -nt "$bin" ] || [ "$build/src/libstaples_engine.a" -nt "$bin" ] ||
      { [ "$h" = sweep ] && { [ app/sweep.cpp -nt "$bin" ] || [ ui/view_script.cpp -nt "$bin" ]; }; }; then
     echo "fuzz: building $bin"

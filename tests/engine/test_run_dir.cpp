@@ -304,6 +304,16 @@ TEST(Cli16, SceneKeysDocIsTheParsersTable) {
         << "docs/scenes.md is out of date: regenerate it with `staples keys --markdown > docs/scenes.md`";
 }
 
+TEST(Cli16, ViewHelpListsTheScriptCommands) {
+    const auto dir = test::scratch_dir("cli16_view");
+    if (!contains(run(dir, "--version").out, "viewer:   yes")) GTEST_SKIP() << "built without the viewer";
+    const Result r = run(dir, "view --help");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* part : {"at FRAME set KEY VALUE", "shear_rate", "target_phi", "screenshot FILE", "record FILE",
+                             "at FRAME quit", "exits with code 2"})
+        EXPECT_TRUE(contains(r.out, part)) << part;
+}
+
 TEST(Cli16, InfoExplainGivesALinePerNumber) {
     const auto dir = test::scratch_dir("cli16_info");
     const Result r = run(dir, "info --explain");
