@@ -125,6 +125,12 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
     if (args.threads > 0) set_threads(args.threads);
     const std::filesystem::path dir = args.resume;
     const std::filesystem::path file = dir / "scene.toml";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+        throw InputError(located("--resume", 0, "", dir.string() + ": " +
+                                                    (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory")));
+    if (!std::filesystem::exists(file, ec))
+        throw InputError(located("--resume", 0, "", dir.string() + ": holds no run to resume (no scene.toml)"));
     const std::string text = read_file(file);
     // The first line names the scene file the run was started from (messages, summary).
     std::string origin = file.string();

@@ -49,7 +49,7 @@ void add_view_subcommand(CLI::App& app) {
         char rest = 0;
         if (std::sscanf(size->c_str(), "%dx%d%c", &o.width, &o.height, &rest) != 2 || o.width < 320 ||
             o.height < 240 || o.width > 8192 || o.height > 8192) {
-            std::fprintf(stderr, "staples view: error: --size must be WxH with W >= 320, H >= 240, not '%s'\n",
+            std::fprintf(stderr, "staples: error: view: --size must be WxH with W >= 320, H >= 240, not '%s'\n",
                          size->c_str());
             throw CLI::RuntimeError(1);
         }

@@ -288,7 +288,7 @@ void Viewer::run_script() {
             else apply_preset(*it);
         }
         if (!ok) {
-            std::fprintf(stderr, "staples view: error: %s: %s\n", c.where.c_str(), message.c_str());
+            std::fprintf(stderr, "staples: error: view: %s: %s\n", c.where.c_str(), message.c_str());
             exit_status_ = 1;
             quit_ = true;
         }
@@ -333,9 +333,9 @@ int run_viewer(const ViewerOptions& options) {
     glfwSetErrorCallback(remember_glfw_error);
     if (!glfwInit()) {
         std::fprintf(stderr,
-                     "staples view: error: cannot open a window (%s).\n"
-                     "  Without a display, run the simulation headless with `staples run SCENE` (a [render] table "
-                     "writes frames),\n  or give the viewer a virtual display: xvfb-run -a staples view ...\n",
+                     "staples: error: view: cannot open a window (%s); without a display, run the simulation "
+                     "headless with `staples run SCENE` (a [render] table writes frames), or give the viewer a "
+                     "virtual display: xvfb-run -a staples view ...\n",
                      last_glfw_error.empty() ? "no display" : last_glfw_error.c_str());
         return 2;
     }
@@ -345,7 +345,7 @@ int run_viewer(const ViewerOptions& options) {
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     GLFWwindow* window = glfwCreateWindow(options.width, options.height, "staples view", nullptr, nullptr);
     if (!window) {
-        std::fprintf(stderr, "staples view: error: cannot create an OpenGL 3.3 window (%s); use `staples run` instead\n",
+        std::fprintf(stderr, "staples: error: view: cannot create an OpenGL 3.3 window (%s); use `staples run` instead\n",
                      last_glfw_error.c_str());
         glfwTerminate();
         return 2;
@@ -358,17 +358,17 @@ int run_viewer(const ViewerOptions& options) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     int status = 0;
     if (!ImGui_ImplOpenGL3_Init("#version 330 core")) {
-        std::fprintf(stderr, "staples view: error: Dear ImGui's OpenGL 3 backend did not start\n");
+        std::fprintf(stderr, "staples: error: view: Dear ImGui's OpenGL 3 backend did not start\n");
         status = 2;
     } else {
         try {
             detail::Viewer viewer(options, window);
             status = viewer.run();
         } catch (const InputError& e) {
-            std::fprintf(stderr, "staples view: error: %s\n", e.what());
+            std::fprintf(stderr, "staples: error: view: %s\n", e.what());
             status = 1;
         } catch (const std::exception& e) {
-            std::fprintf(stderr, "staples view: error: %s\n", e.what());
+            std::fprintf(stderr, "staples: error: view: %s\n", e.what());
             status = 1;
         }
         ImGui_ImplOpenGL3_Shutdown();

@@ -106,6 +106,27 @@ TEST(RunDir, NumberedFramesOfAnEarlierRenderAreRemovedByOverwrite) {
     EXPECT_TRUE(fs::exists(dir / "out/frames/keep.txt"));
 }
 
+TEST(RunDir, RerunWithFewerFramesLeavesNoStaleFrames) {
+    // The case: PNG frames 5..20 of a 21-frame run after a 5-frame re-run.
+    const auto dir = test::scratch_dir("rundir_render");
+    if (!contains(run(dir, "--version").out, "renderer: yes")) GTEST_SKIP() << "built without the renderer";
+    test::write_text(dir / "scene.toml", "[system]\nN = 4\nphi0 = 0.1\n[[stage]]\nprotocol = \"relax\"\nduration = 2\n"
+                                         "[output]\ndir = \"out\"\n[render]\nevery = 0.1\nwidth = 32\nheight = 32\n"
+                                         "png = \"frames/f_%05d.png\"\n");
+    Result r = run(dir, "run scene.toml --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir / "out/frames/f_00020.png"));
+    r = run(dir, "run scene.toml --quiet --set render.every=0.5");
+    EXPECT_EQ(r.code, 1) << "a run with other frames was let into the directory";
+    r = run(dir, "run scene.toml --quiet --set render.every=0.5 --overwrite");
+    ASSERT_EQ(r.code, 0) << r.err;
+    int frames = 0;
+    for (const auto& e : fs::directory_iterator(dir / "out/frames")) frames += e.path().extension() == ".png";
+    EXPECT_EQ(frames, 5);
+    EXPECT_TRUE(fs::exists(dir / "out/frames/f_00004.png"));
+    EXPECT_FALSE(fs::exists(dir / "out/frames/f_00005.png"));
+}
+
 TEST(RunDir, UnfinishedRunOfTheSameSceneAsksForResume) {
     const auto dir = test::scratch_dir("rundir_unfinished");
     test::write_text(dir / "scene.toml", small_scene(false));
