@@ -207,7 +207,8 @@ int eval_command(const std::string& path, const std::string& drag_name) {
     j["strain"] = s.strain;
     j["phi"] = s.packing_fraction();
     j["drag"] = to_string(s.shape.drag);
-    j["energy"] = rep.energy;
+    j["energy"] = rep.energy;  // total (measurements.csv has it per staple; docs/outputs.md)
+    j["energy_per_staple"] = rep.energy / s.size();
     j["pressure"] = rep.pressure();
     j["stress"] = {{rep.stress(0, 0), rep.stress(0, 1)}, {rep.stress(1, 0), rep.stress(1, 1)}};
     j["contacts"] = rep.contacts.size();

@@ -3,7 +3,8 @@
 /// The [render] table of a scene as a FrameSink: frames drawn headless (OSMesa or EGL)
 /// and written as numbered PNGs and/or one video.
 ///
-/// Keys of [render] (unknown keys are errors):
+/// Keys of [render] (unknown keys are errors; the parser takes them from the table in
+/// src/scene_keys.cpp, which docs/scenes.md is generated from):
 ///   every = 10.0            take a frame each time t advanced by 10 since the first frame
 ///   every_strain = 0.05     ... or each time the strain advanced by 0.05
 ///   every_phi = 0.005       ... or each time phi changed by 0.005 (compression)

@@ -1,7 +1,10 @@
 #pragma once
 /// \file scene.hpp
 /// Scene files (TOML): the system, the integrator, the protocol stages and the outputs.
-/// Unknown keys, wrong types and bad values are errors naming file, line and key.
+/// Unknown keys, wrong types and bad values are errors naming file, line and key (an
+/// unknown key names the nearest valid one). Every key, with type, default, unit and
+/// meaning, is in the table of scene_keys.hpp, which the parser takes its keys from and
+/// docs/scenes.md is generated from.
 ///
 /// [system]      N, A, drag ("thin_rod" | "area"), phi0, seed, or state = "file.xyz"
 /// [integrator]  method ("euler" | "heun" | "rk4" | "heun_adaptive"), dt (the fixed step, or

@@ -335,6 +335,19 @@ TEST(Cli16, ViewHelpListsTheScriptCommands) {
         EXPECT_TRUE(contains(r.out, part)) << part;
 }
 
+TEST(Cli16, EvalGivesTheEnergyTotalAndPerStaple) {
+    const auto dir = test::scratch_dir("cli16_eval");
+    // Two staples, spines parallel at gap 0.6 and barb ends 0.6 apart: three contacts of
+    // U = 0.4^2 / 2 each (test_cli's hand computation).
+    test::write_text(dir / "two.xyz", "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\n"
+                                      "St 0 0 0 0\nSt 0 2.8857142857142857 0 3.141592653589793\n");
+    const Result r = run(dir, "eval two.xyz");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j["energy"].get<double>(), 0.24, 1e-12);
+    EXPECT_NEAR(j["energy_per_staple"].get<double>(), 0.12, 1e-12);
+}
+
 TEST(Cli16, InfoExplainGivesALinePerNumber) {
     const auto dir = test::scratch_dir("cli16_info");
     const Result r = run(dir, "info --explain");
