@@ -330,6 +330,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         throw InputError(located(options.out_key == "output.dir" ? scene.origin("output.dir") : options.out_key, 0,
                                  options.out_key == "output.dir" ? "output.dir" : "",
                                  "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
+    take_noted_outputs(scene.out_dir);  // only what this run writes from here on (its video included)
     if (options.open_sinks) {
         try {
             options.open_sinks(options);
@@ -341,7 +342,6 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             throw;
         }
     }
-    take_noted_outputs(scene.out_dir);  // only what this run writes from here on
     auto update_manifest = [&](bool complete) {
         for (auto& f : take_noted_outputs(scene.out_dir)) manifest.files.push_back(std::move(f));
         manifest.files.push_back(manifest_name);

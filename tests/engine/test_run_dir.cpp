@@ -125,6 +125,14 @@ TEST(RunDir, RerunWithFewerFramesLeavesNoStaleFrames) {
     EXPECT_EQ(frames, 5);
     EXPECT_TRUE(fs::exists(dir / "out/frames/f_00004.png"));
     EXPECT_FALSE(fs::exists(dir / "out/frames/f_00005.png"));
+    // A video is the run's too: another video name, and the first one is gone.
+    r = run(dir, "run scene.toml --quiet --set render.video='\"a.mpg\"' --set render.fps=25 --overwrite");
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir / "out/a.mpg"));
+    r = run(dir, "run scene.toml --quiet --set render.video='\"b.mpg\"' --set render.fps=25 --overwrite");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "out/b.mpg"));
+    EXPECT_FALSE(fs::exists(dir / "out/a.mpg")) << "the earlier run's video stayed behind";
 }
 
 TEST(RunDir, UnfinishedRunOfTheSameSceneAsksForResume) {
