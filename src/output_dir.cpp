@@ -124,11 +124,19 @@ bool matches_pattern(const std::string& pattern, const std::string& name) {
     return digits.find_first_not_of("0123456789") == std::string::npos;
 }
 
-long remove_run_files(const fs::path& dir, const Manifest& m) {
+long remove_run_files(const fs::path& dir, const Manifest& m, const std::vector<std::string>& keep,
+                      const std::vector<std::string>& keep_patterns) {
     long removed = 0;
     std::set<fs::path> parents;
+    std::set<fs::path> kept, kept_dirs;
+    for (const std::string& k : keep) {
+        kept.insert((dir / k).lexically_normal());
+        kept_dirs.insert((dir / k).lexically_normal().parent_path());
+    }
+    for (const std::string& k : keep_patterns) kept_dirs.insert((dir / k).lexically_normal().parent_path());
     auto remove_file = [&](const fs::path& p) {
         std::error_code ec;
+        if (kept.count(p.lexically_normal())) return;
         if (!fs::is_regular_file(fs::symlink_status(p, ec))) return;
         if (fs::remove(p, ec)) {
             ++removed;
@@ -156,7 +164,8 @@ long remove_run_files(const fs::path& dir, const Manifest& m) {
     const fs::path top = dir.lexically_normal();
     for (fs::path p : parents) {
         std::error_code ec;
-        while (!p.empty() && p.lexically_normal() != top && fs::is_directory(p, ec) && fs::is_empty(p, ec)) {
+        while (!p.empty() && p.lexically_normal() != top && !kept_dirs.count(p.lexically_normal()) &&
+               fs::is_directory(p, ec) && fs::is_empty(p, ec)) {
             fs::remove(p, ec);
             p = p.parent_path();
         }
@@ -166,7 +175,7 @@ long remove_run_files(const fs::path& dir, const Manifest& m) {
     return removed;
 }
 
-Claim claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrite, const std::string& key) {
+ClaimResult claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrite, const std::string& key) {
     std::error_code ec;
     const std::string where = dir.string();
     auto fail = [&](const std::string& message) { throw InputError(located(key, 0, "", where + ": " + message)); };
@@ -177,24 +186,19 @@ Claim claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrit
         if (up.empty()) up = ".";
         if (!fs::is_directory(up, ec)) fail("cannot be created: " + up.string() + " is not a directory");
         if (::access(up.c_str(), W_OK | X_OK) != 0) fail("cannot be created in " + up.string() + ": " + os_reason());
-        return Claim::fresh;
+        return {};
     }
     if (!fs::is_directory(dir, ec)) fail("exists and is not a directory");
     if (::access(dir.c_str(), W_OK | X_OK) != 0) fail("cannot write there: " + os_reason());
 
     if (const std::optional<Manifest> m = read_manifest(dir)) {
         const bool same = m->identity.hash == id.hash && m->identity.seed == id.seed;
-        if (overwrite) {
-            remove_run_files(dir, *m);
-            return Claim::fresh;
-        }
-        if (same && m->complete) return Claim::same_complete;
-        if (same && !fs::exists(dir / "checkpoint", ec) && !fs::exists(dir / "checkpoint.prev", ec)) {
-            // Stopped before its first checkpoint: there is nothing to resume, so it
-            // starts again (its files removed first).
-            remove_run_files(dir, *m);
-            return Claim::fresh;
-        }
+        if (overwrite) return {Claim::fresh, m};
+        if (same && m->complete) return {Claim::same_complete, std::nullopt};
+        // Stopped before its first checkpoint: there is nothing to resume, so it starts
+        // again (its files removed first).
+        if (same && !fs::exists(dir / "checkpoint", ec) && !fs::exists(dir / "checkpoint.prev", ec))
+            return {Claim::fresh, m};
         if (same)
             fail("holds an unfinished run of this scene (seed " + std::to_string(id.seed) +
                  "); continue it with: staples run --resume " + where + " (or start it again with --overwrite)");
@@ -204,15 +208,14 @@ Claim claim_output_dir(const fs::path& dir, const RunIdentity& id, bool overwrit
     std::vector<std::string> found;
     for (const std::string& name : legacy_outputs())
         if (fs::exists(dir / name, ec)) found.push_back(name);
-    if (found.empty()) return Claim::fresh;
+    if (found.empty()) return {};
     if (!overwrite)
         fail("holds the outputs of an earlier run without a manifest (" + found.front() +
              (found.size() > 1 ? ", ..." : "") + "); give another --out, or --overwrite to remove them first");
     Manifest legacy;
     legacy.files = legacy_outputs();
     legacy.files.push_back("scene.toml");
-    remove_run_files(dir, legacy);
-    return Claim::fresh;
+    return {Claim::fresh, legacy};
 }
 
 }  // namespace staples

@@ -49,24 +49,34 @@ void write_manifest(const std::filesystem::path& dir, const Manifest& manifest);
 
 /// What claim_output_dir found.
 enum class Claim {
-    fresh,          ///< nothing of another run is there (now): the run may write
+    fresh,          ///< nothing of another run is there (once `remove` is removed): the run may write
     same_complete,  ///< the same run, finished: nothing to do
 };
 
-/// Decides whether a run with `identity` may write into `dir`; writes nothing except the
-/// removals --overwrite asks for. `key` names what gave the directory in messages
+/// claim_output_dir's answer: what it found, and the earlier run's files to remove
+/// (with remove_run_files) before the run writes its first file.
+struct ClaimResult {
+    Claim claim = Claim::fresh;
+    std::optional<Manifest> remove;
+};
+
+/// Decides whether a run with `identity` may write into `dir`; writes and removes nothing
+/// (the removals --overwrite asks for come back in `remove`). `key` names what gave the directory in messages
 /// ("--out" or "output.dir"). Throws InputError (exit 1) when the directory holds another
 /// run's outputs (or an unfinished run of this scene) and `overwrite` is false, or when
 /// it cannot be created or written. An unfinished run of the same scene without any
-/// checkpoint (killed before its first) cannot be resumed: its files are removed and the
-/// run starts again.
-Claim claim_output_dir(const std::filesystem::path& dir, const RunIdentity& identity, bool overwrite,
+/// checkpoint (killed before its first) cannot be resumed: its files are to be removed and
+/// the run starts again.
+ClaimResult claim_output_dir(const std::filesystem::path& dir, const RunIdentity& identity, bool overwrite,
                        const std::string& key);
 
 /// Removes the files of the manifest in `dir` (only regular files inside `dir`), the
-/// numbered files of its patterns, directories left empty by that, and the manifest.
-/// Returns how many files were removed.
-long remove_run_files(const std::filesystem::path& dir, const Manifest& manifest);
+/// numbered files of its patterns, directories left empty by that, and the manifest;
+/// keeps the files in `keep` and the directories holding them or the files of
+/// `keep_patterns` (what the new run has already opened). Returns how many files were
+/// removed.
+long remove_run_files(const std::filesystem::path& dir, const Manifest& manifest,
+                      const std::vector<std::string>& keep = {}, const std::vector<std::string>& keep_patterns = {});
 
 /// Whether `name` is a file name of `pattern`'s numbering ("f_%05d.png" matches
 /// "f_00012.png"); only the file name part of the pattern is compared.

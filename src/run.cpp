@@ -306,6 +306,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     manifest.identity = run_identity(scene);
     manifest.patterns = options.output_patterns;
     const bool dir_existed = fs::exists(scene.out_dir, ec);
+    ClaimResult claim;
     if (!ck) {
         if (scene.state_file && fs::equivalent(*scene.state_file, scene.out_dir / "final.xyz", ec))
             throw InputError(located(options.out_key, 0, "", "the run would overwrite its own state file " +
@@ -313,7 +314,8 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         if (!scene.file.empty() && fs::equivalent(scene.file, scene.out_dir / "scene.toml", ec))
             throw InputError(located(options.out_key, 0, "", "the run would overwrite its scene file " + scene.file +
                                                                  " (DIR/scene.toml is the scene as run): give another output directory"));
-        if (claim_output_dir(scene.out_dir, manifest.identity, options.overwrite, options.out_key) == Claim::same_complete) {
+        claim = claim_output_dir(scene.out_dir, manifest.identity, options.overwrite, options.out_key);
+        if (claim.claim == Claim::same_complete) {
             summary.status = "complete";
             summary.final_state = state;
             return summary;
@@ -332,6 +334,11 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
                                  "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
     take_noted_outputs(scene.out_dir);  // only what this run writes from here on (its video included)
     if (options.open_sinks) {
+        std::vector<fs::path> new_dirs;  // frame directories the sinks will create
+        for (const std::string& p : options.output_patterns) {
+            const fs::path d = (scene.out_dir / p).parent_path();
+            if (!fs::exists(d, ec)) new_dirs.push_back(d);
+        }
         try {
             options.open_sinks(options);
         } catch (...) {
@@ -339,8 +346,17 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             // behind that this run made.
             options.sinks.clear();
             if (!dir_existed) fs::remove_all(scene.out_dir, ec);
+            for (const fs::path& d : new_dirs)
+                if (fs::is_directory(d, ec) && fs::is_empty(d, ec)) fs::remove(d, ec);
             throw;
         }
+    }
+    // Only now, with every check passed (the sinks' GL context and codec included), the
+    // earlier run's files go (--overwrite), except those the sinks have just opened.
+    {
+        std::vector<std::string> opened = take_noted_outputs(scene.out_dir);
+        if (claim.remove) remove_run_files(scene.out_dir, *claim.remove, opened, options.output_patterns);
+        manifest.files.insert(manifest.files.end(), opened.begin(), opened.end());
     }
     auto update_manifest = [&](bool complete) {
         for (auto& f : take_noted_outputs(scene.out_dir)) manifest.files.push_back(std::move(f));

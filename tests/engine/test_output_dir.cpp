@@ -40,13 +40,26 @@ TEST(OutputDir, RemovesOnlyTheManifestsFilesAndFrames) {
     EXPECT_TRUE(fs::exists(run / "frames/notes.txt"));
     EXPECT_TRUE(fs::exists(run / "mine.txt"));
     EXPECT_TRUE(fs::exists(dir / "outside.txt")) << "a manifest entry outside the directory was removed";
+
+    // What the new run has opened stays, and so do the directories it writes into.
+    fs::create_directories(run / "frames");
+    for (const char* f : {"movie.mp4", "old.mp4", "frames/f_00003.png"}) test::write_text(run / f, "x");
+    Manifest again;
+    again.files = {"movie.mp4", "old.mp4"};
+    again.patterns = {"frames/f_%05d.png"};
+    fs::remove(run / "frames/notes.txt");
+    remove_run_files(run, again, {"movie.mp4"}, {"frames/f_%05d.png"});
+    EXPECT_TRUE(fs::exists(run / "movie.mp4"));
+    EXPECT_FALSE(fs::exists(run / "old.mp4"));
+    EXPECT_FALSE(fs::exists(run / "frames/f_00003.png"));
+    EXPECT_TRUE(fs::is_directory(run / "frames")) << "the new run's frame directory was removed";
 }
 
 TEST(OutputDir, ClaimRefusesAnotherRunAndReportsTheSameOne) {
     const auto dir = test::scratch_dir("outdir_claim");
     const fs::path run = dir / "run";
     const RunIdentity a{"aaaa", 1, "a.toml"}, b{"bbbb", 2, "b.toml"};
-    EXPECT_EQ(claim_output_dir(run, a, false, "--out"), Claim::fresh);
+    EXPECT_EQ(claim_output_dir(run, a, false, "--out").claim, Claim::fresh);
     EXPECT_FALSE(fs::exists(run)) << "claiming must not create the directory";
     fs::create_directories(run);
     test::write_text(run / "checkpoint", "x");
@@ -65,13 +78,19 @@ TEST(OutputDir, ClaimRefusesAnotherRunAndReportsTheSameOne) {
     EXPECT_THROW(claim_output_dir(run, a, false, "--out"), InputError);  // unfinished, has a checkpoint
     m.complete = true;
     write_manifest(run, m);
-    EXPECT_EQ(claim_output_dir(run, a, false, "--out"), Claim::same_complete);
-    EXPECT_EQ(claim_output_dir(run, b, true, "--out"), Claim::fresh);
+    EXPECT_EQ(claim_output_dir(run, a, false, "--out").claim, Claim::same_complete);
+    const ClaimResult over = claim_output_dir(run, b, true, "--out");
+    EXPECT_EQ(over.claim, Claim::fresh);
+    ASSERT_TRUE(over.remove);
+    EXPECT_TRUE(fs::exists(run / "checkpoint")) << "claiming removes nothing itself";
+    remove_run_files(run, *over.remove);
     EXPECT_FALSE(fs::exists(run / "checkpoint"));
     // A directory of an older staples (outputs, no manifest): refused, then removed.
     test::write_text(run / "summary.json", "{}");
     EXPECT_THROW(claim_output_dir(run, a, false, "--out"), InputError);
-    EXPECT_EQ(claim_output_dir(run, a, true, "--out"), Claim::fresh);
+    const ClaimResult legacy = claim_output_dir(run, a, true, "--out");
+    ASSERT_TRUE(legacy.remove);
+    remove_run_files(run, *legacy.remove);
     EXPECT_FALSE(fs::exists(run / "summary.json"));
 }
 

@@ -135,6 +135,29 @@ TEST(RunDir, RerunWithFewerFramesLeavesNoStaleFrames) {
     EXPECT_FALSE(fs::exists(dir / "out/a.mpg")) << "the earlier run's video stayed behind";
 }
 
+TEST(RunDir, OverwriteKeepsTheEarlierRunWhenTheNewOneFailsItsLastChecks) {
+    // An odd width for H.264 is found only when the video encoder opens, after the scene,
+    // the state and the directory were checked: --overwrite must not have removed anything.
+    const auto dir = test::scratch_dir("rundir_sinkfail");
+    if (!contains(run(dir, "--version").out, "renderer: yes")) GTEST_SKIP() << "built without the renderer";
+    test::write_text(dir / "scene.toml", small_scene(true));
+    ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0);
+    const std::string summary = test::slurp(dir / "out/summary.json");
+    std::vector<std::string> before;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "out")) before.push_back(e.path().string());
+    test::write_text(dir / "render.toml", small_scene(false) + "[render]\nevery = 0.5\nwidth = 33\nheight = 32\n"
+                                                               "video = \"m.mp4\"\npng = \"fr/f_%03d.png\"\n");
+    const Result r = run(dir, "run render.toml --quiet --overwrite");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_TRUE(contains(r.err, "render.width")) << r.err;
+    std::vector<std::string> after;
+    for (const auto& e : fs::recursive_directory_iterator(dir / "out")) after.push_back(e.path().string());
+    std::sort(before.begin(), before.end());
+    std::sort(after.begin(), after.end());
+    EXPECT_EQ(after, before);
+    EXPECT_EQ(test::slurp(dir / "out/summary.json"), summary);
+}
+
 TEST(RunDir, UnfinishedRunOfTheSameSceneAsksForResume) {
     const auto dir = test::scratch_dir("rundir_unfinished");
     test::write_text(dir / "scene.toml", small_scene(false));
