@@ -72,6 +72,7 @@ if(STAPLES_PYTHON)
   endif()
   if(pybind11_FOUND)
     add_subdirectory(python)
+    target_compile_definitions(staples PRIVATE STAPLES_HAVE_PYTHON=1)  # for --version
   else()
     message(STATUS "staples: pybind11 or the Python headers not found; the Python module is not built")
   endif()

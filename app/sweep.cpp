@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -77,10 +78,9 @@ std::string sanitize(const std::string& s) {
 
 }  // namespace
 
-Sweep read_sweep(const fs::path& path) {
+Sweep parse_sweep(const std::string& text, const fs::path& path) {
     Sweep sw;
     sw.file = path.string();
-    const std::string text = read_file(path);
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(sw.file));
@@ -90,9 +90,10 @@ Sweep read_sweep(const fs::path& path) {
     auto fail = [&](const toml::node* n, const std::string& key, const std::string& msg) {
         throw InputError(located(sw.file, n ? static_cast<int>(n->source().begin.line) : 0, key, msg));
     };
-    const std::set<std::string> known = {"title", "description", "scene", "out", "jobs", "threads", "set", "alias", "grid"};
+    const std::vector<std::string> known = {"title", "description", "scene", "out", "jobs", "threads", "set", "alias", "grid"};
     for (auto&& [k, v] : root)
-        if (!known.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+        if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
+            fail(&v, std::string(k.str()), "unknown key" + did_you_mean(std::string(k.str()), known));
     fs::path dir = path.parent_path();
     if (dir.empty()) dir = ".";
     auto string = [&](const char* key, bool required) -> std::string {
@@ -170,7 +171,13 @@ Sweep read_sweep(const fs::path& path) {
     return sw;
 }
 
+Sweep read_sweep(const fs::path& path) { return parse_sweep(read_file(path), path); }
+
 std::vector<Point> grid_points(const Sweep& sw) {
+    // A grid is the product of its axes: refuse one too large to be meant.
+    double total = 1;
+    for (const Axis& ax : sw.axes) total *= static_cast<double>(ax.values.size() / 2);
+    if (total > 100000) throw InputError(located(sw.file, 0, "grid", "more than 100000 runs"));
     std::vector<Point> points;
     std::vector<std::size_t> index(sw.axes.size(), 0);
     for (;;) {
@@ -334,7 +341,10 @@ std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
         for (const auto& s : all) { l.args.push_back("--set"); l.args.push_back(s); }
         l.args.insert(l.args.end(), {"--out", p.dir.string()});
     }
-    l.args.insert(l.args.end(), {"--quiet", "--threads", std::to_string(sw.threads)});
+    // A fresh start replaces what an unfinished attempt left (--overwrite removes only the
+    // files that run wrote); log.txt gets a progress line every 30 s.
+    if (!l.resume) l.args.push_back("--overwrite");
+    l.args.insert(l.args.end(), {"--quiet", "--progress", "always", "--threads", std::to_string(sw.threads)});
     return l;
 }
 
@@ -713,6 +723,10 @@ int run_point(const Sweep& sw, const Point& p, bool quiet) {
                      code == 0 ? "ok" : code == 130 ? "interrupted (run the same command to resume)"
                                                    : ("failed: " + point_state(p.dir).error).c_str());
     return code;
+}
+
+std::size_t expand_sweep(const std::string& text, const std::string& file) {
+    return grid_points(parse_sweep(text, file)).size();
 }
 
 #if !STAPLES_HAVE_MPI

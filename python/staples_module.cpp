@@ -101,7 +101,8 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     j["strain"] = s.strain;
     j["phi"] = s.packing_fraction();
     j["drag"] = to_string(s.shape.drag);
-    j["energy"] = report->energy;
+    j["energy"] = report->energy;  // total, as staples eval
+    j["energy_per_staple"] = report->energy / static_cast<double>(s.size());
     j["pressure"] = report->pressure();
     py::array_t<double> stress({2, 2});
     auto st = stress.mutable_unchecked<2>();

@@ -16,7 +16,11 @@ const std::vector<std::string>& setting_keys() {
 }
 
 std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
-    std::istringstream text(read_file(file));
+    return parse_script(read_file(file), file.string());
+}
+
+std::vector<ScriptCommand> parse_script(const std::string& script, const std::string& file) {
+    std::istringstream text(script);
     std::vector<ScriptCommand> commands;
     std::string line;
     for (int number = 1; std::getline(text, line); ++number) {
@@ -25,7 +29,7 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         std::vector<std::string> w;
         for (std::string word; words >> word;) w.push_back(word);
         if (w.empty()) continue;
-        const std::string where = file.string() + ":" + std::to_string(number);
+        const std::string where = file + ":" + std::to_string(number);
         auto fail = [&](const std::string& message) { throw InputError(where + ": " + message); };
         if (w.size() < 3 || w[0] != "at") fail("expected 'at FRAME COMMAND ...'");
         ScriptCommand c;
@@ -44,8 +48,10 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record") want = 1;
         else if (c.verb != "pause" && c.verb != "resume" && c.verb != "step" && c.verb != "reset" &&
                  c.verb != "clear" && c.verb != "stop" && c.verb != "quit")
-            fail("unknown command '" + c.verb +
-                 "' (set, pause, resume, step, reset, clear, preset, screenshot, record, stop, quit)");
+            fail("unknown command '" + c.verb + "'" +
+                 did_you_mean(c.verb, {"set", "pause", "resume", "step", "reset", "clear", "preset", "screenshot",
+                                       "record", "stop", "quit"}) +
+                 " (set, pause, resume, step, reset, clear, preset, screenshot, record, stop, quit)");
         if (c.verb == "preset") {
             // Preset names have spaces: the rest of the line is the name.
             std::string name;
@@ -57,7 +63,7 @@ std::vector<ScriptCommand> read_script(const std::filesystem::path& file) {
         if (c.verb == "set" && std::find(setting_keys().begin(), setting_keys().end(), c.args[0]) == setting_keys().end()) {
             std::string keys;
             for (const auto& k : setting_keys()) keys += (keys.empty() ? "" : ", ") + k;
-            fail("unknown setting '" + c.args[0] + "' (" + keys + ")");
+            fail("unknown setting '" + c.args[0] + "'" + did_you_mean(c.args[0], setting_keys()) + " (" + keys + ")");
         }
         commands.push_back(std::move(c));
     }
