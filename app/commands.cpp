@@ -320,7 +320,7 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     auto keys_markdown = std::make_shared<bool>(false);
     CLI::App* keys = app.add_subcommand("keys", "Every scene key with type, default, unit and meaning (docs/scenes.md)");
     keys->add_flag("--markdown", *keys_markdown, "As docs/scenes.md (the default is the same text)");
-    keys->callback([]() {
+    keys->callback([keys_markdown]() {  // keeps the flag's storage alive while CLI11 parses
         std::cout << scene_keys_markdown();
         throw CLI::RuntimeError(0);
     });

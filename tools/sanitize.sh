@@ -10,7 +10,7 @@ jobs=${SANITIZE_JOBS:-2}
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Sanitize \
   -DCMAKE_CXX_FLAGS="-O1 -g $san" -DCMAKE_EXE_LINKER_FLAGS="$san" \
-  -DSTAPLES_RENDER=OFF -DSTAPLES_VIEWER=OFF -DSTAPLES_BENCH=OFF -DSTAPLES_MPI=OFF >/dev/null
+  -DSTAPLES_RENDER=OFF -DSTAPLES_VIEWER=OFF -DSTAPLES_BENCH=OFF -DSTAPLES_MPI=OFF -DSTAPLES_PYTHON=OFF >/dev/null
 cmake --build "$build" -j"$jobs"
 # Leak checking stays on.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
