@@ -22,6 +22,7 @@ add_library(staples_render STATIC
   context_osmesa.cpp
   frame_pattern.cpp
   frame_settings.cpp
+  frame_worker.cpp
   frame_writer.cpp
   gl_context.cpp
   gl_functions.cpp
@@ -44,5 +45,5 @@ target_compile_definitions(staples_render PRIVATE
   STAPLES_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
 target_link_libraries(staples_render
   PUBLIC staples_engine Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11
-  PRIVATE staples_warnings nlohmann_json::nlohmann_json PkgConfig::OSMESA PkgConfig::EGL PkgConfig::STB
+  PRIVATE staples_warnings nlohmann_json::nlohmann_json Threads::Threads PkgConfig::OSMESA PkgConfig::EGL PkgConfig::STB
           PkgConfig::FFMPEG)

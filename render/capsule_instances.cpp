@@ -14,10 +14,37 @@ using Eigen::Vector2d;
 // only a few pixels wide and the outline takes most of it.
 constexpr float outline_shade = 0.42f;
 
+void set_axis(float (&axis)[4], const Vector2d& from, const Vector2d& to) {
+    axis[0] = float(from.x());
+    axis[1] = float(from.y());
+    axis[2] = float(to.x());
+    axis[3] = float(to.y());
+}
+
+// A lone capsule (a contact branch, a box side): one quad, one colour.
 void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const Vector2d& to,
                  double radius, const Rgba& color) {
-    out.push_back({float(from.x()), float(from.y()), float(to.x()), float(to.y()),
-                   float(radius), color.r, color.g, color.b, color.a});
+    CapsuleInstance capsule{};
+    for (auto& axis : capsule.axes) set_axis(axis, from, to);
+    capsule.own = 0.0f;
+    capsule.radius = capsule.fill_radius = float(radius);
+    capsule.fill = capsule.edge = color;
+    out.push_back(capsule);
+}
+
+// A staple: one quad per rod, each knowing all three axes.
+void add_body(std::vector<CapsuleInstance>& out, const std::array<RodAxis, 3>& rods, const Vector2d& offset,
+              double radius, double fill_radius, const Rgba& fill, const Rgba& edge) {
+    CapsuleInstance capsule{};
+    for (int k = 0; k < 3; ++k) set_axis(capsule.axes[k], rods[k].from + offset, rods[k].to + offset);
+    capsule.radius = float(radius);
+    capsule.fill_radius = float(fill_radius);
+    capsule.fill = fill;
+    capsule.edge = edge;
+    for (int k = 0; k < 3; ++k) {
+        capsule.own = float(k);
+        out.push_back(capsule);
+    }
 }
 
 PlaneRect bounds_of(const std::array<RodAxis, 3>& rods, double radius) {
@@ -53,12 +80,8 @@ void add_staples(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
     for (std::size_t i = 0; i < snapshot.rods.size(); ++i) {
         const auto& rods = snapshot.rods[i];
         const Rgba dark = darkened(fill[i], outline_shade);
-        for (const Vector2d& offset : image_offsets(bounds_of(rods, radius), snapshot, style, view)) {
-            // Outline of all three rods first, then all fills, so a staple reads as one body.
-            for (const auto& rod : rods) add_capsule(out, rod.from + offset, rod.to + offset, radius, dark);
-            for (const auto& rod : rods)
-                add_capsule(out, rod.from + offset, rod.to + offset, radius - outline, fill[i]);
-        }
+        for (const Vector2d& offset : image_offsets(bounds_of(rods, radius), snapshot, style, view))
+            add_body(out, rods, offset, radius, radius - outline, fill[i], dark);
     }
 }
 
@@ -113,7 +136,7 @@ std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
                                                      const ViewTransform& view,
                                                      const std::vector<Rgba>& fill) {
     std::vector<CapsuleInstance> capsules;
-    capsules.reserve(snapshot.rods.size() * 6 * (style.periodic_images ? 2 : 1) + 4);
+    capsules.reserve(snapshot.rods.size() * 3 * (style.periodic_images ? 2 : 1) + 4);
     add_staples(capsules, snapshot, style, view, fill);
     if (style.contact_network) add_contact_network(capsules, snapshot, style, view);
     add_box_outline(capsules, snapshot, view);

@@ -1,8 +1,8 @@
 #pragma once
 /// \file capsule_instances.hpp
-/// A snapshot turned into the capsules the GPU draws, one instanced quad each, in
-/// drawing order: staples (outline, then fill, per staple and image), the contact
-/// network, the box outline.
+/// A snapshot turned into the capsules the GPU draws, one instanced quad per rod, in
+/// drawing order: staples (three rods per staple and image, shaded as one body with a
+/// darker edge), the contact network, the box outline.
 
 #include "color.hpp"
 #include "scene_style.hpp"
@@ -13,11 +13,14 @@
 
 namespace staples::render {
 
-/// One capsule as the vertex shader reads it: axis from -> to, radius, colour.
+/// One rod's quad as the vertex shader reads it. `axes` are the body's three rod axes
+/// (from.x, from.y, to.x, to.y each; a lone capsule repeats its axis); the quad is drawn
+/// around axes[own] and shades the pixels nearest to that axis: `fill` inside
+/// `fill_radius`, `edge` out to `radius`.
 struct CapsuleInstance {
-    float from_x, from_y, to_x, to_y;
-    float radius;
-    float red, green, blue, alpha;
+    float axes[3][4];
+    float own, radius, fill_radius;
+    Rgba fill, edge;
 };
 
 /// Builds the capsules of `snapshot` under `style` as seen in `view`; `fill` holds one

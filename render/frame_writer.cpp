@@ -3,6 +3,7 @@
 #include "checkpoint.hpp"
 #include "error.hpp"
 #include "frame_pattern.hpp"
+#include "frame_worker.hpp"
 #include "gl_context.hpp"
 #include "png_writer.hpp"
 #include "scene_renderer.hpp"
@@ -43,6 +44,7 @@ public:
         open_png(out_dir);
         open_video(out_dir);
         open_renderer();
+        open_worker();
     }
 
     ~FrameWriter() override {
@@ -75,18 +77,36 @@ public:
         return style.contact_network || style.overlay || color_mode_needs_contacts(style.color);
     }
 
+    // Frame n is drawn (and its copy into a pixel buffer started) before frame n - 1 is
+    // mapped, and the writing of PNG and video happens on the worker thread; the
+    // simulation waits only when the worker's queue is full.
     void consume(const Snapshot& snapshot) override {
-        renderer_->render(snapshot, image_);
-        if (png_pattern_) {
-            const std::filesystem::path file = png_directory_ / png_pattern_->format(frames_);
-            write_png(file, image_);
-        }
-        if (video_) video_->add_frame(image_);
+        renderer_->draw(snapshot);
         ++frames_;
+        if (renderer_->frames_waiting() == SceneRenderer::pixel_buffer_count) hand_oldest_to_worker();
     }
 
     void finish() override {
-        if (video_) video_->finish();
+        if (finished_) return;
+        finished_ = true;
+        // Whatever happens, the worker is stopped and the video closed so that it plays.
+        std::exception_ptr error;
+        try {
+            while (renderer_->frames_waiting() > 0) hand_oldest_to_worker();
+        } catch (...) {
+            error = std::current_exception();
+        }
+        try {
+            worker_->finish();
+        } catch (...) {
+            if (!error) error = std::current_exception();
+        }
+        try {
+            if (video_) video_->finish();
+        } catch (...) {
+            if (!error) error = std::current_exception();
+        }
+        if (error) std::rethrow_exception(error);
     }
 
     // The cadence and the frame count, so that a resumed run keeps the frame grid and
@@ -106,6 +126,7 @@ public:
         const double clock = ckpt::real(in);
         last_slot_ = static_cast<long>(ckpt::integer(in, 0, 1LL << 62));
         frames_ = static_cast<long>(ckpt::integer(in, 0, 1LL << 62));
+        png_base_ = frames_;  // load() comes before the first frame
         first_clock_ = has_clock ? std::optional<double>(clock) : std::nullopt;
     }
 
@@ -172,6 +193,23 @@ private:
         }
     }
 
+    void hand_oldest_to_worker() {
+        RgbaImage image = worker_->acquire();
+        renderer_->read_back(image);
+        worker_->push(std::move(image));
+    }
+
+    // Frames waiting to be written: enough to ride out a slow frame of the encoder, few
+    // enough (4 MiB each at 1024^2) not to matter.
+    static constexpr std::size_t worker_queue = 4;
+
+    void open_worker() {
+        worker_ = std::make_unique<FrameWorker>(worker_queue, [this](const RgbaImage& image, long index) {
+            if (png_pattern_) write_png(png_directory_ / png_pattern_->format(png_base_ + index), image);
+            if (video_) video_->add_frame(image);
+        });
+    }
+
     FrameSettings settings_;
     std::optional<FramePattern> png_pattern_;
     std::filesystem::path png_directory_;
@@ -179,7 +217,9 @@ private:
     std::unique_ptr<VideoEncoder> video_;
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<SceneRenderer> renderer_;
-    RgbaImage image_;
+    std::unique_ptr<FrameWorker> worker_;
+    long png_base_ = 0;  // the number of the worker's first frame (a resumed run goes on)
+    bool finished_ = false;
     std::optional<double> first_clock_;
     long last_slot_ = 0;
     long frames_ = 0;

@@ -58,6 +58,10 @@ using GlLoader = void* (*)(const char* name);
     X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                           \
     X(PFNGLBINDBUFFERPROC, BindBuffer)                                 \
     X(PFNGLBUFFERDATAPROC, BufferData)                                 \
+    X(PFNGLMAPBUFFERRANGEPROC, MapBufferRange)                         \
+    X(PFNGLUNMAPBUFFERPROC, UnmapBuffer)                               \
+    X(PFNGLFLUSHPROC, Flush)                                           \
+    X(PFNGLUNIFORM4FPROC, Uniform4f)                                   \
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)       \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)               \
     X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)               \

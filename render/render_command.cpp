@@ -5,11 +5,38 @@
 #include "io.hpp"
 #include "snapshot_builder.hpp"
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
 namespace staples::render {
 namespace {
+
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_render_signal(int) { interrupted.store(true); }
+
+// SIGINT and SIGTERM stop the loop after the frame in hand, so the video is finished
+// (flushed, index written) and plays; the previous handlers come back afterwards.
+class InterruptGuard {
+public:
+    InterruptGuard() {
+        interrupted.store(false);
+        previous_int_ = std::signal(SIGINT, on_render_signal);
+        previous_term_ = std::signal(SIGTERM, on_render_signal);
+    }
+    ~InterruptGuard() {
+        std::signal(SIGINT, previous_int_);
+        std::signal(SIGTERM, previous_term_);
+    }
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+private:
+    void (*previous_int_)(int) = SIG_DFL;
+    void (*previous_term_)(int) = SIG_DFL;
+};
 
 struct RenderOptions {
     std::filesystem::path trajectory;
@@ -75,12 +102,18 @@ void run_render(const RenderOptions& options, std::ostream& report) {
     const std::vector<State> states = read_trajectory(options.trajectory);
     if (states.empty()) throw InputError(located(options.trajectory.string(), 0, "", "no frames"));
     const std::unique_ptr<FrameSink> sink = make_frame_sink(settings, options.out_dir);
+    const InterruptGuard guard;
     for (const State& state : states) {
+        if (interrupted.load()) break;
         const Snapshot snapshot = make_snapshot(state, sink->needs_contacts());
         if (sink->due(snapshot.time, snapshot.strain, snapshot.packing_fraction)) sink->consume(snapshot);
     }
     sink->finish();
     report << sink->summary_json() << '\n';
+    if (interrupted.load()) {
+        std::fprintf(stderr, "staples: render interrupted; the frames drawn so far are written\n");
+        throw CLI::RuntimeError(130);
+    }
 }
 
 }  // namespace

@@ -49,6 +49,7 @@ SceneRenderer::~SceneRenderer() {
     gl_.DeleteBuffers(1, &capsule_buffer_);
     gl_.DeleteVertexArrays(1, &capsule_vertex_array_);
     gl_.DeleteProgram(capsule_program_);
+    gl_.DeleteBuffers(pixel_buffer_count, pixel_buffers_);
     gl_.DeleteRenderbuffers(1, &color_buffer_);
     gl_.DeleteFramebuffers(1, &framebuffer_);
 }
@@ -63,6 +64,12 @@ void SceneRenderer::create_framebuffer() {
     if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("framebuffer of " + std::to_string(width_) + "x" +
                                  std::to_string(height_) + " is not complete");
+    gl_.GenBuffers(pixel_buffer_count, pixel_buffers_);
+    for (const GLuint buffer : pixel_buffers_) {
+        gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
+        gl_.BufferData(GL_PIXEL_PACK_BUFFER, GLsizeiptr(std::size_t(4) * width_ * height_), nullptr, GL_STREAM_READ);
+    }
+    gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
 
 void SceneRenderer::create_capsule_pipeline() {
@@ -72,13 +79,16 @@ void SceneRenderer::create_capsule_pipeline() {
     gl_.GenBuffers(1, &capsule_buffer_);
     gl_.BindBuffer(GL_ARRAY_BUFFER, capsule_buffer_);
     constexpr auto stride = GLsizei(sizeof(CapsuleInstance));
-    gl_.EnableVertexAttribArray(0);
-    gl_.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, from_x)));
-    gl_.EnableVertexAttribArray(1);
-    gl_.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, radius)));
-    gl_.EnableVertexAttribArray(2);
-    gl_.VertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, attribute_offset(offsetof(CapsuleInstance, red)));
-    for (GLuint location = 0; location < 3; ++location) gl_.VertexAttribDivisor(location, 1);
+    const auto attribute = [&](GLuint location, GLint size, std::size_t offset) {
+        gl_.EnableVertexAttribArray(location);
+        gl_.VertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, attribute_offset(offset));
+        gl_.VertexAttribDivisor(location, 1);
+    };
+    for (GLuint rod = 0; rod < 3; ++rod)
+        attribute(rod, 4, offsetof(CapsuleInstance, axes) + rod * 4 * sizeof(float));
+    attribute(3, 3, offsetof(CapsuleInstance, own));
+    attribute(4, 4, offsetof(CapsuleInstance, fill));
+    attribute(5, 4, offsetof(CapsuleInstance, edge));
 }
 
 void SceneRenderer::create_overlay_pipeline() {
@@ -119,6 +129,10 @@ void SceneRenderer::draw_capsules(const Snapshot& snapshot, const std::vector<Rg
     gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_offset"),
                   float(-1.0 - view.visible.x_min * scale_x), float(-1.0 - view.visible.y_min * scale_y));
     gl_.Uniform1f(gl_.GetUniformLocation(capsule_program_, "pixel_size"), float(1.0 / view.pixels_per_unit));
+    // Window -> plane, the inverse of plane -> clip -> window (gl_FragCoord is the pixel centre).
+    const double window_x = 2.0 / (width_ * scale_x), window_y = 2.0 / (height_ * scale_y);
+    gl_.Uniform4f(gl_.GetUniformLocation(capsule_program_, "window_to_plane"), float(window_x), float(window_y),
+                  float(view.visible.x_min), float(view.visible.y_min));
     gl_.BindVertexArray(capsule_vertex_array_);
     gl_.BindBuffer(GL_ARRAY_BUFFER, capsule_buffer_);
     gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capsules.size() * sizeof(CapsuleInstance)),
@@ -140,9 +154,11 @@ void SceneRenderer::draw_overlay(const Snapshot& snapshot, const StapleColors& c
     gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size()));
 }
 
-void SceneRenderer::render(const Snapshot& snapshot, RgbaImage& image) {
+void SceneRenderer::draw(const Snapshot& snapshot) {
     if (snapshot.rods.size() != std::size_t(snapshot.N) || !(snapshot.L > 0.0))
         throw std::runtime_error("snapshot is incomplete (N, L or rods missing)");
+    if (pending_ == pixel_buffer_count)
+        throw std::logic_error("SceneRenderer::draw with every pixel buffer waiting to be read back");
     context_.make_current();
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     gl_.Viewport(0, 0, width_, height_);
@@ -156,18 +172,48 @@ void SceneRenderer::render(const Snapshot& snapshot, RgbaImage& image) {
     draw_capsules(snapshot, colors.fill);
     if (style_.overlay) draw_overlay(snapshot, colors);
 
-    readback_.resize(std::size_t(4) * width_ * height_);
+    // The copy into the pixel buffer is queued, not waited for: the caller can prepare
+    // (or draw) the next frame before mapping this one in read_back().
+    gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, pixel_buffers_[(oldest_pending_ + pending_) % pixel_buffer_count]);
     gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+    gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    gl_.Flush();
     check_gl(gl_, "frame drawing");
+    ++pending_;
+}
+
+bool SceneRenderer::read_back(RgbaImage& image) {
+    if (pending_ == 0) return false;
+    context_.make_current();
+    const std::size_t row_bytes = std::size_t(4) * width_;
+    const std::size_t bytes = row_bytes * height_;
+    gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, pixel_buffers_[oldest_pending_]);
+    const auto* mapped = static_cast<const std::uint8_t*>(
+        gl_.MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, GLsizeiptr(bytes), GL_MAP_READ_BIT));
+    if (mapped == nullptr) {
+        gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+        check_gl(gl_, "frame read-back");
+        throw std::runtime_error("cannot map the frame's pixel buffer");
+    }
     image.width = width_;
     image.height = height_;
-    image.pixels.resize(readback_.size());
+    image.pixels.resize(bytes);
     // GL's first row is the bottom of the image; PNG and video start at the top.
-    const std::size_t row_bytes = std::size_t(4) * width_;
     for (int row = 0; row < height_; ++row)
-        std::memcpy(image.pixels.data() + row_bytes * row,
-                    readback_.data() + row_bytes * (height_ - 1 - row), row_bytes);
+        std::memcpy(image.pixels.data() + row_bytes * row, mapped + row_bytes * (height_ - 1 - row), row_bytes);
+    gl_.UnmapBuffer(GL_PIXEL_PACK_BUFFER);
+    gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    check_gl(gl_, "frame read-back");
+    oldest_pending_ = (oldest_pending_ + 1) % pixel_buffer_count;
+    --pending_;
+    return true;
+}
+
+void SceneRenderer::render(const Snapshot& snapshot, RgbaImage& image) {
+    if (pending_ != 0) throw std::logic_error("SceneRenderer::render with frames waiting to be read back");
+    draw(snapshot);
+    read_back(image);
 }
 
 RgbaImage SceneRenderer::render(const Snapshot& snapshot) {

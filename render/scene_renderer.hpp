@@ -26,7 +26,21 @@ public:
     SceneRenderer(const SceneRenderer&) = delete;
     SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-    /// Draws `snapshot` and reads the frame back into `image` (resized as needed).
+    /// How many drawn frames can wait for read_back() at once (double buffering).
+    static constexpr int pixel_buffer_count = 2;
+
+    /// Draws `snapshot` and starts copying the frame into a pixel buffer without waiting
+    /// for it, so the next frame can be prepared while this one is drawn and copied.
+    /// At most pixel_buffer_count frames may wait: call read_back() before drawing more.
+    void draw(const Snapshot& snapshot);
+    /// Frames drawn and not yet read back.
+    int frames_waiting() const { return pending_; }
+    /// Moves the oldest waiting frame into `image` (resized as needed); false when no
+    /// frame waits. Frames come back in the order they were drawn.
+    bool read_back(RgbaImage& image);
+
+    /// Draws `snapshot` and reads the frame back into `image` (resized as needed); no
+    /// frame may be waiting.
     void render(const Snapshot& snapshot, RgbaImage& image);
     /// Draws `snapshot` and returns the frame.
     RgbaImage render(const Snapshot& snapshot);
@@ -54,7 +68,9 @@ private:
     GLuint capsule_program_ = 0, capsule_vertex_array_ = 0, capsule_buffer_ = 0;
     GLuint overlay_program_ = 0, overlay_vertex_array_ = 0, overlay_buffer_ = 0;
     GLuint atlas_texture_ = 0;
-    std::vector<std::uint8_t> readback_;
+    GLuint pixel_buffers_[pixel_buffer_count] = {};
+    int oldest_pending_ = 0;
+    int pending_ = 0;
 };
 
 }  // namespace staples::render

@@ -137,6 +137,9 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int hei
         throw std::runtime_error("cannot write " + file.string() + " (" + av_error_text(code) + ")");
     AVDictionary* options = nullptr;
     if (!h264) av_dict_set_int(&options, "muxrate", s.codec->rc_max_rate * 2 + 1000000, 0);
+    // The index (moov) at the front, so a browser plays the file while it downloads; the
+    // muxer moves it there when the trailer is written.
+    if (h264) av_dict_set(&options, "movflags", "+faststart", 0);
     const int code = avformat_write_header(s.format, &options);
     av_dict_free(&options);
     if (code < 0) throw std::runtime_error("cannot start " + file.string() + " (" + av_error_text(code) + ")");

@@ -1,22 +1,40 @@
 #version 330 core
-// Exact distance to the capsule's axis segment; a one-pixel smoothstep gives the
-// anti-aliased edge (no multisampling needed).
-in vec2 plane_position;
-flat in vec4 capsule_axis;
-flat in float capsule_radius;
-flat in vec4 capsule_color;
+// A body of up to three rods shaded as one: the distance to the nearest axis gives the
+// fill, a darker edge and a one-pixel anti-aliased border (no multisampling). A pixel is
+// shaded only by the quad of its nearest rod, so where rods meet nothing is blended
+// twice; the position comes from gl_FragCoord, identical in every quad, so the quads
+// agree on which rod is nearest and leave no gap.
+flat in vec4 rod_axis[3];
+flat in vec3 rod_shape;    // own rod, outer radius, fill radius
+flat in vec4 fill_color;
+flat in vec4 edge_color;
 
 uniform float pixel_size;
+uniform vec4 window_to_plane;  // plane = gl_FragCoord.xy * xy + zw
 
 out vec4 fragment_color;
 
+float distance_to_axis(vec2 point, vec4 axis) {
+    vec2 from = axis.xy;
+    vec2 along = axis.zw - from;
+    float t = clamp(dot(point - from, along) / max(dot(along, along), 1e-12), 0.0, 1.0);
+    return length(point - (from + t * along));
+}
+
 void main() {
-    vec2 from = capsule_axis.xy;
-    vec2 along = capsule_axis.zw - from;
-    float t = clamp(dot(plane_position - from, along) / max(dot(along, along), 1e-12), 0.0, 1.0);
-    float distance_to_axis = length(plane_position - (from + t * along));
-    float coverage = 1.0 - smoothstep(capsule_radius - 0.5 * pixel_size,
-                                      capsule_radius + 0.5 * pixel_size, distance_to_axis);
+    vec2 point = gl_FragCoord.xy * window_to_plane.xy + window_to_plane.zw;
+    float d0 = distance_to_axis(point, rod_axis[0]);
+    float d1 = distance_to_axis(point, rod_axis[1]);
+    float d2 = distance_to_axis(point, rod_axis[2]);
+    int nearest = 0;
+    float d = d0;
+    if (d1 < d) { nearest = 1; d = d1; }
+    if (d2 < d) { nearest = 2; d = d2; }
+    if (nearest != int(rod_shape.x + 0.5)) discard;
+    float half_pixel = 0.5 * pixel_size;
+    float coverage = 1.0 - smoothstep(rod_shape.y - half_pixel, rod_shape.y + half_pixel, d);
     if (coverage <= 0.0) discard;
-    fragment_color = vec4(capsule_color.rgb, capsule_color.a * coverage);
+    float inside = 1.0 - smoothstep(rod_shape.z - half_pixel, rod_shape.z + half_pixel, d);
+    vec4 color = mix(edge_color, fill_color, inside);
+    fragment_color = vec4(color.rgb, color.a * coverage);
 }

@@ -10,6 +10,7 @@ add_executable(render_tests
   test_backends.cpp
   test_colors.cpp
   test_frame_pattern.cpp
+  test_frame_worker.cpp
   test_frame_sink.cpp
   test_golden.cpp
   test_periodic_images.cpp

@@ -4,13 +4,20 @@
 #include "video_probe.hpp"
 
 #include "frame_writer.hpp"
+#include "gl_context.hpp"
+#include "scene_renderer.hpp"
 #include "view_transform.hpp"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
 
 namespace staples::render {
 namespace {
@@ -74,6 +81,101 @@ TEST_P(Video, HoldsEveryFrameAndShowsTheMotion) {
         const double moving_rows = moving_bottom - moving_top + 1, still_rows = still_bottom - still_top + 1;
         EXPECT_GT(moving / (moving_rows * 160), 2.0) << "frame " << k;
         EXPECT_LT(still / (still_rows * 160), 1.0) << "frame " << k;
+    }
+}
+
+// The top-level boxes of an MP4 file, in file order ("ftyp", "moov", "mdat", ...).
+std::vector<std::string> mp4_top_level_boxes(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::vector<std::string> boxes;
+    const auto size = std::uint64_t(std::filesystem::file_size(file));
+    std::uint64_t at = 0;
+    while (at + 8 <= size) {
+        unsigned char header[16];
+        in.seekg(std::streamoff(at));
+        in.read(reinterpret_cast<char*>(header), 8);
+        std::uint64_t box = (std::uint64_t(header[0]) << 24) | (header[1] << 16) | (header[2] << 8) | header[3];
+        if (box == 1) {  // 64-bit size follows the type
+            in.read(reinterpret_cast<char*>(header + 8), 8);
+            box = 0;
+            for (int k = 8; k < 16; ++k) box = (box << 8) | header[k];
+        }
+        boxes.emplace_back(reinterpret_cast<char*>(header + 4), 4);
+        if (box < 8) break;
+        at += box;
+    }
+    return boxes;
+}
+
+Snapshot ordered_frame(int frame) { return frame_scene(frame % 12); }
+
+TEST(VideoFile, Mp4HasItsIndexBeforeTheMediaData) {
+    const std::filesystem::path out_dir = "video_out/faststart";
+    std::filesystem::remove_all(out_dir);
+    toml::table table{{"every", 1.0}, {"width", 96}, {"height", 96}, {"overlay", false},
+                      {"video", "fast.mp4"}, {"gl", "osmesa"}};
+    {
+        auto sink = make_frame_sink(table, "video.toml", out_dir);
+        for (int k = 0; k < 20; ++k) {
+            ASSERT_TRUE(sink->due(k, 0.0, 0.1));
+            sink->consume(ordered_frame(k));
+        }
+        sink->finish();
+    }
+    const std::vector<std::string> boxes = mp4_top_level_boxes(out_dir / "fast.mp4");
+    const auto moov = std::find(boxes.begin(), boxes.end(), "moov");
+    const auto mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+    ASSERT_NE(moov, boxes.end());
+    ASSERT_NE(mdat, boxes.end());
+    EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "moov after mdat: not faststart";
+}
+
+// A run that ends in an exception destroys its sink without finish(): the frames drawn
+// so far (those still in the pixel buffers and the worker's queue included) are
+// written, in order, and the file plays.
+TEST(VideoFile, SinkDestroyedWithoutFinishLeavesAPlayableVideoOfEveryFrame) {
+    const std::filesystem::path out_dir = "video_out/unfinished";
+    std::filesystem::remove_all(out_dir);
+    toml::table table{{"every", 1.0}, {"width", 160}, {"height", 128}, {"overlay", false},
+                      {"video", "cut.mp4"}, {"crf", 0}, {"gl", "osmesa"}};
+    constexpr int frames = 9;
+    try {
+        auto sink = make_frame_sink(table, "video.toml", out_dir);
+        for (int k = 0; k < frames; ++k) {
+            ASSERT_TRUE(sink->due(k, 0.0, 0.1));
+            sink->consume(frame_scene(k));
+        }
+        throw std::runtime_error("the simulation blew up");
+    } catch (const std::runtime_error&) {
+    }
+    const testing::DecodedVideo video = testing::decode_video(out_dir / "cut.mp4");
+    ASSERT_EQ(int(video.luma.size()), frames);
+    // Frames in the order drawn: decoded frame k looks most like frame_scene(k) drawn
+    // directly (luma as BT.601 limited range, what swscale writes).
+    auto context = make_gl_context("osmesa");
+    SceneStyle style;
+    style.overlay = false;
+    SceneRenderer renderer(*context, 160, 128, style);
+    std::vector<std::vector<double>> references;
+    for (int k = 0; k < frames; ++k) {
+        const RgbaImage image = renderer.render(frame_scene(k));
+        std::vector<double> luma(std::size_t(160) * 128);
+        for (std::size_t at = 0; at < luma.size(); ++at) {
+            const std::uint8_t* p = image.pixels.data() + 4 * at;
+            luma[at] = 16.0 + (65.738 * p[0] + 129.057 * p[1] + 25.064 * p[2]) / 256.0;
+        }
+        references.push_back(std::move(luma));
+    }
+    for (int k = 0; k < frames; ++k) {
+        int best = -1;
+        double best_difference = 1e300;
+        for (int candidate = 0; candidate < frames; ++candidate) {
+            double difference = 0.0;
+            for (std::size_t at = 0; at < references[candidate].size(); ++at)
+                difference += std::abs(references[candidate][at] - video.luma[k][at]);
+            if (difference < best_difference) best_difference = difference, best = candidate;
+        }
+        EXPECT_EQ(best, k) << "decoded frame " << k << " shows frame " << best;
     }
 }
 
