@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace staples::render {
 namespace {
@@ -98,8 +100,29 @@ Vector2d nearest_image(const Vector2d& position, const Vector2d& point, const Sn
     return best;
 }
 
-// Each contact as two branches: centre of i to the contact point, and contact point to
-// the centre of the image of j that makes it; width proportional to |F|.
+double distance_to_segment(const Vector2d& point, const Vector2d& from, const Vector2d& to) {
+    const Vector2d along = to - from;
+    const double t = std::clamp((point - from).dot(along) / std::max(along.squaredNorm(), 1e-24), 0.0, 1.0);
+    return (point - (from + t * along)).norm();
+}
+
+// The centre of the rod of `staple` that touches `point` (the rod nearest to it), at the
+// periodic image next to `point`: a staple's centre of mass lies in the empty opening of
+// its U, so the network runs through the rods instead.
+Vector2d touching_rod_center(std::uint32_t staple, const Vector2d& point, const Snapshot& snapshot) {
+    Vector2d best_center = nearest_image(snapshot.position[staple], point, snapshot);
+    double best = std::numeric_limits<double>::infinity();
+    for (const RodAxis& rod : snapshot.rods[staple]) {
+        const Vector2d center = 0.5 * (rod.from + rod.to);
+        const Vector2d shift = nearest_image(center, point, snapshot) - center;
+        const double distance = distance_to_segment(point, rod.from + shift, rod.to + shift);
+        if (distance < best) best = distance, best_center = center + shift;
+    }
+    return best_center;
+}
+
+// Each contact as two branches: centre of i's touching rod to the contact point, and the
+// contact point to the centre of j's touching rod; width proportional to |F|.
 void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
                          const SceneStyle& style, const ViewTransform& view) {
     double largest_force = 0.0;
@@ -108,11 +131,11 @@ void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snap
     const double pixel = 1.0 / view.pixels_per_unit;
     const Rgba branch_color{0.08f, 0.08f, 0.1f, 0.85f};
     for (const auto& contact : snapshot.contacts) {
-        if (contact.i >= snapshot.position.size() || contact.j >= snapshot.position.size()) continue;
+        if (contact.i >= snapshot.rods.size() || contact.j >= snapshot.rods.size()) continue;
         const double radius = std::max(0.6 * pixel, 0.3 * snapshot.D * contact.force / largest_force);
         const Vector2d point = 0.5 * (contact.p + contact.q);
-        const Vector2d center_i = nearest_image(snapshot.position[contact.i], contact.p, snapshot);
-        const Vector2d center_j = nearest_image(snapshot.position[contact.j], contact.q, snapshot);
+        const Vector2d center_i = touching_rod_center(contact.i, contact.p, snapshot);
+        const Vector2d center_j = touching_rod_center(contact.j, contact.q, snapshot);
         for (const auto& [a, b] : {std::pair{center_i, point}, std::pair{point, center_j}})
             for (const Vector2d& offset : image_offsets(bounds_of_segment(a, b, radius), snapshot, style, view))
                 add_capsule(out, a + offset, b + offset, radius, branch_color);

@@ -83,9 +83,15 @@ Rgba diverging_color(double fraction) {
 }
 
 Rgba contact_number_color(int contact_number) {
+    return contact_number_color(contact_number, 1, max_distinct_contact_number);
+}
+
+Rgba contact_number_color(int contact_number, int lowest, int highest) {
     if (contact_number <= 0) return oklch(0.86, 0.0, 0.0);
-    const int z = std::min(contact_number, max_distinct_contact_number);
-    const double t = (z - 1) / double(max_distinct_contact_number - 1);
+    lowest = std::max(1, lowest);
+    highest = std::max(lowest, highest);
+    const int z = std::clamp(contact_number, lowest, highest);
+    const double t = highest == lowest ? 0.0 : (z - lowest) / double(highest - lowest);
     const double lightness = (z % 2 == 0) ? 0.66 : 0.76;
     return oklch(lightness, 0.15, 255.0 - 250.0 * t);
 }

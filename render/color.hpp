@@ -37,6 +37,11 @@ inline constexpr int max_distinct_contact_number = 8;
 /// through green and yellow to red (many); z >= max_distinct_contact_number share the last.
 Rgba contact_number_color(int contact_number);
 
+/// The same map stretched over the contact numbers `lowest` .. `highest` (lowest >= 1):
+/// blue at `lowest`, red at `highest`, values outside clamped; 0 stays grey. Neighbouring
+/// values alternate in lightness so they stay apart even when the range is wide.
+Rgba contact_number_color(int contact_number, int lowest, int highest);
+
 /// The same colour with each component scaled by `factor` (outlines are a darker fill).
 Rgba darkened(Rgba color, float factor);
 

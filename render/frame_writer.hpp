@@ -11,7 +11,7 @@
 ///   width = 1024            image width in pixels (16..8192; even for .mp4)
 ///   height = 1024           image height in pixels
 ///   color = "distinct"      distinct | orientation | contacts | omega | energy
-///   color_range = [lo, hi]  fixed scale of omega or energy (default: each frame's own range)
+///   color_range = [lo, hi]  fixed scale of omega, energy or contacts (default: each frame's own range)
 ///   contacts = false        draw the contact network (branches through each contact, width ~ |F|)
 ///   images = true           draw periodic (Lees-Edwards) images of staples crossing the box edge
 ///   overlay = true          t, phi, strain, p, <z> and a colour bar or legend

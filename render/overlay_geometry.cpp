@@ -109,22 +109,38 @@ void add_color_bar(OverlayBuilder& builder, const GlyphAtlas& atlas, ColorMode m
     builder.text(lower, label_x, bar_top + bar_height);
 }
 
-void add_contact_legend(OverlayBuilder& builder, const GlyphAtlas& atlas, int width, float margin) {
+// Rows of the contacts legend: 0 (grey), then the range the map spans; a wide range is
+// shown in steps so the legend stays within a dozen rows.
+std::vector<int> contact_legend_values(const std::array<int, 2>& range) {
+    constexpr int most_rows = 12;
+    std::vector<int> values = {0};
+    const int count = range[1] - range[0] + 1;
+    const int step = (count + most_rows - 1) / most_rows;
+    for (int z = range[0]; z < range[1]; z += step) values.push_back(z);
+    values.push_back(range[1]);
+    return values;
+}
+
+void add_contact_legend(OverlayBuilder& builder, const GlyphAtlas& atlas, const std::array<int, 2>& range,
+                        int width, float margin) {
     const float line = atlas.line_height();
     const std::string title = "z";
+    const std::vector<int> values = contact_legend_values(range);
+    float widest = atlas.text_width(title);
+    for (const int z : values) widest = std::max(widest, atlas.text_width(std::to_string(z)));
     const float swatch = 0.75f * line;
-    const float panel_width = swatch + atlas.text_width("8+") + 1.2f * line;
+    const float panel_width = swatch + widest + 1.2f * line;
     const float x0 = width - margin - panel_width, y0 = margin;
-    const int rows = max_distinct_contact_number + 1;
+    const int rows = int(values.size());
     builder.rectangle(x0, y0, width - margin, y0 + (rows + 1.4f) * line, panel_color);
     builder.text(title, x0 + 0.4f * line, y0 + 0.2f * line + atlas.ascent());
-    for (int z = 0; z < rows; ++z) {
-        const float top = y0 + (1.2f + z) * line + 0.125f * line;
+    for (int row = 0; row < rows; ++row) {
+        const int z = values[row];
+        const float top = y0 + (1.2f + row) * line + 0.125f * line;
         builder.rectangle(x0 + 0.4f * line, top, x0 + 0.4f * line + swatch, top + swatch,
-                          contact_number_color(z));
+                          contact_number_color(z, range[0], range[1]));
         builder.frame(x0 + 0.4f * line, top, x0 + 0.4f * line + swatch, top + swatch);
-        const std::string label = std::to_string(z) + (z == max_distinct_contact_number ? "+" : "");
-        builder.text(label, x0 + 0.4f * line + swatch + 0.3f * line, top + 0.8f * swatch);
+        builder.text(std::to_string(z), x0 + 0.4f * line + swatch + 0.3f * line, top + 0.8f * swatch);
     }
 }
 
@@ -141,7 +157,7 @@ std::vector<OverlayVertex> build_overlay(const Snapshot& snapshot, const SceneSt
     const float margin = std::max(4.0f, 0.5f * atlas.line_height());
     add_text_panel(builder, atlas, state_lines(snapshot), margin);
     if (colors.scale) add_color_bar(builder, atlas, style.color, *colors.scale, width, height, margin);
-    if (style.color == ColorMode::contacts) add_contact_legend(builder, atlas, width, margin);
+    if (colors.contact_range) add_contact_legend(builder, atlas, *colors.contact_range, width, margin);
     return builder.take();
 }
 

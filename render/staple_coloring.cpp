@@ -61,9 +61,23 @@ StapleColors color_staples(const Snapshot& snapshot, ColorMode mode,
         return colors;
     }
     if (mode == ColorMode::contacts) {
+        int lowest = 0, highest = 0;
+        if (range) {
+            lowest = int(std::lround((*range)[0]));
+            highest = int(std::lround((*range)[1]));
+        } else if (snapshot.contact_number.size() == count) {
+            for (const int z : snapshot.contact_number)
+                if (z > 0) {
+                    lowest = lowest == 0 ? z : std::min(lowest, z);
+                    highest = std::max(highest, z);
+                }
+        }
+        lowest = std::max(1, lowest);
+        highest = std::max(lowest, highest);
+        colors.contact_range = std::array<int, 2>{lowest, highest};
         if (snapshot.contact_number.size() == count)
             for (std::size_t i = 0; i < count; ++i)
-                colors.fill[i] = contact_number_color(snapshot.contact_number[i]);
+                colors.fill[i] = contact_number_color(snapshot.contact_number[i], lowest, highest);
         return colors;
     }
     ColorScale scale = default_scale(snapshot, mode);

@@ -22,10 +22,13 @@ struct ColorScale {
 struct StapleColors {
     std::vector<Rgba> fill;
     std::optional<ColorScale> scale;
+    /// Contacts mode: the contact numbers the map spans, lowest (>= 1) to highest.
+    std::optional<std::array<int, 2>> contact_range;
 };
 
 /// Colours the staples of `snapshot`. Without a fixed `range` continuous modes span the
-/// snapshot's values: omega symmetric about 0, energy from 0 to its maximum. Staples whose
+/// snapshot's values: omega symmetric about 0, energy from 0 to its maximum, contacts from
+/// the smallest nonzero z_i present to the largest (0 is always grey). Staples whose
 /// value the snapshot lacks (no angular velocities, no contacts) are grey.
 StapleColors color_staples(const Snapshot& snapshot, ColorMode mode,
                            const std::optional<std::array<double, 2>>& range);

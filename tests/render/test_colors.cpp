@@ -56,5 +56,31 @@ TEST(ColorStaples, ContactNumbersBeyondTheMapShareItsLastColour) {
         EXPECT_GT(distance(contact_number_color(z), contact_number_color(z + 1)), 0.08) << z;
 }
 
+// A dense packing (z from 6 to 11): under the fixed 1..8+ map 8..11 would share one
+// colour; the scale spans the range present, so every value has its own.
+TEST(ColorStaples, ContactScaleSpansTheContactNumbersPresent) {
+    Snapshot snapshot;
+    snapshot.L = 40.0;
+    for (int z = 6; z <= 11; ++z) testing::add_staple(snapshot, -15.0 + 5.0 * (z - 6), 0.0, 0.0, 0.0, z);
+    testing::add_staple(snapshot, 0.0, 12.0, 0.0, 0.0, 0);  // a rattler
+    const StapleColors colors = color_staples(snapshot, ColorMode::contacts, std::nullopt);
+    ASSERT_TRUE(colors.contact_range.has_value());
+    EXPECT_EQ((*colors.contact_range)[0], 6);
+    EXPECT_EQ((*colors.contact_range)[1], 11);
+    for (int a = 0; a < 6; ++a)
+        for (int b = a + 1; b < 6; ++b)
+            EXPECT_GT(distance(colors.fill[a], colors.fill[b]), 0.05) << "z = " << 6 + a << " and " << 6 + b;
+    // The ends of the range are the ends of the map: blue for the fewest, red for the most.
+    EXPECT_EQ(distance(colors.fill[0], contact_number_color(2, 2, 8)), 0.0);  // even z, start of the map
+    EXPECT_EQ(distance(colors.fill[5], contact_number_color(7, 1, 7)), 0.0);  // odd z, end of the map
+    EXPECT_EQ(distance(colors.fill[6], contact_number_color(0)), 0.0);  // 0 stays grey
+
+    // A fixed range holds across frames: z = 6 keeps its colour when 11 is absent.
+    const StapleColors fixed = color_staples(snapshot, ColorMode::contacts, std::array<double, 2>{4.0, 12.0});
+    EXPECT_EQ((*fixed.contact_range)[0], 4);
+    EXPECT_EQ((*fixed.contact_range)[1], 12);
+    EXPECT_EQ(distance(fixed.fill[0], contact_number_color(6, 4, 12)), 0.0);
+}
+
 }  // namespace
 }  // namespace staples::render
