@@ -10,6 +10,7 @@
 #include "overlay_frag.hpp"
 #include "overlay_vert.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <stdexcept>
@@ -92,7 +93,8 @@ void SceneRenderer::create_capsule_pipeline() {
 }
 
 void SceneRenderer::create_overlay_pipeline() {
-    atlas_ = std::make_unique<GlyphAtlas>(default_font_file(), overlay_font_pixels(width_, height_));
+    const float font_pixels = std::clamp(overlay_font_pixels(width_, height_) * style_.overlay_scale, 8.0f, 96.0f);
+    atlas_ = std::make_unique<GlyphAtlas>(default_font_file(), font_pixels);
     overlay_program_ = link_program(gl_, overlay_vert_source, overlay_frag_source, "overlay");
     gl_.GenVertexArrays(1, &overlay_vertex_array_);
     gl_.BindVertexArray(overlay_vertex_array_);

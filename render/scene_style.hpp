@@ -46,6 +46,7 @@ struct SceneStyle {
     bool overlay = true;           ///< t, phi, strain, p, <z> and a colour bar
     std::optional<ViewWindow> window;               ///< nothing: the whole box
     std::optional<std::array<double, 2>> color_range;  ///< fixed [lo, hi] of continuous modes
+    float overlay_scale = 1.0f;    ///< the overlay's font size relative to the frame's default
 };
 
 }  // namespace staples::render

@@ -28,7 +28,8 @@ add_library(staples_viewer STATIC
 target_include_directories(staples_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE /usr/include/imgui/backends)
 target_compile_definitions(staples_viewer PRIVATE
-  STAPLES_SCENES_DIR="${PROJECT_SOURCE_DIR}/assets/scenes")
+  STAPLES_SCENES_DIR="${PROJECT_SOURCE_DIR}/assets/scenes"
+  STAPLES_UI_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
 target_link_libraries(staples_viewer
   PUBLIC staples_engine staples_render CLI11::CLI11
   PRIVATE staples_warnings glfw PkgConfig::IMGUI ${CMAKE_DL_LIBS} Threads::Threads)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 namespace staples::ui {
 namespace {
@@ -48,14 +49,30 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
                       corner.y - (y - yr.lo) / (yr.hi - yr.lo) * height);
     };
     draw->PushClipRect(origin, corner, true);
+    // Labels of the reference lines sit above their lines at the right end, each moved
+    // left past any label (or the x-axis text at the bottom right) it would overlap.
+    char x_text[64];
+    std::snprintf(x_text, sizeof x_text, "%s %.3g .. %.3g", x_label, xr.lo, xr.hi);
+    const float font = ImGui::GetFontSize();
+    std::vector<ImVec4> taken = {ImVec4(corner.x - ImGui::CalcTextSize(x_text).x - 2, corner.y - font, corner.x,
+                                        corner.y)};
     for (const ReferenceLine& l : lines) {
         const float y = to_screen(xr.lo, l.y).y;
         draw->AddLine(ImVec2(origin.x, y), ImVec2(corner.x, y), l.color, 1.0f);
-        // Labels at the right end, clear of the axis labels at the left.
-        if (!l.label.empty())
-            draw->AddText(ImVec2(corner.x - ImGui::CalcTextSize(l.label.c_str()).x - 2 - 60.0f * (&l - lines.data()),
-                                 y - ImGui::GetFontSize()),
-                          l.color, l.label.c_str());
+        if (l.label.empty()) continue;
+        const float w = ImGui::CalcTextSize(l.label.c_str()).x;
+        const float top = std::clamp(y - font, origin.y, corner.y - font);
+        float x = corner.x - w - 2;
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (const ImVec4& r : taken)
+                if (top < r.w && top + font > r.y && x < r.z && x + w > r.x) {
+                    x = r.x - w - 0.5f * font;
+                    moved = true;
+                }
+        }
+        draw->AddText(ImVec2(x, top), l.color, l.label.c_str());
+        taken.emplace_back(x, top, x + w, top + font);
     }
     std::vector<ImVec2> points;
     for (const Curve& c : curves) {
@@ -70,9 +87,8 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
     draw->AddText(ImVec2(origin.x + 2, origin.y), 0xFFC0C0C0, text);
     std::snprintf(text, sizeof text, "%.3g", yr.lo);
     draw->AddText(ImVec2(origin.x + 2, corner.y - ImGui::GetFontSize()), 0xFFC0C0C0, text);
-    std::snprintf(text, sizeof text, "%s %.3g .. %.3g", x_label, xr.lo, xr.hi);
-    draw->AddText(ImVec2(corner.x - ImGui::CalcTextSize(text).x - 2, corner.y - ImGui::GetFontSize()), 0xFFC0C0C0,
-                  text);
+    draw->AddText(ImVec2(corner.x - ImGui::CalcTextSize(x_text).x - 2, corner.y - ImGui::GetFontSize()), 0xFFC0C0C0,
+                  x_text);
     ImGui::Dummy(ImVec2(width, height));
 }
 

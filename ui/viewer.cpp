@@ -45,6 +45,7 @@ namespace detail {
 
 Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
     : options_(options), window_(window), context_(window) {
+    set_ui_scale(options.ui_scale);
     gl_ = render::load_gl_functions(context_.loader());
     gl_.GenTextures(1, &texture_);
     presets_ = teaching_presets();
@@ -90,12 +91,17 @@ int Viewer::run() {
         follow_programme();
         run_script();
 
+        apply_ui_scale();
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
         handle_keys();
-        draw_controls();
-        draw_plots();
+        if (!canvas_only_) {
+            draw_controls();
+            draw_plots();
+        } else {
+            draw_legend();
+        }
         draw_scene();
         ImGui::Render();
 
@@ -262,6 +268,12 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
         (key == "contacts" ? style_.contact_network : key == "images" ? style_.periodic_images : style_.overlay) = flag;
         style_dirty_ = true;
+    } else if (key == "ui_scale") {
+        if (!need_number(smallest_ui_scale, largest_ui_scale)) return false;
+        set_ui_scale(float(number));
+    } else if (key == "canvas_only") {
+        if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
+        canvas_only_ = flag;
     }
     return true;
 }
@@ -318,6 +330,46 @@ void Viewer::handle_keys() {
     if (ImGui::IsKeyPressed(GLFW_KEY_S)) step_once();
     if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) reset_system();
     if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) screenshot_request_ = next_screenshot_name();
+    if (ImGui::IsKeyPressed(GLFW_KEY_TAB, false)) canvas_only_ = !canvas_only_;
+    if (io.KeyCtrl) {
+        const bool larger = ImGui::IsKeyPressed(GLFW_KEY_EQUAL) || ImGui::IsKeyPressed(GLFW_KEY_KP_ADD);
+        const bool smaller = ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT);
+        if (larger) set_ui_scale(ui_scale_ + 0.25f);
+        if (smaller) set_ui_scale(ui_scale_ - 0.25f);
+        if (ImGui::IsKeyPressed(GLFW_KEY_0, false)) set_ui_scale(1.0f);
+    }
+}
+
+void Viewer::set_ui_scale(float scale) {
+    ui_scale_ = std::clamp(std::round(scale * 20.0f) / 20.0f, smallest_ui_scale, largest_ui_scale);
+}
+
+// The font is rasterised at the scaled size (sharp text, unlike a stretched texture) and
+// every style size scales with it, so fonts, widgets and plots grow together.
+void Viewer::apply_ui_scale() {
+    // Latin-1 and Greek: the colour scales' labels use θ, ω and π.
+    static const ImWchar latin_and_greek[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0};
+    if (applied_ui_scale_ == ui_scale_) return;
+    ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
+    ImFontConfig config;
+    config.OversampleH = 2;
+    const float pixels = std::round(15.0f * ui_scale_);
+    if (std::filesystem::exists(STAPLES_UI_FONT_FILE))
+        io.Fonts->AddFontFromFileTTF(STAPLES_UI_FONT_FILE, pixels, &config, latin_and_greek);
+    else {
+        config.SizePixels = std::round(13.0f * ui_scale_);
+        io.Fonts->AddFontDefault(&config);
+    }
+    ImGui_ImplOpenGL3_DestroyFontsTexture();
+    ImGui_ImplOpenGL3_CreateFontsTexture();
+    ImGuiStyle style;
+    ImGui::StyleColorsDark(&style);
+    style.ScaleAllSizes(ui_scale_);
+    ImGui::GetStyle() = style;
+    applied_ui_scale_ = ui_scale_;
+    style_.overlay_scale = ui_scale_;  // the scene's own text grows with the panels'
+    style_dirty_ = true;
 }
 
 std::filesystem::path Viewer::next_screenshot_name() {

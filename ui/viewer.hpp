@@ -21,6 +21,7 @@ struct ViewerOptions {
     std::optional<std::filesystem::path> log;    ///< CSV: frame, t, strain, phi, rates, steps, holding, wall seconds
     int width = 1280;
     int height = 800;
+    float ui_scale = 1.0f;                       ///< fonts, widgets and plots together (0.5 .. 4)
 };
 
 /// Opens the window and runs until it is closed (or the script / --exit ends it).

@@ -43,8 +43,8 @@ double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, cons
 // ---- the scene ----
 void Viewer::draw_scene() {
     const ImGuiIO& io = ImGui::GetIO();
-    const ImVec2 origin(controls_width, 0);
-    const ImVec2 corner(io.DisplaySize.x - plots_width, io.DisplaySize.y);
+    const ImVec2 origin(controls_width(), 0);
+    const ImVec2 corner(io.DisplaySize.x - plots_width(), io.DisplaySize.y);
     const float scale = io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f;
     // Even sizes, so that H.264 recordings of the scene accept them.
     const int width = std::max(16, int((corner.x - origin.x) * scale) & ~1);

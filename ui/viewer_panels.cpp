@@ -31,14 +31,19 @@
 namespace staples::ui::detail {
 namespace {
 
-// A log slider over |value| in [lo, hi] with a sign button in front: true when changed.
-bool signed_log_slider(const char* label, double& value, double lo, double hi) {
+// A log slider over |value| in [lo, hi] behind a button that names the sign it sets
+// (`positive` / `negative`, e.g. "compress" / "decompress"): true when changed.
+bool signed_log_slider(const char* label, double& value, double lo, double hi, const char* positive,
+                       const char* negative, float label_width) {
     bool changed = false;
     ImGui::PushID(label);
-    if (ImGui::Button(value < 0 ? "-" : "+", ImVec2(22, 0))) { value = -value; changed = true; }
+    const float button_width = std::max(ImGui::CalcTextSize(positive).x, ImGui::CalcTextSize(negative).x) +
+                               2.0f * ImGui::GetStyle().FramePadding.x;
+    if (ImGui::Button(value < 0 ? negative : positive, ImVec2(button_width, 0))) { value = -value; changed = true; }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("click to reverse the sign of %s", label);
     ImGui::SameLine();
     float magnitude = float(std::clamp(std::abs(value), lo, hi));
-    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 110);
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - label_width);
     if (ImGui::SliderFloat(label, &magnitude, float(lo), float(hi), "%.2e", ImGuiSliderFlags_Logarithmic)) {
         value = std::copysign(double(magnitude), value < 0 ? -1.0 : 1.0);
         changed = true;
@@ -47,19 +52,107 @@ bool signed_log_slider(const char* label, double& value, double lo, double hi) {
     return changed;
 }
 
+// Continues the row only when a widget `width` wide still fits before the panel's
+// right edge; otherwise the widget starts a new line (nothing is cut off at any scale).
+void same_line_if_fits(float width) {
+    const float right = ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width;
+    if (right <= ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x) ImGui::SameLine();
+}
+
+float button_width(const char* label) {
+    return ImGui::CalcTextSize(label, nullptr, true).x + 2.0f * ImGui::GetStyle().FramePadding.x;
+}
+
+float check_width(const char* label) {
+    return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label, nullptr, true).x;
+}
+
 }  // namespace
 
 // ---- panels ----
+namespace {
+
+ImU32 to_imgui(const render::Rgba& c) {
+    return IM_COL32(int(c.r * 255.0f + 0.5f), int(c.g * 255.0f + 0.5f), int(c.b * 255.0f + 0.5f), 255);
+}
+
+}  // namespace
+
+// What the colours mean, for every colour mode (with or without the scene's overlay).
+void Viewer::draw_legend() {
+    const bool floating = canvas_only_;
+    if (floating) {
+        // Bottom left, clear of the scene's own overlay (state at the top left, colour bar at the top right).
+        ImGui::SetNextWindowPos(ImVec2(8.0f * ui_scale_, ImGui::GetIO().DisplaySize.y - 8.0f * ui_scale_),
+                                ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+        ImGui::SetNextWindowBgAlpha(0.75f);
+        ImGui::Begin("Legend", nullptr,
+                     ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
+                         ImGuiWindowFlags_NoFocusOnAppearing);
+        if (ImGui::SmallButton("Panels (Tab)")) canvas_only_ = false;
+        ImGui::Text("%.0f frames/s   %.0f steps/s", ui_fps_, frame_.steps_per_second);
+    }
+    const Snapshot& s = frame_.snapshot;
+    const render::StapleColors colors = render::color_staples(s, style_.color, style_.color_range);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const float swatch = ImGui::GetTextLineHeight();
+    const float bar_width = floating ? 220.0f * ui_scale_ : ImGui::GetContentRegionAvail().x;
+    if (style_.color == render::ColorMode::distinct) {
+        ImGui::TextWrapped("colour: one per staple, only to tell staples apart");
+    } else if (colors.contact_range) {
+        ImGui::TextUnformatted("colour: contact number z");
+        const auto [lowest, highest] = *colors.contact_range;
+        std::vector<int> values = {0};
+        const int step = std::max(1, (highest - lowest + 12) / 12);
+        for (int z = lowest; z < highest; z += step) values.push_back(z);
+        values.push_back(highest);
+        float used = 0.0f;
+        for (const int z : values) {
+            char label[16];
+            std::snprintf(label, sizeof label, "%d", z);
+            const float item = swatch + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+            if (used > 0.0f && used + item + ImGui::GetStyle().ItemSpacing.x <= bar_width) ImGui::SameLine();
+            else used = 0.0f;
+            const ImVec2 at = ImGui::GetCursorScreenPos();
+            draw->AddRectFilled(at, ImVec2(at.x + swatch, at.y + swatch),
+                                to_imgui(render::contact_number_color(z, lowest, highest)));
+            ImGui::Dummy(ImVec2(swatch, swatch));
+            ImGui::SameLine(0.0f, ImGui::GetStyle().ItemInnerSpacing.x);
+            ImGui::TextUnformatted(label);
+            used += item + ImGui::GetStyle().ItemSpacing.x;
+        }
+    } else if (colors.scale) {
+        ImGui::Text("colour: %s", colors.scale->label.c_str());
+        const ImVec2 at = ImGui::GetCursorScreenPos();
+        constexpr int steps = 48;
+        for (int k = 0; k < steps; ++k) {
+            const float x0 = at.x + bar_width * k / steps, x1 = at.x + bar_width * (k + 1) / steps;
+            draw->AddRectFilled(ImVec2(x0, at.y), ImVec2(x1 + 0.5f, at.y + swatch),
+                                to_imgui(render::color_map_at(style_.color, (k + 0.5) / steps)));
+        }
+        ImGui::Dummy(ImVec2(bar_width, swatch));
+        char lower[32], upper[32];
+        std::snprintf(lower, sizeof lower, "%.3g", colors.scale->lower);
+        std::snprintf(upper, sizeof upper, "%.3g", colors.scale->upper);
+        const float start = ImGui::GetCursorPosX();
+        ImGui::TextUnformatted(lower);
+        ImGui::SameLine(start + bar_width - ImGui::CalcTextSize(upper).x);
+        ImGui::TextUnformatted(upper);
+    }
+    if (style_.contact_network) ImGui::TextWrapped("dark lines: contact network, rod to contact to rod, width ~ |F|");
+    if (floating) ImGui::End();
+}
+
 void Viewer::draw_controls() {
     const ImGuiIO& io = ImGui::GetIO();
     ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(controls_width, io.DisplaySize.y));
+    ImGui::SetNextWindowSize(ImVec2(controls_width(), io.DisplaySize.y));
     ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     const Snapshot& s = frame_.snapshot;
-    ImGui::Text("N = %d   t = %.4g   phi = %.5f", s.N, s.time, s.packing_fraction);
-    ImGui::Text("strain = %.4g   p = %.3e   <z> = %.3f", s.strain, s.pressure, s.mean_contact_number);
-    ImGui::Text("%.0f steps/s   %.0f frames/s   %s", frame_.steps_per_second, ui_fps_,
-                frame_.controls.paused ? "PAUSED" : frame_.holding ? "holding at target" : "running");
+    ImGui::TextWrapped("N = %d   t = %.4g   phi = %.5f", s.N, s.time, s.packing_fraction);
+    ImGui::TextWrapped("strain = %.4g   p = %.3e   <z> = %.3f", s.strain, s.pressure, s.mean_contact_number);
+    ImGui::TextWrapped("%.0f steps/s   %.0f frames/s   %s", frame_.steps_per_second, ui_fps_,
+                       frame_.controls.paused ? "PAUSED" : frame_.holding ? "holding at target" : "running");
     if (!frame_.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "error: %s", frame_.error.c_str());
     if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
 
@@ -80,27 +173,28 @@ void Viewer::draw_controls() {
         int drive = int(controls_.drive);
         bool changed = false;
         for (Drive d : {Drive::relax, Drive::compress, Drive::decompress, Drive::shear}) {
-            if (d != Drive::relax) ImGui::SameLine();
+            if (d != Drive::relax) same_line_if_fits(check_width(drive_name(d)));
             changed |= ImGui::RadioButton(drive_name(d), &drive, int(d));
         }
         controls_.drive = Drive(drive);
         float target = float(controls_.target_phi);
-        ImGui::SetNextItemWidth(-110);
+        ImGui::SetNextItemWidth(-110.0f * ui_scale_);
         if (ImGui::SliderFloat("target phi", &target, 0.01f, 0.9f, "%.4f")) { controls_.target_phi = target; changed = true; }
         double epsilon = controls_.drive == Drive::decompress ? -controls_.compression_rate : controls_.compression_rate;
-        if (signed_log_slider("epsilon", epsilon, 1e-7, 1e-1)) {
+        const float label_width = 110.0f * ui_scale_;
+        if (signed_log_slider("epsilon", epsilon, 1e-7, 1e-1, "compress", "expand", label_width)) {
             controls_.compression_rate = std::abs(epsilon);
             if (controls_.drive == Drive::compress || controls_.drive == Drive::decompress)
                 controls_.drive = epsilon < 0 ? Drive::decompress : Drive::compress;
             changed = true;
         }
-        changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0);
+        changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0, "shear +x", "shear -x", label_width);
         int method = int(controls_.method);
-        ImGui::SetNextItemWidth(100);
+        ImGui::SetNextItemWidth(100.0f * ui_scale_);
         if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0")) { controls_.method = Method(method); changed = true; }
-        ImGui::SameLine();
+        same_line_if_fits(80.0f * ui_scale_ + ImGui::CalcTextSize(" dt").x);
         float dt = float(controls_.dt);
-        ImGui::SetNextItemWidth(80);
+        ImGui::SetNextItemWidth(80.0f * ui_scale_);
         if (ImGui::InputFloat("dt", &dt, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) && dt > 0) {
             controls_.dt = dt;
             changed = true;
@@ -111,62 +205,70 @@ void Viewer::draw_controls() {
         if (ImGui::Checkbox("as fast as possible", &fastest)) { controls_.speed = fastest ? 0.0 : 10.0; push_controls(); }
         if (!fastest) {
             float speed = float(controls_.speed);
-            ImGui::SetNextItemWidth(-110);
+            ImGui::SetNextItemWidth(-110.0f * ui_scale_);
             if (ImGui::SliderFloat("time / s", &speed, 0.1f, 1e4f, "%.3g", ImGuiSliderFlags_Logarithmic)) {
                 controls_.speed = speed;
                 push_controls();
             }
         }
         if (ImGui::Button(controls_.paused ? "Run (space)" : "Pause (space)")) { controls_.paused = !controls_.paused; push_controls(); }
-        ImGui::SameLine();
+        same_line_if_fits(button_width("Step (S)"));
         if (ImGui::Button("Step (S)")) step_once();
-        ImGui::SameLine();
+        same_line_if_fits(button_width("Clear statistics"));
         if (ImGui::Button("Clear statistics")) physics_->push(ClearStatistics{});
     }
 
     if (ImGui::CollapsingHeader("System")) {
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         ImGui::InputInt("N", &system_.N);
         system_.N = std::clamp(system_.N, 1, 65536);
         float A = float(system_.A), phi0 = float(system_.phi0);
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         if (ImGui::SliderFloat("A", &A, 1.0f, 10.0f, "%.2f")) system_.A = A;
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         if (ImGui::SliderFloat("phi0", &phi0, 0.01f, 0.4f, "%.3f")) system_.phi0 = phi0;
         int drag = int(system_.drag);
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         if (ImGui::Combo("drag", &drag, "thin_rod\0area\0")) system_.drag = DragModel(drag);
         int seed = int(system_.seed);
-        ImGui::SetNextItemWidth(120);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         if (ImGui::InputInt("seed", &seed)) system_.seed = std::uint64_t(std::max(0, seed));
         if (ImGui::Button("Reset (R)")) reset_system();
     }
 
     if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
         int color = int(style_.color);
-        ImGui::SetNextItemWidth(140);
+        ImGui::SetNextItemWidth(140.0f * ui_scale_);
         if (ImGui::Combo("colour", &color, "distinct\0orientation\0contacts\0omega\0energy\0")) {
             style_.color = render::ColorMode(color);
             style_dirty_ = true;
         }
         style_dirty_ |= ImGui::Checkbox("contact network", &style_.contact_network);
-        ImGui::SameLine();
+        same_line_if_fits(check_width("images"));
         style_dirty_ |= ImGui::Checkbox("images", &style_.periodic_images);
-        ImGui::SameLine();
+        same_line_if_fits(check_width("overlay"));
         style_dirty_ |= ImGui::Checkbox("overlay", &style_.overlay);
         if (ImGui::Button("Whole box")) { style_.window.reset(); style_dirty_ = true; }
+        same_line_if_fits(button_width("Canvas only (Tab)"));
+        if (ImGui::Button("Canvas only (Tab)")) canvas_only_ = true;
+        draw_legend();
+        float scale = ui_scale_;
+        ImGui::SetNextItemWidth(-110.0f * ui_scale_);
+        if (ImGui::SliderFloat("UI scale", &scale, smallest_ui_scale, largest_ui_scale, "%.2f"))
+            set_ui_scale(scale);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("fonts, widgets and plots; also Ctrl +, Ctrl -, Ctrl 0");
     }
 
     if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::SetNextItemWidth(-110);
+        ImGui::SetNextItemWidth(-110.0f * ui_scale_);
         ImGui::InputText("##scene file", scene_file_, sizeof scene_file_);
-        ImGui::SameLine();
+        same_line_if_fits(button_width("Save scene"));
         if (ImGui::Button("Save scene")) save_current_scene();
         if (ImGui::Button("Screenshot (F)")) screenshot_request_ = next_screenshot_name();
-        ImGui::SameLine();
-        ImGui::SetNextItemWidth(120);
+        same_line_if_fits(120.0f * ui_scale_);
+        ImGui::SetNextItemWidth(120.0f * ui_scale_);
         ImGui::InputText("##video", video_file_, sizeof video_file_);
-        ImGui::SameLine();
+        same_line_if_fits(button_width("Record"));
         if (recorder_ ? ImGui::Button("Stop") : ImGui::Button("Record")) {
             if (recorder_) stop_recording();
             else start_recording(video_file_);
@@ -191,7 +293,8 @@ void Viewer::draw_controls() {
 
     if (ImGui::CollapsingHeader("Help")) {
         ImGui::TextUnformatted("space  pause / run\nS      single step\nR      reset (new random addition)\n"
-                               "F      screenshot (PNG)\nwheel  zoom about the cursor\ndrag   pan\n"
+                               "F      screenshot (PNG)\nTab    canvas only / panels\n"
+                               "Ctrl + / Ctrl -   larger / smaller UI\nwheel  zoom about the cursor\ndrag   pan\n"
                                "click  select a staple (its contacts in red)");
     }
     ImGui::End();
@@ -199,13 +302,16 @@ void Viewer::draw_controls() {
 
 void Viewer::draw_plots() {
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - plots_width, 0));
-    ImGui::SetNextWindowSize(ImVec2(plots_width, io.DisplaySize.y));
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - plots_width(), 0));
+    ImGui::SetNextWindowSize(ImVec2(plots_width(), io.DisplaySize.y));
     ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     ImGui::Checkbox("against strain", &plot_vs_strain_);
-    ImGui::SameLine();
     ImGui::Checkbox("compression: against phi", &plot_against_phi_);
-    const float height = 70.0f;
+    // Five plots share what the text lines leave of the window's height, so the panel
+    // never needs a scroll bar (which would cover its right edge).
+    const float line = ImGui::GetFrameHeightWithSpacing();
+    const float spare = io.DisplaySize.y - 14.0f * line;
+    const float height = std::clamp(spare / 5.6f, 28.0f * ui_scale_, 110.0f * ui_scale_);
     auto series = [&](auto value, auto x_of) {
         Curve c;
         for (const Sample& sample : history_) {
@@ -245,15 +351,17 @@ void Viewer::draw_plots() {
             analytic.push_back(float(frame_.shape.isolated_rotation_ratio() /
                                      (2.0 * std::numbers::pi * frame_.shape.rotation_factor(k * bin))));
     }
-    plot_histogram_with_curve("P(theta) on [0, 2 pi); red: isolated staple", density, analytic, 90.0f);
+    plot_histogram_with_curve("P(theta) on [0, 2 pi); red: isolated", density, analytic, 1.3f * height);
     ImGui::Checkbox("analytic isolated-staple curve", &show_analytic_);
     const double rate = std::abs(frame_.snapshot.shear_rate);
     if (rate > 0.0)
-        ImGui::Text("<|theta-dot|>/gamma-dot = %.4f  (isolated: %.4f)", frame_.mean_abs_rotation_rate / rate,
-                    frame_.shape.isolated_rotation_ratio());
+    {
+        ImGui::TextWrapped("<|theta-dot|>/gamma-dot = %.4f", frame_.mean_abs_rotation_rate / rate);
+        ImGui::TextWrapped("  isolated staple: %.4f", frame_.shape.isolated_rotation_ratio());
+    }
     else
-        ImGui::TextDisabled("<|theta-dot|>/gamma-dot: needs shear");
-    ImGui::Text("statistics over %ld steps", frame_.statistics_steps);
+        ImGui::TextWrapped("<|theta-dot|>/gamma-dot: needs shear");
+    ImGui::TextWrapped("statistics over %ld steps", frame_.statistics_steps);
     ImGui::End();
 }
 

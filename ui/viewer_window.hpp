@@ -30,8 +30,10 @@
 
 namespace staples::ui::detail {
 
-constexpr float controls_width = 340.0f;
-constexpr float plots_width = 360.0f;
+// Panel widths at UI scale 1; they grow with the scale.
+constexpr float base_controls_width = 340.0f;
+constexpr float base_plots_width = 360.0f;
+constexpr float smallest_ui_scale = 0.5f, largest_ui_scale = 4.0f;
 constexpr std::size_t history_limit = 4000;
 
 class Viewer {
@@ -62,6 +64,12 @@ private:
     std::filesystem::path next_screenshot_name();
 
     // ---- panels ----
+    // Fonts and style for ui_scale_, rebuilt between frames when the scale changed.
+    void apply_ui_scale();
+    void set_ui_scale(float scale);
+    float controls_width() const { return canvas_only_ ? 0.0f : base_controls_width * ui_scale_; }
+    float plots_width() const { return canvas_only_ ? 0.0f : base_plots_width * ui_scale_; }
+    void draw_legend();
     void draw_controls();
     void draw_plots();
 
@@ -123,6 +131,9 @@ private:
     bool quit_ = false;
     int exit_status_ = 0;
     double ui_fps_ = 0.0;
+    float ui_scale_ = 1.0f;
+    float applied_ui_scale_ = 0.0f;  // the scale the font atlas was built for
+    bool canvas_only_ = false;       // the scene fills the window, no panels
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -10,7 +10,7 @@ target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_war
 add_dependencies(ui_tests staples)
 
 if(XVFB_RUN)
-  add_test(NAME ui_tests COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ui_tests>
+  add_test(NAME ui_tests COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:ui_tests>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(ui_tests PROPERTIES LABELS ui TIMEOUT 120)
 else()

@@ -186,3 +186,88 @@ TEST(View, SavedSceneIsOneThatStaplesRunAccepts) {
         EXPECT_EQ(reloaded.position[7], state.position[7]);
     }
 }
+
+namespace {
+
+// A sheared scene with everything the panels can show: the rotation text line, the
+// omega colour scale, the contact network.
+fs::path lecture_scene(const fs::path& dir) {
+    fs::create_directories(dir);
+    write(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.3\nseed = 5\n\n[[stage]]\nprotocol = \"shear\"\n"
+                              "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
+    return dir / "scene.toml";
+}
+
+staples::render::RgbaImage screenshot(const fs::path& dir, const std::string& size, const std::string& extra_script,
+                                      const std::string& options) {
+    write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\n" + extra_script +
+                                  "at 200 screenshot " + (dir / "shot.png").string() + "\nat 201 quit\n");
+    fs::remove(dir / "shot.png");
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + lecture_scene(dir).string() + " --size " + size +
+                          " --script " + (dir / "script.txt").string() + " --exit " + options);
+    EXPECT_EQ(c.status, 0) << c.output;
+    if (!fs::exists(dir / "shot.png")) return {};
+    return staples::render::read_png(dir / "shot.png");
+}
+
+bool same_color(const std::uint8_t* a, const std::uint8_t* b) {
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(int(a[k]) - int(b[k])) > 3) return false;
+    return true;
+}
+
+// Columns `from` .. `to` counted from the right edge (1 = the last column), rows below
+// the title bar: all the panel's background, so no text or widget reaches the edge.
+int foreign_pixels_at_right_edge(const staples::render::RgbaImage& image, int from, int to, int top) {
+    const std::uint8_t* background = image.at(image.width - 3, image.height - 3);
+    int foreign = 0;
+    for (int y = top; y < image.height - 2; ++y)
+        for (int x = image.width - to; x <= image.width - from; ++x)
+            if (!same_color(image.at(x, y), background)) ++foreign;
+    return foreign;
+}
+
+}  // namespace
+
+TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
+    const fs::path dir = fs::current_path() / "lecture2";
+    const staples::render::RgbaImage image = screenshot(dir, "1920x1080", "", "--ui-scale 2");
+    ASSERT_EQ(image.width, 1920);
+    ASSERT_EQ(image.height, 1080);
+    // Window padding is 16 px at scale 2 and ImGui clips at half of it: text that ran
+    // past the content area would show in these columns.
+    EXPECT_EQ(foreign_pixels_at_right_edge(image, 2, 12, 70), 0);
+    // The panel grew with the scale (720 px, not 360): still its background 700 px in.
+    EXPECT_TRUE(same_color(image.at(image.width - 700, image.height - 3), image.at(image.width - 3, image.height - 3)));
+}
+
+TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScript) {
+    const fs::path dir = fs::current_path() / "lecture1";
+    const staples::render::RgbaImage image = screenshot(dir, "1280x720", "", "");
+    ASSERT_EQ(image.width, 1280);
+    EXPECT_EQ(foreign_pixels_at_right_edge(image, 2, 6, 40), 0);
+    // The scale set while running (as the slider and Ctrl +/- do) takes effect.
+    const staples::render::RgbaImage larger = screenshot(dir, "1280x720", "at 5 set ui_scale 1.5\n", "");
+    ASSERT_EQ(larger.width, 1280);
+    EXPECT_EQ(foreign_pixels_at_right_edge(larger, 2, 9, 50), 0);
+    EXPECT_TRUE(same_color(larger.at(larger.width - 520, larger.height - 3), larger.at(larger.width - 3, larger.height - 3)));
+    EXPECT_FALSE(same_color(image.at(image.width - 520, image.height - 3), image.at(image.width - 3, image.height - 3)));
+}
+
+TEST(View, CanvasOnlyShowsTheSceneAcrossTheWholeWindow) {
+    const fs::path dir = fs::current_path() / "canvas_only";
+    const staples::render::RgbaImage image = screenshot(dir, "1280x720", "at 5 set canvas_only on\n", "");
+    ASSERT_EQ(image.width, 1280);
+    // Where the panels were (left 340 px below the legend, right 360 px): the scene's
+    // light background, not the panels' dark one.
+    long light = 0, dark = 0, total = 0;
+    for (int y = 300; y < image.height; y += 3)
+        for (int x : {10, 100, 300, 1000, 1150, 1270}) {
+            const auto* p = image.at(x, y);
+            ++total;
+            if (std::min({p[0], p[1], p[2]}) > 200) ++light;
+            if (std::max({p[0], p[1], p[2]}) < 60) ++dark;
+        }
+    EXPECT_GT(light, total / 2);
+    EXPECT_LT(dark, total / 5);  // outlines and contact lines only
+}
