@@ -29,6 +29,7 @@ using GlLoader = void* (*)(const char* name);
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                 \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                       \
     X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)       \
+    X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)             \
     X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)         \
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                     \
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)               \

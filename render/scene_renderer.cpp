@@ -51,17 +51,24 @@ SceneRenderer::~SceneRenderer() {
     gl_.DeleteVertexArrays(1, &capsule_vertex_array_);
     gl_.DeleteProgram(capsule_program_);
     gl_.DeleteBuffers(pixel_buffer_count, pixel_buffers_);
-    gl_.DeleteRenderbuffers(1, &color_buffer_);
+    gl_.DeleteTextures(1, &color_texture_);
     gl_.DeleteFramebuffers(1, &framebuffer_);
 }
 
 void SceneRenderer::create_framebuffer() {
-    gl_.GenRenderbuffers(1, &color_buffer_);
-    gl_.BindRenderbuffer(GL_RENDERBUFFER, color_buffer_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width_, height_);
+    // A texture rather than a renderbuffer: a window in the same context can show the
+    // frame straight from it (color_texture()), with no read-back.
+    gl_.GenTextures(1, &color_texture_);
+    gl_.BindTexture(GL_TEXTURE_2D, color_texture_);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width_, height_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl_.BindTexture(GL_TEXTURE_2D, 0);
     gl_.GenFramebuffers(1, &framebuffer_);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_buffer_);
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_texture_, 0);
     if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("framebuffer of " + std::to_string(width_) + "x" +
                                  std::to_string(height_) + " is not complete");
@@ -156,7 +163,7 @@ void SceneRenderer::draw_overlay(const Snapshot& snapshot, const StapleColors& c
     gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size()));
 }
 
-void SceneRenderer::draw(const Snapshot& snapshot) {
+void SceneRenderer::draw(const Snapshot& snapshot, bool read_back_later) {
     if (snapshot.rods.size() != std::size_t(snapshot.N) || !(snapshot.L > 0.0))
         throw std::runtime_error("snapshot is incomplete (N, L or rods missing)");
     if (pending_ == pixel_buffer_count)
@@ -174,6 +181,10 @@ void SceneRenderer::draw(const Snapshot& snapshot) {
     draw_capsules(snapshot, colors.fill);
     if (style_.overlay) draw_overlay(snapshot, colors);
 
+    if (!read_back_later) {
+        check_gl(gl_, "frame drawing");
+        return;
+    }
     // The copy into the pixel buffer is queued, not waited for: the caller can prepare
     // (or draw) the next frame before mapping this one in read_back().
     gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, pixel_buffers_[(oldest_pending_ + pending_) % pixel_buffer_count]);

@@ -32,7 +32,11 @@ public:
     /// Draws `snapshot` and starts copying the frame into a pixel buffer without waiting
     /// for it, so the next frame can be prepared while this one is drawn and copied.
     /// At most pixel_buffer_count frames may wait: call read_back() before drawing more.
-    void draw(const Snapshot& snapshot);
+    /// With `read_back_later` false the frame stays on the GPU only (see color_texture()).
+    void draw(const Snapshot& snapshot, bool read_back_later = true);
+    /// The texture the frames are drawn into (GL_RGBA8, its first row the bottom of the
+    /// image), for showing the frame in a window of the same context without a read-back.
+    GLuint color_texture() const { return color_texture_; }
     /// Frames drawn and not yet read back.
     int frames_waiting() const { return pending_; }
     /// Moves the oldest waiting frame into `image` (resized as needed); false when no
@@ -64,7 +68,7 @@ private:
     SceneStyle style_;
     std::string gl_renderer_;
     std::unique_ptr<GlyphAtlas> atlas_;
-    GLuint framebuffer_ = 0, color_buffer_ = 0;
+    GLuint framebuffer_ = 0, color_texture_ = 0;
     GLuint capsule_program_ = 0, capsule_vertex_array_ = 0, capsule_buffer_ = 0;
     GLuint overlay_program_ = 0, overlay_vertex_array_ = 0, overlay_buffer_ = 0;
     GLuint atlas_texture_ = 0;

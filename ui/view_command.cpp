@@ -22,7 +22,9 @@ void add_view_subcommand(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     view->add_option("--screenshot", *screenshot, "Write the window as PNG after --frames frames");
     view->add_flag("--exit", options->exit, "Quit after --frames frames (or the script's last command)");
-    view->add_option("--log", *log, "CSV of every frame: frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall");
+    view->add_option("--log", *log,
+                     "CSV of every frame: frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,"
+                     "ui_fps,steps_per_second");
     view->add_option("--size", *size, "Window size WxH");
     view->add_option("--ui-scale", options->ui_scale,
                      "Scale of fonts, widgets and plots (1 = normal, 2 for a lecture hall; Ctrl +/- in the window)")

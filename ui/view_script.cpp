@@ -11,7 +11,8 @@ namespace staples::ui {
 const std::vector<std::string>& setting_keys() {
     static const std::vector<std::string> keys = {
         "protocol", "target_phi", "compression_rate", "shear_rate", "integrator", "dt", "speed", "N",
-        "A", "drag", "phi0", "seed", "color", "contacts", "images", "overlay", "ui_scale", "canvas_only"};
+        "A", "drag", "phi0", "seed", "color", "contacts", "images", "overlay", "ui_scale", "canvas_only",
+        "record_every", "record_clock"};
     return keys;
 }
 

@@ -27,7 +27,8 @@ struct ScriptCommand {
 
 /// Keys `set` accepts: protocol, target_phi, compression_rate, shear_rate, integrator,
 /// dt, speed, N, A, drag, phi0, seed, color, contacts, images, overlay, ui_scale (0.5 .. 4),
-/// canvas_only (on: the scene fills the window, panels hidden, as the Tab key does).
+/// canvas_only (on: the scene fills the window, panels hidden, as the Tab key does),
+/// record_every (simulated time, or strain, between recorded frames), record_clock (time | strain).
 const std::vector<std::string>& setting_keys();
 
 /// Reads a script, sorted by frame (stable); throws InputError naming file and line.

@@ -47,7 +47,6 @@ Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
     : options_(options), window_(window), context_(window) {
     set_ui_scale(options.ui_scale);
     gl_ = render::load_gl_functions(context_.loader());
-    gl_.GenTextures(1, &texture_);
     presets_ = teaching_presets();
     for (const auto& file : scene_files()) {
         try {
@@ -60,7 +59,7 @@ Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
     if (options_.log) {
         log_.open(*options_.log);
         if (!log_) throw InputError(options_.log->string() + ": cannot be written");
-        log_ << "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall\n";
+        log_ << "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second\n";
     }
     const Scene scene = options_.scene ? load_scene(*options_.scene, options_.overrides)
                                        : demo_scene(options_.overrides);
@@ -75,7 +74,6 @@ Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
 Viewer::~Viewer() {
     stop_recording();
     physics_.reset();
-    gl_.DeleteTextures(1, &texture_);
 }
 
 int Viewer::run() {
@@ -271,6 +269,12 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
     } else if (key == "ui_scale") {
         if (!need_number(smallest_ui_scale, largest_ui_scale)) return false;
         set_ui_scale(float(number));
+    } else if (key == "record_every") {
+        if (!need_number(1e-9, 1e12)) return false;
+        record_every_ = number;
+    } else if (key == "record_clock") {
+        if (value != "time" && value != "strain") { message = "record_clock must be time or strain"; return false; }
+        record_by_strain_ = value == "strain";
     } else if (key == "canvas_only") {
         if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
         canvas_only_ = flag;

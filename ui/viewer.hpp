@@ -18,7 +18,7 @@ struct ViewerOptions {
     long frames = 0;                             ///< with --screenshot/--exit: after this many frames
     std::optional<std::filesystem::path> screenshot;
     bool exit = false;                           ///< quit after --frames (or the script's last command)
-    std::optional<std::filesystem::path> log;    ///< CSV: frame, t, strain, phi, rates, steps, holding, wall seconds
+    std::optional<std::filesystem::path> log;    ///< CSV: frame, t, strain, phi, rates, steps, holding, wall seconds, UI frames/s, physics steps/s
     int width = 1280;
     int height = 800;
     float ui_scale = 1.0f;                       ///< fonts, widgets and plots together (0.5 .. 4)

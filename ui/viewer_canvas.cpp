@@ -62,20 +62,20 @@ void Viewer::draw_scene() {
         rendered_serial_ = -1;
     }
     if (rendered_serial_ != frame_.serial) {
-        renderer_->render(s, image_);
+        // The frame stays on the GPU, shown from the renderer's texture; only a recording
+        // reads it back.
+        const long copies = recorder_ ? record_due(s) : 0;
+        renderer_->draw(s, copies > 0);
+        if (copies > 0 && renderer_->read_back(image_))
+            for (long k = 0; k < copies; ++k) recorder_->add_frame(image_);
         rendered_serial_ = frame_.serial;
-        gl_.BindTexture(GL_TEXTURE_2D, texture_);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image_.width, image_.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                       image_.pixels.data());
-        if (recorder_) recorder_->add_frame(image_);
     }
     gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
     const ImVec2 shown(origin.x + width / scale, origin.y + height / scale);
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
-    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(texture_)), origin, shown);
+    // GL's first row is the bottom: the texture is shown flipped.
+    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(renderer_->color_texture())), origin,
+                   shown, ImVec2(0, 1), ImVec2(1, 0));
 
     const render::ViewTransform view = render::make_view_transform(s.L, width, height, style_.window);
     auto to_plane = [&](ImVec2 p) {
@@ -179,8 +179,24 @@ void Viewer::write_screenshot(const std::filesystem::path& file, int width, int 
     }
 }
 
+long Viewer::record_due(const Snapshot& s) {
+    const double clock = record_by_strain_ ? s.strain : s.time;
+    if (!record_origin_) {
+        record_origin_ = clock;
+        record_slot_ = 0;
+        return 1;
+    }
+    // The slack absorbs the rounding of a fixed time step, as the headless sink does.
+    const auto slot = static_cast<long>(std::floor(std::abs(clock - *record_origin_) / record_every_ + 1e-6));
+    if (slot <= record_slot_) return 0;
+    const long copies = slot - record_slot_;
+    record_slot_ = slot;
+    return copies;
+}
+
 void Viewer::start_recording(const std::filesystem::path& file) {
     stop_recording();
+    record_origin_.reset();
     try {
         if (!render::is_video_file(file)) throw InputError(file.string() + ": must end in .mp4 or .mpg");
         if (render_width_ <= 0) throw InputError("nothing drawn yet");
@@ -212,10 +228,10 @@ void Viewer::write_log_row() {
     if (!log_.is_open() || frame_.serial == 0) return;
     const Snapshot& s = frame_.snapshot;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    char row[256];
-    std::snprintf(row, sizeof row, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%ld,%d,%.6f\n", frame_number_, s.time,
+    char row[320];
+    std::snprintf(row, sizeof row, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%ld,%d,%.6f,%.2f,%.1f\n", frame_number_, s.time,
                   s.strain, s.packing_fraction, s.shear_rate, s.compression_rate, frame_.steps,
-                  frame_.holding ? 1 : 0, wall);
+                  frame_.holding ? 1 : 0, wall, ui_fps_, frame_.steps_per_second);
     log_ << row;
     log_.flush();
 }

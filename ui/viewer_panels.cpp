@@ -273,7 +273,18 @@ void Viewer::draw_controls() {
             if (recorder_) stop_recording();
             else start_recording(video_file_);
         }
-        if (recorder_) ImGui::Text("recording %s: %ld frames", record_file_.string().c_str(), recorder_->frames());
+        float every = float(record_every_);
+        ImGui::SetNextItemWidth(100.0f * ui_scale_);
+        if (ImGui::InputFloat("##record every", &every, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) && every > 0)
+            record_every_ = every;
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("a frame each time the simulation clock advanced by this much");
+        ImGui::SameLine();
+        int clock = record_by_strain_ ? 1 : 0;
+        ImGui::SetNextItemWidth(110.0f * ui_scale_);
+        if (ImGui::Combo("##record clock", &clock, "of time t\0of strain\0")) record_by_strain_ = clock == 1;
+        same_line_if_fits(ImGui::CalcTextSize("per frame").x);
+        ImGui::TextUnformatted("per frame");
+        if (recorder_) ImGui::TextWrapped("recording %s: %ld frames", record_file_.string().c_str(), recorder_->frames());
     }
 
     if (ImGui::CollapsingHeader("Staple", ImGuiTreeNodeFlags_DefaultOpen)) {

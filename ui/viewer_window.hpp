@@ -92,7 +92,6 @@ private:
     GLFWwindow* window_;
     GlfwContext context_;
     render::GlFunctions gl_;
-    GLuint texture_ = 0;
     std::unique_ptr<render::SceneRenderer> renderer_;
     render::SceneStyle style_;
     bool style_dirty_ = true;
@@ -118,6 +117,16 @@ private:
     bool dragged_ = false;
     std::unique_ptr<render::VideoEncoder> recorder_;
     std::filesystem::path record_file_;
+    // Recording by the simulation's clock, like [render].every / every_strain: a frame
+    // each time t (or the strain) crossed the next multiple of record_every_ counted from
+    // the first frame, whatever the UI's frame rate. When the clock crossed several
+    // multiples between two snapshots the frame is repeated, so frame k of the movie is
+    // always at (within one snapshot of) origin + k * record_every_.
+    double record_every_ = 1.0;
+    bool record_by_strain_ = false;
+    std::optional<double> record_origin_;
+    long record_slot_ = 0;
+    long record_due(const Snapshot& s);  // frames of the movie this snapshot stands for
     char scene_file_[256] = "viewer-scene.toml";
     char video_file_[256] = "viewer.mp4";
     std::optional<std::filesystem::path> screenshot_request_;

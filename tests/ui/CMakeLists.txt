@@ -4,9 +4,13 @@
 find_package(GTest REQUIRED)
 find_program(XVFB_RUN xvfb-run)
 
-add_executable(ui_tests test_view.cpp)
+pkg_check_modules(UI_TEST_FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+
+add_executable(ui_tests test_view.cpp ${PROJECT_SOURCE_DIR}/tests/render/video_probe.cpp)
 target_compile_definitions(ui_tests PRIVATE STAPLES_EXECUTABLE="$<TARGET_FILE:staples>")
-target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_warnings GTest::gtest_main)
+target_include_directories(ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
+target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_warnings GTest::gtest_main
+                      PkgConfig::UI_TEST_FFMPEG)
 add_dependencies(ui_tests staples)
 
 if(XVFB_RUN)

@@ -1,6 +1,7 @@
 // `staples view` driven by a script under Xvfb: the simulation follows the scripted
 // edits, the screenshot shows the UI and the staples, and without a display it says what to do.
 #include "png_writer.hpp"
+#include "video_probe.hpp"
 #include "scene.hpp"
 #include "scene_export.hpp"
 #include "snapshot_builder.hpp"
@@ -270,4 +271,42 @@ TEST(View, CanvasOnlyShowsTheSceneAcrossTheWholeWindow) {
         }
     EXPECT_GT(light, total / 2);
     EXPECT_LT(dark, total / 5);  // outlines and contact lines only
+}
+
+// Record keeps the simulation's clock: one frame per record_every of simulated time from
+// the first, however many UI frames went by; the log carries the UI's frame rate and the
+// physics' steps per second.
+TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
+    const fs::path dir = fs::current_path() / "record_clock";
+    const fs::path scene = lecture_scene(dir), movie = dir / "clock.mp4", log = dir / "log.csv";
+    fs::remove(movie);
+    fs::remove(log);
+    write(dir / "script.txt", "at 0 set record_every 0.5\nat 0 set speed 40\nat 30 record " + movie.string() +
+                                  "\nat 150 stop\nat 151 quit\n");
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + scene.string() + " --size 640x480 --script " +
+                          (dir / "script.txt").string() + " --exit --log " + log.string());
+    ASSERT_EQ(c.status, 0) << c.output;
+    std::ifstream in(log);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second");
+    double t_start = -1, t_last = -1, last_fps = 0, last_rate = 0;
+    while (std::getline(in, line)) {
+        long frame = 0;
+        double t = 0, rest[7], fps = 0, rate = 0;
+        if (std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &frame, &t, &rest[0], &rest[1],
+                        &rest[2], &rest[3], &rest[4], &rest[5], &rest[6], &fps, &rate) != 11)
+            continue;
+        if (frame == 30) t_start = t;
+        if (frame == 149) t_last = t;
+        last_fps = fps;
+        last_rate = rate;
+    }
+    ASSERT_GE(t_start, 0.0);
+    ASSERT_GT(t_last, t_start + 1.0) << "the simulation hardly advanced while recording";
+    EXPECT_GT(last_fps, 0.0);
+    EXPECT_GT(last_rate, 0.0);
+    const long expected = 1 + long(std::floor((t_last - t_start) / 0.5 + 1e-6));
+    const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
+    EXPECT_EQ(long(video.luma.size()), expected) << "t from " << t_start << " to " << t_last;
 }
