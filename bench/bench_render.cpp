@@ -1,9 +1,12 @@
 // Renderer speed at 1024x1024: draw + readback for N = 1024 and 4096 staples on each GL
-// context, and video encoding per frame (RGBA -> yuv420p included) for each codec.
+// context, video encoding per frame (RGBA -> yuv420p included) for each codec, and the
+// whole pipelined [render] sink (draw, pixel-buffer readback and H.264 on the worker
+// thread overlapping) per frame.
 // "Time" (real time, ms) is the time per frame.
 //   ./bench_render --benchmark_min_time=2
 #include "staple_fixture.hpp"
 
+#include "frame_writer.hpp"
 #include "gl_context.hpp"
 #include "scene_renderer.hpp"
 #include "video_encoder.hpp"
@@ -53,8 +56,33 @@ void encode(benchmark::State& state, const char* file) {
     state.SetLabel(encoder.codec_name());
 }
 
+// Frames through make_frame_sink as `staples render` sends them: a staple moves a little
+// each frame so the encoder sees motion.
+void pipelined_sink(benchmark::State& state) {
+    Snapshot snapshot = testing::random_scene(int(state.range(0)), 0.5);
+    const std::filesystem::path out_dir = std::filesystem::temp_directory_path() / "bench_render_sink";
+    FrameSettings settings;
+    settings.width = settings.height = side;
+    settings.video = "sink.mp4";
+    settings.gl = "osmesa";
+    settings.cadence = {CadenceClock::time, 0.0};
+    auto sink = make_frame_sink(settings, out_dir);
+    long frame = 0;
+    for (auto _ : state) {
+        const double shift = (++frame % 2 ? 0.3 : -0.3);
+        for (auto& position : snapshot.position) position.x() += shift;
+        for (auto& rods : snapshot.rods)
+            for (auto& rod : rods) rod.from.x() += shift, rod.to.x() += shift;
+        snapshot.time = double(frame);
+        sink->consume(snapshot);
+    }
+    sink->finish();  // the last frames' encoding belongs to the time measured only in part
+    std::filesystem::remove_all(out_dir);
+}
+
 BENCHMARK_CAPTURE(draw_and_read_back, osmesa, "osmesa")->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(draw_and_read_back, egl, "egl")->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(pipelined_sink)->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(encode, h264_mp4, "bench_render.mp4")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(encode, mpeg1_mpg, "bench_render.mpg")->Unit(benchmark::kMillisecond)->UseRealTime();
 

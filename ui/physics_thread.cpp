@@ -20,6 +20,10 @@ using Clock = std::chrono::steady_clock;
 
 // Publishing more often than the screen refreshes only costs contact passes.
 constexpr auto publish_interval = std::chrono::microseconds(16000);
+// The frame budget: after publishing, the physics waits this long at most for the UI to
+// take the frame, so that a UI thread busy drawing gets the cores (on a 2-core machine
+// the physics would otherwise take them), while the physics keeps >= 80 % of its time.
+constexpr auto ui_frame_budget = std::chrono::microseconds(4000);
 
 double wrapped_angle(double theta) {
     const double turn = 2.0 * std::numbers::pi;
@@ -170,6 +174,8 @@ bool PhysicsThread::latest(ViewFrame& out) {
     std::lock_guard lock(frame_mutex_);
     if (frame_.serial == out.serial) return false;
     out = frame_;
+    taken_serial_ = frame_.serial;
+    taken_signal_.notify_all();
     return true;
 }
 
@@ -299,6 +305,10 @@ void PhysicsThread::run() {
             step_requests = 0;
         }
         if (stepped || edited || !sim.error.empty()) publish();
+        if (stepped && !sim.controls.paused) {
+            std::unique_lock lock(frame_mutex_);
+            taken_signal_.wait_for(lock, ui_frame_budget, [&] { return taken_serial_ == serial; });
+        }
     }
 }
 

@@ -76,6 +76,8 @@ private:
     bool stopping_ = false;
 
     std::mutex frame_mutex_;
+    std::condition_variable taken_signal_;  // the UI took the latest frame
+    long taken_serial_ = 0;
     ViewFrame frame_;
     std::vector<Sample> samples_;
 
