@@ -51,6 +51,7 @@ struct RenderOptions {
     std::vector<double> window;
     double fps = 30.0;
     int crf = 20;
+    std::string preset = "veryfast";
     int bitrate_kbps = 0;
     std::string gl = "auto";
 };
@@ -89,6 +90,7 @@ FrameSettings settings_from(const RenderOptions& options) {
     settings.video_settings.fps = options.fps;
     if (options.crf < 0 || options.crf > 51) fail("crf", "must be in 0..51");
     settings.video_settings.crf = options.crf;
+    settings.video_settings.preset = options.preset;
     settings.video_settings.bitrate_kbps = options.bitrate_kbps;
     if (options.gl != "auto" && options.gl != "osmesa" && options.gl != "egl")
         fail("gl", "must be auto, osmesa or egl");
@@ -138,6 +140,9 @@ CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report) {
         ->expected(3);
     command->add_option("--fps", options->fps, "Video frame rate")->capture_default_str();
     command->add_option("--crf", options->crf, "H.264 quality 0..51 (lower is better)")->capture_default_str();
+    command->add_option("--preset", options->preset,
+                        "x264 speed preset (ultrafast, superfast, veryfast, faster, ... : faster encodes, larger files)")
+        ->capture_default_str();
     command->add_option("--bitrate", options->bitrate_kbps, "MPEG-1 bit rate in kbit/s (0: automatic)");
     command->add_option("--gl", options->gl, "GL backend: auto, osmesa or egl")->capture_default_str();
     command->callback([options, &report] { run_render(*options, report); });

@@ -202,6 +202,7 @@ void Viewer::start_recording(const std::filesystem::path& file) {
         if (render_width_ <= 0) throw InputError("nothing drawn yet");
         recorder_ = std::make_unique<render::VideoEncoder>(file, render_width_, render_height_, render::VideoSettings{});
         record_file_ = file;
+        rendered_serial_ = -1;  // the movie starts with the snapshot on screen now
         status_ = "recording " + file.string();
     } catch (const std::exception& e) {
         status_ = std::string("cannot record: ") + e.what();
