@@ -28,3 +28,9 @@ gtest_discover_tests(render_tests
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
+
+# `staples render` interrupted by SIGINT leaves a finished, playable movie.
+add_test(NAME render_interrupt_finishes_movie
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh $<TARGET_FILE:staples>
+                 ${CMAKE_CURRENT_BINARY_DIR}/tmp/interrupt)
+set_tests_properties(render_interrupt_finishes_movie PROPERTIES LABELS render TIMEOUT 120)
