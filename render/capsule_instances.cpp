@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace staples::render {
 namespace {
@@ -14,10 +16,37 @@ using Eigen::Vector2d;
 // only a few pixels wide and the outline takes most of it.
 constexpr float outline_shade = 0.42f;
 
+void set_axis(float (&axis)[4], const Vector2d& from, const Vector2d& to) {
+    axis[0] = float(from.x());
+    axis[1] = float(from.y());
+    axis[2] = float(to.x());
+    axis[3] = float(to.y());
+}
+
+// A lone capsule (a contact branch, a box side): one quad, one colour.
 void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const Vector2d& to,
                  double radius, const Rgba& color) {
-    out.push_back({float(from.x()), float(from.y()), float(to.x()), float(to.y()),
-                   float(radius), color.r, color.g, color.b, color.a});
+    CapsuleInstance capsule{};
+    for (auto& axis : capsule.axes) set_axis(axis, from, to);
+    capsule.own = 0.0f;
+    capsule.radius = capsule.fill_radius = float(radius);
+    capsule.fill = capsule.edge = color;
+    out.push_back(capsule);
+}
+
+// A staple: one quad per rod, each knowing all three axes.
+void add_body(std::vector<CapsuleInstance>& out, const std::array<RodAxis, 3>& rods, const Vector2d& offset,
+              double radius, double fill_radius, const Rgba& fill, const Rgba& edge) {
+    CapsuleInstance capsule{};
+    for (int k = 0; k < 3; ++k) set_axis(capsule.axes[k], rods[k].from + offset, rods[k].to + offset);
+    capsule.radius = float(radius);
+    capsule.fill_radius = float(fill_radius);
+    capsule.fill = fill;
+    capsule.edge = edge;
+    for (int k = 0; k < 3; ++k) {
+        capsule.own = float(k);
+        out.push_back(capsule);
+    }
 }
 
 PlaneRect bounds_of(const std::array<RodAxis, 3>& rods, double radius) {
@@ -53,12 +82,8 @@ void add_staples(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
     for (std::size_t i = 0; i < snapshot.rods.size(); ++i) {
         const auto& rods = snapshot.rods[i];
         const Rgba dark = darkened(fill[i], outline_shade);
-        for (const Vector2d& offset : image_offsets(bounds_of(rods, radius), snapshot, style, view)) {
-            // Outline of all three rods first, then all fills, so a staple reads as one body.
-            for (const auto& rod : rods) add_capsule(out, rod.from + offset, rod.to + offset, radius, dark);
-            for (const auto& rod : rods)
-                add_capsule(out, rod.from + offset, rod.to + offset, radius - outline, fill[i]);
-        }
+        for (const Vector2d& offset : image_offsets(bounds_of(rods, radius), snapshot, style, view))
+            add_body(out, rods, offset, radius, radius - outline, fill[i], dark);
     }
 }
 
@@ -75,8 +100,29 @@ Vector2d nearest_image(const Vector2d& position, const Vector2d& point, const Sn
     return best;
 }
 
-// Each contact as two branches: centre of i to the contact point, and contact point to
-// the centre of the image of j that makes it; width proportional to |F|.
+double distance_to_segment(const Vector2d& point, const Vector2d& from, const Vector2d& to) {
+    const Vector2d along = to - from;
+    const double t = std::clamp((point - from).dot(along) / std::max(along.squaredNorm(), 1e-24), 0.0, 1.0);
+    return (point - (from + t * along)).norm();
+}
+
+// The centre of the rod of `staple` that touches `point` (the rod nearest to it), at the
+// periodic image next to `point`: a staple's centre of mass lies in the empty opening of
+// its U, so the network runs through the rods instead.
+Vector2d touching_rod_center(std::uint32_t staple, const Vector2d& point, const Snapshot& snapshot) {
+    Vector2d best_center = nearest_image(snapshot.position[staple], point, snapshot);
+    double best = std::numeric_limits<double>::infinity();
+    for (const RodAxis& rod : snapshot.rods[staple]) {
+        const Vector2d center = 0.5 * (rod.from + rod.to);
+        const Vector2d shift = nearest_image(center, point, snapshot) - center;
+        const double distance = distance_to_segment(point, rod.from + shift, rod.to + shift);
+        if (distance < best) best = distance, best_center = center + shift;
+    }
+    return best_center;
+}
+
+// Each contact as two branches: centre of i's touching rod to the contact point, and the
+// contact point to the centre of j's touching rod; width proportional to |F|.
 void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
                          const SceneStyle& style, const ViewTransform& view) {
     double largest_force = 0.0;
@@ -85,11 +131,11 @@ void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snap
     const double pixel = 1.0 / view.pixels_per_unit;
     const Rgba branch_color{0.08f, 0.08f, 0.1f, 0.85f};
     for (const auto& contact : snapshot.contacts) {
-        if (contact.i >= snapshot.position.size() || contact.j >= snapshot.position.size()) continue;
+        if (contact.i >= snapshot.rods.size() || contact.j >= snapshot.rods.size()) continue;
         const double radius = std::max(0.6 * pixel, 0.3 * snapshot.D * contact.force / largest_force);
         const Vector2d point = 0.5 * (contact.p + contact.q);
-        const Vector2d center_i = nearest_image(snapshot.position[contact.i], contact.p, snapshot);
-        const Vector2d center_j = nearest_image(snapshot.position[contact.j], contact.q, snapshot);
+        const Vector2d center_i = touching_rod_center(contact.i, contact.p, snapshot);
+        const Vector2d center_j = touching_rod_center(contact.j, contact.q, snapshot);
         for (const auto& [a, b] : {std::pair{center_i, point}, std::pair{point, center_j}})
             for (const Vector2d& offset : image_offsets(bounds_of_segment(a, b, radius), snapshot, style, view))
                 add_capsule(out, a + offset, b + offset, radius, branch_color);
@@ -113,7 +159,7 @@ std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
                                                      const ViewTransform& view,
                                                      const std::vector<Rgba>& fill) {
     std::vector<CapsuleInstance> capsules;
-    capsules.reserve(snapshot.rods.size() * 6 * (style.periodic_images ? 2 : 1) + 4);
+    capsules.reserve(snapshot.rods.size() * 3 * (style.periodic_images ? 2 : 1) + 4);
     add_staples(capsules, snapshot, style, view, fill);
     if (style.contact_network) add_contact_network(capsules, snapshot, style, view);
     add_box_outline(capsules, snapshot, view);

@@ -29,6 +29,7 @@ using GlLoader = void* (*)(const char* name);
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                 \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                       \
     X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)       \
+    X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)             \
     X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)         \
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                     \
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)               \
@@ -58,6 +59,10 @@ using GlLoader = void* (*)(const char* name);
     X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                           \
     X(PFNGLBINDBUFFERPROC, BindBuffer)                                 \
     X(PFNGLBUFFERDATAPROC, BufferData)                                 \
+    X(PFNGLMAPBUFFERRANGEPROC, MapBufferRange)                         \
+    X(PFNGLUNMAPBUFFERPROC, UnmapBuffer)                               \
+    X(PFNGLFLUSHPROC, Flush)                                           \
+    X(PFNGLUNIFORM4FPROC, Uniform4f)                                   \
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)       \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)               \
     X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)               \

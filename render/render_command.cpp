@@ -5,11 +5,38 @@
 #include "io.hpp"
 #include "snapshot_builder.hpp"
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
 namespace staples::render {
 namespace {
+
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_render_signal(int) { interrupted.store(true); }
+
+// SIGINT and SIGTERM stop the loop after the frame in hand, so the video is finished
+// (flushed, index written) and plays; the previous handlers come back afterwards.
+class InterruptGuard {
+public:
+    InterruptGuard() {
+        interrupted.store(false);
+        previous_int_ = std::signal(SIGINT, on_render_signal);
+        previous_term_ = std::signal(SIGTERM, on_render_signal);
+    }
+    ~InterruptGuard() {
+        std::signal(SIGINT, previous_int_);
+        std::signal(SIGTERM, previous_term_);
+    }
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+private:
+    void (*previous_int_)(int) = SIG_DFL;
+    void (*previous_term_)(int) = SIG_DFL;
+};
 
 struct RenderOptions {
     std::filesystem::path trajectory;
@@ -24,6 +51,7 @@ struct RenderOptions {
     std::vector<double> window;
     double fps = 30.0;
     int crf = 20;
+    std::string preset = "veryfast";
     int bitrate_kbps = 0;
     std::string gl = "auto";
 };
@@ -63,6 +91,7 @@ FrameSettings settings_from(const RenderOptions& options) {
     settings.video_settings.fps = options.fps;
     if (options.crf < 0 || options.crf > 51) fail("crf", "must be in 0..51");
     settings.video_settings.crf = options.crf;
+    settings.video_settings.preset = options.preset;
     settings.video_settings.bitrate_kbps = options.bitrate_kbps;
     if (options.gl != "auto" && options.gl != "osmesa" && options.gl != "egl")
         fail("gl", "must be auto, osmesa or egl");
@@ -76,12 +105,18 @@ void run_render(const RenderOptions& options, std::ostream& report) {
     const std::vector<State> states = read_trajectory(options.trajectory);
     if (states.empty()) throw InputError(located(options.trajectory.string(), 0, "", "no frames"));
     const std::unique_ptr<FrameSink> sink = make_frame_sink(settings, options.out_dir);
+    const InterruptGuard guard;
     for (const State& state : states) {
+        if (interrupted.load()) break;
         const Snapshot snapshot = make_snapshot(state, sink->needs_contacts());
         if (sink->due(snapshot.time, snapshot.strain, snapshot.packing_fraction)) sink->consume(snapshot);
     }
     sink->finish();
     report << sink->summary_json() << '\n';
+    if (interrupted.load()) {
+        std::fprintf(stderr, "staples: render interrupted; the frames drawn so far are written\n");
+        throw CLI::RuntimeError(130);
+    }
 }
 
 }  // namespace
@@ -106,6 +141,9 @@ CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report) {
         ->expected(3);
     command->add_option("--fps", options->fps, "Video frame rate")->capture_default_str();
     command->add_option("--crf", options->crf, "H.264 quality 0..51 (lower is better)")->capture_default_str();
+    command->add_option("--preset", options->preset,
+                        "x264 speed preset (ultrafast, superfast, veryfast, faster, ... : faster encodes, larger files)")
+        ->capture_default_str();
     command->add_option("--bitrate", options->bitrate_kbps, "MPEG-1 bit rate in kbit/s (0: automatic)");
     command->add_option("--gl", options->gl, "GL backend: auto, osmesa or egl")->capture_default_str();
     command->callback([options, &report] { run_render(*options, report); });

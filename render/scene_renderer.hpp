@@ -26,7 +26,25 @@ public:
     SceneRenderer(const SceneRenderer&) = delete;
     SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-    /// Draws `snapshot` and reads the frame back into `image` (resized as needed).
+    /// How many drawn frames can wait for read_back() at once (double buffering).
+    static constexpr int pixel_buffer_count = 2;
+
+    /// Draws `snapshot` and starts copying the frame into a pixel buffer without waiting
+    /// for it, so the next frame can be prepared while this one is drawn and copied.
+    /// At most pixel_buffer_count frames may wait: call read_back() before drawing more.
+    /// With `read_back_later` false the frame stays on the GPU only (see color_texture()).
+    void draw(const Snapshot& snapshot, bool read_back_later = true);
+    /// The texture the frames are drawn into (GL_RGBA8, its first row the bottom of the
+    /// image), for showing the frame in a window of the same context without a read-back.
+    GLuint color_texture() const { return color_texture_; }
+    /// Frames drawn and not yet read back.
+    int frames_waiting() const { return pending_; }
+    /// Moves the oldest waiting frame into `image` (resized as needed); false when no
+    /// frame waits. Frames come back in the order they were drawn.
+    bool read_back(RgbaImage& image);
+
+    /// Draws `snapshot` and reads the frame back into `image` (resized as needed); no
+    /// frame may be waiting.
     void render(const Snapshot& snapshot, RgbaImage& image);
     /// Draws `snapshot` and returns the frame.
     RgbaImage render(const Snapshot& snapshot);
@@ -50,11 +68,13 @@ private:
     SceneStyle style_;
     std::string gl_renderer_;
     std::unique_ptr<GlyphAtlas> atlas_;
-    GLuint framebuffer_ = 0, color_buffer_ = 0;
+    GLuint framebuffer_ = 0, color_texture_ = 0;
     GLuint capsule_program_ = 0, capsule_vertex_array_ = 0, capsule_buffer_ = 0;
     GLuint overlay_program_ = 0, overlay_vertex_array_ = 0, overlay_buffer_ = 0;
     GLuint atlas_texture_ = 0;
-    std::vector<std::uint8_t> readback_;
+    GLuint pixel_buffers_[pixel_buffer_count] = {};
+    int oldest_pending_ = 0;
+    int pending_ = 0;
 };
 
 }  // namespace staples::render

@@ -9,7 +9,9 @@ add_executable(render_tests
   image_compare.cpp
   test_backends.cpp
   test_colors.cpp
+  test_contact_network.cpp
   test_frame_pattern.cpp
+  test_frame_worker.cpp
   test_frame_sink.cpp
   test_golden.cpp
   test_periodic_images.cpp
@@ -26,3 +28,9 @@ gtest_discover_tests(render_tests
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES LABELS render
   DISCOVERY_TIMEOUT 60)
+
+# `staples render` interrupted by SIGINT leaves a finished, playable movie.
+add_test(NAME render_interrupt_finishes_movie
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh $<TARGET_FILE:staples>
+                 ${CMAKE_CURRENT_BINARY_DIR}/tmp/interrupt)
+set_tests_properties(render_interrupt_finishes_movie PROPERTIES LABELS render TIMEOUT 120)

@@ -4,13 +4,17 @@
 find_package(GTest REQUIRED)
 find_program(XVFB_RUN xvfb-run)
 
-add_executable(ui_tests test_view.cpp)
+pkg_check_modules(UI_TEST_FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+
+add_executable(ui_tests test_view.cpp ${PROJECT_SOURCE_DIR}/tests/render/video_probe.cpp)
 target_compile_definitions(ui_tests PRIVATE STAPLES_EXECUTABLE="$<TARGET_FILE:staples>")
-target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_warnings GTest::gtest_main)
+target_include_directories(ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
+target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_warnings GTest::gtest_main
+                      PkgConfig::UI_TEST_FFMPEG)
 add_dependencies(ui_tests staples)
 
 if(XVFB_RUN)
-  add_test(NAME ui_tests COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:ui_tests>
+  add_test(NAME ui_tests COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:ui_tests>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(ui_tests PROPERTIES LABELS ui TIMEOUT 120)
 else()
