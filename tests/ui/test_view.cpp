@@ -308,5 +308,8 @@ TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
     EXPECT_GT(last_rate, 0.0);
     const long expected = 1 + long(std::floor((t_last - t_start) / 0.5 + 1e-6));
     const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
-    EXPECT_EQ(long(video.luma.size()), expected) << "t from " << t_start << " to " << t_last;
+    // The log's t of frames 30 and 149 bracket the recording up to one snapshot at either
+    // end (the physics thread publishes between UI frames), hence +-1; a recording on the
+    // UI's clock would hold one frame per UI frame (120) instead.
+    EXPECT_NEAR(double(video.luma.size()), double(expected), 1.0) << "t from " << t_start << " to " << t_last;
 }
