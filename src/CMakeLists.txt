@@ -31,6 +31,7 @@ add_library(staples_engine STATIC
   scene_keys.cpp
   output_dir.cpp
   snapshot_builder.cpp
+  stepper.cpp
   run.cpp
   checkpoint.cpp
   trajectory_export.cpp

@@ -8,6 +8,7 @@
 #include "observables.hpp"
 #include "placement.hpp"
 #include "snapshot_builder.hpp"
+#include "stepper.hpp"
 #include "trajectory_export.hpp"
 #include "version.hpp"
 
@@ -52,40 +53,6 @@ std::string fmt(double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.12g", x);
     return buf;
-}
-
-// Stage length in time, checked before the simulation starts.
-double stage_duration(const Scene& scene, const Stage& stage, int index, double phi_now, double L_now,
-                      const StapleShape& shape) {
-    const std::string key = "stage." + std::to_string(index);
-    auto fail = [&](const std::string& sub, const std::string& msg) {
-        throw InputError(located(scene.origin(key + "." + sub), scene.origin(key + "." + sub) == scene.file ? stage.line : 0,
-                                 key + "." + sub, msg));
-    };
-    double T = 0.0;
-    if (stage.duration) T = *stage.duration;
-    else if (stage.strain) T = *stage.strain / std::abs(stage.rate);
-    else if (stage.until_phi) {
-        T = std::log(*stage.until_phi / phi_now) / (2.0 * stage.rate);
-        if (T < 0) {
-            std::ostringstream msg;
-            msg << "rate " << stage.rate << " moves phi away from until_phi = " << *stage.until_phi
-                << " (phi is " << phi_now << " when the stage starts)";
-            fail("until_phi", msg.str());
-        }
-    }
-    if (stage.protocol == Protocol::compress) {
-        const double L_end = L_now * std::exp(-stage.rate * T);
-        if (L_end < shape.min_box) {
-            std::ostringstream msg;
-            msg << "compression would shrink the box to L = " << L_end << ", below the smallest allowed "
-                << shape.min_box << " (a staple would reach its own image)";
-            fail(stage.until_phi ? "until_phi" : "duration", msg.str());
-        }
-        if (L_end > 1e12) fail("duration", "decompression would grow the box past 1e12");
-    }
-    if (T > 1e15) fail(stage.duration ? "duration" : "rate", "the stage would last longer than 1e15");
-    return T;
 }
 
 // Rows of measurements at a time cadence, to measurements.csv.
@@ -282,20 +249,9 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     State state = ck ? ck->state : initial_state(scene);
     const StapleShape shape = state.shape;
     // Stage lengths are checked up front so that no run fails after hours on bad input.
+    const std::vector<Leg> legs = ck ? scene_legs(scene, ck->durations) : scene_legs(scene, state);
     std::vector<double> durations;
-    if (ck) durations = ck->durations;
-    else {
-        double phi = state.packing_fraction(), L = state.L;
-        for (std::size_t k = 0; k < scene.stages.size(); ++k) {
-            const Stage& st = scene.stages[k];
-            const double T = stage_duration(scene, st, static_cast<int>(k), phi, L, shape);
-            durations.push_back(T);
-            if (st.protocol == Protocol::compress) {
-                L *= std::exp(-st.rate * T);
-                phi = shape.packing_fraction(state.size(), L);
-            }
-        }
-    }
+    for (const Leg& leg : legs) durations.push_back(leg.duration);
     double total_time = 0.0;
     for (double T : durations) total_time += T;
     std::unique_ptr<Sampler> sampler;
@@ -370,8 +326,8 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         update_manifest(false);
     }
 
-    ForceField forces(shape, scene.skin);
-    Integrator integrator(scene.method, forces, StepGuard{scene.max_displacement});
+    Stepper stepper(shape, StepperSettings::of(scene));
+    ForceField& forces = stepper.forces();
     MeasurementWriter measurements(scene, scene.out_dir / "measurements.csv", ck.has_value());
     const fs::path trajectory = scene.out_dir / "trajectory.xyz";
     if (scene.trajectory_every > 0 && !ck) write_file_atomic(trajectory, "");
@@ -392,10 +348,8 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         }
         return *report_cache;
     };
-    const bool adaptive = scene.method == Method::heun_adaptive;
-    double h_adaptive = scene.dt;
     auto measure = [&]() {
-        const MeasurementWriter::Counters counters{forces.rebuilds(), forces.evaluations(), adaptive ? h_adaptive : scene.dt};
+        const MeasurementWriter::Counters counters{forces.rebuilds(), forces.evaluations(), stepper.current_dt()};
         measurements.write(state, want_contacts ? &report_now() : nullptr, counters);
     };
     auto feed_sampler = [&]() {
@@ -410,8 +364,6 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         }
     };
 
-    const AdaptiveControl control{scene.tolerance, scene.dt_min, scene.dt_max, scene.skin};
-    double previous_error = 1.0;
     std::vector<StageStats> stage_stats;
 
     // Checkpoints (issue 7, checkpoint.hpp): after a complete step, at the [output]
@@ -441,7 +393,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         c.measurements_bytes = static_cast<long long>(fs::file_size(scene.out_dir / "measurements.csv"));
         c.trajectory_bytes = scene.trajectory_every > 0 ? static_cast<long long>(fs::file_size(trajectory)) : 0;
         c.method = to_string(scene.method);
-        c.integrator = {h_adaptive, previous_error};
+        c.integrator = {stepper.controller_step(), stepper.controller_error()};
         c.state = state;
         const ForceField::ListOrigin& o = forces.list_origin();
         c.list_built = o.built;
@@ -504,10 +456,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         checkpoint_cadence.restore(ck->checkpoint_k);
         measurements.restore(ck->has_row, ck->last_row_time);
         summary.steps = static_cast<long>(ck->steps);
-        if (ck->integrator.size() == 2) {
-            h_adaptive = ck->integrator[0];
-            previous_error = ck->integrator[1];
-        }
+        if (ck->integrator.size() == 2) stepper.restore_controller(ck->integrator[0], ck->integrator[1]);
         ForceField::ListOrigin o;
         o.built = ck->list_built;
         o.position = ck->list_position;
@@ -538,9 +487,16 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
              << options.progress_every << " s";
         progress.started(what.str());
     }
-    double done_time = 0.0;
-    const std::size_t first_stage = ck ? static_cast<std::size_t>(ck->stage) : 0;
-    for (std::size_t k = 0; k < first_stage; ++k) done_time += durations[k];
+    if (ck && ck->step > 0) {
+        // Resumed inside a stage: its anchor as it was when the stage began.
+        Flow anchor;
+        anchor.t0 = ck->flow_t0;
+        anchor.L0 = ck->flow_L0;
+        anchor.strain0 = ck->flow_strain0;
+        stepper.resume(legs, static_cast<std::size_t>(ck->stage), ck->step, anchor);
+    } else {
+        stepper.resume(legs, ck ? static_cast<std::size_t>(ck->stage) : 0, 0, Flow{});
+    }
     try {
         if (!ck) {
             measure();
@@ -548,84 +504,35 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             feed_sinks();
             save_checkpoint(0, 0, Flow{}, false);
         }
-        for (std::size_t k = first_stage; k < scene.stages.size() && summary.status == "ok"; ++k) {
-            const Stage& st = scene.stages[k];
-            const double T = durations[k];
-            if (T <= 0) continue;
-            Flow flow;
-            flow.compression_rate = st.protocol == Protocol::compress ? st.rate : 0.0;
-            flow.shear_rate = st.protocol == Protocol::shear ? st.rate : 0.0;
-            flow.t0 = state.time;
-            flow.L0 = state.L;
-            flow.strain0 = state.strain;
-            long long n_first = 1;
-            if (ck && k == first_stage && ck->step > 0) {
-                // Resumed inside this stage: its anchor as it was when the stage began.
-                flow.t0 = ck->flow_t0;
-                flow.L0 = ck->flow_L0;
-                flow.strain0 = ck->flow_strain0;
-                n_first = ck->step + 1;
-            }
+        while (summary.status == "ok") {
+            stepper.begin_leg(state);
+            if (stepper.finished()) break;
+            const std::size_t k = stepper.leg();
+            const Flow flow = stepper.flow();
             shear_rate = flow.shear_rate;
             compression_rate = flow.compression_rate;
-            const double t_end = flow.t0 + T;
-            const double dt = scene.dt;
+            double done_time = 0.0;
+            for (std::size_t j = 0; j < k; ++j)
+                if (durations[j] > 0) done_time += durations[j];
             StageStats stats;
             const long evals_before = forces.evaluations();
-            for (long long n = n_first;; ++n) {
-                double t_next = flow.t0 + static_cast<double>(n) * dt;
-                bool last = false;
-                double h_used = dt;
-                if (adaptive) {
-                    // Land exactly on the stage end and on the measurement and trajectory times.
-                    const double event = std::min({t_end, row_cadence.next(), traj_cadence.next()});
-                    double h = std::min(h_adaptive, control.dt_max);
-                    bool truncated = false;
-                    if (state.time + h >= event - 1e-9 * h) { h = event - state.time; truncated = true; }
-                    for (;;) {
-                        t_next = truncated ? event : state.time + h;
-                        const AdaptiveAttempt a = integrator.attempt(state, flow, h, t_next, control);
-                        if (a.accepted) {
-                            // PI controller (Gustafsson) on the error of an order-2 pair.
-                            const double err = std::max(a.error, 1e-10);
-                            double factor = 0.9 * std::pow(err, -0.35) * std::pow(previous_error, 0.2);
-                            factor = std::clamp(factor, 0.2, 5.0);
-                            previous_error = err;
-                            h_used = h;
-                            h_adaptive = truncated ? std::max(h * factor, h_adaptive) : h * factor;
-                            h_adaptive = std::clamp(std::min(h_adaptive, a.h_skin), control.dt_min, control.dt_max);
-                            break;
-                        }
-                        ++stats.rejected;
-                        double factor = std::isfinite(a.error) ? std::max(0.2, 0.9 * std::pow(a.error, -0.5)) : 0.2;
-                        h = std::min(h * factor, 0.9 * a.h_skin);
-                        truncated = false;
-                        if (!(h >= control.dt_min)) {
-                            std::ostringstream msg;
-                            msg << "heun_adaptive needs a step below dt_min = " << control.dt_min << " at t = "
-                                << state.time << " (tolerance " << control.tolerance << ")";
-                            throw SimulationError(msg.str());
-                        }
-                    }
-                    last = t_next == t_end;
-                } else {
-                    // The last step is shortened (or a sliver merged) so the stage ends exactly.
-                    if (t_next >= t_end - 1e-9 * dt) { t_next = t_end; last = true; }
-                    h_used = t_next - state.time;
-                    integrator.step(state, flow, h_used, t_next);
-                }
+            for (;;) {
+                // heun_adaptive lands exactly on the measurement and trajectory times too.
+                const StepInfo info = stepper.step(state, std::min(row_cadence.next(), traj_cadence.next()));
+                const bool last = info.leg_end;
                 ++summary.steps;
-                stats.add(h_used);
-                if (row_cadence.due(state.time, h_used) || (last && !measurements.written_at(state.time))) measure();
-                if (traj_cadence.due(state.time, h_used)) append_frame(trajectory, state);
+                stats.rejected += info.rejected;
+                stats.add(info.h);
+                if (row_cadence.due(state.time, info.h) || (last && !measurements.written_at(state.time))) measure();
+                if (traj_cadence.due(state.time, info.h)) append_frame(trajectory, state);
                 if (!options.sinks.empty()) feed_sinks();
                 feed_sampler();
                 progress.update((done_time + (state.time - flow.t0)) / std::max(total_time, 1e-300), state, summary.steps,
                                 flow.shear_rate != 0.0);
                 const bool stopping = options.stop && options.stop->load();
-                if (checkpoint_due(h_used) || stopping) {
+                if (checkpoint_due(info.h) || stopping) {
                     if (last) save_checkpoint(k + 1, 0, flow, false);
-                    else save_checkpoint(k, n, flow, false);
+                    else save_checkpoint(k, info.step, flow, false);
                 }
                 if (stopping) { summary.status = "interrupted"; break; }
                 if (last) break;
@@ -633,7 +540,6 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
             stats.force_evaluations = forces.evaluations() - evals_before;
             stats.duration = state.time - flow.t0;
             stage_stats.push_back(stats);
-            done_time += T;
         }
     } catch (const SimulationError& e) {
         summary.status = std::string("failed: ") + e.what();

@@ -358,6 +358,20 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     }
     if (const toml::table* r = rd.table(root, "render")) scene.render = *r;
     if (const toml::table* o = rd.table(root, "observables")) scene.observables = *o;
+    if (const toml::table* v = rd.table(root, "view")) {
+        rd.only(*v, "view.", "view");
+        if (auto c = rd.string(*v, "view.", "color")) {
+            static const std::vector<std::string> modes = {"distinct", "orientation", "contacts", "omega", "energy"};
+            if (std::find(modes.begin(), modes.end(), *c) == modes.end())
+                rd.fail(v->get("color"), "view.color", "unknown colour mode '" + *c + "'" + did_you_mean(*c, modes));
+            scene.view_color = *c;
+        }
+        if (const toml::node* n = v->get("contacts")) {
+            const auto b = n->as_boolean();
+            if (!b) rd.fail(n, "view.contacts", "must be true or false");
+            scene.view_contacts = b->get();
+        }
+    }
     return scene;
 }
 

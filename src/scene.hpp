@@ -24,6 +24,7 @@
 ///               measurements.csv, trajectory.xyz and final.xyz as an uninterrupted run.
 /// [render]      handed to the renderer as it is
 /// [observables] handed to the observables module as it is
+/// [view]        color, contacts: how `staples view` shows the scene at first
 
 #include "integrator.hpp"
 #include "staple.hpp"
@@ -89,6 +90,9 @@ struct Scene {
 
     std::optional<toml::table> render;       ///< the [render] table, if any
     std::optional<toml::table> observables;  ///< the [observables] table, if any
+    /// [view]: how `staples view` first shows the scene (`staples run` ignores it).
+    std::optional<std::string> view_color;   ///< view.color, a colour mode
+    bool view_contacts = false;              ///< view.contacts: draw the contact network
     toml::table as_run;                      ///< the table after --set overrides
     std::set<std::string> overridden;        ///< keys set on the command line
 

@@ -13,6 +13,7 @@ const std::vector<SceneKey>& scene_keys() {
         {"", "output", "table", "defaults below", "", "what is written where: [output]"},
         {"", "render", "table", "none (nothing rendered, no GL context)", "", "frames and video while simulating: [render]"},
         {"", "observables", "table", "none", "", "the paper's measurements: [observables]"},
+        {"", "view", "table", "none", "", "how `staples view` shows the scene at first: [view] (ignored by `staples run`)"},
 
         {"system", "N", "integer", "required unless `state`", "staples", "number of staples, 1 .. 5e7"},
         {"system", "A", "number", "4.0", "D", "rod axis length A of each of the three rods (spine and barbs)"},
@@ -77,6 +78,9 @@ const std::vector<SceneKey>& scene_keys() {
         {"observables", "r_max", "number", "0 (L/2)", "D", "largest separation of the correlations"},
         {"observables", "strip", "number", "1", "D", "half-width in y of the pairs C_y(x) uses"},
         {"observables", "strain_window", "number", "5", "1", "width of the p(γ) windows"},
+
+        {"view", "color", "string", "the viewer's", "", "colour mode the viewer starts in: `distinct`, `orientation`, `contacts`, `omega` or `energy`"},
+        {"view", "contacts", "boolean", "false", "", "the viewer draws the contact network"},
     };
     return keys;
 }
@@ -96,7 +100,7 @@ std::string scene_keys_markdown() {
         "D² k_d 𝒜 / k_e (docs/physics.md, \"Units\"); `1` means dimensionless. Any key can be set from the\n"
         "command line with `--set section.key=value` (`--set stage.0.rate=1e-4` for the first [[stage]]).\n"
         "An unknown key is an error that names the nearest valid one.\n";
-    const char* sections[] = {"", "system", "integrator", "neighbours", "stage", "output", "render", "observables"};
+    const char* sections[] = {"", "system", "integrator", "neighbours", "stage", "output", "render", "observables", "view"};
     for (const char* s : sections) {
         const std::string name = s;
         md += "\n## " + (name.empty() ? std::string("Top level") : name == "stage" ? std::string("[[stage]]") : "[" + name + "]") + "\n\n";

@@ -5,6 +5,7 @@
 
 #include "integrator.hpp"
 #include "scene.hpp"
+#include "stepper.hpp"
 #include "staple.hpp"
 
 #include <cstdint>
@@ -28,7 +29,12 @@ struct Controls {
     double compression_rate = 1e-3; ///< |epsilon|; the drive gives the sign
     double shear_rate = 1e-3;       ///< gamma-dot, signed
     Method method = Method::heun;
-    double dt = 0.02;
+    double dt = 0.02;               ///< the fixed step, or heun_adaptive's first step
+    double skin = 0.5;              ///< [neighbours] skin
+    double max_displacement = 1.0;  ///< the step guard ([integrator] max_displacement)
+    double tolerance = 1e-4;        ///< heun_adaptive
+    double dt_min = 1e-9;           ///< heun_adaptive
+    double dt_max = 1.0;            ///< heun_adaptive
     double speed = 0.0;             ///< simulated time per wall second; 0: as fast as possible
     bool paused = false;
 
@@ -37,6 +43,10 @@ struct Controls {
         if (drive == Drive::compress) return compression_rate;
         if (drive == Drive::decompress) return -compression_rate;
         return 0.0;
+    }
+    /// The stepper settings these controls name.
+    StepperSettings stepper_settings() const {
+        return StepperSettings{method, dt, skin, max_displacement, tolerance, dt_min, dt_max};
     }
 };
 

@@ -1,12 +1,12 @@
 #include "physics_thread.hpp"
 
 #include "error.hpp"
-#include "forces.hpp"
-#include "integrator.hpp"
 #include "placement.hpp"
 #include "run.hpp"
 #include "snapshot_builder.hpp"
+#include "stepper.hpp"
 
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -44,92 +44,92 @@ bool parse_drive(const std::string& text, Drive& out) {
     return false;
 }
 
-/// Everything only the physics thread touches.
+/// Everything only the physics thread touches. The drive is a protocol of the engine's
+/// Stepper (stepper.hpp), the object `staples run` steps too: an edit replaces the
+/// protocol between steps, and a compression lands exactly on its target phi.
 struct PhysicsThread::Simulation {
     State state;
-    std::unique_ptr<ForceField> forces;
-    std::unique_ptr<Integrator> integrator;
+    std::unique_ptr<Stepper> stepper;
     Controls controls;
-    Flow flow;
-    long steps_since_anchor = 0;
     bool holding = false;
     std::string error;
     long steps = 0;
     std::vector<double> orientation_counts = std::vector<double>(orientation_bins, 0.0);
     double abs_rate_sum = 0.0;
     long statistics_steps = 0;
+    std::string statistics_note;
     std::vector<double> theta_before;
 
     void adopt(State new_state) {
         state = std::move(new_state);
-        forces = std::make_unique<ForceField>(state.shape, 0.5);
-        integrator = std::make_unique<Integrator>(controls.method, *forces);
+        stepper = std::make_unique<Stepper>(state.shape, controls.stepper_settings());
         error.clear();
-        clear_statistics();
-        anchor();
+        clear_statistics("new system");
+        start_protocol();
     }
 
-    void clear_statistics() {
+    // Forgets P(theta) and <|theta-dot|>; `why` is shown beside them.
+    void clear_statistics(const std::string& why) {
         std::fill(orientation_counts.begin(), orientation_counts.end(), 0.0);
         abs_rate_sum = 0.0;
         statistics_steps = 0;
+        char at[64];
+        std::snprintf(at, sizeof at, " at t = %.6g", state.time);
+        statistics_note = "statistics restarted" + std::string(at) + ": " + why;
     }
 
     // The largest phi the box may reach for this N (docs/physics.md: no staple may reach its own image).
     double densest_phi() const { return state.shape.packing_fraction(state.size(), state.shape.min_box * 1.001); }
 
-    // Re-anchors the flow at the current state: the new rates start from here.
-    void anchor() {
-        const double phi = state.packing_fraction();
-        const double target = std::min(controls.target_phi, densest_phi());
-        double epsilon = controls.signed_compression_rate();
-        holding = false;
+    // The protocol the controls name, starting at the current state: compress/decompress
+    // run to the target phi and then hold; relax and shear are open-ended.
+    void start_protocol() {
+        std::vector<Leg> legs;
         if (controls.drive == Drive::compress || controls.drive == Drive::decompress) {
+            const double phi = state.packing_fraction();
+            const double target = std::min(controls.target_phi, densest_phi());
+            const double epsilon = controls.signed_compression_rate();
             // Rounding leaves phi a few ulps from the target it landed on: that counts as there
             // (an exact test would re-anchor forever with steps of 1e-14).
             const double reached = 1e-9 * target;
-            if (epsilon == 0.0 || (epsilon > 0.0 && phi >= target - reached) ||
-                (epsilon < 0.0 && phi <= target + reached)) {
-                epsilon = 0.0;
-                holding = true;
-            }
+            double duration = 0.0;
+            if (epsilon != 0.0 && !(epsilon > 0.0 && phi >= target - reached) && !(epsilon < 0.0 && phi <= target + reached))
+                duration = std::log(target / phi) / (2.0 * epsilon);
+            legs = {Leg{epsilon, 0.0, duration}, Leg{}};
+        } else {
+            legs = {Leg{0.0, controls.drive == Drive::shear ? controls.shear_rate : 0.0, INFINITY}};
         }
-        flow = Flow{};
-        flow.compression_rate = epsilon;
-        flow.shear_rate = controls.drive == Drive::shear ? controls.shear_rate : 0.0;
-        flow.t0 = state.time;
-        flow.L0 = state.L;
-        flow.strain0 = state.strain;
-        steps_since_anchor = 0;
+        stepper->set_protocol(std::move(legs), state);
+        update_holding();
+    }
+
+    void update_holding() {
+        holding = (controls.drive == Drive::compress || controls.drive == Drive::decompress) && stepper->leg() == 1;
     }
 
     void set_controls(const Controls& next) {
         const bool drive_changed = next.drive != controls.drive || next.shear_rate != controls.shear_rate ||
                                    next.signed_compression_rate() != controls.signed_compression_rate() ||
                                    next.target_phi != controls.target_phi;
-        const bool method_changed = next.method != controls.method;
+        const StepperSettings s = next.stepper_settings();
+        const StepperSettings& old = stepper->settings();
+        const bool settings_changed = s.method != old.method || s.dt != old.dt || s.skin != old.skin ||
+                                      s.max_displacement != old.max_displacement || s.tolerance != old.tolerance ||
+                                      s.dt_min != old.dt_min || s.dt_max != old.dt_max;
         controls = next;
         if (!controls.paused) error.clear();
-        if (method_changed) integrator = std::make_unique<Integrator>(controls.method, *forces);
-        if (drive_changed) clear_statistics();
-        anchor();
+        if (settings_changed) stepper->set_settings(s, state);
+        if (drive_changed) {
+            clear_statistics("protocol or rate changed");
+            start_protocol();
+        }
     }
 
-    // One step of dt, shortened when it would pass the target phi so that phi lands on it.
-    void step() {
-        const double dt = controls.dt;
-        double t_new = flow.t0 + double(steps_since_anchor + 1) * dt;
-        bool arrives = false;
-        if (flow.compression_rate != 0.0) {
-            const double phi_anchor = state.shape.packing_fraction(state.size(), flow.L0);
-            const double target = std::min(controls.target_phi, densest_phi());
-            const double t_hit = flow.t0 + std::log(target / phi_anchor) / (2.0 * flow.compression_rate);
-            if (t_new >= t_hit - 1e-9 * dt) { t_new = t_hit; arrives = true; }
-        }
+    // One step of the protocol; returns the simulated time it took.
+    double step() {
         theta_before = state.theta;
-        const double h = t_new - state.time;
-        integrator->step(state, flow, h, t_new);
-        ++steps_since_anchor;
+        const StepInfo info = stepper->step(state);
+        const double h = info.h;
         ++steps;
         if (h > 0.0) {
             const double bin_width = 2.0 * std::numbers::pi / orientation_bins;
@@ -140,7 +140,13 @@ struct PhysicsThread::Simulation {
             }
             ++statistics_steps;
         }
-        if (arrives) anchor();
+        if (info.leg_end) {
+            // At the target phi: the rate is now zero, so the statistics start again.
+            stepper->begin_leg(state);
+            update_holding();
+            clear_statistics("target phi reached");
+        }
+        return h;
     }
 };
 
@@ -190,7 +196,7 @@ void PhysicsThread::run() {
         }
     };
     build(initial_system_);
-    if (!sim.forces) sim.adopt(random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), 1, 0.05, 1));
+    if (!sim.stepper) sim.adopt(random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), 1, 0.05, 1));
 
     long serial = 0;
     long rate_steps = 0;
@@ -199,18 +205,22 @@ void PhysicsThread::run() {
     auto publish = [&]() {
         ViewFrame next;
         next.serial = ++serial;
-        const ContactReport report = sim.forces->report(sim.state.position, sim.state.theta, sim.state.box());
-        next.snapshot = make_snapshot(sim.state, &report, sim.flow.shear_rate, sim.flow.compression_rate);
+        const ContactReport report = sim.stepper->forces().report(sim.state.position, sim.state.theta, sim.state.box());
+        const Flow& flow = sim.stepper->flow();
+        next.snapshot = make_snapshot(sim.state, &report, flow.shear_rate, flow.compression_rate);
         next.force = report.forces.force;
         next.torque = report.forces.torque;
         next.shape = sim.state.shape;
         next.controls = sim.controls;
         next.holding = sim.holding;
         next.steps = sim.steps;
+        next.neighbour_rebuilds = sim.stepper->forces().rebuilds();
+        next.dt = sim.stepper->current_dt();
         next.error = sim.error;
         next.orientation_counts = sim.orientation_counts;
         next.mean_abs_rotation_rate = sim.statistics_steps ? sim.abs_rate_sum / sim.statistics_steps : 0.0;
         next.statistics_steps = sim.statistics_steps;
+        next.statistics_note = sim.statistics_note;
         const auto now = Clock::now();
         const double window = std::chrono::duration<double>(now - rate_start).count();
         if (window > 0.5) {
@@ -229,11 +239,11 @@ void PhysicsThread::run() {
         std::complex<double> order = 0.0;
         for (int i = 0; i < sim.state.size(); ++i) order += std::polar(1.0, 2.0 * sim.state.theta[i]);
         sample.nematic_order = std::abs(order) / std::max(1, sim.state.size());
-        if (sim.flow.shear_rate != 0.0 && !next.snapshot.angular_velocity.empty()) {
+        if (flow.shear_rate != 0.0 && !next.snapshot.angular_velocity.empty()) {
             double mean_rate = 0.0;
             for (double w : next.snapshot.angular_velocity) mean_rate += w;
             mean_rate /= double(next.snapshot.angular_velocity.size());
-            sample.rotation_ratio = std::abs(mean_rate / sim.flow.shear_rate);
+            sample.rotation_ratio = std::abs(mean_rate / flow.shear_rate);
         }
         std::lock_guard lock(frame_mutex_);
         frame_ = std::move(next);
@@ -250,7 +260,7 @@ void PhysicsThread::run() {
             std::unique_lock lock(edit_mutex_);
             const bool idle = sim.controls.paused && step_requests == 0;
             if (idle) edit_signal_.wait(lock, [&] { return stopping_ || !edits_.empty(); });
-            else if (sim.controls.speed > 0.0 && time_budget < sim.controls.dt)
+            else if (sim.controls.speed > 0.0 && time_budget < sim.stepper->current_dt())
                 edit_signal_.wait_for(lock, std::chrono::milliseconds(2), [&] { return stopping_ || !edits_.empty(); });
             if (stopping_) return;
             edits.swap(edits_);
@@ -262,11 +272,20 @@ void PhysicsThread::run() {
             else if (auto* reset = std::get_if<ResetSystem>(&edit)) build(reset->system);
             else if (auto* load = std::get_if<LoadScene>(&edit)) {
                 try {
+                    // The scene's integration: its method (heun_adaptive too), skin and guard.
+                    const StepperSettings s = StepperSettings::of(load->scene);
+                    sim.controls.method = s.method;
+                    sim.controls.dt = s.dt;
+                    sim.controls.skin = s.skin;
+                    sim.controls.max_displacement = s.max_displacement;
+                    sim.controls.tolerance = s.tolerance;
+                    sim.controls.dt_min = s.dt_min;
+                    sim.controls.dt_max = s.dt_max;
                     sim.adopt(initial_state(load->scene));
                 } catch (const std::exception& e) {
                     sim.error = e.what();
                 }
-            } else if (std::holds_alternative<ClearStatistics>(edit)) sim.clear_statistics();
+            } else if (std::holds_alternative<ClearStatistics>(edit)) sim.clear_statistics("cleared by hand");
         }
         edits.clear();
 
@@ -274,7 +293,7 @@ void PhysicsThread::run() {
         if (sim.controls.speed > 0.0) {
             // Simulated time follows the wall clock; a budget cap keeps a slow step from snowballing.
             time_budget += sim.controls.speed * std::chrono::duration<double>(start - last_wall).count();
-            time_budget = std::min(time_budget, sim.controls.speed * 0.1 + sim.controls.dt);
+            time_budget = std::min(time_budget, sim.controls.speed * 0.1 + sim.stepper->current_dt());
         }
         last_wall = start;
         bool stepped = false;
@@ -285,11 +304,9 @@ void PhysicsThread::run() {
             } else {
                 step_requests = 0;
                 while (Clock::now() - start < publish_interval) {
-                    if (sim.controls.speed > 0.0) {
-                        if (time_budget < sim.controls.dt) break;
-                        time_budget -= sim.controls.dt;
-                    }
-                    sim.step();
+                    if (sim.controls.speed > 0.0 && time_budget < sim.stepper->current_dt()) break;
+                    const double h = sim.step();
+                    if (sim.controls.speed > 0.0) time_budget -= h;
                     stepped = true;
                 }
             }

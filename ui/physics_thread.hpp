@@ -42,11 +42,14 @@ struct ViewFrame {
     Controls controls;                      ///< as applied
     bool holding = false;                   ///< at the target phi, relaxing
     long steps = 0;                         ///< since the thread started
+    long neighbour_rebuilds = 0;            ///< of the current force field
+    double dt = 0.0;                        ///< the step the integrator takes now (heun_adaptive: its controller's)
     double steps_per_second = 0.0;          ///< over the last second of wall time
     std::string error;                      ///< last failure (the state is the last good one)
     std::vector<double> orientation_counts; ///< P(theta) histogram, time-averaged over steps
     double mean_abs_rotation_rate = 0.0;    ///< <|theta-dot|> over staples and steps
     long statistics_steps = 0;
+    std::string statistics_note;            ///< why and when the statistics last restarted
 };
 
 /// Runs the simulation of one viewer.

@@ -2,82 +2,55 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <system_error>
 
 namespace staples::ui {
 namespace {
 
-Controls drive(Drive d, double rate, double target_phi = 0.5) {
-    Controls c;
-    c.drive = d;
-    if (d == Drive::shear) c.shear_rate = rate;
-    else if (d != Drive::relax) c.compression_rate = std::abs(rate);
-    c.target_phi = target_phi;
-    return c;
+// The scene's [integrator] and [neighbours] settings, as the stepper takes them.
+void set_integration(Controls& c, const Scene& scene) {
+    const StepperSettings s = StepperSettings::of(scene);
+    c.method = s.method;
+    c.dt = s.dt;
+    c.skin = s.skin;
+    c.max_displacement = s.max_displacement;
+    c.tolerance = s.tolerance;
+    c.dt_min = s.dt_min;
+    c.dt_max = s.dt_max;
 }
 
 }  // namespace
 
 std::vector<Preset> teaching_presets() {
+    // The presets are scenes like any other (assets/scenes/viewer/, which `staples run`
+    // accepts too), in the order of their file names.
+    std::vector<std::filesystem::path> files;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(teaching_scenes_dir(), error))
+        if (entry.path().extension() == ".toml") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
     std::vector<Preset> presets;
-    {
-        Preset p;
-        p.name = "jamming by compression";
-        p.description = "256 staples compressed from phi = 0.2 at epsilon = 1e-3 to 0.6: <z> crosses 6 "
-                        "and p rises from zero near phi_J = 0.49";
-        p.system = {256, 4.0, DragModel::thin_rod, 0.2, 1};
-        p.programme = {{drive(Drive::compress, 1e-3, 0.6), {true, {}, {}}}};
-        p.color = render::ColorMode::contacts;
-        p.contact_network = true;
-        p.plot_against_phi = true;
-        presets.push_back(p);
-    }
-    {
-        Preset p;
-        p.name = "shear flow";
-        p.description = "256 staples at phi = 0.3 sheared at gamma-dot = 1e-2: they tumble, "
-                        "omega-bar/gamma-dot near 1/2";
-        p.system = {256, 4.0, DragModel::thin_rod, 0.3, 1};
-        p.programme = {{drive(Drive::shear, 1e-2), {}}};
-        p.color = render::ColorMode::orientation;
-        presets.push_back(p);
-    }
-    {
-        Preset p;
-        p.name = "isolated staple";
-        p.description = "one staple in a large box sheared at gamma-dot = 0.05: P(theta) follows "
-                        "omega-bar/(2 pi gamma-dot f(theta)) and <|theta-dot|>/gamma-dot = sqrt(1-C^2)/2";
-        p.system = {1, 4.0, DragModel::thin_rod, 0.02, 1};
-        p.programme = {{drive(Drive::shear, 0.05), {}}};
-        p.color = render::ColorMode::orientation;
-        p.isolated_staple = true;
-        presets.push_back(p);
-    }
-    {
-        Preset p;
-        p.name = "dense sheared state";
-        p.description = "256 staples compressed at epsilon = 3e-3 to phi = 0.56, then sheared at "
-                        "gamma-dot = 1e-3: a jammed, sheared contact network";
-        p.system = {256, 4.0, DragModel::thin_rod, 0.3, 2};
-        p.programme = {{drive(Drive::compress, 3e-3, 0.56), {true, {}, {}}}, {drive(Drive::shear, 1e-3), {}}};
-        p.color = render::ColorMode::contacts;
-        p.contact_network = true;
-        presets.push_back(p);
-    }
+    for (const auto& file : files) presets.push_back(preset_from_scene(load_scene(file)));
     return presets;
 }
 
+std::filesystem::path teaching_scenes_dir() { return std::filesystem::path(STAPLES_SCENES_DIR) / "viewer"; }
+
 Preset preset_from_scene(const Scene& scene) {
     Preset p;
-    p.name = scene.file;
-    p.description = "scene file " + scene.file;
+    p.name = scene.as_run["title"].value_or(scene.file);
+    p.description = scene.as_run["description"].value_or("scene file " + scene.file);
     p.system = {scene.N, scene.A, scene.drag, scene.phi0, scene.seed};
     p.scene = scene;
+    if (scene.view_color)
+        if (auto mode = render::parse_color_mode(*scene.view_color)) p.color = *mode;
+    p.contact_network = scene.view_contacts;
+    p.isolated_staple = scene.N == 1;
     for (const Stage& stage : scene.stages) {
         ProgrammeStage ps;
         Controls& c = ps.controls;
-        c.method = scene.method;
-        c.dt = scene.dt;
+        set_integration(c, scene);
         if (stage.protocol == Protocol::shear) {
             c.drive = Drive::shear;
             c.shear_rate = stage.rate;
@@ -94,8 +67,7 @@ Preset preset_from_scene(const Scene& scene) {
         if (stage.until_phi) p.plot_against_phi = true;
     }
     if (p.programme.empty()) p.programme.push_back({});
-    p.programme.back().controls.method = scene.method;
-    p.programme.back().controls.dt = scene.dt;
+    set_integration(p.programme.back().controls, scene);
     return p;
 }
 

@@ -40,8 +40,11 @@ struct Preset {
     bool plot_against_phi = false;            ///< compression plots p, <z> against phi
 };
 
-/// The teaching presets: jamming by compression, shear flow, isolated staple, dense sheared state.
+/// The teaching presets: the scenes in assets/scenes/viewer/ (jamming by compression,
+/// shear flow, isolated staple, dense sheared state), by file name.
 std::vector<Preset> teaching_presets();
+/// Where the teaching presets' scene files are.
+std::filesystem::path teaching_scenes_dir();
 
 /// A preset from a parsed scene: its system, integrator and stages.
 Preset preset_from_scene(const Scene& scene);

@@ -10,7 +10,7 @@ namespace staples::ui {
 
 const std::vector<std::string>& setting_keys() {
     static const std::vector<std::string> keys = {
-        "protocol", "target_phi", "compression_rate", "shear_rate", "integrator", "dt", "speed", "N",
+        "protocol", "target_phi", "compression_rate", "shear_rate", "integrator", "dt", "skin", "speed", "N",
         "A", "drag", "phi0", "seed", "color", "contacts", "images", "overlay"};
     return keys;
 }

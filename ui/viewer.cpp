@@ -234,6 +234,10 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         if (!need_number(1e-6, 1.0)) return false;
         controls_.dt = number;
         user_edit();
+    } else if (key == "skin") {
+        if (!need_number(0.01, 10)) return false;
+        controls_.skin = number;
+        user_edit();
     } else if (key == "speed") {
         if (value == "max") number = 0.0;
         else if (!need_number(0, 1e9)) return false;

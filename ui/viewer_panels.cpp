@@ -97,7 +97,7 @@ void Viewer::draw_controls() {
         changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0);
         int method = int(controls_.method);
         ImGui::SetNextItemWidth(100);
-        if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0")) { controls_.method = Method(method); changed = true; }
+        if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0heun_adaptive\0")) { controls_.method = Method(method); changed = true; }
         ImGui::SameLine();
         float dt = float(controls_.dt);
         ImGui::SetNextItemWidth(80);
@@ -254,6 +254,7 @@ void Viewer::draw_plots() {
     else
         ImGui::TextDisabled("<|theta-dot|>/gamma-dot: needs shear");
     ImGui::Text("statistics over %ld steps", frame_.statistics_steps);
+    if (!frame_.statistics_note.empty()) ImGui::TextDisabled("%s", frame_.statistics_note.c_str());
     ImGui::End();
 }
 

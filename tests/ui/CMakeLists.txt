@@ -16,3 +16,9 @@ if(XVFB_RUN)
 else()
   message(STATUS "tests/ui: xvfb-run not found, the viewer tests are not added")
 endif()
+
+# The physics thread alone (no display needed).
+add_executable(physics_thread_tests test_physics_thread.cpp)
+target_link_libraries(physics_thread_tests PRIVATE staples_viewer staples_warnings GTest::gtest_main)
+add_test(NAME physics_thread_tests COMMAND $<TARGET_FILE:physics_thread_tests>)
+set_tests_properties(physics_thread_tests PROPERTIES LABELS ui TIMEOUT 180)

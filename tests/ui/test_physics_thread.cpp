@@ -1,0 +1,108 @@
+// The viewer's physics thread drives the engine's Stepper: a heun_adaptive scene runs
+// adaptive, a scene's skin is honoured, a compression lands on its target, and the
+// statistics restart (with a note) when the rate changes. No display is needed.
+#include "physics_thread.hpp"
+#include "scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+namespace staples::ui {
+namespace {
+
+// Waits until the thread has published a frame satisfying `ready` (at most 60 s).
+template <class Ready>
+ViewFrame wait_for(PhysicsThread& physics, Ready&& ready) {
+    ViewFrame frame;
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+        physics.latest(frame);
+        if (frame.serial > 0 && ready(frame)) return frame;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ADD_FAILURE() << "no such frame within 60 s";
+    return frame;
+}
+
+Scene scene_with(const std::string& integrator) {
+    const std::string text = "[system]\nN = 32\nA = 4.0\nphi0 = 0.3\nseed = 2\n[integrator]\n" + integrator +
+                             "\n[[stage]]\nprotocol = \"shear\"\nrate = 0.01\nduration = 1.0\n";
+    return parse_scene(text, "test.toml", ".");
+}
+
+Controls paused_shear(const Scene& scene) {
+    Controls c;
+    c.paused = true;
+    c.drive = Drive::shear;
+    c.shear_rate = 0.01;
+    const StepperSettings s = StepperSettings::of(scene);
+    c.method = s.method;
+    c.dt = s.dt;
+    c.skin = s.skin;
+    c.max_displacement = s.max_displacement;
+    c.tolerance = s.tolerance;
+    c.dt_min = s.dt_min;
+    c.dt_max = s.dt_max;
+    return c;
+}
+
+// Time after `steps` single steps of a loaded scene.
+double time_after_steps(const Scene& scene, int steps) {
+    PhysicsThread physics(paused_shear(scene), SystemSpec{});
+    physics.push(LoadScene{scene});
+    physics.push(SetControls{paused_shear(scene)});
+    for (int k = 0; k < steps; ++k) physics.push(StepOnce{});
+    return wait_for(physics, [&](const ViewFrame& f) { return f.steps >= steps; }).snapshot.time;
+}
+
+TEST(PhysicsThread, AHeunAdaptiveSceneRunsAdaptive) {
+    const int steps = 20;
+    // Fixed Heun takes 20 steps of dt; heun_adaptive grows its step from dt.
+    EXPECT_NEAR(time_after_steps(scene_with("method = \"heun\"\ndt = 0.001"), steps), steps * 0.001, 1e-12);
+    EXPECT_GT(time_after_steps(scene_with("method = \"heun_adaptive\"\ndt = 0.001\ntolerance = 0.01"), steps),
+              3 * steps * 0.001);
+}
+
+TEST(PhysicsThread, TheScenesSkinIsHonoured) {
+    auto rebuilds = [](const std::string& skin) {
+        const Scene scene = parse_scene(
+            "[system]\nN = 32\nphi0 = 0.3\nseed = 2\n[integrator]\ndt = 0.05\n[neighbours]\nskin = " + skin +
+                "\n[[stage]]\nprotocol = \"shear\"\nrate = 0.5\nduration = 1.0\n",
+            "test.toml", ".");
+        PhysicsThread physics(paused_shear(scene), SystemSpec{});
+        Controls c = paused_shear(scene);
+        c.shear_rate = 0.5;
+        physics.push(LoadScene{scene});
+        physics.push(SetControls{c});
+        for (int k = 0; k < 200; ++k) physics.push(StepOnce{});
+        return wait_for(physics, [](const ViewFrame& f) { return f.steps >= 200; }).neighbour_rebuilds;
+    };
+    EXPECT_GT(rebuilds("0.05"), 3 * rebuilds("2.0"));
+}
+
+TEST(PhysicsThread, CompressionLandsOnTheTargetAndTheStatisticsRestart) {
+    Controls c;
+    c.drive = Drive::compress;
+    c.compression_rate = 0.05;
+    c.target_phi = 0.32;
+    c.dt = 0.02;
+    PhysicsThread physics(c, SystemSpec{24, 4.0, DragModel::thin_rod, 0.3, 1});
+    const ViewFrame held = wait_for(physics, [](const ViewFrame& f) { return f.holding && f.statistics_steps > 5; });
+    EXPECT_NEAR(held.snapshot.packing_fraction, 0.32, 1e-9);
+    // Counted from the arrival, not from the start of the compression.
+    EXPECT_LT(held.statistics_steps, held.steps);
+    EXPECT_NE(held.statistics_note.find("target phi reached"), std::string::npos);
+    c.drive = Drive::shear;
+    c.shear_rate = 0.02;
+    physics.push(SetControls{c});
+    const ViewFrame sheared = wait_for(physics, [](const ViewFrame& f) {
+        return f.statistics_note.find("protocol or rate changed") != std::string::npos && f.statistics_steps > 0;
+    });
+    EXPECT_LT(sheared.statistics_steps, sheared.steps - held.steps + 1);
+}
+
+}  // namespace
+}  // namespace staples::ui
