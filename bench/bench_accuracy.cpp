@@ -26,7 +26,8 @@
 //                                [--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]
 //   /usr/bin/python3 tools/plot_accuracy.py docs/accuracy
 //
-// --quick shortens the scenes (compress at eps = 1e-3, shear to strain 0.2) and the dt
+// The scenes' stages are read from bench/scenes/accuracy-{relax,compress,shear}.toml.
+// --quick shortens them (compress at eps = 1e-3, shear to strain 0.2) and the dt
 // range, and finishes in a few minutes. Packings are cached in the output directory.
 #include "error.hpp"
 #include "forces.hpp"
@@ -36,6 +37,7 @@
 #include "placement.hpp"
 #include "run.hpp"
 #include "scene.hpp"
+#include "stepper.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -280,6 +282,32 @@ struct SceneDef {
     double from = 0.0;
 };
 
+// The [[stage]] tables of a scene file in bench/scenes (with overrides, e.g. the quick
+// rates), as text for the runs' scenes, and their length in time from `start`.
+struct FileStages {
+    std::string text;
+    double duration = 0.0;
+    // The first stage as a leg of fixed length `horizon`: the trajectory-error run.
+    std::string horizon(double length) const { return horizon_head + "duration = " + num(length) + "\n"; }
+    std::string horizon_head;
+};
+
+FileStages stages_from(const std::string& file, const std::vector<std::string>& overrides, const fs::path& start) {
+    const Scene scene = load_scene(fs::path(STAPLES_BENCH_SCENES) / file, overrides);
+    toml::table stages;
+    stages.insert("stage", *scene.as_run["stage"].as_array());
+    std::ostringstream text;
+    text << stages << "\n";
+    FileStages out;
+    out.text = text.str();
+    for (const Leg& leg : scene_legs(scene, read_state(start))) out.duration += leg.duration;
+    const Stage& first = scene.stages.front();
+    out.horizon_head = "[[stage]]\nprotocol = \"" +
+                       std::string(first.protocol == Protocol::relax ? "relax" : first.protocol == Protocol::compress ? "compress" : "shear") +
+                       "\"\n" + (first.protocol == Protocol::relax ? std::string() : "rate = " + num(first.rate) + "\n");
+    return out;
+}
+
 std::vector<Setting> settings(const Config& cfg) {
     std::vector<Setting> out;
     const std::vector<double> dts = cfg.quick ? std::vector<double>{0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.14, 0.2}
@@ -431,9 +459,13 @@ int main(int argc, char** argv) {
     }
     try {
         fs::create_directories(cfg.out / "runs");
-        const double eps = cfg.quick ? 1e-3 : 1e-4;
-        const double strain = cfg.quick ? 0.2 : 2.0;
-        const double gdot = 1e-3;
+        // The scenes' stages come from bench/scenes/accuracy-*.toml; --quick compresses at
+        // epsilon = 1e-3 and shears to strain 0.2.
+        std::vector<std::string> compress_quick, shear_quick;
+        if (cfg.quick) {
+            compress_quick = {"stage.0.rate=1e-3", "stage.1.rate=1e-3"};
+            shear_quick = {"stage.0.strain=0.2"};
+        }
         std::vector<SceneDef> scenes;
         for (int k = 0; k < cfg.seeds; ++k) {
             const std::uint64_t seed = static_cast<std::uint64_t>(cfg.first_seed + k);
@@ -444,31 +476,25 @@ int main(int argc, char** argv) {
             const std::string dense_sys = "state = \"" + dense.string() + "\"\n";
             if (relax_on) {
                 const fs::path overlapping = cached(cfg, "packing_overlapping_0.70", overlapping_packing, 0.7, seed);
-                SceneDef relax{"relax", seed, overlapping, "[[stage]]\nprotocol = \"relax\"\nduration = 50\n", 50.0,
-                               "state = \"" + overlapping.string() + "\"\n",
-                               "[[stage]]\nprotocol = \"relax\"\nduration = 1\n", 1.0};
-                relax.from = 25.0;
+                const FileStages st = stages_from("accuracy-relax.toml", {}, overlapping);
+                SceneDef relax{"relax", seed, overlapping, st.text, st.duration,
+                               "state = \"" + overlapping.string() + "\"\n", st.horizon(1.0), 1.0};
+                relax.from = 0.5 * st.duration;
                 scenes.push_back(relax);
             }
             if (compress_on) {
                 const fs::path rsa = cached(cfg, "packing_rsa_0.20", rsa_packing, 0.2, seed);
-                // phi = phi0 exp(2 eps t): 0.2 -> 0.6 takes ln(3) / (2 eps).
-                SceneDef compress{"compress", seed, rsa,
-                                  "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) +
-                                      "\nuntil_phi = 0.45\n[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) +
-                                      "\nuntil_phi = 0.6\n",
-                                  std::log(3.0) / (2.0 * eps), dense_sys,
-                                  "[[stage]]\nprotocol = \"compress\"\nrate = " + num(eps) + "\nduration = 10\n", 10.0};
+                const FileStages st = stages_from("accuracy-compress.toml", compress_quick, rsa);
+                SceneDef compress{"compress", seed, rsa, st.text, st.duration, dense_sys, st.horizon(10.0), 10.0};
                 compress.column = &Series::phi;
                 compress.from = 0.45;
                 scenes.push_back(compress);
             }
-            SceneDef shear{"shear", seed, dense,
-                           "[[stage]]\nprotocol = \"shear\"\nrate = " + num(gdot) + "\nstrain = " + num(strain) + "\n",
-                           strain / gdot, dense_sys,
-                           "[[stage]]\nprotocol = \"shear\"\nrate = " + num(gdot) + "\nduration = 10\n", 10.0};
+            const FileStages st = stages_from("accuracy-shear.toml", shear_quick, dense);
+            SceneDef shear{"shear", seed, dense, st.text, st.duration, dense_sys, st.horizon(10.0), 10.0};
             shear.column = &Series::strain;
-            shear.from = 0.5 * strain;
+            shear.from = 0.5 * std::abs(load_scene(fs::path(STAPLES_BENCH_SCENES) / "accuracy-shear.toml", shear_quick)
+                                            .stages.front().strain.value_or(0.0));
             scenes.push_back(shear);
         }
         // Scene by scene, seeds in order within each.

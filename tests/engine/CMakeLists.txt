@@ -11,7 +11,8 @@ function(staples_engine_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     STAPLES_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
-    STAPLES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    STAPLES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    STAPLES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   if(ARG_CLI)
     target_compile_definitions(${name} PRIVATE STAPLES_BIN="$<TARGET_FILE:staples>")
     add_dependencies(${name} staples)
@@ -36,6 +37,7 @@ staples_engine_test(test_lees_edwards)
 staples_engine_test(test_neighbours)
 staples_engine_test(test_integrator)
 staples_engine_test(test_stepper)
+staples_engine_test(test_shipped_scenes)
 staples_engine_test(test_shear_isolated VALIDATE)
 staples_engine_test(test_compression VALIDATE)
 staples_engine_test(test_placement)
