@@ -31,17 +31,8 @@ add_library(staples_warnings INTERFACE)
 target_compile_options(staples_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
 
-# Version string for provenance: git describe when available.
+# Version string for provenance: git describe, taken at build time (src/CMakeLists.txt).
 find_package(Git QUIET)
-set(STAPLES_GIT_DESCRIBE "${PROJECT_VERSION}")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
-    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _desc
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _rc)
-  if(_rc EQUAL 0 AND _desc)
-    set(STAPLES_GIT_DESCRIBE "${PROJECT_VERSION}-${_desc}")
-  endif()
-endif()
 
 # Embeds a text file as a C++ string constant (shaders, the built-in demo scene).
 function(staples_embed_text out_header symbol input)

@@ -1,9 +1,15 @@
 staples_embed_text(${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp staples_demo_scene
                    ${CMAKE_SOURCE_DIR}/assets/scenes/demo.toml)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp.in
-     "#pragma once\ninline constexpr char staples_version[] = \"@STAPLES_GIT_DESCRIBE@\";\n")
-configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+# The version (git describe) is taken at build time: a target that always runs rewrites
+# generated/version.cpp when the description changed (cmake/version.cmake).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp
+     "#pragma once\n/// git describe of the source tree when the engine was built.\nextern const char staples_version[];\n")
+set(STAPLES_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+set(STAPLES_VERSION_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${STAPLES_VERSION_CPP}
+    -DFALLBACK=${PROJECT_VERSION} -DGIT=${GIT_EXECUTABLE} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+execute_process(COMMAND ${STAPLES_VERSION_COMMAND})
+add_custom_target(staples_version_file COMMAND ${STAPLES_VERSION_COMMAND} BYPRODUCTS ${STAPLES_VERSION_CPP}
+                  COMMENT "staples version from git describe")
 
 add_library(staples_engine STATIC
   error.cpp
@@ -35,7 +41,9 @@ add_library(staples_engine STATIC
   run.cpp
   checkpoint.cpp
   trajectory_export.cpp
+  ${STAPLES_VERSION_CPP}
   ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
+add_dependencies(staples_engine staples_version_file)
 target_include_directories(staples_engine
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

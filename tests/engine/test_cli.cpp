@@ -158,6 +158,27 @@ TEST(Cli, NormalRunWritesFinalStateAndSummary) {
     EXPECT_EQ(count_lines(csv), 4) << csv;
 }
 
+// The version in summary.json (and checkpoints) is git describe of the source tree as
+// the build found it, not as CMake's configure step did: a commit made after configuring
+// shows in the next build.
+TEST(Cli, VersionIsTheSourceTreesCommit) {
+    const auto dir = test::scratch_dir("version");
+    const std::string cmd = "git -C '" STAPLES_SOURCE_DIR "' rev-parse --short=7 HEAD > '" + (dir / "head.txt").string() +
+                            "' 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
+    std::string head = test::slurp(dir / "head.txt");
+    while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+    ASSERT_GE(head.size(), 7u);
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 2\nphi0 = 0.05\nseed = 5\n[[stage]]\nprotocol = \"relax\"\nduration = 0.1\n"
+                     "[output]\ndir = \"out\"\n");
+    ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0);
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    const std::string version = j["version"];
+    EXPECT_NE(version.find(head.substr(0, 7)), std::string::npos) << version << " is not commit " << head;
+    EXPECT_NE(test::slurp(dir / "out" / "checkpoint").find(version), std::string::npos);
+}
+
 TEST(Cli, InfoPrintsTheTable) {
     const auto dir = test::scratch_dir("info");
     Result r = run(dir, "info");
