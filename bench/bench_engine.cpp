@@ -1,6 +1,6 @@
 // Engine benchmarks: one force evaluation and one Heun step for N staples at packing
 // fraction phi, on packings made by compression from random sequential addition at
-// phi = 0.2 (cached in the working directory as bench_packing_N_phi.xyz).
+// phi = 0.2 (cached in the working directory as packing_v*_..._N*_phi*_....xyz).
 //
 //   ./build/bench/bench_engine --benchmark_counters_tabular=true
 //   STAPLES_THREADS=1 ./build/bench/bench_engine
@@ -17,7 +17,6 @@
 #endif
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -25,21 +24,24 @@ namespace {
 
 using namespace staples;
 
-// Compresses from phi = 0.2 at a fast rate, then relaxes briefly: a compression-made packing.
-State make_packing(int N, double phi) {
-    char name[64];
-    std::snprintf(name, sizeof name, "bench_packing_%d_%.2f.xyz", N, phi);
-    if (std::filesystem::exists(name)) return read_state(name);
-    State s = compressed_packing(StapleShape::make(4.0, DragModel::thin_rod), N, phi, 7, 2e-3, 4.0);
-    write_state(name, s);
-    return s;
+// Compresses from phi = 0.2 at a fast rate, then relaxes briefly: a compression-made
+// packing, cached under a name that holds every parameter of the recipe and the
+// builder's version (packing.hpp), so a changed builder never reuses an old state.
+PackingRecipe recipe(int N, double phi) {
+    PackingRecipe r;
+    r.N = N;
+    r.phi = phi;
+    r.seed = 7;
+    r.rate = 2e-3;
+    r.relax_time = 4.0;
+    return r;
 }
 
 const State& packing(int N, double phi) {
-    static std::map<std::pair<int, int>, State> cache;
-    const auto key = std::make_pair(N, static_cast<int>(std::lround(phi * 100)));
+    static std::map<std::string, State> cache;
+    const std::string key = packing_cache_name(recipe(N, phi));
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, make_packing(N, phi)).first;
+    if (it == cache.end()) it = cache.emplace(key, cached_packing(".", recipe(N, phi))).first;
     return it->second;
 }
 

@@ -7,6 +7,8 @@
 #include "state.hpp"
 
 #include <cstdint>
+#include <filesystem>
+#include <string>
 
 namespace staples {
 
@@ -14,5 +16,28 @@ namespace staples {
 /// epsilon to phi (the last step lands on it), then relaxed for `relax_time`.
 State compressed_packing(const StapleShape& shape, int N, double phi, std::uint64_t seed,
                          double rate, double relax_time);
+
+/// Bumped whenever compressed_packing's algorithm changes, so that caches of its
+/// packings are not reused across the change.
+inline constexpr int compressed_packing_version = 1;
+
+/// Everything a packing of compressed_packing depends on.
+struct PackingRecipe {
+    double A = 4.0;
+    DragModel drag = DragModel::thin_rod;
+    int N = 256;
+    double phi = 0.5;
+    std::uint64_t seed = 7;
+    double rate = 2e-3;
+    double relax_time = 4.0;
+};
+
+/// The file name a cache of the recipe's packing has: every parameter and the builder's
+/// version are in it ("packing_v1_A4_thin_rod_N256_phi0.5_seed7_rate0.002_relax4.xyz").
+std::string packing_cache_name(const PackingRecipe& recipe, int version = compressed_packing_version);
+
+/// The recipe's packing: read from dir/packing_cache_name(recipe) when that exists,
+/// else made by compressed_packing and written there.
+State cached_packing(const std::filesystem::path& dir, const PackingRecipe& recipe);
 
 }  // namespace staples

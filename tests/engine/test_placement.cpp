@@ -4,11 +4,14 @@
 #include "error.hpp"
 #include "forces.hpp"
 #include "helpers.hpp"
+#include "io.hpp"
+#include "packing.hpp"
 #include "placement.hpp"
 
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <set>
 
 namespace staples {
 namespace {
@@ -111,6 +114,38 @@ TEST(Placement, OverlapTestByHandAndAgainstBruteForce) {
     }
     EXPECT_GT(hits, 100);
     EXPECT_GT(misses, 100);
+}
+
+// The packing cache (packing.hpp) is keyed by every parameter of the builder and its
+// version: a changed rate, relaxation, seed, shape or builder version never reuses a state.
+TEST(PackingCache, KeyedByEveryParameterAndTheBuildersVersion) {
+    const PackingRecipe base{4.0, DragModel::thin_rod, 16, 0.25, 3, 5e-3, 0.2};
+    std::set<std::string> names{packing_cache_name(base)};
+    auto vary = [&](auto&& edit) {
+        PackingRecipe r = base;
+        edit(r);
+        return names.insert(packing_cache_name(r)).second;
+    };
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.rate = 4e-3; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.relax_time = 0.4; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.seed = 4; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.A = 3.0; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.drag = DragModel::area; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.N = 17; }));
+    EXPECT_TRUE(vary([](PackingRecipe& r) { r.phi = 0.26; }));
+    EXPECT_TRUE(names.insert(packing_cache_name(base, compressed_packing_version + 1)).second);
+
+    // A cached state is reused for the same recipe only.
+    const auto dir = test::scratch_dir("packing_cache");
+    const State made = cached_packing(dir, base);
+    ASSERT_TRUE(std::filesystem::exists(dir / packing_cache_name(base)));
+    State marked = made;
+    marked.theta[0] += 0.5;
+    write_state(dir / packing_cache_name(base), marked);
+    EXPECT_NEAR(cached_packing(dir, base).theta[0], marked.theta[0], 1e-12);
+    PackingRecipe slower = base;
+    slower.rate = 4e-3;
+    EXPECT_GT(std::abs(cached_packing(dir, slower).theta[0] - marked.theta[0]), 0.25);  // made anew
 }
 
 }  // namespace
