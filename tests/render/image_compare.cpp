@@ -1,8 +1,11 @@
 #include "image_compare.hpp"
 
+#include "png_writer.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 namespace staples::render::testing {
 
@@ -51,6 +54,14 @@ std::string golden_directory() { return STAPLES_RENDER_GOLDEN_DIR; }
 bool updating_goldens() {
     const char* flag = std::getenv("STAPLES_UPDATE_GOLDEN");
     return flag != nullptr && std::strcmp(flag, "1") == 0;
+}
+
+std::string keep_actual_image(const std::string& name, const RgbaImage& image) {
+    const std::filesystem::path dir = std::filesystem::path(STAPLES_TEST_TMP) / "golden_actual";
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path file = dir / (name + "_actual.png");
+    write_png(file, image);
+    return file.string();
 }
 
 }  // namespace staples::render::testing

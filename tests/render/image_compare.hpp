@@ -36,4 +36,8 @@ std::string golden_directory();
 /// True when the goldens are to be rewritten instead of compared.
 bool updating_goldens();
 
+/// Writes the image a failed golden comparison produced as NAME_actual.png under the
+/// test program's scratch directory (never the working or source directory); its path.
+std::string keep_actual_image(const std::string& name, const RgbaImage& image);
+
 }  // namespace staples::render::testing

@@ -36,8 +36,13 @@ std::string creation_error(const std::string& scene, const std::filesystem::path
 }
 
 TEST(FrameSinkErrors, NameFileLineAndKey) {
+    // The whole message: where, which key, and the nearest valid key.
     EXPECT_EQ(creation_error("[render]\nevery = 1.0\npng = 'f_%03d.png'\ncolour = 'distinct'\n"),
-              creation_error("[render]\nevery = 1.0\npng = 'f_%03d.png'\ncolour = 'distinct'\n"));
+              "scene.toml:4: render.colour: unknown key; did you mean `color`?");
+    // The same table spelled right makes a sink.
+    EXPECT_EQ(creation_error("[render]\nevery = 1.0\npng = 'f_%03d.png'\ncolor = 'distinct'\ngl = 'osmesa'\n",
+                             sink_dir("spelled_right")),
+              "no error");
     EXPECT_NE(creation_error("[render]\nevery = 1.0\npng = 'f_%03d.png'\ncolour = 'distinct'\n")
                   .find("scene.toml:4: render.colour: unknown key"),
               std::string::npos);

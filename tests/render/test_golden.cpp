@@ -42,7 +42,25 @@ TEST_P(Golden, MatchesReviewedImage) {
     const testing::ImageDifference difference = testing::compare_images(image, reference);
     EXPECT_LT(difference.mean_abs, 1.0) << file;
     EXPECT_LT(difference.fraction_different, 0.005) << file;
-    if (HasFailure()) write_png(std::string(golden.name) + "_actual.png", image);
+    if (HasFailure()) ADD_FAILURE() << "rendered image kept as " << testing::keep_actual_image(golden.name, image);
+}
+
+// A failed comparison keeps its image in the scratch directory: the working directory
+// (the source tree when run from there) stays as it was.
+TEST(GoldenFailure, KeepsTheActualImageUnderTheScratchDirectory) {
+    const std::filesystem::path here = std::filesystem::current_path();
+    const std::filesystem::path cwd = std::filesystem::path(STAPLES_TEST_TMP) / "golden_failure_cwd";
+    std::filesystem::remove_all(cwd);
+    std::filesystem::create_directories(cwd);
+    std::filesystem::current_path(cwd);
+    RgbaImage image;
+    image.width = image.height = 2;
+    image.pixels.assign(16, 200);
+    const std::filesystem::path kept = testing::keep_actual_image("probe", image);
+    std::filesystem::current_path(here);
+    EXPECT_TRUE(std::filesystem::is_empty(cwd));
+    EXPECT_TRUE(std::filesystem::exists(kept));
+    EXPECT_EQ(kept.parent_path().parent_path(), std::filesystem::path(STAPLES_TEST_TMP));
 }
 
 INSTANTIATE_TEST_SUITE_P(
