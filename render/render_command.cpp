@@ -73,11 +73,23 @@ FrameSettings settings_from(const RenderOptions& options) {
 
 void run_render(const RenderOptions& options, std::ostream& report) {
     const FrameSettings settings = settings_from(options);
-    const std::vector<State> states = read_trajectory(options.trajectory);
+    std::vector<ExtraColumns> extras;
+    const std::vector<State> states = read_trajectory(options.trajectory, extras);
     if (states.empty()) throw InputError(located(options.trajectory.string(), 0, "", "no frames"));
+    // theta-dot_i = tau_i / I - gamma-dot f(theta_i) needs the shear rate, which a frame
+    // does not hold: the run writes it in an omega column ([output] trajectory_omega).
+    // Without one, only a trajectory that does not shear is coloured by omega.
+    const bool omega = settings.style.color == ColorMode::omega;
+    for (std::size_t k = 0; omega && k < states.size(); ++k)
+        if (extras[k].angular_velocity.empty() && states[k].strain != states.front().strain)
+            throw InputError(located(options.trajectory.string(), 0, "omega",
+                                     "the trajectory shears but has no omega column: --color omega needs theta-dot, "
+                                     "written by a run with [output] trajectory_omega = true"));
     const std::unique_ptr<FrameSink> sink = make_frame_sink(settings, options.out_dir);
-    for (const State& state : states) {
-        const Snapshot snapshot = make_snapshot(state, sink->needs_contacts());
+    for (std::size_t k = 0; k < states.size(); ++k) {
+        const State& state = states[k];
+        Snapshot snapshot = make_snapshot(state, sink->needs_contacts());
+        if (omega && !extras[k].angular_velocity.empty()) snapshot.angular_velocity = extras[k].angular_velocity;
         if (sink->due(snapshot.time, snapshot.strain, snapshot.packing_fraction)) sink->consume(snapshot);
     }
     sink->finish();

@@ -38,7 +38,7 @@ std::string color_mode_names() {
 }
 
 bool color_mode_needs_contacts(ColorMode mode) {
-    return mode == ColorMode::contacts || mode == ColorMode::energy;
+    return mode == ColorMode::contacts || mode == ColorMode::energy || mode == ColorMode::omega;  // omega: the torques
 }
 
 }  // namespace staples::render

@@ -27,7 +27,8 @@ std::string color_mode_name(ColorMode mode);
 /// "distinct, orientation, contacts, omega, energy", for error messages.
 std::string color_mode_names();
 
-/// Whether the mode needs z_i and per-staple energies (Snapshot::has_contacts).
+/// Whether the mode needs the contact pass: z_i, per-staple energies or the torques of
+/// theta-dot_i (Snapshot::has_contacts).
 bool color_mode_needs_contacts(ColorMode mode);
 
 /// A square window onto the plane: centre and width in units of D (the height follows

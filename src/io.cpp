@@ -214,7 +214,8 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 std::vector<State> parse_frames(const std::string& text, const std::string& name,
-                                std::optional<DragModel> drag, std::size_t max_frames) {
+                                std::optional<DragModel> drag, std::size_t max_frames,
+                                std::vector<ExtraColumns>* extras) {
     std::vector<State> frames;
     std::istringstream in(text);
     std::string line;
@@ -287,7 +288,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             s.strain = S / L;
 
         // Column layout from Properties.
-        int pos_col = -1, theta_col = -1, x_le_col = -1, ncols = 0;
+        int pos_col = -1, theta_col = -1, x_le_col = -1, omega_col = -1, ncols = 0;
         {
             auto it = kv.find("Properties");
             if (it == kv.end()) throw InputError(located(name, comment_line, "Properties", "missing"));
@@ -305,6 +306,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
                 }
                 if (parts[p] == "theta") theta_col = ncols;
                 if (parts[p] == "x_le") x_le_col = ncols;
+                if (parts[p] == "omega") omega_col = ncols;
                 ncols += width;
             }
             if (pos_col < 0 || theta_col < 0)
@@ -315,6 +317,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         const std::size_t most = text.size() / 8 + 1;
         s.position.reserve(std::min<std::size_t>(static_cast<std::size_t>(count), most));
         s.theta.reserve(std::min<std::size_t>(static_cast<std::size_t>(count), most));
+        std::vector<double> omega;
         for (long long i = 0; i < count; ++i) {
             if (!next_line(line))
                 throw InputError(located(name, lineno + 1, "", "truncated file: expected " + std::to_string(count) +
@@ -334,7 +337,9 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             }
             s.position.emplace_back(x, parse_double(words[pos_col + 1], name, lineno, "pos"));
             s.theta.push_back(parse_double(words[theta_col], name, lineno, "theta"));
+            if (extras && omega_col >= 0) omega.push_back(parse_double(words[omega_col], name, lineno, "omega"));
         }
+        if (extras) extras->push_back(ExtraColumns{std::move(omega), {}});
         convert_drag(s, drag.value_or(file_drag));
         frames.push_back(std::move(s));
     }
@@ -359,6 +364,11 @@ State read_state(const std::filesystem::path& path, std::optional<DragModel> dra
 
 std::vector<State> read_trajectory(const std::filesystem::path& path, std::optional<DragModel> drag) {
     return parse_frames(read_file(path), path.string(), drag, static_cast<std::size_t>(-1));
+}
+
+std::vector<State> read_trajectory(const std::filesystem::path& path, std::vector<ExtraColumns>& extras) {
+    extras.clear();
+    return parse_frames(read_file(path), path.string(), std::nullopt, static_cast<std::size_t>(-1), &extras);
 }
 
 }  // namespace staples

@@ -46,9 +46,14 @@ State read_state(const std::filesystem::path& path, std::optional<DragModel> dra
 std::vector<State> read_trajectory(const std::filesystem::path& path,
                                    std::optional<DragModel> drag = {});
 
+/// Reads every frame of a trajectory with its extra columns (omega when the frame has
+/// one; empty otherwise), one ExtraColumns per frame.
+std::vector<State> read_trajectory(const std::filesystem::path& path, std::vector<ExtraColumns>& extras);
+
 /// Parses frames from text (`name` is used in error messages); at most `max_frames`.
 std::vector<State> parse_frames(const std::string& text, const std::string& name,
-                                std::optional<DragModel> drag, std::size_t max_frames);
+                                std::optional<DragModel> drag, std::size_t max_frames,
+                                std::vector<ExtraColumns>* extras = nullptr);
 
 /// Writes text to a temporary file beside `path` (`path`.tmp) and renames it into
 /// place, so a reader never sees half a file; with `durable`, the data is fsync'd before

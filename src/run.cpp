@@ -352,6 +352,13 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         const MeasurementWriter::Counters counters{forces.rebuilds(), forces.evaluations(), stepper.current_dt()};
         measurements.write(state, want_contacts ? &report_now() : nullptr, counters);
     };
+    // A trajectory frame; with [output] trajectory_omega, theta-dot_i as the renderer's
+    // omega colour computes it.
+    auto write_frame = [&]() {
+        ExtraColumns extra;
+        if (scene.trajectory_omega) extra.angular_velocity = angular_velocities(state, report_now(), shear_rate);
+        append_frame(trajectory, state, extra);
+    };
     auto feed_sampler = [&]() {
         if (!sampler || !sampler->due(state.time, state.strain, state.packing_fraction())) return;
         sampler->sample(SampleContext{state, report_now(), shear_rate, compression_rate});
@@ -500,7 +507,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     try {
         if (!ck) {
             measure();
-            if (scene.trajectory_every > 0) append_frame(trajectory, state);
+            if (scene.trajectory_every > 0) write_frame();
             feed_sinks();
             save_checkpoint(0, 0, Flow{}, false);
         }
@@ -524,7 +531,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
                 stats.rejected += info.rejected;
                 stats.add(info.h);
                 if (row_cadence.due(state.time, info.h) || (last && !measurements.written_at(state.time))) measure();
-                if (traj_cadence.due(state.time, info.h)) append_frame(trajectory, state);
+                if (traj_cadence.due(state.time, info.h)) write_frame();
                 if (!options.sinks.empty()) feed_sinks();
                 feed_sampler();
                 progress.update((done_time + (state.time - flow.t0)) / std::max(total_time, 1e-300), state, summary.steps,

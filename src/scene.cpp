@@ -313,6 +313,11 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
         scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(0.0);
         if (scene.trajectory_every < 0) rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
+        if (const toml::node* n = out->get("trajectory_omega")) {
+            const auto b = n->as_boolean();
+            if (!b) rd.fail(n, "output.trajectory_omega", "must be true or false");
+            scene.trajectory_omega = b->get();
+        }
         scene.checkpoint_every = rd.number(*out, "output.", "checkpoint_every").value_or(600.0);
         if (scene.checkpoint_every < 0)
             rd.fail(out->get("checkpoint_every"), "output.checkpoint_every", "must be >= 0 (seconds; 0: none)");

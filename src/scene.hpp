@@ -81,6 +81,7 @@ struct Scene {
     std::filesystem::path out_dir;
     double every = 0.0;                 ///< time between measurement rows (0: stage ends only)
     double trajectory_every = 0.0;      ///< 0: no trajectory
+    bool trajectory_omega = false;      ///< trajectory frames carry theta-dot_i (omega column)
     std::vector<std::string> columns;   ///< measurement columns, in order
     double checkpoint_every = 600.0;    ///< wall-clock seconds between checkpoints (0: none)
     double checkpoint_every_time = 0.0; ///< simulation time between checkpoints (0: none)

@@ -40,6 +40,7 @@ const std::vector<SceneKey>& scene_keys() {
         {"output", "dir", "string (path)", "\"out\"", "", "output directory, relative to the scene file (`--out DIR` overrides it, relative to the shell)"},
         {"output", "every", "number", "0", "time", "time between rows of measurements.csv (0: the first row and a row at each stage end)"},
         {"output", "trajectory_every", "number", "0", "time", "time between frames of trajectory.xyz (0: no trajectory)"},
+        {"output", "trajectory_omega", "boolean", "false", "1/time", "trajectory frames carry θ̇_i = τ_i/I − γ̇ f(θ_i) as an `omega` column, so that `staples render --color omega` draws what the in-run renderer draws"},
         {"output", "columns", "array of strings", "all", "", "the columns of measurements.csv, in order (docs/outputs.md)"},
         {"output", "checkpoint_every", "number", "600", "wall-clock seconds", "seconds between checkpoints (0: none besides start, stop signal and end)"},
         {"output", "checkpoint_every_time", "number", "0", "time", "simulation time between checkpoints (0: none)"},

@@ -30,15 +30,19 @@ Snapshot make_snapshot(const State& state, const ContactReport* report, double s
         s.mean_contact_number = report->mean_contact_number();
         s.contact_number = report->contact_number;
         s.energy = report->staple_energy;
-        s.angular_velocity.resize(n);
-        for (int i = 0; i < n; ++i)
-            s.angular_velocity[i] = report->forces.torque[i] / state.shape.moment -
-                                    shear_rate * state.shape.rotation_factor(state.theta[i]);
+        s.angular_velocity = angular_velocities(state, *report, shear_rate);
         s.contacts.reserve(report->contacts.size());
         for (const ContactRecord& c : report->contacts)
             s.contacts.push_back(ContactSegment{c.p, c.q, c.force.norm(), c.i, c.j});
     }
     return s;
+}
+
+std::vector<double> angular_velocities(const State& state, const ContactReport& report, double shear_rate) {
+    std::vector<double> omega(state.size());
+    for (int i = 0; i < state.size(); ++i)
+        omega[i] = report.forces.torque[i] / state.shape.moment - shear_rate * state.shape.rotation_factor(state.theta[i]);
+    return omega;
 }
 
 Snapshot make_snapshot(const State& state, bool with_contacts) {

@@ -179,6 +179,40 @@ TEST(Cli, VersionIsTheSourceTreesCommit) {
     EXPECT_NE(test::slurp(dir / "out" / "checkpoint").find(version), std::string::npos);
 }
 
+// `staples render --color omega` draws theta-dot_i = tau_i / I - gamma-dot f(theta_i) as
+// the in-run renderer does: the run writes it in the trajectory (trajectory_omega), and a
+// sheared trajectory without it is refused rather than drawn without the shear term.
+TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
+    const auto dir = test::scratch_dir("omega");
+    if (run(dir, "render --help").code != 0) GTEST_SKIP() << "built without the renderer";
+    const std::string scene =
+        "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\nrate = 0.2\nduration = 1\n"
+        "[output]\ndir = \"out\"\ntrajectory_every = 0.5\ntrajectory_omega = true\n"
+        "[render]\nevery = 0.5\nwidth = 64\nheight = 64\ncolor = \"omega\"\noverlay = false\n"
+        "png = \"frames/f_%03d.png\"\ngl = \"osmesa\"\n";
+    test::write_text(dir / "scene.toml", scene);
+    ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0) << test::slurp(dir / "stderr.txt");
+    const Result r = run(dir, "render out/trajectory.xyz --out rendered --png f_%03d.png --size 64x64 --color omega "
+                              "--no-overlay --gl osmesa");
+    ASSERT_EQ(r.code, 0) << r.err;
+    int frames = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "out" / "frames")) {
+        const auto twin = dir / "rendered" / entry.path().filename();
+        ASSERT_TRUE(std::filesystem::exists(twin)) << twin;
+        EXPECT_EQ(test::slurp(entry.path()), test::slurp(twin)) << entry.path().filename();
+        ++frames;
+    }
+    EXPECT_EQ(frames, 3);
+    // The same run without the column: omega is refused, other colours are not.
+    test::write_text(dir / "plain.toml", "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\n"
+                                         "rate = 0.2\nduration = 1\n[output]\ndir = \"plain\"\ntrajectory_every = 0.5\n");
+    ASSERT_EQ(run(dir, "run plain.toml --quiet").code, 0);
+    const Result refused = run(dir, "render plain/trajectory.xyz --out p --size 64x64 --color omega --gl osmesa");
+    EXPECT_NE(refused.code, 0);
+    EXPECT_NE(refused.err.find("trajectory_omega"), std::string::npos) << refused.err;
+    EXPECT_EQ(run(dir, "render plain/trajectory.xyz --out q --size 64x64 --color orientation --gl osmesa").code, 0);
+}
+
 TEST(Cli, InfoPrintsTheTable) {
     const auto dir = test::scratch_dir("info");
     Result r = run(dir, "info");
