@@ -8,6 +8,7 @@
 #include "run.hpp"
 #include "scene.hpp"
 #include "snapshot_builder.hpp"
+#include "stepper.hpp"
 #include "trajectory_export.hpp"
 
 #ifdef STAPLES_HAVE_RENDER
@@ -140,7 +141,8 @@ py::array rod_axes(const State& s) {
     return out;
 }
 
-// A scene's simulation: run() as `staples run`, or step(n) fixed steps through its stages.
+// A scene's simulation: run() as `staples run`, or step(n) steps through its stages by the
+// same Stepper.
 class Simulation {
 public:
     Simulation(const std::string& scene_path, const std::vector<std::string>& overrides,
@@ -163,9 +165,7 @@ public:
         // step() goes on from the final state, relaxing, with rows after the run's.
         rows_.clear();
         steps_ = 0;
-        stage_ = scene_.stages.size();
-        in_stage_ = false;
-        if (forces_) forces_->invalidate();
+        stepper_.reset();
         if (summary.status.rfind("failed: ", 0) == 0)
             throw SimulationError(summary.status.substr(8) + "; the last good state is in " +
                                   (scene_.out_dir / "final.xyz").string());
@@ -178,39 +178,26 @@ public:
         return d;
     }
 
+    // n steps of the scene's stages through the engine's Stepper (as `staples run` takes
+    // them), then an open-ended relaxation; heun_adaptive steps with its controller.
     void step(long n) {
-        if (scene_.method == Method::heun_adaptive)
-            throw InputError(located(scene_.origin("integrator.method"), 0, "integrator.method",
-                                     "step() takes fixed steps: use euler, heun or rk4 (or run())"));
         if (n < 0) throw InputError(located("step", 0, "n", "must be >= 0"));
-        py::gil_scoped_release release;
-        if (!forces_) {
-            forces_ = std::make_unique<ForceField>(state_.shape, scene_.skin);
-            integrator_ = std::make_unique<Integrator>(scene_.method, *forces_, StepGuard{scene_.max_displacement});
+        if (!stepper_) {
+            // After run() only the closing relaxation is left (the stages' lengths are moot).
+            std::vector<Leg> legs =
+                ran_ ? scene_legs(scene_, std::vector<double>(scene_.stages.size(), 0.0)) : scene_legs(scene_, state_);
+            legs.push_back(Leg{});  // after the last stage it relaxes
+            stepper_ = std::make_unique<Stepper>(state_.shape, StepperSettings::of(scene_));
+            stepper_->set_protocol(std::move(legs), state_, ran_ ? scene_.stages.size() : 0);
         }
-        for (long k = 0; k < n; ++k) {
-            if (!in_stage_) begin_stage();
-            if (stage_ < scene_.stages.size() && !(t_end_ > state_.time)) {  // an empty stage, as run() skips it
-                ++stage_;
-                in_stage_ = false;
-                --k;
-                continue;
+        {
+            py::gil_scoped_release release;
+            for (long k = 0; k < n; ++k) {
+                stepper_->step(state_);
+                ++steps_;
             }
-            const double dt = scene_.dt;
-            double t_next = flow_.t0 + static_cast<double>(++stage_step_) * dt;
-            bool last = false;
-            if (stage_ < scene_.stages.size() && t_next >= t_end_ - 1e-9 * dt) {
-                t_next = t_end_;
-                last = true;
-            }
-            integrator_->step(state_, flow_, t_next - state_.time, t_next);
-            ++steps_;
-            if (last) {
-                ++stage_;
-                in_stage_ = false;
-            }
+            stepper_->begin_leg(state_);
         }
-        py::gil_scoped_acquire acquire;
         record_row();
     }
 
@@ -225,33 +212,12 @@ public:
     std::string out_dir() const { return scene_.out_dir.string(); }
     bool ran() const { return ran_; }
     long steps() const { return steps_; }
-    std::size_t stage() const { return stage_; }
+    std::size_t stage() const { return stepper_ ? stepper_->leg() : ran_ ? scene_.stages.size() : 0; }
 
 private:
-    // The flow of the next stage, anchored at the state now (relaxation after the last).
-    void begin_stage() {
-        flow_ = Flow{};
-        flow_.t0 = state_.time;
-        flow_.L0 = state_.L;
-        flow_.strain0 = state_.strain;
-        stage_step_ = 0;
-        t_end_ = INFINITY;
-        if (stage_ < scene_.stages.size()) {
-            const Stage& st = scene_.stages[stage_];
-            flow_.compression_rate = st.protocol == Protocol::compress ? st.rate : 0.0;
-            flow_.shear_rate = st.protocol == Protocol::shear ? st.rate : 0.0;
-            double T = 0.0;
-            if (st.duration) T = *st.duration;
-            else if (st.strain) T = *st.strain / std::abs(st.rate);
-            else if (st.until_phi) T = std::log(*st.until_phi / state_.packing_fraction()) / (2.0 * st.rate);
-            t_end_ = state_.time + std::max(T, 0.0);
-        }
-        in_stage_ = true;
-    }
-
     void record_row() {
         std::optional<ContactReport> rep;
-        if (scene_.needs_contacts()) rep = forces_->report(state_.position, state_.theta, state_.box());
+        if (scene_.needs_contacts()) rep = stepper_->forces().report(state_.position, state_.theta, state_.box());
         const double n = state_.size();
         for (const std::string& c : scene_.columns) {
             double v = 0;
@@ -259,9 +225,9 @@ private:
             else if (c == "phi") v = state_.packing_fraction();
             else if (c == "L") v = state_.L;
             else if (c == "strain") v = state_.strain;
-            else if (c == "rebuilds") v = static_cast<double>(forces_->rebuilds());
-            else if (c == "evaluations") v = static_cast<double>(forces_->evaluations());
-            else if (c == "dt") v = scene_.dt;
+            else if (c == "rebuilds") v = static_cast<double>(stepper_->forces().rebuilds());
+            else if (c == "evaluations") v = static_cast<double>(stepper_->forces().evaluations());
+            else if (c == "dt") v = stepper_->current_dt();
             else if (c == "energy") v = rep->energy / n;
             else if (c == "p") v = rep->pressure();
             else if (c == "Pxx") v = rep->stress(0, 0);
@@ -278,13 +244,7 @@ private:
 
     Scene scene_;
     State state_;
-    std::unique_ptr<ForceField> forces_;
-    std::unique_ptr<Integrator> integrator_;
-    std::size_t stage_ = 0;
-    bool in_stage_ = false;
-    long long stage_step_ = 0;
-    double t_end_ = INFINITY;
-    Flow flow_;
+    std::unique_ptr<Stepper> stepper_;
     long steps_ = 0;
     bool ran_ = false;
     std::vector<double> rows_;

@@ -82,8 +82,9 @@ class Simulation:
     scene's output.dir).
 
     run() runs the scene's stages from its initial state as `staples run` does (all the
-    outputs are written) and returns a summary; step(n) takes n fixed steps through the
-    stages from the current state (after the last stage it relaxes) and records one
+    outputs are written) and returns a summary; step(n) takes n steps through the
+    stages from the current state as `staples run` takes them (fixed steps, or
+    heun_adaptive's controlled ones; after the last stage it relaxes) and records one
     measurement row. `state` is a copy of the current state; `measurements` the rows
     (structured array), `observables` the [observables] results of run()."""
 

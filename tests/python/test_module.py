@@ -102,6 +102,28 @@ def test_simulation_run_and_step_equal_staples_run(run_dir):
     assert st.observables == {}
 
 
+def test_step_takes_heun_adaptive_steps_as_run_does():
+    # step() goes through the same Stepper as run(): heun_adaptive with its controller,
+    # reaching run()'s state bit for bit (no measurement times to land on: every = 0).
+    d = scratch("adaptive")
+    scene = d / "scene.toml"
+    scene.write_text(SCENE)
+    over = {"integrator.method": "heun_adaptive", "integrator.tolerance": 1e-3, "output.every": 0,
+            "output.trajectory_every": 0}
+    summary = staples.Simulation(scene, overrides=over, out=d / "run").run()
+    final = staples.read_state(d / "run" / "final.xyz")
+    st = staples.Simulation(scene, overrides=over, out=d / "steps")
+    n = 0
+    while st._sim.stage < 2:
+        st.step(1)
+        n += 1
+    assert n == summary["steps"]
+    s = st.state
+    assert s.time == final.time and np.array_equal(s.theta, final.theta)
+    dts = st.measurements["dt"]
+    assert len(set(dts.tolist())) > 3  # the controller's step varies
+
+
 @pytest.mark.skipif(not staples.has_render, reason="built without the renderer")
 def test_render_equals_staples_render(run_dir):
     d = scratch("render")
