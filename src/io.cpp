@@ -213,6 +213,42 @@ std::string read_file(const std::filesystem::path& path) {
     return ss.str();
 }
 
+namespace {
+
+// Where a frame's columns are, from its Properties (name:type:count triples).
+struct Columns {
+    int pos = -1, theta = -1, x_le = -1, omega = -1, count = 0;
+};
+
+template <class Map>
+Columns column_layout(const Map& kv, const std::string& name, int comment_line) {
+    Columns c;
+    auto it = kv.find("Properties");
+    if (it == kv.end()) throw InputError(located(name, comment_line, "Properties", "missing"));
+    const auto parts = split(it->second, ':');
+    if (parts.size() % 3 != 0)
+        throw InputError(located(name, comment_line, "Properties", "expected name:type:count triples"));
+    for (std::size_t p = 0; p < parts.size(); p += 3) {
+        int width = 0;
+        auto [ptr, ec] = std::from_chars(parts[p + 2].data(), parts[p + 2].data() + parts[p + 2].size(), width);
+        if (ec != std::errc() || width <= 0 || width > 64)
+            throw InputError(located(name, comment_line, "Properties", "bad column count '" + parts[p + 2] + "'"));
+        if (parts[p] == "pos") {
+            if (width < 2) throw InputError(located(name, comment_line, "Properties", "pos needs 2 or 3 columns"));
+            c.pos = c.count;
+        }
+        if (parts[p] == "theta") c.theta = c.count;
+        if (parts[p] == "x_le") c.x_le = c.count;
+        if (parts[p] == "omega") c.omega = c.count;
+        c.count += width;
+    }
+    if (c.pos < 0 || c.theta < 0)
+        throw InputError(located(name, comment_line, "Properties", "needs pos and theta columns"));
+    return c;
+}
+
+}  // namespace
+
 std::vector<State> parse_frames(const std::string& text, const std::string& name,
                                 std::optional<DragModel> drag, std::size_t max_frames,
                                 std::vector<ExtraColumns>* extras) {
@@ -287,31 +323,9 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         else
             s.strain = S / L;
 
-        // Column layout from Properties.
-        int pos_col = -1, theta_col = -1, x_le_col = -1, omega_col = -1, ncols = 0;
-        {
-            auto it = kv.find("Properties");
-            if (it == kv.end()) throw InputError(located(name, comment_line, "Properties", "missing"));
-            const auto parts = split(it->second, ':');
-            if (parts.size() % 3 != 0)
-                throw InputError(located(name, comment_line, "Properties", "expected name:type:count triples"));
-            for (std::size_t p = 0; p < parts.size(); p += 3) {
-                int width = 0;
-                auto [ptr, ec] = std::from_chars(parts[p + 2].data(), parts[p + 2].data() + parts[p + 2].size(), width);
-                if (ec != std::errc() || width <= 0 || width > 64)
-                    throw InputError(located(name, comment_line, "Properties", "bad column count '" + parts[p + 2] + "'"));
-                if (parts[p] == "pos") {
-                    if (width < 2) throw InputError(located(name, comment_line, "Properties", "pos needs 2 or 3 columns"));
-                    pos_col = ncols;
-                }
-                if (parts[p] == "theta") theta_col = ncols;
-                if (parts[p] == "x_le") x_le_col = ncols;
-                if (parts[p] == "omega") omega_col = ncols;
-                ncols += width;
-            }
-            if (pos_col < 0 || theta_col < 0)
-                throw InputError(located(name, comment_line, "Properties", "needs pos and theta columns"));
-        }
+        const Columns cols = column_layout(kv, name, comment_line);
+        const int pos_col = cols.pos, theta_col = cols.theta, x_le_col = cols.x_le, omega_col = cols.omega,
+                  ncols = cols.count;
         // Grown line by line: a count larger than the file holds fails at its end
         // without a large allocation first (each staple line is at least 8 bytes).
         const std::size_t most = text.size() / 8 + 1;

@@ -154,6 +154,47 @@ struct StageStats {
     }
 };
 
+// summary.json: what ran, how it ended, the work it took, stage by stage.
+void write_summary(const Scene& scene, const RunOptions& options, const RunSummary& summary, const State& state,
+                   const std::string& scene_hash, bool resumed, long samples, const std::vector<StageStats>& stage_stats) {
+    nlohmann::json j;
+    j["version"] = version();
+    j["scene_hash"] = scene_hash;
+    j["resumed"] = resumed;
+    j["status"] = summary.status;
+    j["scene"] = scene.file;
+    j["command"] = options.command_line;
+    j["seed"] = scene.seed;
+    j["N"] = state.size();
+    j["integrator"] = to_string(scene.method);
+    j["dt"] = scene.dt;
+    j["wall_seconds"] = summary.wall_seconds;
+    j["steps"] = summary.steps;
+    j["force_evaluations"] = summary.force_evaluations;
+    j["neighbour_rebuilds"] = summary.neighbour_rebuilds;
+    j["observable_passes"] = summary.observable_passes;
+    j["observable_samples"] = samples;
+    j["final"] = {{"time", state.time}, {"phi", state.packing_fraction()}, {"strain", state.strain}, {"L", state.L}};
+    long contexts = 0;
+    nlohmann::json sinks = nlohmann::json::array();
+    for (auto& sink : options.sinks) {
+        nlohmann::json sj = nlohmann::json::parse(sink->summary_json(), nullptr, false);
+        if (sj.is_object() && sj.contains("gl_contexts_created") && sj["gl_contexts_created"].is_number())
+            contexts += sj["gl_contexts_created"].get<long>();
+        sinks.push_back(sj);
+    }
+    j["gl_contexts_created"] = contexts;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const StageStats& st : stage_stats)
+        stages.push_back({{"steps", st.steps}, {"rejected_steps", st.rejected}, {"force_evaluations", st.force_evaluations},
+                          {"duration", st.duration}, {"dt_min", st.steps ? st.h_min : 0.0}, {"dt_max", st.h_max},
+                          {"dt_mean", st.steps ? st.duration / st.steps : 0.0},
+                          {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
+    j["stages"] = stages;
+    j["renderers"] = sinks;
+    write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n", true);
+}
+
 // Progress on stderr: a live line redrawn in place on a terminal; elsewhere (nohup, Slurm,
 // CI logs) a plain line when the run starts and one every `every` seconds after.
 class Progress {
@@ -565,42 +606,8 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     summary.observable_passes = forces.reports();
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-    nlohmann::json j;
-    j["version"] = version();
-    j["scene_hash"] = scene_hash;
-    j["resumed"] = ck.has_value();
-    j["status"] = summary.status;
-    j["scene"] = scene.file;
-    j["command"] = options.command_line;
-    j["seed"] = scene.seed;
-    j["N"] = state.size();
-    j["integrator"] = to_string(scene.method);
-    j["dt"] = scene.dt;
-    j["wall_seconds"] = summary.wall_seconds;
-    j["steps"] = summary.steps;
-    j["force_evaluations"] = summary.force_evaluations;
-    j["neighbour_rebuilds"] = summary.neighbour_rebuilds;
-    j["observable_passes"] = summary.observable_passes;
-    j["observable_samples"] = sampler ? sampler->samples() : 0;
-    j["final"] = {{"time", state.time}, {"phi", state.packing_fraction()}, {"strain", state.strain}, {"L", state.L}};
-    long contexts = 0;
-    nlohmann::json sinks = nlohmann::json::array();
-    for (auto& sink : options.sinks) {
-        nlohmann::json sj = nlohmann::json::parse(sink->summary_json(), nullptr, false);
-        if (sj.is_object() && sj.contains("gl_contexts_created") && sj["gl_contexts_created"].is_number())
-            contexts += sj["gl_contexts_created"].get<long>();
-        sinks.push_back(sj);
-    }
-    j["gl_contexts_created"] = contexts;
-    nlohmann::json stages = nlohmann::json::array();
-    for (const StageStats& st : stage_stats)
-        stages.push_back({{"steps", st.steps}, {"rejected_steps", st.rejected}, {"force_evaluations", st.force_evaluations},
-                          {"duration", st.duration}, {"dt_min", st.steps ? st.h_min : 0.0}, {"dt_max", st.h_max},
-                          {"dt_mean", st.steps ? st.duration / st.steps : 0.0},
-                          {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
-    j["stages"] = stages;
-    j["renderers"] = sinks;
-    write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n", true);
+    write_summary(scene, options, summary, state, scene_hash, ck.has_value(), sampler ? sampler->samples() : 0,
+                  stage_stats);
     if (summary.status == "ok") save_checkpoint(scene.stages.size(), 0, Flow{}, true);
     else update_manifest(false);
     summary.final_state = state;

@@ -166,35 +166,17 @@ void apply_override(toml::table& root, const std::string& assignment) {
     else t->insert_or_assign(last, text);
 }
 
-Scene parse_scene(const std::string& text, const std::string& file, const std::filesystem::path& dir,
-                  const std::vector<std::string>& overrides) {
-    Scene scene;
-    scene.file = file;
-    scene.dir = dir;
-    toml::table root;
-    try {
-        root = toml::parse(text, std::string_view(file));
-    } catch (const toml::parse_error& e) {
-        throw InputError(located(file, static_cast<int>(e.source().begin.line), "",
-                                 std::string(e.description())));
-    }
-    for (const auto& o : overrides) {
-        apply_override(root, o);
-        scene.overridden.insert(override_key(o));
-    }
-    scene.as_run = root;
-    Reader rd(scene);
-    rd.only(root, "", "");
-    rd.string(root, "", "title");  // checked for type only
-    rd.string(root, "", "description");
+namespace {
 
+// [system]: N, A, drag, phi0, seed or a state file.
+void parse_system(const Reader& rd, const toml::table& root, Scene& scene) {
     // [system]
     const toml::table* sys = rd.table(root, "system");
     if (!sys) rd.fail(nullptr, "system", "missing [system] table");
     rd.only(*sys, "system.", "system");
     if (auto st = rd.string(*sys, "system.", "state")) {
         std::filesystem::path p(*st);
-        scene.state_file = p.is_absolute() ? p : dir / p;
+        scene.state_file = p.is_absolute() ? p : scene.dir / p;
         if (sys->get("N")) rd.fail(sys->get("N"), "system.N", "give either N or state, not both");
         if (sys->get("phi0")) rd.fail(sys->get("phi0"), "system.phi0", "give either phi0 or state, not both");
     } else {
@@ -226,6 +208,10 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         scene.seed = static_cast<std::uint64_t>(*s);
     }
 
+}
+
+// [integrator] and [neighbours].
+void parse_integrator(const Reader& rd, const toml::table& root, Scene& scene) {
     // [integrator]
     if (const toml::table* in = rd.table(root, "integrator")) {
         rd.only(*in, "integrator.", "integrator");
@@ -253,6 +239,10 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         if (!(scene.skin > 0) || scene.skin > 100) rd.fail(nb->get("skin"), "neighbours.skin", "must be in (0, 100]");
     }
 
+}
+
+// [[stage]]: protocol, rate and one end condition each.
+void parse_stages(const Reader& rd, const toml::table& root, Scene& scene) {
     // [[stage]]
     const toml::node* stages = root.get("stage");
     if (!stages) rd.fail(nullptr, "stage", "no [[stage]] given");
@@ -299,15 +289,19 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
         scene.stages.push_back(stage);
     }
 
+}
+
+// [output]: directory, cadences, columns, trajectory formats.
+void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
     // [output]
-    scene.out_dir = (dir / "out").lexically_normal();
+    scene.out_dir = (scene.dir / "out").lexically_normal();
     scene.columns = measurement_columns();
     if (const toml::table* out = rd.table(root, "output")) {
         rd.only(*out, "output.", "output");
         if (auto d = rd.string(*out, "output.", "dir")) {
             if (d->empty()) rd.fail(out->get("dir"), "output.dir", "must not be empty");
             std::filesystem::path p(*d);
-            scene.out_dir = (p.is_absolute() ? p : dir / p).lexically_normal();
+            scene.out_dir = (p.is_absolute() ? p : scene.dir / p).lexically_normal();
         }
         scene.every = rd.number(*out, "output.", "every").value_or(0.0);
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
@@ -361,6 +355,10 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
             }
         }
     }
+}
+
+// [render] and [observables] (handed on as they are) and [view].
+void parse_tables(const Reader& rd, const toml::table& root, Scene& scene) {
     if (const toml::table* r = rd.table(root, "render")) scene.render = *r;
     if (const toml::table* o = rd.table(root, "observables")) scene.observables = *o;
     if (const toml::table* v = rd.table(root, "view")) {
@@ -377,6 +375,37 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
             scene.view_contacts = b->get();
         }
     }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file, const std::filesystem::path& dir,
+                  const std::vector<std::string>& overrides) {
+    Scene scene;
+    scene.file = file;
+    scene.dir = dir;
+    toml::table root;
+    try {
+        root = toml::parse(text, std::string_view(file));
+    } catch (const toml::parse_error& e) {
+        throw InputError(located(file, static_cast<int>(e.source().begin.line), "",
+                                 std::string(e.description())));
+    }
+    for (const auto& o : overrides) {
+        apply_override(root, o);
+        scene.overridden.insert(override_key(o));
+    }
+    scene.as_run = root;
+    Reader rd(scene);
+    rd.only(root, "", "");
+    rd.string(root, "", "title");  // checked for type only
+    rd.string(root, "", "description");
+
+    parse_system(rd, root, scene);
+    parse_integrator(rd, root, scene);
+    parse_stages(rd, root, scene);
+    parse_output(rd, root, scene);
+    parse_tables(rd, root, scene);
     return scene;
 }
 
