@@ -24,6 +24,7 @@
 ///               measurements.csv, trajectory.xyz and final.xyz as an uninterrupted run.
 /// [render]      handed to the renderer as it is
 /// [observables] handed to the observables module as it is
+/// [view]        color, contacts: how `staples view` shows the scene at first
 
 #include "integrator.hpp"
 #include "staple.hpp"
@@ -80,6 +81,7 @@ struct Scene {
     std::filesystem::path out_dir;
     double every = 0.0;                 ///< time between measurement rows (0: stage ends only)
     double trajectory_every = 0.0;      ///< 0: no trajectory
+    bool trajectory_omega = false;      ///< trajectory frames carry theta-dot_i (omega column)
     std::vector<std::string> columns;   ///< measurement columns, in order
     double checkpoint_every = 600.0;    ///< wall-clock seconds between checkpoints (0: none)
     double checkpoint_every_time = 0.0; ///< simulation time between checkpoints (0: none)
@@ -89,6 +91,9 @@ struct Scene {
 
     std::optional<toml::table> render;       ///< the [render] table, if any
     std::optional<toml::table> observables;  ///< the [observables] table, if any
+    /// [view]: how `staples view` first shows the scene (`staples run` ignores it).
+    std::optional<std::string> view_color;   ///< view.color, a colour mode
+    bool view_contacts = false;              ///< view.contacts: draw the contact network
     toml::table as_run;                      ///< the table after --set overrides
     std::set<std::string> overridden;        ///< keys set on the command line
 

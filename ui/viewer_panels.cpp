@@ -191,7 +191,7 @@ void Viewer::draw_controls() {
         changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0, "shear +x", "shear -x", label_width);
         int method = int(controls_.method);
         ImGui::SetNextItemWidth(100.0f * ui_scale_);
-        if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0")) { controls_.method = Method(method); changed = true; }
+        if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0heun_adaptive\0")) { controls_.method = Method(method); changed = true; }
         same_line_if_fits(80.0f * ui_scale_ + ImGui::CalcTextSize(" dt").x);
         float dt = float(controls_.dt);
         ImGui::SetNextItemWidth(80.0f * ui_scale_);
@@ -373,6 +373,7 @@ void Viewer::draw_plots() {
     else
         ImGui::TextWrapped("<|theta-dot|>/gamma-dot: needs shear");
     ImGui::TextWrapped("statistics over %ld steps", frame_.statistics_steps);
+    if (!frame_.statistics_note.empty()) ImGui::TextWrapped("%s", frame_.statistics_note.c_str());
     ImGui::End();
 }
 

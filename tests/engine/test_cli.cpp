@@ -158,6 +158,61 @@ TEST(Cli, NormalRunWritesFinalStateAndSummary) {
     EXPECT_EQ(count_lines(csv), 4) << csv;
 }
 
+// The version in summary.json (and checkpoints) is git describe of the source tree as
+// the build found it, not as CMake's configure step did: a commit made after configuring
+// shows in the next build.
+TEST(Cli, VersionIsTheSourceTreesCommit) {
+    const auto dir = test::scratch_dir("version");
+    const std::string cmd = "git -C '" STAPLES_SOURCE_DIR "' rev-parse --short=7 HEAD > '" + (dir / "head.txt").string() +
+                            "' 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
+    std::string head = test::slurp(dir / "head.txt");
+    while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+    ASSERT_GE(head.size(), 7u);
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 2\nphi0 = 0.05\nseed = 5\n[[stage]]\nprotocol = \"relax\"\nduration = 0.1\n"
+                     "[output]\ndir = \"out\"\n");
+    ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0);
+    const auto j = nlohmann::json::parse(test::slurp(dir / "out" / "summary.json"));
+    const std::string version = j["version"];
+    EXPECT_NE(version.find(head.substr(0, 7)), std::string::npos) << version << " is not commit " << head;
+    EXPECT_NE(test::slurp(dir / "out" / "checkpoint").find(version), std::string::npos);
+}
+
+// `staples render --color omega` draws theta-dot_i = tau_i / I - gamma-dot f(theta_i) as
+// the in-run renderer does: the run writes it in the trajectory (trajectory_omega), and a
+// sheared trajectory without it is refused rather than drawn without the shear term.
+TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
+    const auto dir = test::scratch_dir("omega");
+    if (run(dir, "render --help").code != 0) GTEST_SKIP() << "built without the renderer";
+    const std::string scene =
+        "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\nrate = 0.2\nduration = 1\n"
+        "[output]\ndir = \"out\"\ntrajectory_every = 0.5\ntrajectory_omega = true\n"
+        "[render]\nevery = 0.5\nwidth = 64\nheight = 64\ncolor = \"omega\"\noverlay = false\n"
+        "png = \"frames/f_%03d.png\"\ngl = \"osmesa\"\n";
+    test::write_text(dir / "scene.toml", scene);
+    ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0) << test::slurp(dir / "stderr.txt");
+    const Result r = run(dir, "render out/trajectory.xyz --out rendered --png f_%03d.png --size 64x64 --color omega "
+                              "--no-overlay --gl osmesa");
+    ASSERT_EQ(r.code, 0) << r.err;
+    int frames = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "out" / "frames")) {
+        const auto twin = dir / "rendered" / entry.path().filename();
+        ASSERT_TRUE(std::filesystem::exists(twin)) << twin;
+        EXPECT_EQ(test::slurp(entry.path()), test::slurp(twin)) << entry.path().filename();
+        ++frames;
+    }
+    EXPECT_EQ(frames, 3);
+    // The same run without the column: omega is refused, other colours are not.
+    test::write_text(dir / "plain.toml", "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\n"
+                                         "rate = 0.2\nduration = 1\n[output]\ndir = \"plain\"\ntrajectory_every = 0.5\n");
+    ASSERT_EQ(run(dir, "run plain.toml --quiet").code, 0);
+    const Result refused = run(dir, "render plain/trajectory.xyz --out p --size 64x64 --color omega --gl osmesa");
+    EXPECT_NE(refused.code, 0);
+    EXPECT_NE(refused.err.find("trajectory_omega"), std::string::npos) << refused.err;
+    EXPECT_EQ(run(dir, "render plain/trajectory.xyz --out q --size 64x64 --color orientation --gl osmesa").code, 0);
+}
+
 TEST(Cli, InfoPrintsTheTable) {
     const auto dir = test::scratch_dir("info");
     Result r = run(dir, "info");
