@@ -201,6 +201,7 @@ fs::path lecture_scene(const fs::path& dir) {
 
 staples::render::RgbaImage screenshot(const fs::path& dir, const std::string& size, const std::string& extra_script,
                                       const std::string& options) {
+    fs::create_directories(dir);  // a clean build tree has none yet
     write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\n" + extra_script +
                                   "at 200 screenshot " + (dir / "shot.png").string() + "\nat 201 quit\n");
     fs::remove(dir / "shot.png");
