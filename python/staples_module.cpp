@@ -218,28 +218,10 @@ private:
     void record_row() {
         std::optional<ContactReport> rep;
         if (scene_.needs_contacts()) rep = stepper_->forces().report(state_.position, state_.theta, state_.box());
-        const double n = state_.size();
-        for (const std::string& c : scene_.columns) {
-            double v = 0;
-            if (c == "t") v = state_.time;
-            else if (c == "phi") v = state_.packing_fraction();
-            else if (c == "L") v = state_.L;
-            else if (c == "strain") v = state_.strain;
-            else if (c == "rebuilds") v = static_cast<double>(stepper_->forces().rebuilds());
-            else if (c == "evaluations") v = static_cast<double>(stepper_->forces().evaluations());
-            else if (c == "dt") v = stepper_->current_dt();
-            else if (c == "energy") v = rep->energy / n;
-            else if (c == "p") v = rep->pressure();
-            else if (c == "Pxx") v = rep->stress(0, 0);
-            else if (c == "Pxy") v = rep->stress(0, 1);
-            else if (c == "Pyx") v = rep->stress(1, 0);
-            else if (c == "Pyy") v = rep->stress(1, 1);
-            else if (c == "z") v = rep->mean_contact_number();
-            else if (c == "contacts") v = static_cast<double>(rep->contacts.size());
-            else if (c == "crossings") v = static_cast<double>(rep->crossings);
-            else if (c == "max_overlap") v = rep->max_overlap;
-            rows_.push_back(v);
-        }
+        const MeasurementCounters counters{stepper_->forces().rebuilds(), stepper_->forces().evaluations(),
+                                           stepper_->current_dt()};
+        for (const std::string& c : scene_.columns)
+            rows_.push_back(measurement_value(c, state_, rep ? &*rep : nullptr, counters));
     }
 
     Scene scene_;

@@ -55,6 +55,32 @@ std::string fmt(double x) {
     return buf;
 }
 
+}  // namespace
+
+double measurement_value(const std::string& c, const State& s, const ContactReport* rep,
+                         const MeasurementCounters& counters) {
+    if (c == "t") return s.time;
+    if (c == "phi") return s.packing_fraction();
+    if (c == "L") return s.L;
+    if (c == "strain") return s.strain;
+    if (c == "rebuilds") return static_cast<double>(counters.rebuilds);
+    if (c == "evaluations") return static_cast<double>(counters.evaluations);
+    if (c == "dt") return counters.dt;
+    if (c == "energy") return rep->energy / static_cast<double>(s.size());  // per staple
+    if (c == "p") return rep->pressure();
+    if (c == "Pxx") return rep->stress(0, 0);
+    if (c == "Pxy") return rep->stress(0, 1);
+    if (c == "Pyx") return rep->stress(1, 0);
+    if (c == "Pyy") return rep->stress(1, 1);
+    if (c == "z") return rep->mean_contact_number();
+    if (c == "contacts") return static_cast<double>(rep->contacts.size());
+    if (c == "crossings") return static_cast<double>(rep->crossings);
+    if (c == "max_overlap") return rep->max_overlap;
+    return 0.0;
+}
+
+namespace {
+
 // Rows of measurements at a time cadence, to measurements.csv.
 class MeasurementWriter {
 public:
@@ -66,39 +92,12 @@ public:
         write_file_atomic(path_, header + "\n");
     }
 
-    /// Counters of the run at a row: rebuilds and force evaluations so far, and the step
-    /// the integrator takes now (heun_adaptive: its controller's step, not a step
-    /// shortened to land on this row).
-    struct Counters {
-        long rebuilds = 0, evaluations = 0;
-        double dt = 0.0;
-    };
+    using Counters = MeasurementCounters;
 
     void write(const State& s, const ContactReport* rep, const Counters& counters) {
         std::string row;
-        const double n = s.size();
-        for (std::size_t k = 0; k < scene_.columns.size(); ++k) {
-            const std::string& c = scene_.columns[k];
-            double v = 0;
-            if (c == "t") v = s.time;
-            else if (c == "phi") v = s.packing_fraction();
-            else if (c == "L") v = s.L;
-            else if (c == "strain") v = s.strain;
-            else if (c == "rebuilds") v = static_cast<double>(counters.rebuilds);
-            else if (c == "evaluations") v = static_cast<double>(counters.evaluations);
-            else if (c == "dt") v = counters.dt;
-            else if (c == "energy") v = rep->energy / n;
-            else if (c == "p") v = rep->pressure();
-            else if (c == "Pxx") v = rep->stress(0, 0);
-            else if (c == "Pxy") v = rep->stress(0, 1);
-            else if (c == "Pyx") v = rep->stress(1, 0);
-            else if (c == "Pyy") v = rep->stress(1, 1);
-            else if (c == "z") v = rep->mean_contact_number();
-            else if (c == "contacts") v = static_cast<double>(rep->contacts.size());
-            else if (c == "crossings") v = static_cast<double>(rep->crossings);
-            else if (c == "max_overlap") v = rep->max_overlap;
-            row += (k ? "," : "") + fmt(v);
-        }
+        for (std::size_t k = 0; k < scene_.columns.size(); ++k)
+            row += (k ? "," : "") + fmt(measurement_value(scene_.columns[k], s, rep, counters));
         row += "\n";
         std::FILE* f = std::fopen(path_.c_str(), "ab");
         if (!f) throw InputError(located(path_.string(), 0, "", "cannot append"));

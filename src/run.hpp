@@ -69,6 +69,20 @@ RunIdentity run_identity(const Scene& scene);
 /// The initial state of a scene: its state file, or random sequential addition.
 State initial_state(const Scene& scene);
 
+struct ContactReport;
+/// Counters of a run at a measurement row: rebuilds and force evaluations so far, and the
+/// step the integrator takes now (heun_adaptive: its controller's step, not a step
+/// shortened to land on this row).
+struct MeasurementCounters {
+    long rebuilds = 0, evaluations = 0;
+    double dt = 0.0;
+};
+/// The value of one measurements.csv column (docs/outputs.md) for state s; `rep` (its
+/// contact report) is needed only by the contact columns (energy, p, P.., z, contacts,
+/// crossings, max_overlap).
+double measurement_value(const std::string& column, const State& s, const ContactReport* rep,
+                         const MeasurementCounters& counters);
+
 /// Runs the scene. Throws InputError for bad input found before the simulation starts;
 /// a numerical failure is reported in the summary's status (and final.xyz holds the
 /// last good state).
