@@ -184,7 +184,7 @@ TEST(Cli, VersionIsTheSourceTreesCommit) {
 // sheared trajectory without it is refused rather than drawn without the shear term.
 TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
     const auto dir = test::scratch_dir("omega");
-    if (run(dir, "render --help").code != 0) GTEST_SKIP() << "built without the renderer";
+    if (run(dir, "--version").out.find("renderer: yes") == std::string::npos) GTEST_SKIP() << "built without the renderer";
     const std::string scene =
         "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\nrate = 0.2\nduration = 1\n"
         "[output]\ndir = \"out\"\ntrajectory_every = 0.5\ntrajectory_omega = true\n"
