@@ -6,9 +6,7 @@
 #include <system_error>
 
 namespace staples::ui {
-namespace {
 
-// The scene's [integrator] and [neighbours] settings, as the stepper takes them.
 void set_integration(Controls& c, const Scene& scene) {
     const StepperSettings s = StepperSettings::of(scene);
     c.method = s.method;
@@ -19,8 +17,6 @@ void set_integration(Controls& c, const Scene& scene) {
     c.dt_min = s.dt_min;
     c.dt_max = s.dt_max;
 }
-
-}  // namespace
 
 std::vector<Preset> teaching_presets() {
     // The presets are scenes like any other (assets/scenes/viewer/, which `staples run`

@@ -48,6 +48,9 @@ std::filesystem::path teaching_scenes_dir();
 
 /// A preset from a parsed scene: its system, integrator and stages.
 Preset preset_from_scene(const Scene& scene);
+/// Copies the scene's [integrator] and [neighbours] settings into the viewer's controls,
+/// as the stepper takes them (StepperSettings::of).
+void set_integration(Controls& c, const Scene& scene);
 
 /// The scene files (*.toml) in the project's assets/scenes/, sorted by name.
 std::vector<std::filesystem::path> scene_files();

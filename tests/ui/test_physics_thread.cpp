@@ -2,6 +2,7 @@
 // adaptive, a scene's skin is honoured, a compression lands on its target, and the
 // statistics restart (with a note) when the rate changes. No display is needed.
 #include "physics_thread.hpp"
+#include "presets.hpp"
 #include "scene.hpp"
 
 #include <gtest/gtest.h>
@@ -38,14 +39,7 @@ Controls paused_shear(const Scene& scene) {
     c.paused = true;
     c.drive = Drive::shear;
     c.shear_rate = 0.01;
-    const StepperSettings s = StepperSettings::of(scene);
-    c.method = s.method;
-    c.dt = s.dt;
-    c.skin = s.skin;
-    c.max_displacement = s.max_displacement;
-    c.tolerance = s.tolerance;
-    c.dt_min = s.dt_min;
-    c.dt_max = s.dt_max;
+    set_integration(c, scene);
     return c;
 }
 
