@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 // measurements.csv of an energy scene: one row per minimised state (docs/outputs.md).
 const char* const header =
     "trial,phi,L,jammed,energy,p,Pxx,Pxy,Pyx,Pyy,z,z_nr,rattlers,contacts,crossings,max_overlap,residual,"
-    "iterations,stop,phi_lo,phi_hi\n";
+    "iterations,stop,phi_lo,phi_hi,from\n";
 
 std::string num(double x) {
     if (std::isnan(x)) return "";
@@ -45,7 +45,7 @@ std::string row(const QuasistaticTrial& t, double L, const std::string& stop) {
       << num(t.stress(1, 1)) << ',' << num(t.z) << ',' << num(t.rattlers.mean_contact_number()) << ','
       << t.rattlers.rattlers << ',' << t.contacts << ',' << t.crossings << ',' << num(t.max_overlap) << ','
       << num(t.fire.residual) << ',' << t.fire.iterations << ',' << stop << ',' << num(t.phi_lo) << ','
-      << num(t.phi_hi) << '\n';
+      << num(t.phi_hi) << ',' << t.from << '\n';
     return r.str();
 }
 

@@ -48,14 +48,20 @@ QuasistaticResult quasistatic_jamming(const State& start, ForceField& forces, co
     const int n = start.size();
     const double phi_cap = std::min(qs.phi_max, start.shape.packing_fraction(n, start.shape.min_box));
 
-    auto run_trial = [&](State s) -> bool {
+    auto run_trial = [&](State s, int from) -> bool {
         QuasistaticTrial t = minimise_and_measure(s, forces, fire, qs.dof, stop);
         t.index = static_cast<int>(res.trials.size());
+        t.from = from;
         res.iterations += t.fire.iterations;
         if (t.fire.stop == FireStop::interrupted) {
             res.interrupted = true;
             res.message = "interrupted";
             return false;
+        }
+        // An unjammed state at or above the jammed end voids it (the re-test below).
+        if (!t.jammed && hi_trial && t.phi >= hi_trial->phi) {
+            hi.reset();
+            hi_trial.reset();
         }
         t.phi_lo = t.jammed ? (lo_trial ? lo_trial->phi : NAN) : t.phi;
         t.phi_hi = t.jammed ? t.phi : (hi_trial ? hi_trial->phi : NAN);
@@ -65,8 +71,16 @@ QuasistaticResult quasistatic_jamming(const State& start, ForceField& forces, co
         if (on_trial) on_trial(t, s);
         return true;
     };
+    // A trial scaled from the densest unjammed state (or, above jamming, the least dense
+    // jammed one) to `phi`.
+    auto trial_from = [&](const std::optional<State>& base, const std::optional<QuasistaticTrial>& base_trial,
+                          double phi) -> bool {
+        State s = *base;
+        scale_to_packing_fraction(s, phi);
+        return run_trial(std::move(s), base_trial->index);
+    };
 
-    if (!run_trial(start)) return res;
+    if (!run_trial(start, -1)) return res;
     // Below: compress the densest unjammed state by phi_step until a state jams. Above
     // (a jammed start): decompress the least dense jammed state until one does not.
     while (!lo) {
@@ -75,28 +89,35 @@ QuasistaticResult quasistatic_jamming(const State& start, ForceField& forces, co
             res.message = "no unjammed state found on decompressing to phi > 0";
             return res;
         }
-        State s = *hi;
-        scale_to_packing_fraction(s, target);
-        if (!run_trial(std::move(s))) return res;
+        if (!trial_from(hi, hi_trial, target)) return res;
     }
-    while (!hi) {
-        if (lo_trial->phi >= phi_cap) {
-            std::ostringstream msg;
-            msg << "no jammed state up to phi = " << phi_cap
-                << (phi_cap < qs.phi_max ? " (the smallest box side)" : " (until_phi)");
-            res.message = msg.str();
-            return res;
+    double step = qs.phi_step;
+    bool growing = false;  // after a failed re-test: steps from 2 phi_tolerance, doubling
+    for (;;) {
+        while (!hi) {
+            if (lo_trial->phi >= phi_cap) {
+                std::ostringstream msg;
+                msg << "no jammed state up to phi = " << phi_cap
+                    << (phi_cap < qs.phi_max ? " (the smallest box side)" : " (until_phi)");
+                res.message = msg.str();
+                return res;
+            }
+            if (!trial_from(lo, lo_trial, std::min(lo_trial->phi + step, phi_cap))) return res;
+            if (growing) step *= 2;
         }
-        State s = *lo;
-        scale_to_packing_fraction(s, std::min(lo_trial->phi + qs.phi_step, phi_cap));
-        if (!run_trial(std::move(s))) return res;
-    }
-    // Bisection: each trial from the densest unjammed state, at the bracket's midpoint.
-    while (hi_trial->phi - lo_trial->phi > qs.phi_tolerance) {
-        const double mid = 0.5 * (lo_trial->phi + hi_trial->phi);
-        State s = *lo;
-        scale_to_packing_fraction(s, mid);
-        if (!run_trial(std::move(s))) return res;
+        // Bisection: each trial from the densest unjammed state, at the bracket's midpoint.
+        while (hi_trial->phi - lo_trial->phi > qs.phi_tolerance) {
+            if (!trial_from(lo, lo_trial, 0.5 * (lo_trial->phi + hi_trial->phi))) return res;
+        }
+        if (hi_trial->from == lo_trial->index) break;
+        // The jammed end was compressed from an earlier, less dense unjammed state, and
+        // every trial from the later ones stayed unjammed: try its phi from the latest.
+        // Jammed: the bracket holds. Unjammed: that state is the new lower end, and the
+        // search goes upwards from it in steps growing from twice the tolerance.
+        if (!trial_from(lo, lo_trial, hi_trial->phi)) return res;
+        if (hi) break;
+        step = 2 * qs.phi_tolerance;
+        growing = true;
     }
     res.found = true;
     res.jammed = hi;

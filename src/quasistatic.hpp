@@ -4,7 +4,10 @@
 /// steps of φ, each followed by a FIRE minimisation, and a bisection on φ for the point
 /// where a minimised state first keeps a finite energy (O'Hern, Silbert, Liu & Nagel,
 /// PRE 68, 011306, 2003). Every trial starts from the densest unjammed state found so
-/// far, so the history of the final state is one of compression only.
+/// far, so the history of the final state is one of compression only, and the jammed
+/// end of the final bracket is always a compression of its unjammed end: where the
+/// jammed end came from an earlier unjammed state, its φ is tried again from the latest
+/// one, and the search goes on upwards if that trial stays unjammed.
 
 #include "forces.hpp"
 #include "minimize.hpp"
@@ -29,6 +32,7 @@ struct QuasistaticSettings {
 /// One minimised state and what it shows.
 struct QuasistaticTrial {
     int index = 0;             ///< 0: the starting state, minimised
+    int from = -1;             ///< the trial whose minimised state this one was scaled from (-1: the start)
     double phi = 0.0;
     bool jammed = false;       ///< E/N >= the minimiser's energy_tolerance after minimising
     FireResult fire;

@@ -15,6 +15,22 @@
 namespace staples {
 namespace {
 
+// The quasistatic search from random sequential addition at phi0 with the validation
+// scenes' FIRE settings (at most 1e5 steps a minimisation) and the shape's own dof.
+QuasistaticResult jam_from_rsa(const StapleShape& shape, int N, double phi0, unsigned seed, double phi_step,
+                               double phi_tolerance, FireSettings* fire_out = nullptr) {
+    const State start = random_sequential_addition(shape, N, phi0, seed);
+    ForceField forces(start.shape, 0.5);
+    FireSettings fire;
+    fire.max_iterations = 100000;
+    QuasistaticSettings qs;
+    qs.phi_step = phi_step;
+    qs.phi_tolerance = phi_tolerance;
+    qs.dof = degrees_of_freedom(shape);  // what a scene takes from its shape
+    if (fire_out) *fire_out = fire;
+    return quasistatic_jamming(start, forces, fire, qs);
+}
+
 TEST(Quasistatic, SmallStaplePackingJamsAtAPlausiblePhiWithAnEnergyJump) {
     const int N = 48;
     const State start = random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), N, 0.2, 7);
@@ -63,15 +79,7 @@ TEST(Quasistatic, BidisperseDisksJamNearOHernsPhiAndAreIsostatic) {
     const int N = 256;
     const StapleShape disks = make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::thin_rod);
     EXPECT_EQ(degrees_of_freedom(disks), 2);
-    const State start = random_sequential_addition(disks, N, 0.3, 1);
-    ForceField forces(start.shape, 0.5);
-    FireSettings fire;
-    fire.max_iterations = 100000;
-    QuasistaticSettings qs;
-    qs.phi_step = 0.01;
-    qs.phi_tolerance = 1e-4;
-    qs.dof = degrees_of_freedom(disks);  // what a scene takes from its shape
-    const QuasistaticResult q = quasistatic_jamming(start, forces, fire, qs);
+    const QuasistaticResult q = jam_from_rsa(disks, N, 0.3, 1, 0.01, 1e-4);
     ASSERT_TRUE(q.found) << q.message;
     EXPECT_GT(q.phi_jamming(), 0.82);
     EXPECT_LT(q.phi_jamming(), 0.86);
@@ -90,21 +98,39 @@ TEST(Quasistatic, BidisperseRodsAtAlphaOneJamAboveDisksAndHypostatic) {
     const int N = 64;
     const StapleShape rods = make_rod_shape(1.0, DragModel::thin_rod, {1.0, 1.4}, {0.5, 0.5});
     EXPECT_EQ(degrees_of_freedom(rods), 3);
-    const State start = random_sequential_addition(rods, N, 0.3, 2);
-    ForceField forces(start.shape, 0.5);
-    FireSettings fire;
-    fire.max_iterations = 100000;
-    QuasistaticSettings qs;
-    qs.phi_step = 0.01;
-    qs.phi_tolerance = 1e-3;
-    qs.dof = degrees_of_freedom(rods);
-    const QuasistaticResult q = quasistatic_jamming(start, forces, fire, qs);
+    const QuasistaticResult q = jam_from_rsa(rods, N, 0.3, 2, 0.01, 1e-3);
     ASSERT_TRUE(q.found) << q.message;
     EXPECT_GT(q.phi_jamming(), 0.85);  // above bidisperse disks (0.84)
     EXPECT_LT(q.phi_jamming(), 0.92);
     const double z = 2.0 * static_cast<double>(q.at_jamming->contacts) / N;
     EXPECT_GT(z, 4.0);
     EXPECT_LT(z, 5.8);  // hypostatic: below 2 d_f = 6
+}
+
+// The bracket's jammed end is a compression of its unjammed end. On this start (64
+// bidisperse disks, seed 9) the first jammed state comes from the coarse step at
+// phi = 0.83 and every bisection trial, each compressed from a later unjammed state,
+// stays unjammed: without the re-test the bracket closed onto 0.83 with a jammed state
+// that the final unjammed state does not reach (docs/physics.md, "Quasistatic jamming",
+// step 4). Checked here independently of the search's bookkeeping: the unjammed end,
+// compressed to phi_J and minimised, is jammed.
+TEST(Quasistatic, JammedEndIsReachedFromTheUnjammedEnd) {
+    const StapleShape disks = make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::thin_rod);
+    FireSettings fire;
+    const QuasistaticResult q = jam_from_rsa(disks, 64, 0.3, 9, 0.01, 1e-5, &fire);
+    ASSERT_TRUE(q.found) << q.message;
+    EXPECT_EQ(q.at_jamming->from, q.below_jamming->index);
+    EXPECT_LE(q.phi_jamming() - q.below_jamming->phi, 1e-5 * (1 + 1e-9));
+    ForceField forces(q.unjammed->shape, 0.5);
+    State s = *q.unjammed;
+    scale_to_packing_fraction(s, q.phi_jamming());
+    const QuasistaticTrial again = minimise_and_measure(s, forces, fire, degrees_of_freedom(disks));
+    EXPECT_TRUE(again.jammed) << "E/N " << again.energy << " at phi " << again.phi;
+    // Every trial after the first starts from an earlier minimised state.
+    for (const QuasistaticTrial& t : q.trials) {
+        if (t.index == 0) EXPECT_EQ(t.from, -1);
+        else EXPECT_TRUE(t.from >= 0 && t.from < t.index) << t.index;
+    }
 }
 
 }  // namespace
