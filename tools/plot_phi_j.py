@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """phi_J from compression runs, two ways, as the paper (Sec. 3, Fig. 3) takes it.
 
-    /usr/bin/python3 tools/plot_phi_j.py RUNS_DIR [--fit 0.53,0.60] [--out DIR] [--csv FILE]
+    /usr/bin/python3 tools/plot_phi_j.py RUNS_DIR [--fit 0.53,0.60] [--z-target 6] [--out DIR] [--csv FILE]
 
 RUNS_DIR holds run folders of compressions (staples run / staples sweep outputs: each
 with summary.json, scene.toml and measurements.csv with phi, p, z columns). Per run:
   phiJ_z6   the packing fraction where <z> reaches the isostatic 6 (the last upward
-            crossing of 6, linearly interpolated between measurement rows);
+            crossing of 6, linearly interpolated between measurement rows); with
+            --z-target Z (4 for disks) the column is phiJ_zZ and the crossing is of Z;
   phiJ_p0   the zero of a least-squares line through p(phi) over the --fit range
             (default 0.53 to 0.60, the roughly linear part above jamming).
 It prints one row per run and, per (epsilon, phi0), the mean +- the standard error over
@@ -35,14 +36,14 @@ def read_measurements(path):
     return {k: np.array([float(r[k]) for r in rows]) for k in ("phi", "p", "z")}
 
 
-def z6_crossing(phi, z):
+def z_crossing(phi, z, target):
     k = None
     for i in range(1, len(z)):
-        if z[i - 1] < 6.0 <= z[i]:
+        if z[i - 1] < target <= z[i]:
             k = i
     if k is None:
         return math.nan
-    f = (6.0 - z[k - 1]) / (z[k] - z[k - 1])
+    f = (target - z[k - 1]) / (z[k] - z[k - 1])
     return phi[k - 1] + f * (phi[k] - phi[k - 1])
 
 
@@ -69,10 +70,13 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("runs")
     ap.add_argument("--fit", default="0.53,0.60")
+    ap.add_argument("--z-target", type=float, default=6.0)
     ap.add_argument("--out")
     ap.add_argument("--csv")
     args = ap.parse_args()
     lo, hi = (float(x) for x in args.fit.split(","))
+    zt = args.z_target
+    zkey = "phiJ_z%g" % zt
     rows = []
     for name in sorted(os.listdir(args.runs)):
         d = os.path.join(args.runs, name)
@@ -87,12 +91,12 @@ def main():
         rate = next(s["rate"] for s in scene["stage"] if s.get("protocol") == "compress")
         fit = p0_extrapolation(m["phi"], m["p"], lo, hi)
         rows.append({"run": name, "N": summary.get("N"), "rate": rate, "phi0": scene["system"].get("phi0", 0.2),
-                     "seed": summary.get("seed"), "phiJ_z6": z6_crossing(m["phi"], m["z"]), "phiJ_p0": fit[0],
+                     "seed": summary.get("seed"), zkey: z_crossing(m["phi"], m["z"], zt), "phiJ_p0": fit[0],
                      "slope": fit[1][0], "wall_s": summary.get("wall_seconds"), "steps": summary.get("steps"),
                      "m": m, "fit": fit[1]})
     if not rows:
         sys.exit("plot_phi_j: no finished runs in " + args.runs)
-    keys = ["run", "N", "rate", "phi0", "seed", "phiJ_z6", "phiJ_p0", "slope", "wall_s", "steps"]
+    keys = ["run", "N", "rate", "phi0", "seed", zkey, "phiJ_p0", "slope", "wall_s", "steps"]
     print("| " + " | ".join(keys) + " |\n|" + "---|" * len(keys))
     for r in rows:
         print("| " + " | ".join(("%.4f" % r[k]) if isinstance(r[k], float) and k.startswith("phiJ") else str(r[k])
@@ -100,9 +104,9 @@ def main():
     groups = defaultdict(list)
     for r in rows:
         groups[(r["N"], r["rate"], r["phi0"])].append(r)
-    print("\n| N | epsilon | phi0 | seeds | phi_J (<z> = 6) | phi_J (p -> 0, fit %g-%g) |\n|---|---|---|---|---|---|" % (lo, hi))
+    print("\n| N | epsilon | phi0 | seeds | phi_J (<z> = %g) | phi_J (p -> 0, fit %g-%g) |\n|---|---|---|---|---|---|" % (zt, lo, hi))
     for (n, rate, phi0), g in sorted(groups.items()):
-        z6 = mean_se([r["phiJ_z6"] for r in g])
+        z6 = mean_se([r[zkey] for r in g])
         p0 = mean_se([r["phiJ_p0"] for r in g])
         print("| %s | %g | %g | %s | %.4f ± %.4f | %.4f ± %.4f |" % (
             n, rate, phi0, ",".join(str(r["seed"]) for r in g), z6[0], z6[1], p0[0], p0[1]))
@@ -122,17 +126,18 @@ def main():
             x = np.linspace(r["phiJ_p0"], hi, 10)
             a.plot(x, r["fit"][0] * x + r["fit"][1], "--", color=line.get_color(), lw=0.8)
             b.plot(m["phi"], m["z"], lw=1, color=line.get_color())
-            b.axvline(r["phiJ_z6"], color=line.get_color(), lw=0.6, ls=":")
+            b.axvline(r[zkey], color=line.get_color(), lw=0.6, ls=":")
         a.set_ylabel("p")
         a.set_ylim(0, None)
         a.legend(fontsize=7)
         a.set_title("dashed: line through p over phi in [%g, %g], extrapolated to p = 0" % (lo, hi), fontsize=8)
-        b.axhline(6, color="k", ls="--", lw=0.8)
+        b.axhline(zt, color="k", ls="--", lw=0.8)
         b.set_ylabel("<z>")
         b.set_xlabel("phi")
         b.set_ylim(0, 10)
-        b.set_xlim(0.4, 0.6)
-        b.set_title("dotted: phi where <z> = 6", fontsize=8)
+        phis = np.concatenate([r["m"]["phi"] for r in rows])
+        b.set_xlim(max(phis.min(), 2 * lo - hi), hi)
+        b.set_title("dotted: phi where <z> = %g" % zt, fontsize=8)
         fig.tight_layout()
         path = os.path.join(args.out, "phi_j.png")
         fig.savefig(path, dpi=110)
