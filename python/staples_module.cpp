@@ -126,13 +126,15 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     return j;
 }
 
-// Rod axes (N x 3 x 2 x 2: staple, rod, end, xy) around r_i, from the engine's geometry.
+// Rod axes (N x rods x 2 x 2: particle, rod, end, xy; rods = 3 for staples, the shape's
+// own count otherwise) around r_i, from the engine's geometry.
 py::array rod_axes(const State& s) {
     const Snapshot snap = make_snapshot(s, nullptr);
-    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}, py::ssize_t{2}, py::ssize_t{2}});
+    const int rods = s.shape.rods;
+    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{rods}, py::ssize_t{2}, py::ssize_t{2}});
     auto o = out.mutable_unchecked<4>();
     for (int i = 0; i < s.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < rods; ++k) {
             const RodAxis& a = snap.rods[i][k];
             o(i, k, 0, 0) = a.from.x();
             o(i, k, 0, 1) = a.from.y();
@@ -322,7 +324,7 @@ PYBIND11_MODULE(_core, m) {
     m.def("evaluate", &evaluate, py::arg("state"), py::arg("drag") = py::none(),
           "Energy, stress, contacts, forces and torques: the keys of `staples eval`");
     m.def("rod_axes", &rod_axes, py::arg("state"),
-          "Rod axis end points, N x 3 x 2 x 2 (staple, rod: spine/left/right, end: from/to, xy)");
+          "Rod axis end points, N x rods x 2 x 2 (particle; rod: a staple's spine/left/right, other shapes' own rods; end: from/to; xy)");
     m.def("export_trajectory", [](const std::filesystem::path& in, const std::string& to, const std::filesystem::path& out) {
               py::gil_scoped_release release;
               export_trajectory(in, to, out);

@@ -34,11 +34,28 @@ void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const 
     out.push_back(capsule);
 }
 
-// A staple: one quad per rod, each knowing all three axes.
-void add_body(std::vector<CapsuleInstance>& out, const std::array<RodAxis, 3>& rods, const Vector2d& offset,
+// A body of up to three rods (a staple; a rod or a disk repeats its axis): one quad per
+// rod, each knowing all three axes, shaded as one body in one pass.
+void add_body(std::vector<CapsuleInstance>& out, const BodyRods& rods, const Vector2d& offset,
               double radius, double fill_radius, const Rgba& fill, const Rgba& edge) {
+    if (rods.size() == 0) return;
+    if (rods.size() > 3) {
+        // More rods than an instance holds: the body in two passes of lone capsules, first
+        // every rod's capsule in the edge colour, then every rod's inner capsule (out to
+        // the fill radius) in the fill colour. The union of the inner capsules covers the
+        // points nearer than the fill radius to some axis, which is where the one-pass
+        // shading fills too, so the edge shows only along the body's outline and never
+        // where one rod meets another.
+        for (const RodAxis& rod : rods) add_capsule(out, rod.from + offset, rod.to + offset, radius, edge);
+        for (const RodAxis& rod : rods) add_capsule(out, rod.from + offset, rod.to + offset, fill_radius, fill);
+        return;
+    }
     CapsuleInstance capsule{};
-    for (int k = 0; k < 3; ++k) set_axis(capsule.axes[k], rods[k].from + offset, rods[k].to + offset);
+    const int last = static_cast<int>(rods.size()) - 1;
+    for (int k = 0; k < 3; ++k) {
+        const RodAxis& rod = rods[static_cast<std::size_t>(std::min(k, last))];
+        set_axis(capsule.axes[k], rod.from + offset, rod.to + offset);
+    }
     capsule.radius = float(radius);
     capsule.fill_radius = float(fill_radius);
     capsule.fill = fill;
@@ -49,7 +66,7 @@ void add_body(std::vector<CapsuleInstance>& out, const std::array<RodAxis, 3>& r
     }
 }
 
-PlaneRect bounds_of(const std::array<RodAxis, 3>& rods, double radius) {
+PlaneRect bounds_of(const BodyRods& rods, double radius) {
     PlaneRect rect{rods[0].from.x(), rods[0].from.y(), rods[0].from.x(), rods[0].from.y()};
     for (const auto& rod : rods)
         for (const Vector2d& end : {rod.from, rod.to}) {
@@ -162,7 +179,8 @@ std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
                                                      const ViewTransform& view,
                                                      const std::vector<Rgba>& fill) {
     std::vector<CapsuleInstance> capsules;
-    capsules.reserve(snapshot.rods.size() * 3 * (style.periodic_images ? 2 : 1) + 4);
+    const std::size_t per_body = snapshot.rods.empty() || snapshot.rods.front().size() <= 3 ? 3 : 2 * snapshot.rods.front().size();
+    capsules.reserve(snapshot.rods.size() * per_body * (style.periodic_images ? 2 : 1) + 4);
     add_staples(capsules, snapshot, style, view, fill);
     if (style.contact_network) add_contact_network(capsules, snapshot, style, view);
     add_box_outline(capsules, snapshot, view);

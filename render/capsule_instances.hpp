@@ -2,7 +2,8 @@
 /// \file capsule_instances.hpp
 /// A snapshot turned into the capsules the GPU draws, one instanced quad per rod, in
 /// drawing order: staples (three rods per staple and image, shaded as one body with a
-/// darker edge), the contact network, the box outline.
+/// darker edge; a composite of more rods as two passes of lone capsules, its edges then
+/// its fills), the contact network, the box outline.
 
 #include "color.hpp"
 #include "scene_style.hpp"

@@ -32,9 +32,9 @@ namespace {
 
 // Body frame of rod m: end 0 (f) and the axis (b), the constants of the placement.
 struct Body {
-    double fx[rods_per_staple], fy[rods_per_staple], bx[rods_per_staple], by[rods_per_staple];
+    double fx[max_body_rods], fy[max_body_rods], bx[max_body_rods], by[max_body_rods];
     explicit Body(const StapleShape& shape) {
-        for (std::size_t m = 0; m < rods_per_staple; ++m) {
+        for (std::size_t m = 0; m < static_cast<std::size_t>(max_body_rods); ++m) {
             fx[m] = shape.body_from[m].x();
             fy[m] = shape.body_from[m].y();
             bx[m] = shape.body_to[m].x() - shape.body_from[m].x();

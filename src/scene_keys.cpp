@@ -21,7 +21,7 @@ const std::vector<SceneKey>& scene_keys() {
         {"system", "A", "number", "4.0", "D", "rod axis length A of each of the three rods (spine and barbs); of the rod for shape = \"rod\""},
         {"system", "diameters", "array of numbers", "[1.0]", "D", "shape = \"disk\" or \"rod\": the species' diameters, each in (0, 100]; contact distance (D_i + D_j)/2; a rod of diameter d has axis A d (one aspect ratio A/D)"},
         {"system", "fractions", "array of numbers", "[1.0]", "1", "shape = \"disk\" or \"rod\": number fraction of each species (as many as diameters, summing to 1); sizes assigned from the seed"},
-        {"system", "rods", "array of [x0, y0, x1, y1]", "required for composite", "D", "shape = \"composite\": 1 to 3 rod axes (diameter 1) in any body frame; centred and turned onto the drag's principal axes"},
+        {"system", "rods", "array of [x0, y0, x1, y1]", "required for composite", "D", "shape = \"composite\": 1 to 8 rod axes (diameter 1) in any body frame; centred and turned onto the drag's principal axes"},
         {"system", "drag", "string", "\"thin_rod\"", "", "drag model defining the reference point r_i: `thin_rod` or `area`"},
         {"system", "phi0", "number", "0.2", "1", "packing fraction of the random sequential addition, in (0, 1); not with `state`"},
         {"system", "seed", "integer", "1", "", "seed of the random sequential addition, >= 0"},

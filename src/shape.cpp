@@ -225,8 +225,8 @@ StapleShape make_body(ShapeKind kind, const std::vector<std::array<double, 4>>& 
     }
     for (int k = 0; k < s.rods; ++k)
         if (rods[k].length() != s.max_len) s.uniform_length = false;
-    // Unused slots repeat the last rod (a drawing of three axes shows it once).
-    for (int k = s.rods; k < 3; ++k) {
+    // Unused slots repeat the last rod.
+    for (int k = s.rods; k < max_body_rods; ++k) {
         s.body_from[k] = s.body_from[s.rods - 1];
         s.body_to[k] = s.body_to[s.rods - 1];
     }

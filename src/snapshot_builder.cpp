@@ -22,7 +22,8 @@ Snapshot make_snapshot(const State& state, const ContactReport* report, double s
     s.oriented = state.shape.oriented();
     for (int i = 0; i < n; ++i) {
         const Eigen::Matrix2d R = state.shape.scale(i) * rotation(state.theta[i]);  // polydisperse rods: scaled
-        for (int k = 0; k < 3; ++k)
+        s.rods[i].count = state.shape.rods;
+        for (int k = 0; k < state.shape.rods; ++k)
             s.rods[i][k] = RodAxis{state.position[i] + R * state.shape.body_from[k],
                                    state.position[i] + R * state.shape.body_to[k]};
     }

@@ -82,6 +82,10 @@ StapleShape StapleShape::make(double A, DragModel drag) {
     const double c = s.offset;
     s.body_from = {Eigen::Vector2d(-A / 2, c), Eigen::Vector2d(-h, c), Eigen::Vector2d(h, c)};
     s.body_to = {Eigen::Vector2d(A / 2, c), Eigen::Vector2d(-h, c - A), Eigen::Vector2d(h, c - A)};
+    for (int k = 3; k < max_body_rods; ++k) {  // the unused slots repeat the last rod
+        s.body_from[k] = s.body_from[2];
+        s.body_to[k] = s.body_to[2];
+    }
     s.reach = 0;
     for (int k = 0; k < 3; ++k)
         s.reach = std::max({s.reach, s.body_from[k].norm(), s.body_to[k].norm()});

@@ -13,7 +13,7 @@
 
 namespace staples {
 
-/// Rods per staple (other shapes have RodArrays::per_body rods, 1 to 3).
+/// Rods per staple (other shapes have RodArrays::per_body rods, 1 to max_body_rods).
 inline constexpr std::size_t rods_per_staple = 3;
 
 /// Rod axes from end 0 ("from" of docs/physics.md's table) along u to end 1 ("to"), in real
@@ -32,8 +32,8 @@ struct RodArrays {
     /// aliasing"); the padding rods are never listed.
     std::size_t stride = 0;
     double inv_len2 = 0.0;       ///< 1/|u|^2 of every rod when uniform_length (a staple's three have length A)
-    double alpha[3] = {}, beta[3] = {};  ///< the arm of body rod m, as above
-    std::size_t per_body = rods_per_staple;  ///< rods per particle (1..3): blocks 0 .. per_body-1 are used
+    double alpha[max_body_rods] = {}, beta[max_body_rods] = {};  ///< the arm of body rod m, as above
+    std::size_t per_body = rods_per_staple;  ///< rods per particle (1..max_body_rods): blocks 0 .. per_body-1 are used
     bool uniform_length = true;  ///< every rod has the same length (inv_len2 applies to all)
     /// Per rod slot, its particle's diameter (empty: every rod has the shape's D).
     std::vector<double> diameter;
@@ -51,11 +51,13 @@ struct RodArrays {
     double uy(std::size_t r) const { return axes[4 * r + 3]; }
     /// Rod m of staple k.
     std::size_t index(std::size_t k, std::size_t m) const { return m * stride + k; }
-    /// The body rod and the staple of rod r (two comparisons, no division; right for
-    /// 1..3 blocks, since a slot never lies past the used blocks).
+    /// The body rod and the staple of rod r: for 1..3 blocks two comparisons, no division
+    /// (right since a slot never lies past the used blocks); for more, r / stride.
     std::size_t body_rod_of(std::size_t r) const {
         static_assert(rods_per_staple == 3);
-        return static_cast<std::size_t>(r >= stride) + static_cast<std::size_t>(r >= 2 * stride);
+        if (per_body <= rods_per_staple)
+            return static_cast<std::size_t>(r >= stride) + static_cast<std::size_t>(r >= 2 * stride);
+        return r / stride;
     }
     std::size_t staple_of(std::size_t r) const { return r - body_rod_of(r) * stride; }
     /// False for a padding slot.

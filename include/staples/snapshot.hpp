@@ -3,7 +3,10 @@
 /// A read-only copy of what a drawing or analysis needs from the engine at one instant.
 /// The engine fills it; render/ and ui/ consume it and never see the engine's internals.
 
+#include "staple.hpp"
+
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -14,6 +17,24 @@ namespace staples {
 struct RodAxis {
     Eigen::Vector2d from;
     Eigen::Vector2d to;
+};
+
+/// The rod axes of one particle: size() of them, 1 to max_body_rods (a staple's spine,
+/// left barb, right barb), iterated as a range of RodAxis.
+struct BodyRods {
+    std::array<RodAxis, max_body_rods> axis{};
+    int count = 0;
+
+    BodyRods() = default;
+    /// A staple's three rods.
+    BodyRods(const std::array<RodAxis, 3>& three) : count(3) { std::copy(three.begin(), three.end(), axis.begin()); }
+    std::size_t size() const { return static_cast<std::size_t>(count); }
+    RodAxis& operator[](std::size_t k) { return axis[k]; }
+    const RodAxis& operator[](std::size_t k) const { return axis[k]; }
+    RodAxis* begin() { return axis.data(); }
+    RodAxis* end() { return axis.data() + count; }
+    const RodAxis* begin() const { return axis.data(); }
+    const RodAxis* end() const { return axis.data() + count; }
 };
 
 /// One contact of the contact network: the two closest points on the axes (p on the
@@ -44,8 +65,8 @@ struct Snapshot {
 
     std::vector<Eigen::Vector2d> position;   ///< r_i, wrapped into the box
     std::vector<double> theta;               ///< unwrapped orientation
-    std::vector<std::array<RodAxis, 3>> rods;///< spine, left barb, right barb; around r_i, not wrapped
-                                             ///< (bodies of fewer rods repeat their last rod)
+    std::vector<BodyRods> rods;              ///< each particle's rods (a staple's spine, left barb,
+                                             ///< right barb) around r_i, not wrapped
     std::vector<double> diameter;            ///< per particle (disks); empty: all have D
     bool oriented = true;                    ///< the shape has an orientation (not disks)
     std::vector<double> angular_velocity;    ///< theta-dot_i (empty when not known)

@@ -27,8 +27,8 @@ std::string to_string(ShapeKind kind);
 /// Parses a shape name; returns false for anything else.
 bool parse_shape_kind(const std::string& text, ShapeKind& out);
 
-/// Most rods one particle may have (the renderer's body holds three axes).
-inline constexpr int max_body_rods = 3;
+/// Most rods one particle may have (a composite of 1 to 8 rods; a staple has 3).
+inline constexpr int max_body_rods = 8;
 
 /// Constants of one particle shape under one drag model (the struct is named after the
 /// staple, the default; shape.hpp makes the others). Body frame: theta = 0, spine
@@ -44,8 +44,10 @@ struct StapleShape {
     double area = 0.0;              ///< staple area = 3 a
     double reach = 0.0;             ///< largest distance of an axis point from r_i
     double min_box = 0.0;           ///< smallest allowed box side: longest chord + D
-    std::array<Eigen::Vector2d, 3> body_from{};  ///< rod axes in the body frame (spine, left, right)
-    std::array<Eigen::Vector2d, 3> body_to{};
+    /// Rod axes in the body frame, [0, rods) (a staple's spine, left barb, right barb);
+    /// slots past the last rod repeat it.
+    std::array<Eigen::Vector2d, max_body_rods> body_from{};
+    std::array<Eigen::Vector2d, max_body_rods> body_to{};
 
     // The general body (shape.hpp): a staple has kind staple, 3 rods of length A, D = 1.
     ShapeKind kind = ShapeKind::staple;

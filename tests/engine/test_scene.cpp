@@ -96,6 +96,23 @@ TEST(Scene, BidisperseRodKeys) {
     expect_error(with_line(4, "seed = 3\ndiameters = [1.0, 1.4]"), R"(scene\.toml:5: system\.diameters: only for)");
 }
 
+// shape = "composite": up to eight rods; a ninth names the file, the line of the key and
+// the key, on one line.
+TEST(Scene, CompositeRodCount) {
+    auto rods = [](int n) {
+        std::string t = "seed = 3\nshape = \"composite\"\nrods = [";
+        for (int k = 0; k < n; ++k) t += (k ? ", [" : "[") + std::to_string(k) + ", 0, " + std::to_string(k) + ", 2]";
+        return t + "]";
+    };
+    const Scene s = parse(with_line(4, rods(8)));
+    ASSERT_EQ(s.rods.size(), 8u);
+    const StapleShape shape = make_shape(s.shape_spec());
+    EXPECT_EQ(shape.rods, 8);
+    EXPECT_EQ(shape.body_to[7].x() - shape.body_from[7].x(), 0.0);  // the last rod is upright too
+    expect_error(with_line(4, rods(9)), R"(scene\.toml:6: system\.rods: expected 1 to 8 rods)");
+    expect_error(with_line(4, rods(0)), R"(scene\.toml:6: system\.rods: )");
+}
+
 TEST(Scene, UnknownKeys) {
     expect_error(with_line(4, "seeed = 3"), R"(scene\.toml:4: system\.seeed: )");
     expect_error(with_line(1, "colour = 1\n[system]"), R"(scene\.toml:1: colour: )");

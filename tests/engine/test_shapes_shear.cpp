@@ -62,6 +62,24 @@ TEST(IsolatedShapeShear, LShapeTurnsAtHalfSqrtOneMinusCSquared) {
     }
 }
 
+// Composites of more than three rods: an E of four rods with prongs of three lengths (no
+// symmetry, so its principal axes are turned from the given frame) under both drag
+// models, and a zig-zag of six rods under thin_rod.
+TEST(IsolatedShapeShear, ManyRodCompositesTurnAtHalfSqrtOneMinusCSquared) {
+    const std::vector<std::array<double, 4>> e = {{0, -2, 0, 2}, {0, 2, 2, 2}, {0, 0, 1, 0}, {0, -2, 1.5, -2}};
+    std::vector<std::array<double, 4>> zig;
+    for (int k = 0; k < 6; ++k) zig.push_back({1.5 * k, k % 2 ? 1.0 : 0.0, 1.5 * (k + 1), k % 2 ? 0.0 : 1.0});
+    for (const auto& [rods, drag] : {std::pair{e, DragModel::thin_rod}, std::pair{e, DragModel::area},
+                                     std::pair{zig, DragModel::thin_rod}}) {
+        const StapleShape s = make_composite_shape(rods, drag);
+        ASSERT_EQ(s.rods, static_cast<int>(rods.size()));
+        ASSERT_GT(std::abs(s.anisotropy), 0.1);  // a body that does not turn evenly
+        const double want = 0.5 * std::sqrt(1 - s.anisotropy * s.anisotropy);
+        EXPECT_NEAR(isolated_ratio(s, want), want, 1e-4) << rods.size() << " rods, " << to_string(drag);
+    }
+    EXPECT_NE(make_composite_shape(e, DragModel::thin_rod).delta, 0.0);
+}
+
 TEST(IsolatedShapeShear, DiskTurnsWithTheVorticity) {
     const StapleShape d = make_disk_shape({1.0}, {1.0}, DragModel::thin_rod);
     EXPECT_NEAR(isolated_ratio(d, 0.5), 0.5, 1e-12);

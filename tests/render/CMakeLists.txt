@@ -9,6 +9,7 @@ add_executable(render_tests
   image_compare.cpp
   test_backends.cpp
   test_colors.cpp
+  test_composite_drawing.cpp
   test_contact_network.cpp
   test_frame_pattern.cpp
   test_frame_worker.cpp
