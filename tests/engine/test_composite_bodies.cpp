@@ -11,12 +11,14 @@
 #include "io.hpp"
 #include "placement.hpp"
 #include "shape.hpp"
+#include "trajectory_export.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 namespace staples {
 namespace {
@@ -386,6 +388,39 @@ TEST(CompositeStateFiles, SixRodRoundTripIsBitIdentical) {
         EXPECT_EQ(a.force, b.force);
         EXPECT_EQ(a.torque, b.torque);
     }
+}
+
+// The OVITO rod file has one row per rod of every body: 6 N rows, rod numbers 0..5, each
+// row's axis the rod's axis turned with the body.
+TEST(CompositeStateFiles, OvitoRowsPerRod) {
+    State s = random_sequential_addition(make_composite_shape(zig_zag(), DragModel::thin_rod), 7, 0.2, 3);
+    std::istringstream in(format_ovito_frame(s));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(std::stoi(line), 6 * 7);
+    std::getline(in, line);
+    int rows = 0;
+    while (std::getline(in, line)) {
+        std::istringstream row(line);
+        std::string species;
+        double v[10];
+        int molecule = 0, rod = 0;
+        double color[3], axis[3];
+        row >> species;
+        for (double& x : v) row >> x;
+        row >> molecule >> rod >> color[0] >> color[1] >> color[2] >> axis[0] >> axis[1] >> axis[2];
+        ASSERT_TRUE(row) << line;
+        const int i = rows / 6, k = rows % 6;
+        EXPECT_EQ(molecule, i + 1);
+        EXPECT_EQ(rod, k);
+        const Eigen::Vector2d u = rotation(s.theta[i]) * (s.shape.body_to[k] - s.shape.body_from[k]);
+        EXPECT_NEAR(axis[0], u.x(), 1e-12);
+        EXPECT_NEAR(axis[1], u.y(), 1e-12);
+        EXPECT_NEAR(v[9], u.norm(), 1e-12);  // aspherical_shape's length: the rod's own (2)
+        EXPECT_NEAR(v[9], 2.0, 1e-12);
+        ++rows;
+    }
+    EXPECT_EQ(rows, 6 * 7);
 }
 
 }  // namespace
