@@ -135,3 +135,21 @@ def test_render_equals_staples_render(run_dir):
     png = read_png(next(d.glob("f_*.png")))
     assert np.array_equal(img, png)
     assert len(np.unique(img.reshape(-1, 4), axis=0)) > 10  # staples in many colours
+
+
+def test_rod_axes_of_a_composite_give_every_rod():
+    # An E of five rods of length 2: its thin_rod drag centre is (0.6, 0) (the axis
+    # midpoints weighted by length) and it is symmetric in y, so its body frame is the
+    # given frame moved by -(0.6, 0). One E at (1, 2), theta = 0; one at (-5, -5) turned
+    # by 90 degrees, (x, y) -> (-y, x).
+    rods = [(0, -2, 0, 0), (0, 0, 0, 2), (0, 2, 2, 2), (0, 0, 2, 0), (0, -2, 2, -2)]
+    flat = " ".join(str(v) for r in rods for v in r)
+    path = scratch("module") / "e.xyz"
+    path.write_text('2\nLattice="20 0 0 0 20 0 0 0 1" Properties=species:S:1:pos:R:3:theta:R:1 '
+                    f'Shape=composite Rods="{flat}"\nX 1 2 0 0\nX -5 -5 0 1.5707963267948966\n')
+    s = staples.read_state(path)
+    a = staples.rod_axes(s)
+    assert a.shape == (2, 5, 2, 2)
+    for k, (x0, y0, x1, y1) in enumerate(rods):
+        np.testing.assert_allclose(a[0, k], [[x0 - 0.6 + 1, y0 + 2], [x1 - 0.6 + 1, y1 + 2]], atol=1e-12)
+        np.testing.assert_allclose(a[1, k], [[-y0 - 5, x0 - 0.6 - 5], [-y1 - 5, x1 - 0.6 - 5]], atol=1e-12)
