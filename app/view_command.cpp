@@ -31,6 +31,15 @@ void add_view_subcommand(CLI::App& app) {
                      "Scale of fonts, widgets and plots (1 = normal, 2 for a lecture hall; Ctrl +/- in the window)")
         ->check(CLI::Range(0.5f, 4.0f))
         ->capture_default_str();
+    view->add_option("--max-fps", options->max_fps,
+                     "The UI draws at most this many frames a second (0: as many as it can), leaving the rest "
+                     "of the cores to the physics")
+        ->check(CLI::Range(0.0, 1000.0))
+        ->capture_default_str();
+    view->add_option("--threads", options->threads,
+                     "The physics' threads, 1 .. 1024 (default: STAPLES_THREADS, else one core fewer than the "
+                     "machine has, so the UI keeps a core)")
+        ->check(CLI::Range(1, 1024));
     {
         std::string keys;
         for (const auto& k : setting_keys()) keys += (keys.empty() ? "" : ", ") + k;

@@ -28,7 +28,7 @@ struct Range {
 }  // namespace
 
 void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines,
-             float height, const char* x_label) {
+             float height, const char* x_label, bool x_range) {
     Range xr, yr;
     for (const Curve& c : curves) {
         for (float v : c.x) xr.include(v);
@@ -59,8 +59,25 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
         ImGui::TextUnformatted(l.label.c_str());
         ImGui::PopStyleColor();
     }
-    const ImVec2 origin = ImGui::GetCursorScreenPos();
-    const float width = ImGui::GetContentRegionAvail().x;
+    // The y range's numbers in a gutter left of the plot area, the x range on a line
+    // below it: no text lies over a curve or a reference line, at any UI scale.
+    char y_hi[32], y_lo[32], x_lo[32], x_hi[32];
+    std::snprintf(y_hi, sizeof y_hi, "%.3g", yr.hi);
+    std::snprintf(y_lo, sizeof y_lo, "%.3g", yr.lo);
+    std::snprintf(x_lo, sizeof x_lo, "%.3g", xr.lo);
+    std::snprintf(x_hi, sizeof x_hi, "%.3g", xr.hi);
+    const ImU32 text_color = 0xFFC0C0C0;
+    // The numbers are a little smaller than the text, so two fit beside a short plot.
+    ImFont* face = ImGui::GetFont();
+    const float size = range_text_scale * font, gap = 0.3f * font;
+    auto extent = [&](const char* text) { return face->CalcTextSizeA(size, 1e9f, 0.0f, text).x; };
+    auto label = [&](ImVec2 at, const char* text) { ImGui::GetWindowDrawList()->AddText(face, size, at, text_color, text); };
+    const float gutter = std::max(extent(y_hi), extent(y_lo)) + gap;
+    height = std::max(height, shortest_plot_height(font));
+    const ImVec2 start = ImGui::GetCursorScreenPos();
+    const float full_width = ImGui::GetContentRegionAvail().x;
+    const ImVec2 origin(start.x + gutter, start.y);
+    const float width = std::max(8.0f, full_width - gutter);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     const ImVec2 corner(origin.x + width, origin.y + height);
     draw->AddRectFilled(origin, corner, ImGui::GetColorU32(ImGuiCol_FrameBg));
@@ -69,8 +86,6 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
                       corner.y - (y - yr.lo) / (yr.hi - yr.lo) * height);
     };
     draw->PushClipRect(origin, corner, true);
-    char x_text[64];
-    std::snprintf(x_text, sizeof x_text, "%s %.3g .. %.3g", x_label, xr.lo, xr.hi);
     for (const ReferenceLine& l : lines) {
         const float y = to_screen(xr.lo, l.y).y;
         draw->AddLine(ImVec2(origin.x, y), ImVec2(corner.x, y), l.color, 1.0f);
@@ -83,14 +98,19 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
         if (points.size() >= 2) draw->AddPolyline(points.data(), int(points.size()), c.color, ImDrawFlags_None, 1.5f);
     }
     draw->PopClipRect();
-    char text[64];
-    std::snprintf(text, sizeof text, "%.3g", yr.hi);
-    draw->AddText(ImVec2(origin.x + 2, origin.y), 0xFFC0C0C0, text);
-    std::snprintf(text, sizeof text, "%.3g", yr.lo);
-    draw->AddText(ImVec2(origin.x + 2, corner.y - ImGui::GetFontSize()), 0xFFC0C0C0, text);
-    draw->AddText(ImVec2(corner.x - ImGui::CalcTextSize(x_text).x - 2, corner.y - ImGui::GetFontSize()), 0xFFC0C0C0,
-                  x_text);
-    ImGui::Dummy(ImVec2(width, height));
+    label(ImVec2(origin.x - gap - extent(y_hi), origin.y), y_hi);
+    label(ImVec2(origin.x - gap - extent(y_lo), corner.y - size), y_lo);
+    ImGui::Dummy(ImVec2(full_width, height));
+    if (!x_range) return;
+    // The x range under the area: its ends at the area's ends, the axis' name between.
+    const ImVec2 below = ImGui::GetCursorScreenPos();
+    const float hi_width = extent(x_hi), name_width = extent(x_label);
+    label(ImVec2(origin.x, below.y), x_lo);
+    label(ImVec2(corner.x - hi_width, below.y), x_hi);
+    const float name_x = origin.x + 0.5f * (width - name_width);
+    if (name_x > origin.x + extent(x_lo) + gap && name_x + name_width < corner.x - hi_width - gap)
+        label(ImVec2(name_x, below.y), x_label);
+    ImGui::Dummy(ImVec2(full_width, size));
 }
 
 void plot_histogram_with_curve(const char* title, const std::vector<float>& values,

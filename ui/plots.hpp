@@ -9,6 +9,11 @@
 
 namespace staples::ui {
 
+/// The size of a plot's range numbers, as a fraction of the font's.
+inline constexpr float range_text_scale = 0.8f;
+/// The least height of a plot area: its two y-range numbers one above the other.
+inline float shortest_plot_height(float font_size) { return 2.0f * range_text_scale * font_size + 2.0f; }
+
 /// One curve of an XY plot.
 struct Curve {
     std::vector<float> x;
@@ -23,10 +28,13 @@ struct ReferenceLine {
     std::string label;
 };
 
-/// Draws `curves` in a frame of the current window's width and `height` pixels, ranges
-/// from the data (and the reference lines), with min/max labels and `title`.
+/// Draws `curves` in a frame of the current window's width and `height` pixels (at least
+/// two text lines), ranges from the data (and the reference lines), under `title` and the
+/// reference lines' legend: the y range's ends in a gutter at the frame's left and, with
+/// `x_range`, the x range's ends and `x_label` on a line under it (plots stacked on one
+/// x axis show it under the last), so no text covers a curve.
 void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines,
-             float height, const char* x_label);
+             float height, const char* x_label, bool x_range = true);
 
 /// Draws `values` as a histogram (PlotHistogram) with `overlay` on the same scale as a
 /// line on top (the analytic curve, one value per bin edge: values.size() + 1 of them),

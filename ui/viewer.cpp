@@ -1,6 +1,7 @@
 #include "viewer_window.hpp"
 
 #include "staples/error.hpp"
+#include "staples/team.hpp"
 #include "glfw_context.hpp"
 #include "physics_thread.hpp"
 #include "plots.hpp"
@@ -22,10 +23,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <thread>
 
 namespace staples::ui {
 namespace {
@@ -136,6 +139,14 @@ int Viewer::run() {
         glfwSwapBuffers(window_);
         ++frame_number_;
         ++fps_frames;
+        // The frame cap: a frame drawn early waits for its slot, leaving the cores to the
+        // physics (a slow frame starts the next at once; slots are not caught up).
+        if (options_.max_fps > 0.0) {
+            const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                std::chrono::duration<double>(1.0 / options_.max_fps));
+            next_frame_ = std::max(next_frame_ + period, std::chrono::steady_clock::now());
+            std::this_thread::sleep_until(next_frame_);
+        }
         const auto now = std::chrono::steady_clock::now();
         const double window = std::chrono::duration<double>(now - fps_start).count();
         if (window > 0.5) { ui_fps_ = fps_frames / window; fps_frames = 0; fps_start = now; }
@@ -396,7 +407,12 @@ std::filesystem::path Viewer::next_screenshot_name() {
 }  // namespace detail
 
 
+int viewer_physics_threads(int cores) { return std::max(1, cores - 1); }
+
 int run_viewer(const ViewerOptions& options) {
+    if (options.threads > 0) set_threads(options.threads);
+    else if (!std::getenv("STAPLES_THREADS") && !std::getenv("OMP_NUM_THREADS"))
+        set_threads(viewer_physics_threads(int(std::thread::hardware_concurrency())));
     glfwSetErrorCallback(remember_glfw_error);
     if (!glfwInit()) {
         std::fprintf(stderr,

@@ -22,7 +22,16 @@ struct ViewerOptions {
     int width = 1280;
     int height = 800;
     float ui_scale = 1.0f;                       ///< fonts, widgets and plots together (0.5 .. 4)
+    double max_fps = 60.0;                       ///< the UI draws at most this many frames a second (0: no cap)
+    int threads = 0;                             ///< the physics' threads (0: viewer_physics_threads())
 };
+
+/// The physics' threads when neither --threads nor STAPLES_THREADS / OMP_NUM_THREADS
+/// says: one core fewer than the machine has (at least one), since the UI thread and
+/// the software rasteriser need a core of their own. On 2 cores that is one thread: a
+/// team of two fighting llvmpipe's threads for the cores waits at every barrier for a
+/// member the scheduler has taken off its core (README, "Interactive viewer").
+int viewer_physics_threads(int cores);
 
 /// Opens the window and runs until it is closed (or the script / --exit ends it).
 /// Returns the exit status: 0, 1 for bad input, 2 when no window can be opened.

@@ -341,13 +341,17 @@ void Viewer::draw_plots() {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - plots_width(), 0));
     ImGui::SetNextWindowSize(ImVec2(plots_width(), io.DisplaySize.y));
     ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    const float top = ImGui::GetCursorPosY();
     ImGui::Checkbox("against strain", &plot_vs_strain_);
     ImGui::Checkbox("compression: against phi", &plot_against_phi_);
-    // Five plots share what the text lines leave of the window's height, so the panel
-    // never needs a scroll bar (which would cover its right edge).
+    // Five plots (the histogram 1.3 times as tall) share what the rest of the panel leaves
+    // of the window's height, as measured in the previous frame, so the panel never needs
+    // a scroll bar (which would cover its right edge). The first frame guesses the rest.
     const float line = ImGui::GetFrameHeightWithSpacing();
-    const float spare = io.DisplaySize.y - 14.0f * line;
-    const float height = std::clamp(spare / 5.6f, 28.0f * ui_scale_, 110.0f * ui_scale_);
+    const float bottom = ImGui::GetWindowContentRegionMax().y;
+    const float rest = plots_rest_height_ > 0.0f ? plots_rest_height_ : 18.0f * line;
+    const float shortest = shortest_plot_height(ImGui::GetFontSize());
+    const float height = std::clamp((bottom - top - rest - 0.5f * line) / 5.3f, shortest, 160.0f * ui_scale_);
     auto series = [&](auto value, auto x_of) {
         Curve c;
         for (const Sample& sample : history_) {
@@ -361,15 +365,16 @@ void Viewer::draw_plots() {
     const char* x_name = plot_vs_strain_ ? "strain" : "t";
     const ReferenceLine isostatic{6.0f, 0xFF4040E0, "z = 6"};
     if (plot_against_phi_) {
-        plot_xy("p against phi", {series([](const Sample& s) { return s.pressure; }, x_phi)}, {}, height, "phi");
+        plot_xy("p against phi", {series([](const Sample& s) { return s.pressure; }, x_phi)}, {}, height, "phi", false);
         plot_xy("<z> against phi", {series([](const Sample& s) { return s.mean_contact_number; }, x_phi)}, {isostatic},
                 height, "phi");
     } else {
-        plot_xy("p", {series([](const Sample& s) { return s.pressure; }, x_axis)}, {}, height, x_name);
+        plot_xy("p", {series([](const Sample& s) { return s.pressure; }, x_axis)}, {}, height, x_name, false);
         plot_xy("<z>", {series([](const Sample& s) { return s.mean_contact_number; }, x_axis)}, {isostatic}, height,
-                x_name);
+                x_name, false);
     }
-    plot_xy("S2", {series([](const Sample& s) { return s.nematic_order; }, x_axis)}, {}, height, x_name);
+    // The plots against t (or strain) share one x axis, whose range is under the last.
+    plot_xy("S2", {series([](const Sample& s) { return s.nematic_order; }, x_axis)}, {}, height, x_name, false);
     const float isolated = float(frame_.shape.isolated_rotation_ratio());
     plot_xy("omega-bar / gamma-dot", {series([](const Sample& s) { return s.rotation_ratio; }, x_axis)},
             {{isolated, 0xFF40C040, "isolated"}, {0.5f, 0xFF808080, "1/2"}}, height, x_name);
@@ -399,6 +404,7 @@ void Viewer::draw_plots() {
         ImGui::TextWrapped("<|theta-dot|>/gamma-dot: needs shear");
     ImGui::TextWrapped("statistics over %ld steps", frame_.statistics_steps);
     if (!frame_.statistics_note.empty()) ImGui::TextWrapped("%s", frame_.statistics_note.c_str());
+    plots_rest_height_ = ImGui::GetCursorPosY() - top - 5.3f * height;
     ImGui::End();
 }
 

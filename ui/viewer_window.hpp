@@ -155,7 +155,9 @@ private:
     float ui_scale_ = 1.0f;
     float applied_ui_scale_ = 0.0f;  // the scale the font atlas was built for
     bool canvas_only_ = false;       // the scene fills the window, no panels
+    float plots_rest_height_ = 0.0f; // the plots panel's height less its plots, last frame
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point next_frame_ = started_;  // the frame cap's next slot
 };
 
 }  // namespace staples::ui::detail

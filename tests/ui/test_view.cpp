@@ -348,6 +348,80 @@ void expect_reference_labels_apart(const staples::render::RgbaImage& image, int 
     EXPECT_EQ(labels.grey_in_green_label, 0);
 }
 
+// Text of the small plots' numbers (light grey, 0xC0C0C0, at full strength inside a
+// glyph's strokes) is a light neutral pixel; the curves (orange), the reference lines
+// (red, green, mid grey), the histogram's bars (yellow) and the frame (dark blue) are not.
+bool light_neutral(const std::uint8_t* p) {
+    const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+    return lo >= 150 && hi - lo <= 12;
+}
+
+struct PlotAreas {
+    int areas = 0;       // plot frames found in the plots panel
+    int text_pixels = 0; // light neutral pixels inside them
+    std::string where;   // the areas, and the first such pixel
+};
+
+// The plot areas of the plots panel (columns from `panel_left`, rows from `top`, below the
+// title bar): bands of rows mostly not
+// the panel's background, each area's columns those of its band that are nearly all frame
+// or curve (the gutter beside it, with the y range's numbers, is mostly background).
+// The areas are found from the image alone, so the test holds for any layout of them.
+PlotAreas text_in_plot_areas(const staples::render::RgbaImage& image, int panel_left, int top) {
+    PlotAreas result;
+    const std::uint8_t* background = image.at(image.width - 3, image.height - 3);
+    const int x0 = panel_left + 20, x1 = image.width - 20;
+    auto in_plot = [&](int y) {
+        int plain = 0;
+        for (int x = x0; x <= x1; ++x) plain += same_color(image.at(x, y), background);
+        return 2 * plain < x1 - x0 + 1;
+    };
+    for (int y = top; y < image.height;) {
+        if (!in_plot(y)) { ++y; continue; }
+        int end = y;
+        while (end + 1 < image.height && in_plot(end + 1)) ++end;
+        const int rows = end - y + 1;
+        if (rows >= 12) {
+            // The widest run of such columns (the window's border is a column of its own).
+            int left = image.width, right = -1, run_start = -1;
+            for (int x = panel_left; x <= image.width; ++x) {
+                int filled = 0;
+                for (int r = y; r <= end && x < image.width; ++r)
+                    filled += !same_color(image.at(x, r), background) && !light_neutral(image.at(x, r));
+                if (x < image.width && 5 * filled >= 4 * rows) {
+                    if (run_start < 0) run_start = x;
+                } else if (run_start >= 0) {
+                    if (x - 1 - run_start > right - left) { left = run_start; right = x - 1; }
+                    run_start = -1;
+                }
+            }
+            if (right - left > (image.width - panel_left) / 2) {
+                ++result.areas;
+                result.where += " area x " + std::to_string(left) + ".." + std::to_string(right) + " y " +
+                                std::to_string(y) + ".." + std::to_string(end);
+                // The first four are the xy plots. The last, P(theta), has no numbers, but
+                // Xvfb's pointer rests at the screen's centre, over it at 1280x720, and its
+                // tooltip is text: it is not searched.
+                if (result.areas > 4) break;
+                for (int r = y; r <= end; ++r)
+                    for (int x = left; x <= right; ++x)
+                        if (light_neutral(image.at(x, r)) && result.text_pixels++ == 0)
+                            result.where += " (text at " + std::to_string(x) + ", " + std::to_string(r) + ")";
+            }
+        }
+        y = end + 1;
+    }
+    return result;
+}
+
+// No number of a plot's ranges lies inside its plot area (over the curve): the y range
+// is in the gutter left of it, the x range on a line below the last plot.
+void expect_no_text_in_plot_areas(const staples::render::RgbaImage& image, int panel_left, int top) {
+    const PlotAreas plots = text_in_plot_areas(image, panel_left, top);
+    EXPECT_EQ(plots.areas, 5) << "p, <z>, S2, omega-bar / gamma-dot and P(theta):" << plots.where;
+    EXPECT_EQ(plots.text_pixels, 0) << "text inside the plot areas:" << plots.where;
+}
+
 }  // namespace
 
 TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
@@ -359,6 +433,7 @@ TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
     // past the content area would show in these columns.
     EXPECT_EQ(foreign_pixels_at_right_edge(image, 2, 12, 70), 0);
     expect_reference_labels_apart(image, 1920 - 720);
+    expect_no_text_in_plot_areas(image, 1920 - 720, 70);  // below the title bar
     // The panel grew with the scale (720 px, not 360): still its background 700 px in.
     EXPECT_TRUE(same_color(image.at(image.width - 700, image.height - 3), image.at(image.width - 3, image.height - 3)));
     // The controls panel (680 px) is taller than the window: it scrolls (its grab in the
@@ -374,6 +449,7 @@ TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScr
     ASSERT_EQ(image.width, 1280);
     EXPECT_EQ(foreign_pixels_at_right_edge(image, 2, 6, 40), 0);
     expect_reference_labels_apart(image, 1280 - 360);
+    expect_no_text_in_plot_areas(image, 1280 - 360, 40);
     // The controls panel (340 px): it scrolls too at this height; nothing runs into the
     // columns left of its scroll bar (14 px) either.
     EXPECT_TRUE(scroll_grab_in_column(image, 340 - 7));
