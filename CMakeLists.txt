@@ -20,6 +20,8 @@ find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Boost.Geometry (header only): the union of a composite's rods for the GSD export.
+find_package(Boost 1.71 REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 include(${CMAKE_SOURCE_DIR}/cmake/simd.cmake)

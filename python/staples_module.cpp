@@ -7,6 +7,7 @@
 #include "staples/io.hpp"
 #include "staples/run.hpp"
 #include "staples/scene.hpp"
+#include "staples/shape.hpp"
 #include "staples/snapshot_builder.hpp"
 #include "staples/stepper.hpp"
 #include "staples/trajectory_export.hpp"
@@ -21,6 +22,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -58,17 +61,64 @@ py::array vector_view(std::vector<double>& v, py::handle base) {
                                v.data(), base);
 }
 
+// The shape of State(...): a staple or rod of axis A, disks or rods with one diameter per
+// particle (the species are the distinct diameters, their fractions the counts / N), or a
+// composite of rods [x0, y0, x1, y1].
+StapleShape shape_from(const std::string& kind_name, double A, DragModel drag, const std::optional<std::vector<double>>& diameters,
+                       const std::optional<std::vector<std::array<double, 4>>>& rods, std::size_t N) {
+    ShapeKind kind;
+    if (!parse_shape_kind(kind_name, kind))
+        throw InputError(located("shape", 0, "", "unknown shape '" + kind_name + "' (staple, rod, disk or composite)"));
+    const bool uses_A = kind == ShapeKind::staple || kind == ShapeKind::rod;
+    if (uses_A && (!(A > 0) || !std::isfinite(A))) throw InputError(located("A", 0, "", "must be a finite number > 0"));
+    if (diameters && kind != ShapeKind::disk && kind != ShapeKind::rod)
+        throw InputError(located("diameters", 0, "", "only disks and rods have sizes (shape='" + kind_name + "')"));
+    if (rods && kind != ShapeKind::composite)
+        throw InputError(located("rods", 0, "", "only a composite has rods (shape='" + kind_name + "')"));
+    std::vector<double> species, fractions;
+    if (diameters) {
+        if (diameters->size() != N) throw InputError(located("diameters", 0, "", "must hold one diameter per particle"));
+        for (double d : *diameters) {
+            if (!(d > 0) || !std::isfinite(d)) throw InputError(located("diameters", 0, "", "must be finite numbers > 0"));
+            if (std::find(species.begin(), species.end(), d) == species.end()) species.push_back(d);
+        }
+        std::sort(species.begin(), species.end());
+        for (double d : species)
+            fractions.push_back(static_cast<double>(std::count(diameters->begin(), diameters->end(), d)) / static_cast<double>(N));
+    }
+    if (kind == ShapeKind::composite && (!rods || rods->empty()))
+        throw InputError(located("rods", 0, "", "a composite needs rods [[x0, y0, x1, y1], ...]"));
+    if (kind == ShapeKind::disk && !diameters) species = {1.0}, fractions = {1.0};
+    StapleShape shape;
+    try {
+        switch (kind) {
+        case ShapeKind::staple: shape = StapleShape::make(A, drag); break;
+        case ShapeKind::rod: shape = make_rod_shape(A, drag, species, fractions); break;
+        case ShapeKind::disk: shape = make_disk_shape(species, fractions, drag); break;
+        case ShapeKind::composite: shape = make_composite_shape(*rods, drag); break;
+        }
+    } catch (const InputError& e) {  // the shape's own checks, e.g. a rod of zero length
+        throw InputError(located(kind == ShapeKind::composite ? "rods" : "diameters", 0, "", e.what()));
+    }
+    if (shape.sized()) {
+        if (diameters) shape.particle_D = *diameters;
+        else shape.particle_D.assign(N, 1.0);
+    }
+    return shape;
+}
+
 State make_state(py::array_t<double, py::array::c_style | py::array::forcecast> positions,
                  py::array_t<double, py::array::c_style | py::array::forcecast> theta, double L, double strain,
-                 double time, double A, const std::string& drag) {
+                 double time, double A, const std::string& drag, const std::string& shape,
+                 const std::optional<std::vector<double>>& diameters,
+                 const std::optional<std::vector<std::array<double, 4>>>& rods) {
     if (positions.ndim() != 2 || positions.shape(1) != 2)
         throw InputError(located("positions", 0, "", "must be an N x 2 array"));
     if (theta.ndim() != 1 || theta.shape(0) != positions.shape(0))
-        throw InputError(located("theta", 0, "", "must hold one angle per staple"));
+        throw InputError(located("theta", 0, "", "must hold one angle per particle"));
     if (!(L > 0) || !std::isfinite(L)) throw InputError(located("L", 0, "", "must be a finite number > 0"));
-    if (!(A > 0) || !std::isfinite(A)) throw InputError(located("A", 0, "", "must be a finite number > 0"));
     State s;
-    s.shape = StapleShape::make(A, drag_from(drag, "drag"));
+    s.shape = shape_from(shape, A, drag_from(drag, "drag"), diameters, rods, static_cast<std::size_t>(positions.shape(0)));
     s.L = L;
     s.strain = strain;
     s.time = time;
@@ -76,7 +126,7 @@ State make_state(py::array_t<double, py::array::c_style | py::array::forcecast> 
     const auto t = theta.unchecked<1>();
     for (py::ssize_t i = 0; i < positions.shape(0); ++i) {
         if (!std::isfinite(p(i, 0)) || !std::isfinite(p(i, 1)) || !std::isfinite(t(i)))
-            throw InputError(located("positions", 0, "", "staple " + std::to_string(i) + " is not finite"));
+            throw InputError(located("positions", 0, "", "particle " + std::to_string(i) + " is not finite"));
         s.position.emplace_back(p(i, 0), p(i, 1));
         s.theta.push_back(t(i));
     }
@@ -126,19 +176,34 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     return j;
 }
 
-// Rod axes (N x 3 x 2 x 2: staple, rod, end, xy) around r_i, from the engine's geometry.
+// Rod axes (N x rods x 2 x 2: particle, rod, end, xy) around r_i, from the engine's
+// geometry (a staple's rods: spine, left barb, right barb; a disk's: its centre twice).
 py::array rod_axes(const State& s) {
     const Snapshot snap = make_snapshot(s, nullptr);
-    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), py::ssize_t{3}, py::ssize_t{2}, py::ssize_t{2}});
+    const int rods = s.shape.rods;
+    py::array_t<double> out({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(rods), py::ssize_t{2}, py::ssize_t{2}});
     auto o = out.mutable_unchecked<4>();
     for (int i = 0; i < s.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < rods; ++k) {
             const RodAxis& a = snap.rods[i][k];
             o(i, k, 0, 0) = a.from.x();
             o(i, k, 0, 1) = a.from.y();
             o(i, k, 1, 0) = a.to.x();
             o(i, k, 1, 1) = a.to.y();
         }
+    return out;
+}
+
+// The body-frame rods (rods x 2 x 2) of a particle of diameter D, about r_i at theta = 0.
+py::array body_rods(const State& s) {
+    py::array_t<double> out({static_cast<py::ssize_t>(s.shape.rods), py::ssize_t{2}, py::ssize_t{2}});
+    auto o = out.mutable_unchecked<3>();
+    for (int k = 0; k < s.shape.rods; ++k) {
+        o(k, 0, 0) = s.shape.body_from[k].x();
+        o(k, 0, 1) = s.shape.body_from[k].y();
+        o(k, 1, 0) = s.shape.body_to[k].x();
+        o(k, 1, 1) = s.shape.body_to[k].y();
+    }
     return out;
 }
 
@@ -284,9 +349,16 @@ PYBIND11_MODULE(_core, m) {
     py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
     (void)input_error;
 
-    py::class_<State, std::shared_ptr<State>>(m, "State", "N staples: positions r_i, angles theta_i, box side L, strain, time")
+    py::class_<State, std::shared_ptr<State>>(
+        m, "State",
+        "N particles: positions r_i, angles theta_i, box side L, strain, time, and their shape.\n\n"
+        "State(positions, theta, L, strain=0, time=0, A=4, drag='thin_rod', shape='staple', diameters=None, rods=None):\n"
+        "shape 'staple' or 'rod' (axis A; a rod given diameters, one per particle, is size-polydisperse with one\n"
+        "aspect ratio), 'disk' (diameters one per particle; default all 1), 'composite' (rods [[x0, y0, x1, y1], ...]\n"
+        "of diameter 1 in any frame, centred and turned onto the drag's principal axes as in a scene)")
         .def(py::init(&make_state), py::arg("positions"), py::arg("theta"), py::arg("L"), py::arg("strain") = 0.0,
-             py::arg("time") = 0.0, py::arg("A") = 4.0, py::arg("drag") = "thin_rod")
+             py::arg("time") = 0.0, py::arg("A") = 4.0, py::arg("drag") = "thin_rod", py::arg("shape") = "staple",
+             py::arg("diameters") = py::none(), py::arg("rods") = py::none())
         .def_property_readonly("positions", [](py::object self) { return positions_view(self.cast<State&>(), self); },
                                "N x 2 view of the reference points r_i (wrapped into [-L/2, L/2)^2)")
         .def_property_readonly("theta", [](py::object self) { return vector_view(self.cast<State&>().theta, self); },
@@ -297,6 +369,30 @@ PYBIND11_MODULE(_core, m) {
         .def_property_readonly("N", &State::size)
         .def_property_readonly("A", [](const State& s) { return s.shape.A; })
         .def_property_readonly("drag", [](const State& s) { return to_string(s.shape.drag); })
+        .def_property_readonly("shape", [](const State& s) { return to_string(s.shape.kind); },
+                               "'staple', 'rod', 'disk' or 'composite'")
+        .def_property_readonly("diameters", [](const State& s) {
+                                   // The snapshot's copy of the sizes (empty: every particle has D).
+                                   std::vector<double> d = make_snapshot(s, nullptr).diameter;
+                                   if (d.size() != static_cast<std::size_t>(s.size())) d.assign(static_cast<std::size_t>(s.size()), s.shape.D);
+                                   return d;
+                               }, "N diameters (a list): the state file's diameter column for disks and sized rods, else D = 1")
+        .def_property_readonly("species", [](const State& s) {
+                                   py::list out;
+                                   for (std::size_t k = 0; k < s.shape.species_D.size(); ++k)
+                                       out.append(py::make_tuple(s.shape.species_D[k], s.shape.species_fraction[k]));
+                                   return out;
+                               }, "(diameter, number fraction) of each size species (disks, sized rods); [] otherwise")
+        .def_property_readonly("rods", [](const State& s) -> py::object {
+                                   if (s.shape.kind != ShapeKind::composite) return py::none();
+                                   py::array_t<double> r({static_cast<py::ssize_t>(s.shape.input_rods.size()), py::ssize_t{4}});
+                                   auto o = r.mutable_unchecked<2>();
+                                   for (std::size_t k = 0; k < s.shape.input_rods.size(); ++k)
+                                       for (int c = 0; c < 4; ++c) o(static_cast<py::ssize_t>(k), c) = s.shape.input_rods[k][c];
+                                   return r;
+                               }, "a composite's rods as given (K x 4: x0, y0, x1, y1; the file's Rods=); None for other shapes")
+        .def_property_readonly("body_rods", &body_rods,
+                               "rod axes in the body frame about r_i (rods x 2 x 2: rod, end, xy), for a particle of diameter D")
         .def_property_readonly("phi", &State::packing_fraction)
         .def("wrap", &State::wrap_positions, "Wraps the positions into the box (Lees-Edwards shift included)")
         .def("write", [](const State& s, const std::filesystem::path& path) { write_state(path, s); }, py::arg("path"),
@@ -304,7 +400,7 @@ PYBIND11_MODULE(_core, m) {
         .def("copy", [](const State& s) { return s; })
         .def("__len__", &State::size)
         .def("__repr__", [](const State& s) {
-            return "<staples.State N=" + std::to_string(s.size()) + " L=" + std::to_string(s.L) +
+            return "<staples.State shape=" + to_string(s.shape.kind) + " N=" + std::to_string(s.size()) + " L=" + std::to_string(s.L) +
                    " phi=" + std::to_string(s.packing_fraction()) + " strain=" + std::to_string(s.strain) +
                    " time=" + std::to_string(s.time) + ">";
         });
@@ -322,7 +418,7 @@ PYBIND11_MODULE(_core, m) {
     m.def("evaluate", &evaluate, py::arg("state"), py::arg("drag") = py::none(),
           "Energy, stress, contacts, forces and torques: the keys of `staples eval`");
     m.def("rod_axes", &rod_axes, py::arg("state"),
-          "Rod axis end points, N x 3 x 2 x 2 (staple, rod: spine/left/right, end: from/to, xy)");
+          "Rod axis end points, N x rods x 2 x 2 (particle, rod, end: from/to, xy); a staple's rods are spine/left/right");
     m.def("export_trajectory", [](const std::filesystem::path& in, const std::string& to, const std::filesystem::path& out) {
               py::gil_scoped_release release;
               export_trajectory(in, to, out);

@@ -48,6 +48,7 @@ add_library(staples_engine STATIC
   trigger.cpp
   checkpoint.cpp
   trajectory_export.cpp
+  rods_outline.cpp
   frame_sink.cpp
   ${STAPLES_VERSION_CPP}
   ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
@@ -60,7 +61,7 @@ target_include_directories(staples_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include/staples ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(staples_engine
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json staples_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Boost::headers staples_warnings)
 set_target_properties(staples_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The SIMD layer (cmake/simd.cmake) stays private: only the kernels' .cpp files see xsimd.
 if(STAPLES_USE_XSIMD)
@@ -72,3 +73,5 @@ endif()
 add_library(staples_internal INTERFACE)
 target_include_directories(staples_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include/staples)
 target_link_libraries(staples_internal INTERFACE staples_engine nlohmann_json::nlohmann_json)
+# Boost.Geometry's templates take long to optimise, and the union runs once per export.
+set_source_files_properties(rods_outline.cpp PROPERTIES COMPILE_OPTIONS "-O1")

@@ -137,6 +137,37 @@ std::vector<std::int8_t> padded_strings(const std::vector<std::string>& strings,
     return out;
 }
 
+std::string json_number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", x);
+    return buf;
+}
+
+std::string json_points(const std::vector<Eigen::Vector2d>& v) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < v.size(); ++k)
+        out += (k ? ", [" : "[") + json_number(v[k].x()) + ", " + json_number(v[k].y()) + "]";
+    return out + "]";
+}
+
+std::string polygon_json(const std::vector<Eigen::Vector2d>& v, double rounding) {
+    return "{\"type\": \"Polygon\", \"rounding_radius\": " + json_number(rounding) + ", \"vertices\": " +
+           json_points(v) + "}";
+}
+
+// A type name for a size species: "disk_1.4"; the index where two would print alike.
+std::vector<std::string> species_names(const std::string& kind, const std::vector<double>& diameters) {
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < diameters.size(); ++k) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "%s_%g", kind.c_str(), diameters[k]);
+        names.emplace_back(buf);
+    }
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (std::count(names.begin(), names.end(), names[k]) > 1) names[k] += "_" + std::to_string(k);
+    return names;
+}
+
 }  // namespace
 
 const std::vector<std::string>& export_formats() {
@@ -194,19 +225,85 @@ std::vector<Eigen::Vector2d> staple_outline(const StapleShape& shape, int arc_se
     return v;                              // up its outer side back to the start
 }
 
+GsdTypes gsd_types(const State& state) {
+    const StapleShape& shape = state.shape;
+    GsdTypes t;
+    t.typeid_.assign(static_cast<std::size_t>(state.size()), 0);
+    auto species_of = [&](int i) {
+        const auto& d = shape.species_D;
+        return static_cast<std::uint32_t>(std::find(d.begin(), d.end(), shape.diameter(i)) - d.begin());
+    };
+    switch (shape.kind) {
+    case ShapeKind::staple:
+        t.names = {"staple"};
+        t.shapes = {polygon_json(staple_outline(shape), 0.0)};
+        break;
+    case ShapeKind::disk:
+        // One type per diameter: readers that draw from the type (a Sphere of one
+        // diameter) and readers that draw from particles/diameter both see the sizes.
+        t.names = species_names("disk", shape.species_D);
+        for (double d : shape.species_D) t.shapes.push_back("{\"type\": \"Sphere\", \"diameter\": " + json_number(d) + "}");
+        for (int i = 0; i < state.size(); ++i) t.typeid_[static_cast<std::size_t>(i)] = species_of(i);
+        t.diameter = true;
+        break;
+    case ShapeKind::rod: {
+        // A spheropolygon: the axis rounded by the radius. HOOMD writes a 2-vertex one;
+        // OVITO refuses a Polygon of fewer than 3 vertices, so the axis' midpoint is the
+        // third (a polygon of no area, whose rounding is exactly the spherocylinder).
+        const std::vector<double> sizes = shape.species_D.empty() ? std::vector<double>{shape.D} : shape.species_D;
+        t.names = shape.species_D.empty() ? std::vector<std::string>{"rod"} : species_names("rod", sizes);
+        for (double d : sizes) {
+            const double h = 0.5 * shape.A * d / shape.D;
+            t.shapes.push_back(
+                polygon_json({Eigen::Vector2d(-h, 0.0), Eigen::Vector2d(h, 0.0), Eigen::Vector2d(0.0, 0.0)}, 0.5 * d));
+        }
+        if (!shape.species_D.empty())
+            for (int i = 0; i < state.size(); ++i) t.typeid_[static_cast<std::size_t>(i)] = species_of(i);
+        break;
+    }
+    case ShapeKind::composite: {
+        t.names = {"composite"};
+        const auto rings = rods_outline(shape);
+        if (rings.size() == 1) {
+            t.shapes = {polygon_json(rings.front(), 0.0)};
+        } else {
+            // Several pieces or a hole: no simple polygon; each rod's outline as a fan of
+            // triangles (z = 0) of a Mesh, which overlap where the rods do.
+            std::string vertices = "[", indices = "[";
+            int base = 0;
+            for (int k = 0; k < shape.rods; ++k) {
+                const auto v = rod_outline(shape.body_from[k], shape.body_to[k], 0.5 * shape.D, 16);
+                const Eigen::Vector2d c = 0.5 * (shape.body_from[k] + shape.body_to[k]);
+                vertices += (k ? ", [" : "[") + json_number(c.x()) + ", " + json_number(c.y()) + ", 0]";
+                for (const auto& q : v) vertices += ", [" + json_number(q.x()) + ", " + json_number(q.y()) + ", 0]";
+                const int n = static_cast<int>(v.size());
+                for (int e = 0; e < n; ++e)
+                    indices += std::string(base + e ? ", " : "") + "[" + std::to_string(base) + ", " +
+                               std::to_string(base + 1 + e) + ", " + std::to_string(base + 1 + (e + 1) % n) + "]";
+                base += n + 1;
+            }
+            t.shapes = {"{\"type\": \"Mesh\", \"vertices\": " + vertices + "], \"indices\": " + indices + "]}"};
+        }
+        break;
+    }
+    }
+    return t;
+}
+
 std::string gsd_file(const std::vector<State>& frames) {
     if (frames.empty()) throw InputError("gsd: no frames to write");
     const std::vector<std::string> names{
         "configuration/step", "configuration/dimensions", "configuration/box", "particles/N", "particles/types",
-        "particles/typeid", "particles/type_shapes", "particles/position", "particles/orientation",
+        "particles/typeid", "particles/type_shapes", "particles/diameter", "particles/position", "particles/orientation",
         "log/t", "log/phi", "log/strain", "log/L", "log/p", "log/z"};
     GsdBuilder g(names);
     const StapleShape& shape = frames.front().shape;
     ForceField field(shape, 0.5);
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const State& s = frames[f];
-        if (s.size() != frames.front().size() || s.shape.A != shape.A || s.shape.drag != shape.drag)
-            throw InputError("gsd: frame " + std::to_string(f) + " has another N, A or drag than frame 0");
+        if (s.size() != frames.front().size() || s.shape.kind != shape.kind || s.shape.A != shape.A ||
+            s.shape.drag != shape.drag || s.shape.particle_D != shape.particle_D || s.shape.input_rods != shape.input_rods)
+            throw InputError("gsd: frame " + std::to_string(f) + " has another N, shape, size or drag than frame 0");
         const std::uint64_t n = static_cast<std::uint64_t>(s.size());
         const Box box = s.box();
         g.chunk(f, "configuration/step", GsdBuilder::u64, 1, 1, std::vector<std::uint64_t>{f});
@@ -217,20 +314,20 @@ std::string gsd_file(const std::vector<State>& frames) {
                                    static_cast<float>(box.shift() / s.L), 0.0f, 0.0f});
         g.chunk(f, "particles/N", GsdBuilder::u32, 1, 1, std::vector<std::uint32_t>{static_cast<std::uint32_t>(n)});
         if (f == 0) {
+            // The particles' types, sizes and shapes do not change: written once (GSD
+            // readers take a chunk missing from a frame from frame 0).
+            const GsdTypes types = gsd_types(s);
             std::uint32_t w = 0;
-            const auto types = padded_strings({"staple"}, w);
-            g.chunk(f, "particles/types", GsdBuilder::i8, 1, w, types);
-            g.chunk(f, "particles/typeid", GsdBuilder::u32, n, 1, std::vector<std::uint32_t>(n, 0));
-            std::string json = "{\"type\": \"Polygon\", \"rounding_radius\": 0.0, \"vertices\": [";
-            const auto outline = staple_outline(shape);
-            for (std::size_t k = 0; k < outline.size(); ++k) {
-                char buf[80];
-                std::snprintf(buf, sizeof buf, "%s[%.9g, %.9g]", k ? ", " : "", outline[k].x(), outline[k].y());
-                json += buf;
+            const auto names_chunk = padded_strings(types.names, w);
+            g.chunk(f, "particles/types", GsdBuilder::i8, types.names.size(), w, names_chunk);
+            g.chunk(f, "particles/typeid", GsdBuilder::u32, n, 1, types.typeid_);
+            const auto shapes = padded_strings(types.shapes, w);
+            g.chunk(f, "particles/type_shapes", GsdBuilder::i8, types.shapes.size(), w, shapes);
+            if (types.diameter) {
+                std::vector<float> diameter(n);
+                for (std::uint64_t i = 0; i < n; ++i) diameter[i] = static_cast<float>(s.shape.diameter(static_cast<int>(i)));
+                g.chunk(f, "particles/diameter", GsdBuilder::f32, n, 1, diameter);
             }
-            json += "]}";
-            const auto shapes = padded_strings({json}, w);
-            g.chunk(f, "particles/type_shapes", GsdBuilder::i8, 1, w, shapes);
         }
         std::vector<float> pos(3 * n), quat(4 * n);
         for (std::uint64_t i = 0; i < n; ++i) {

@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config libeigen3-dev libxsimd-dev clang libclang-rt-14-dev
   libosmesa6-dev libegl-dev libglfw3-dev libimgui-dev libstb-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
-  libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-dev
   xvfb xauth xdotool ffmpeg python3-numpy python3-matplotlib fonts-dejavu-core
   slurm-wlm munge libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-venv python3-pytest mesa-vulkan-drivers
