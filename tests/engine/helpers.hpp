@@ -3,6 +3,7 @@
 // all periodic images, random configurations, and scratch directories.
 
 #include "contact.hpp"
+#include "forces.hpp"
 #include "state.hpp"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,22 @@
 namespace staples::test {
 
 inline constexpr double pi = 3.14159265358979323846;
+
+// The total contact energy of s under ff.
+inline double field_energy(ForceField& ff, const State& s) { return ff.report(s.position, s.theta, s.box()).energy; }
+
+// dE/dh at h = 0 as move(state, h) displaces a copy of s: central differences at h and
+// h/2, Richardson-extrapolated (error O(h^4)). For gradient tests: F = -dE/dx.
+template <class Move>
+double energy_derivative(ForceField& ff, const State& s, Move&& move, double h = 1e-4) {
+    auto central = [&](double step) {
+        State sp = s, sm = s;
+        move(sp, step);
+        move(sm, -step);
+        return (field_energy(ff, sp) - field_energy(ff, sm)) / (2 * step);
+    };
+    return (4 * central(h / 2) - central(h)) / 3;
+}
 
 // Rod k of a staple at r, theta, in real coordinates, built from docs/physics.md's table
 // (not from StapleShape's body frame): spine (-A/2, c)-(A/2, c), barbs at x = -+h

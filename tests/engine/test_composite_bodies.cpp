@@ -45,8 +45,6 @@ Rods zig_zag() {
     return r;
 }
 
-double energy(ForceField& ff, const State& s) { return ff.report(s.position, s.theta, s.box()).energy; }
-
 // ---- constants --------------------------------------------------------------------
 
 // n collinear rods touching end to end, each of length 2A/n, are one rod of length 2A:
@@ -233,16 +231,7 @@ void check_gradient(const StapleShape& shape, int N, double L, std::uint64_t see
         const Brute bf = brute_force(s);
         EXPECT_EQ(bf.contacts, static_cast<int>(rep.contacts.size()));
         EXPECT_NEAR(bf.energy, rep.energy, 1e-13 * std::max(1.0, bf.energy));
-        auto derivative = [&](auto&& move) {
-            auto central = [&](double h) {
-                State sp = s, sm = s;
-                move(sp, h);
-                move(sm, -h);
-                return (energy(ff, sp) - energy(ff, sm)) / (2 * h);
-            };
-            const double h = 1e-4;
-            return (4 * central(h / 2) - central(h)) / 3;
-        };
+        auto derivative = [&](auto&& move) { return test::energy_derivative(ff, s, move); };
         for (int i = 0; i < N; ++i) {
             EXPECT_NEAR((rep.forces.force[i] - bf.force[i]).norm(), 0.0, 1e-12) << i;
             EXPECT_NEAR(rep.forces.torque[i], bf.torque[i], 1e-11) << i;

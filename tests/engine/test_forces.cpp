@@ -14,8 +14,6 @@ namespace {
 
 using test::BruteForces;
 
-double energy(ForceField& ff, const State& s) { return ff.report(s.position, s.theta, s.box()).energy; }
-
 // Checks F = -dU/dr and tau = -dU/dtheta for every staple by central differences.
 void check_gradient(const State& s0) {
     ForceField ff(s0.shape, 0.5);
@@ -23,16 +21,7 @@ void check_gradient(const State& s0) {
     ASSERT_GT(rep.contacts.size(), 0u);
     EXPECT_EQ(rep.crossings, 0);
     // Central differences at h and h/2, Richardson-extrapolated: error O(h^4).
-    auto derivative = [&](auto&& move) {
-        auto central = [&](double h) {
-            State sp = s0, sm = s0;
-            move(sp, h);
-            move(sm, -h);
-            return (energy(ff, sp) - energy(ff, sm)) / (2 * h);
-        };
-        const double h = 1e-4;
-        return (4 * central(h / 2) - central(h)) / 3;
-    };
+    auto derivative = [&](auto&& move) { return test::energy_derivative(ff, s0, move); };
     const double tol = 1e-8;
     for (int i = 0; i < s0.size(); ++i) {
         for (int k = 0; k < 2; ++k) {

@@ -25,8 +25,6 @@ std::vector<std::array<double, 4>> staple_rods(double A) {
     return {{-A / 2, 0, A / 2, 0}, {-h, 0, -h, -A}, {h, 0, h, -A}};
 }
 
-double energy(ForceField& ff, const State& s) { return ff.report(s.position, s.theta, s.box()).energy; }
-
 // ---- constants --------------------------------------------------------------------
 
 TEST(ShapeConstants, CompositeOfTheStapleRodsIsTheStapleUnderAreaDrag) {
@@ -191,16 +189,7 @@ void check_shape_gradient(const StapleShape& shape, int N, double spread, std::u
         }
         if (!smooth) continue;
         ++checked;
-        auto derivative = [&](auto&& move) {
-            auto central = [&](double h) {
-                State sp = s, sm = s;
-                move(sp, h);
-                move(sm, -h);
-                return (energy(ff, sp) - energy(ff, sm)) / (2 * h);
-            };
-            const double h = 1e-4;
-            return (4 * central(h / 2) - central(h)) / 3;
-        };
+        auto derivative = [&](auto&& move) { return test::energy_derivative(ff, s, move); };
         for (int i = 0; i < N; ++i) {
             for (int k = 0; k < 2; ++k) {
                 const double fd = -derivative([&](State& t, double h) { t.position[i][k] += h; });
