@@ -24,6 +24,18 @@ inline constexpr double pi = 3.14159265358979323846;
 // The total contact energy of s under ff.
 inline double field_energy(ForceField& ff, const State& s) { return ff.report(s.position, s.theta, s.box()).energy; }
 
+// Whether every contact of rep joins rods at least asin(min_sin) apart in direction
+// (rods of zero length pass): near-parallel contacts have kinks in the energy, where
+// finite differences do not test the gradient.
+inline bool contacts_not_near_parallel(const State& s, const ContactReport& rep, double min_sin = 0.15) {
+    for (const ContactRecord& c : rep.contacts) {
+        const Eigen::Vector2d u = rotation(s.theta[c.i]) * (s.shape.body_to[c.rod_i] - s.shape.body_from[c.rod_i]);
+        const Eigen::Vector2d v = rotation(s.theta[c.j]) * (s.shape.body_to[c.rod_j] - s.shape.body_from[c.rod_j]);
+        if (u.norm() > 0 && v.norm() > 0 && std::abs(cross2(u.normalized(), v.normalized())) < min_sin) return false;
+    }
+    return true;
+}
+
 // dE/dh at h = 0 as move(state, h) displaces a copy of s: central differences at h and
 // h/2, Richardson-extrapolated (error O(h^4)). For gradient tests: F = -dE/dx.
 template <class Move>

@@ -214,13 +214,7 @@ void check_gradient(const StapleShape& shape, int N, double L, std::uint64_t see
         ForceField ff(s.shape, 0.5);
         const ContactReport rep = ff.report(s.position, s.theta, s.box());
         if (rep.contacts.size() < 3 || rep.crossings > 0 || rep.max_overlap > 0.85) continue;
-        bool smooth = true;
-        for (const ContactRecord& c : rep.contacts) {
-            const Eigen::Vector2d a = rotation(s.theta[c.i]) * (s.shape.body_to[c.rod_i] - s.shape.body_from[c.rod_i]);
-            const Eigen::Vector2d b = rotation(s.theta[c.j]) * (s.shape.body_to[c.rod_j] - s.shape.body_from[c.rod_j]);
-            if (std::abs(cross2(a.normalized(), b.normalized())) < 0.15) smooth = false;
-        }
-        if (!smooth) continue;
+        if (!test::contacts_not_near_parallel(s, rep)) continue;
         ++checked;
         bool high_rod = false;  // a contact on a rod past the first three
         for (const ContactRecord& c : rep.contacts) {

@@ -181,13 +181,7 @@ void check_shape_gradient(const StapleShape& shape, int N, double spread, std::u
         ForceField ff(s.shape, 0.5);
         const ContactReport rep = ff.report(s.position, s.theta, s.box());
         if (rep.contacts.size() < 2 || rep.crossings > 0 || rep.max_overlap > 0.85) continue;
-        bool smooth = true;
-        for (const ContactRecord& c : rep.contacts) {
-            const Eigen::Vector2d u = rotation(s.theta[c.i]) * (s.shape.body_to[c.rod_i] - s.shape.body_from[c.rod_i]);
-            const Eigen::Vector2d v = rotation(s.theta[c.j]) * (s.shape.body_to[c.rod_j] - s.shape.body_from[c.rod_j]);
-            if (u.norm() > 0 && v.norm() > 0 && std::abs(cross2(u.normalized(), v.normalized())) < 0.15) smooth = false;
-        }
-        if (!smooth) continue;
+        if (!test::contacts_not_near_parallel(s, rep)) continue;
         ++checked;
         auto derivative = [&](auto&& move) { return test::energy_derivative(ff, s, move); };
         for (int i = 0; i < N; ++i) {
