@@ -12,7 +12,7 @@ summary.json, scene.toml, measurements.csv and the observables' CSVs):
 10-14 (p vs strain; p, <z> vs phi; p/gamma-dot; C_y with xi; P(theta); S_m, theta_m;
 G~_2, G~_4; omega-bar/gamma-dot and <f>; Delta-lambda; C~_omega with its variance).
 Each figure is written as a PNG named after its content (paper figure number in the
-title). --label goes into every title so quick runs are never mistaken for the paper's.
+title); --table FILE also writes the shear runs' averages and error bars as CSV. --label goes into every title so quick runs are never mistaken for the paper's.
 Needs python3-numpy and python3-matplotlib (Agg backend, no display).
 """
 
@@ -367,6 +367,29 @@ def comega_figure(runs, out, label):
          f"Fig. 14: angular-velocity correlation, gamma-dot = {sci(g)} (inset: variance)")
 
 
+TABLE_KEYS = ["p", "z", "p_over_rate", "S1", "S2", "theta2_deg", "S4", "theta4_deg", "omega_bar_over_rate",
+              "mean_f", "fabric_Rhat_dlambda", "fabric_Rhat_angle_deg", "xi", "c_omega_0"]
+
+
+def write_table(runs, path):
+    """One row per shear run: phi, gamma-dot, the strain reached, the cost, and each
+    window-averaged observable with its error bar (the numbers docs/paper.md quotes)."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["run", "N", "seed", "phi", "rate", "strain", "steps", "wall_s"]
+                   + [c for k in TABLE_KEYS for c in (k, k + "_err")])
+        for r in sorted(runs, key=lambda r: (-r.shear_rate, r.phi)):
+            final = r.summary.get("final", {})
+            row = [os.path.basename(r.folder), r.N, r.summary.get("seed"), f"{r.phi:.6g}", f"{r.shear_rate:g}",
+                   f"{abs(final.get('strain', math.nan)):.6g}", r.summary.get("steps"),
+                   f"{r.summary.get('wall_seconds', math.nan):.1f}"]
+            for k in TABLE_KEYS:
+                v, e = obs(r, k)
+                row += [f"{v:.6g}", f"{e:.3g}"]
+            w.writerow(row)
+    print(f"figures: wrote {path}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--compress", help="output folder of a compression sweep")
@@ -374,6 +397,7 @@ def main():
     ap.add_argument("--out", default="docs/figures", help="where the PNGs go")
     ap.add_argument("--label", default="", help="put into every title (say QUICK and the sizes)")
     ap.add_argument("--window", type=float, default=5.0, help="strain window of p(gamma) (paper: 5)")
+    ap.add_argument("--table", help="with --shear: also write this CSV, one row per run of its averages and errors")
     args = ap.parse_args()
     if not args.compress and not args.shear:
         ap.error("give --compress and/or --shear")
@@ -389,6 +413,8 @@ def main():
         if not runs:
             sys.exit(f"figures: no finished shear runs in {args.shear}")
         label = args.label or f"N = {runs[0].N}"
+        if args.table:
+            write_table(runs, args.table)
         transient_figure(runs, args.out, label, args.window)
         shear_pz_figure(runs, args.out, label)
         viscosity_figure(runs, args.out, label)

@@ -1,0 +1,81 @@
+"""tools/figures.py on real runs of the CLI: every figure is written, and its --table
+holds each run's phi, shear rate, strain and window averages as the run wrote them."""
+
+import csv
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from conftest import SOURCE, cli, scratch
+
+pytest.importorskip("matplotlib")
+
+SHEAR = """
+[system]
+N = 48
+phi0 = 0.25
+seed = 3
+[integrator]
+method = "heun"
+dt = 0.05
+[[stage]]
+protocol = "compress"
+rate = 0.02
+until_phi = 0.40
+[[stage]]
+protocol = "shear"
+rate = RATE
+strain = 1.5
+[output]
+dir = "out"
+every = 5.0
+checkpoint_every = 0
+[observables]
+during = "shear"
+start_strain = 0.5
+every_strain = 0.02
+strain_window = 0.5
+"""
+
+
+@pytest.fixture(scope="module")
+def runs():
+    d = scratch("tools")
+    for name, rate in (("fast", 0.02), ("slow", 0.01)):
+        scene = d / f"{name}.toml"
+        scene.write_text(SHEAR.replace("RATE", str(rate)))
+        cli("run", scene, "--out", d / "runs" / name, "--quiet", "--threads", "1")
+    return d
+
+
+def test_figures_writes_every_figure_and_the_table(runs):
+    out = runs / "figures"
+    table = runs / "table.csv"
+    r = subprocess.run([sys.executable, str(SOURCE / "tools/figures.py"), "--shear", str(runs / "runs"),
+                        "--out", str(out), "--table", str(table), "--label", "test"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for name in ("shear_p_vs_strain", "shear_p_z", "shear_p_over_rate", "shear_c_y", "shear_p_theta", "shear_order",
+                 "shear_g_m", "shear_rotation", "shear_fabric", "shear_c_omega"):
+        assert (out / f"{name}.png").stat().st_size > 1000, name
+
+    rows = list(csv.DictReader(table.open()))
+    assert [row["run"] for row in rows] == ["fast", "slow"]  # the faster rate first
+    for row in rows:
+        folder = runs / "runs" / row["run"]
+        summary = json.loads((folder / "summary.json").read_text())
+        obs = json.loads((folder / "observables.json").read_text())
+        assert float(row["rate"]) == {"fast": 0.02, "slow": 0.01}[row["run"]]
+        assert int(row["N"]) == 48 and int(row["steps"]) == summary["steps"]
+        assert float(row["phi"]) == pytest.approx(0.40, abs=1e-5)
+        assert float(row["strain"]) == pytest.approx(1.5, abs=1e-9)
+        for key in ("p", "z", "p_over_rate", "S2", "theta2_deg", "omega_bar_over_rate", "fabric_Rhat_angle_deg"):
+            assert key in obs, key
+            assert float(row[key]) == pytest.approx(obs[key], rel=1e-5, abs=1e-12), key
+            assert float(row[key + "_err"]) == pytest.approx(obs[key + "_err"], rel=1e-2, abs=1e-12), key
+        # p / gamma-dot is p over the run's own rate
+        assert float(row["p_over_rate"]) == pytest.approx(float(row["p"]) / float(row["rate"]), rel=1e-4)
+        assert not math.isnan(float(row["omega_bar_over_rate"]))
