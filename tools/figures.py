@@ -401,6 +401,8 @@ def main():
     args = ap.parse_args()
     if not args.compress and not args.shear:
         ap.error("give --compress and/or --shear")
+    if args.table and not args.shear:
+        ap.error("--table needs --shear")
     os.makedirs(args.out, exist_ok=True)
     if args.compress:
         runs = load_runs(args.compress)
