@@ -66,11 +66,10 @@ FrameSettings settings_from(const RenderOptions& options) {
     auto fail = [&](const std::string& key, const std::string& message) {
         throw InputError(settings.located_message(key, message));
     };
-    char separator = 0, rest = 0;
+    char rest = 0;
     if (std::sscanf(options.size.c_str(), "%dx%d%c", &settings.width, &settings.height, &rest) != 2 ||
         settings.width < 16 || settings.height < 16 || settings.width > 8192 || settings.height > 8192)
         fail("size", "must be WxH with 16 <= W, H <= 8192, not '" + options.size + "'");
-    (void)separator;
     const auto mode = parse_color_mode(options.color);
     if (!mode) fail("color", "unknown colour mode '" + options.color + "' (" + color_mode_names() + ")");
     settings.style.color = *mode;

@@ -21,7 +21,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Fuzz \
   -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" \
   -DSTAPLES_RENDER=OFF -DSTAPLES_VIEWER=OFF -DSTAPLES_BENCH=OFF -DSTAPLES_TESTS=OFF >/dev/null
 cmake --build "$build" -j2 --target staples_engine
-includes=(-Isrc -Iinclude/staples -Iinclude -I"$build/src/generated" -I/usr/include/eigen3)
+includes=($(for d in src/*/; do printf -- "-I%s " "${d%/}"; done) -Iinclude/staples -Iinclude -I"$build/src/generated" -I/usr/include/eigen3)
 harnesses="scene set state sweep checkpoint"
 for h in $harnesses; do
   src=tests/fuzz/fuzz_$h.cpp bin=$build/fuzz_$h

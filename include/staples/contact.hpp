@@ -31,10 +31,6 @@ ClosestPoints closest_points(const Eigen::Vector2d& a0, const Eigen::Vector2d& a
 double segment_distance(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
                         const Eigen::Vector2d& b0, const Eigen::Vector2d& b1);
 
-/// True when the segments come closer than `cutoff` (cheaper than segment_distance).
-bool segments_within(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
-                     const Eigen::Vector2d& b0, const Eigen::Vector2d& b1, double cutoff);
-
 /// One rod-rod contact, with a on the lower-index staple.
 struct RodContact {
     Eigen::Vector2d force_on_a;  ///< F_ab; the force on b is -F_ab

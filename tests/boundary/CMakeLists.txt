@@ -41,3 +41,7 @@ set_tests_properties(boundary_public_headers_alone PROPERTIES LABELS boundary)
 add_test(NAME boundary_includes
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties(boundary_includes PROPERTIES LABELS boundary)
+# boundary_rooms: the rooms of src/ are layers (check_rooms.cmake).
+add_test(NAME boundary_rooms
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_rooms.cmake)
+set_tests_properties(boundary_rooms PROPERTIES LABELS boundary)

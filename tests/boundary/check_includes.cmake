@@ -4,7 +4,12 @@
 # prefix, a "staples/..." that does not exist, or anything from tests/.
 cmake_minimum_required(VERSION 3.25)
 set(_outside app render ui bench python fixtures)
-file(GLOB _internal RELATIVE ${SOURCE_DIR}/src ${SOURCE_DIR}/src/*.hpp)
+file(GLOB_RECURSE _internal_paths ${SOURCE_DIR}/src/*.hpp)
+set(_internal "")
+foreach(h IN LISTS _internal_paths)
+  get_filename_component(_n ${h} NAME)
+  list(APPEND _internal ${_n})
+endforeach()
 file(GLOB _public RELATIVE ${SOURCE_DIR}/include/staples ${SOURCE_DIR}/include/staples/*.hpp)
 if(NOT _public OR NOT _internal)
   message(FATAL_ERROR "no headers found under ${SOURCE_DIR}/include/staples or ${SOURCE_DIR}/src")

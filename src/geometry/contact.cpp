@@ -194,13 +194,4 @@ bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, dou
     return true;
 }
 
-bool segments_within(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double cutoff) {
-    const Vec u = a1 - a0, v = b1 - b0;
-    if (cross(u, v) != 0.0) {
-        Vec at;
-        if (intersect(a0, a1, b0, b1, at)) return true;
-    }
-    return endpoint_pair_squared(a0, a1, b0, b1).distance < cutoff * cutoff;
-}
-
 }  // namespace staples

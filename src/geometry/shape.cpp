@@ -15,6 +15,10 @@ namespace staples {
 namespace {
 
 constexpr double pi = std::numbers::pi;
+// Slices of the numeric union of overlapping capsules (midpoint rule in x): the area and
+// moments of capsules that do not overlap come out within 1e-7 of their closed forms
+// (tests/engine/test_shapes.cpp).
+constexpr int union_slices = 400000;
 
 using Eigen::Matrix2d;
 using Eigen::Vector2d;
@@ -195,7 +199,7 @@ StapleShape make_body(ShapeKind kind, const std::vector<std::array<double, 4>>& 
 
     // Area (for phi): the sum of the rods' areas unless two of them overlap.
     const bool overlap = rods_overlap(rods, s.D);
-    const Moments area = overlap ? union_area_moments(rods, R, 400000) : rod_area_moments(rods, R);
+    const Moments area = overlap ? union_area_moments(rods, R, union_slices) : rod_area_moments(rods, R);
     s.rod_area = 2 * R * rods.front().length() + pi * R * R;
     s.area = area.w;
 
@@ -443,7 +447,7 @@ bool parse_shape_word(const std::string& word, DragModel drag, double A, StapleS
 AreaMoments area_moments(const std::vector<std::array<double, 4>>& input, bool numeric) {
     std::vector<Segment> rods;
     for (const auto& r : input) rods.push_back({Vector2d(r[0], r[1]), Vector2d(r[2], r[3])});
-    const Moments m = numeric ? union_area_moments(rods, 0.5, 400000) : rod_area_moments(rods, 0.5);
+    const Moments m = numeric ? union_area_moments(rods, 0.5, union_slices) : rod_area_moments(rods, 0.5);
     return {m.w, m.first, m.second};
 }
 
