@@ -27,6 +27,11 @@ const std::vector<SceneKey>& scene_keys();
 /// The key names of one section, in table order.
 std::vector<std::string> section_keys(const std::string& section);
 
+/// The default of a numeric key ("integrator.dt_min") as the table states it: the one
+/// place a default is written. Throws std::logic_error for a key that is not in the table
+/// or whose default is not a number.
+double key_default(const std::string& dotted_key);
+
 /// docs/scenes.md as text.
 std::string scene_keys_markdown();
 

@@ -257,10 +257,10 @@ void parse_system(const Reader& rd, const toml::table& root, Scene& scene) {
         if (*N <= 0) rd.fail(sys->get("N"), "system.N", "must be > 0");
         if (*N > 50000000) rd.fail(sys->get("N"), "system.N", "too large");
         scene.N = static_cast<int>(*N);
-        scene.phi0 = rd.number(*sys, "system.", "phi0").value_or(0.2);
+        scene.phi0 = rd.number(*sys, "system.", "phi0").value_or(key_default("system.phi0"));
         if (!(scene.phi0 > 0 && scene.phi0 < 1)) rd.fail(sys->get("phi0"), "system.phi0", "must be in (0, 1)");
     }
-    scene.A = rd.number(*sys, "system.", "A").value_or(4.0);
+    scene.A = rd.number(*sys, "system.", "A").value_or(key_default("system.A"));
     if (!(scene.A > 0) || scene.A > 1e6) rd.fail(sys->get("A"), "system.A", "must be > 0");
     if (auto d = rd.string(*sys, "system.", "drag"); d && !parse_drag_model(*d, scene.drag))
         rd.fail(sys->get("drag"), "system.drag", "unknown drag model '" + *d + "' (thin_rod or area)");
@@ -291,25 +291,25 @@ void parse_integrator(const Reader& rd, const toml::table& root, Scene& scene) {
         rd.only(*in, "integrator.", "integrator");
         if (auto m = rd.string(*in, "integrator.", "method"); m && !parse_method(*m, scene.method))
             rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun, rk4 or heun_adaptive)");
-        scene.dt = rd.number(*in, "integrator.", "dt").value_or(0.02);
+        scene.dt = rd.number(*in, "integrator.", "dt").value_or(key_default("integrator.dt"));
         if (!(scene.dt > 0)) rd.fail(in->get("dt"), "integrator.dt", "must be > 0");
-        scene.max_displacement = rd.number(*in, "integrator.", "max_displacement").value_or(1.0);
+        scene.max_displacement = rd.number(*in, "integrator.", "max_displacement").value_or(key_default("integrator.max_displacement"));
         if (!(scene.max_displacement > 0))
             rd.fail(in->get("max_displacement"), "integrator.max_displacement", "must be > 0");
         const bool adaptive = scene.method == Method::heun_adaptive;
         for (const char* key : {"tolerance", "dt_min", "dt_max"})
             if (in->get(key) && !adaptive)
                 rd.fail(in->get(key), std::string("integrator.") + key, "only heun_adaptive takes this key");
-        scene.tolerance = rd.number(*in, "integrator.", "tolerance").value_or(1e-4);
+        scene.tolerance = rd.number(*in, "integrator.", "tolerance").value_or(key_default("integrator.tolerance"));
         if (!(scene.tolerance > 0)) rd.fail(in->get("tolerance"), "integrator.tolerance", "must be > 0");
-        scene.dt_min = rd.number(*in, "integrator.", "dt_min").value_or(1e-9);
+        scene.dt_min = rd.number(*in, "integrator.", "dt_min").value_or(key_default("integrator.dt_min"));
         if (!(scene.dt_min > 0)) rd.fail(in->get("dt_min"), "integrator.dt_min", "must be > 0");
-        scene.dt_max = rd.number(*in, "integrator.", "dt_max").value_or(1.0);
+        scene.dt_max = rd.number(*in, "integrator.", "dt_max").value_or(key_default("integrator.dt_max"));
         if (!(scene.dt_max >= scene.dt_min)) rd.fail(in->get("dt_max"), "integrator.dt_max", "must be >= dt_min");
     }
     if (const toml::table* nb = rd.table(root, "neighbours")) {
         rd.only(*nb, "neighbours.", "neighbours");
-        scene.skin = rd.number(*nb, "neighbours.", "skin").value_or(0.5);
+        scene.skin = rd.number(*nb, "neighbours.", "skin").value_or(key_default("neighbours.skin"));
         if (!(scene.skin > 0) || scene.skin > 100) rd.fail(nb->get("skin"), "neighbours.skin", "must be in (0, 100]");
     }
 
@@ -418,19 +418,19 @@ void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
             std::filesystem::path p(*d);
             scene.out_dir = (p.is_absolute() ? p : scene.dir / p).lexically_normal();
         }
-        scene.every = rd.number(*out, "output.", "every").value_or(0.0);
+        scene.every = rd.number(*out, "output.", "every").value_or(key_default("output.every"));
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
-        scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(0.0);
+        scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(key_default("output.trajectory_every"));
         if (scene.trajectory_every < 0) rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
         if (const toml::node* n = out->get("trajectory_omega")) {
             const auto b = n->as_boolean();
             if (!b) rd.fail(n, "output.trajectory_omega", "must be true or false");
             scene.trajectory_omega = b->get();
         }
-        scene.checkpoint_every = rd.number(*out, "output.", "checkpoint_every").value_or(600.0);
+        scene.checkpoint_every = rd.number(*out, "output.", "checkpoint_every").value_or(key_default("output.checkpoint_every"));
         if (scene.checkpoint_every < 0)
             rd.fail(out->get("checkpoint_every"), "output.checkpoint_every", "must be >= 0 (seconds; 0: none)");
-        scene.checkpoint_every_time = rd.number(*out, "output.", "checkpoint_every_time").value_or(0.0);
+        scene.checkpoint_every_time = rd.number(*out, "output.", "checkpoint_every_time").value_or(key_default("output.checkpoint_every_time"));
         if (scene.checkpoint_every_time < 0)
             rd.fail(out->get("checkpoint_every_time"), "output.checkpoint_every_time", "must be >= 0 (0: none)");
         // trajectory_format: "xyz" (default), "gsd", "ovito", or an array of them.

@@ -1,5 +1,7 @@
 #include "scene_keys.hpp"
 
+#include <stdexcept>
+
 namespace staples {
 
 const std::vector<SceneKey>& scene_keys() {
@@ -108,6 +110,27 @@ const std::vector<SceneKey>& scene_keys() {
         {"view", "contacts", "boolean", "false", "", "the viewer draws the contact network"},
     };
     return keys;
+}
+
+double key_default(const std::string& dotted_key) {
+    const std::size_t dot = dotted_key.find('.');
+    const std::string section = dot == std::string::npos ? std::string() : dotted_key.substr(0, dot);
+    const std::string name = dot == std::string::npos ? dotted_key : dotted_key.substr(dot + 1);
+    for (const SceneKey& k : scene_keys()) {
+        if (section != k.section || name != k.name) continue;
+        const std::string text = k.default_value;
+        std::size_t used = 0;
+        double value = 0;
+        try {
+            value = std::stod(text, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != text.size())
+            throw std::logic_error("scene key " + dotted_key + " has no numeric default (\"" + text + "\")");
+        return value;
+    }
+    throw std::logic_error("no scene key " + dotted_key);
 }
 
 std::vector<std::string> section_keys(const std::string& section) {

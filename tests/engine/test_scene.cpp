@@ -4,7 +4,9 @@
 #include "helpers.hpp"
 #include "run.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
 #include "shape.hpp"
+#include "stepper.hpp"
 
 #include <gtest/gtest.h>
 
@@ -299,3 +301,35 @@ TEST(Scene, ShippedScenesParse) {
 
 }  // namespace
 }  // namespace staples
+
+// Each default is stated once, in the key table: the parser reads it from there, and the
+// in-code defaults of Scene and StepperSettings (what a scene built in code starts from)
+// are the table's numbers.
+TEST(SceneDefaults, StructsMatchTheKeyTable) {
+    const staples::Scene s;
+    EXPECT_EQ(s.A, staples::key_default("system.A"));
+    EXPECT_EQ(s.phi0, staples::key_default("system.phi0"));
+    EXPECT_EQ(s.dt, staples::key_default("integrator.dt"));
+    EXPECT_EQ(s.max_displacement, staples::key_default("integrator.max_displacement"));
+    EXPECT_EQ(s.tolerance, staples::key_default("integrator.tolerance"));
+    EXPECT_EQ(s.dt_min, staples::key_default("integrator.dt_min"));
+    EXPECT_EQ(s.dt_max, staples::key_default("integrator.dt_max"));
+    EXPECT_EQ(s.skin, staples::key_default("neighbours.skin"));
+    EXPECT_EQ(s.every, staples::key_default("output.every"));
+    EXPECT_EQ(s.trajectory_every, staples::key_default("output.trajectory_every"));
+    EXPECT_EQ(s.checkpoint_every, staples::key_default("output.checkpoint_every"));
+    EXPECT_EQ(s.checkpoint_every_time, staples::key_default("output.checkpoint_every_time"));
+    const staples::StepperSettings st;
+    EXPECT_EQ(st.dt, staples::key_default("integrator.dt"));
+    EXPECT_EQ(st.skin, staples::key_default("neighbours.skin"));
+    EXPECT_EQ(st.max_displacement, staples::key_default("integrator.max_displacement"));
+    EXPECT_EQ(st.tolerance, staples::key_default("integrator.tolerance"));
+    EXPECT_EQ(st.dt_min, staples::key_default("integrator.dt_min"));
+    EXPECT_EQ(st.dt_max, staples::key_default("integrator.dt_max"));
+}
+
+TEST(SceneDefaults, KeyDefaultRefusesWhatIsNotANumber) {
+    EXPECT_THROW(staples::key_default("system.drag"), std::logic_error);
+    EXPECT_THROW(staples::key_default("system.nonsense"), std::logic_error);
+    EXPECT_EQ(staples::key_default("integrator.dt_min"), 1e-9);
+}
