@@ -18,6 +18,11 @@
 //   r_max         = largest separation of the correlations (default 0: L/2)
 //   strip         = half-width in y of the pairs C_y(x) uses (default 1, i.e. D)
 //   strain_window = width of the p(gamma) windows (default 5, the paper's)
+//   min_pairs, min_pair_density = a correlation bin with fewer pairs (over all samples),
+//                   or fewer than this fraction of the pairs uniformly placed centres
+//                   would give, is flagged `sparse` and left out of xi (default 100, 0.1)
+//   min_pair_distance = pairs of centres closer than this are left out of g_m, c_y and
+//                   c_omega (default 0: none)
 
 #include "observables.hpp"
 
@@ -66,6 +71,9 @@ struct Settings {
     double r_max = 0.0;
     double strip = 1.0;
     double strain_window = 5.0;
+    long min_pairs = 100;
+    double min_pair_density = 0.1;
+    double min_pair_distance = 0.0;
 };
 
 // The scene keeps a copy of the [observables] table, and a copied toml++ node forgets
@@ -191,6 +199,9 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
     if (auto x = positive("r_max", true)) s.r_max = *x;
     if (auto x = positive("strip", false)) s.strip = *x;
     if (auto x = positive("strain_window", false)) s.strain_window = *x;
+    if (auto b = integer("min_pairs", 0, 1LL << 40)) s.min_pairs = static_cast<long>(*b);
+    if (auto x = positive("min_pair_density", true)) s.min_pair_density = *x;
+    if (auto x = positive("min_pair_distance", true)) s.min_pair_distance = *x;
     return s;
 }
 
@@ -204,14 +215,23 @@ std::string fmt(double x) {
 double json_number(double x) { return std::isfinite(x) ? x : nan; }
 
 // A binned curve as a streaming block series: component 0 the i = j term, component
-// 1 + k bin k; the pairs per bin summed.
+// 1 + k bin k; the pairs per bin summed. Pooled sums over every pair of every sample
+// (since `pooled_samples` began; fewer than the series' samples after resuming a
+// checkpoint written before they existed) give the Cauchy-Schwarz-bounded normalisation,
+// and the sum over samples of N(N-1)/(2 L^2) the pairs uniform centres would give.
 struct Curve {
     explicit Curve(long block = 0) : series(block) {}
     BlockSeries series;
     std::vector<long> pairs;
     double width = 2.0;
+    std::vector<double> pooled_sum, pooled_square;
+    std::vector<std::vector<double>> pooled_linear;  // [feature][bin]
+    std::vector<long> pooled_pairs;
+    long pooled_samples = 0;
+    double uniform_density = 0.0;  // sum over samples of N(N-1)/(2 L^2)
+    long density_samples = 0;
 
-    void add(const PairBins& b) {
+    void add(const PairBins& b, int n, double L) {
         std::vector<double> x{b.self_mean()};
         const std::vector<double> m = b.means();
         x.insert(x.end(), m.begin(), m.end());
@@ -219,8 +239,49 @@ struct Curve {
         if (pairs.size() < b.count.size()) pairs.resize(b.count.size(), 0);
         for (std::size_t k = 0; k < b.count.size(); ++k) pairs[k] += b.count[k];
         width = b.width;
+        const std::size_t nb = b.count.size();
+        if (pooled_sum.size() < nb) {
+            pooled_sum.resize(nb, 0.0);
+            pooled_square.resize(nb, 0.0);
+            pooled_pairs.resize(nb, 0);
+        }
+        if (pooled_linear.size() < b.linear.size()) pooled_linear.resize(b.linear.size());
+        for (auto& l : pooled_linear)
+            if (l.size() < nb) l.resize(nb, 0.0);
+        for (std::size_t k = 0; k < nb; ++k) {
+            pooled_sum[k] += b.sum[k];
+            pooled_square[k] += b.square[k];
+            pooled_pairs[k] += b.count[k];
+            for (std::size_t f = 0; f < b.linear.size(); ++f) pooled_linear[f][k] += b.linear[f][k];
+        }
+        ++pooled_samples;
+        uniform_density += 0.5 * n * (n - 1.0) / (L * L);
+        ++density_samples;
     }
     std::size_t bins() const { return series.components() > 0 ? series.components() - 1 : 0; }
+    long pairs_in(std::size_t k) const { return k < pairs.size() ? pairs[k] : 0; }
+    // Pairs per bin over the pairs uniformly placed centres give (NaN without samples);
+    // samples the density sum lacks (an older checkpoint's) count at its mean.
+    double pair_density(std::size_t k, PairGeometry g, double strip, double min_distance) const {
+        const long samples = series.samples();
+        if (density_samples == 0 || samples == 0) return std::numeric_limits<double>::quiet_NaN();
+        const double expected = uniform_density * static_cast<double>(samples) / static_cast<double>(density_samples) *
+                                bin_area(g, static_cast<int>(k), width, strip, min_distance);
+        return expected > 0 ? static_cast<double>(pairs_in(k)) / expected : std::numeric_limits<double>::quiet_NaN();
+    }
+    // sum over pooled pairs of the products centred on `mean` (one per feature) over the
+    // same pairs' (f_i - mean)^2 + (f_j - mean)^2 halves: in [-1, 1] bin by bin.
+    double pair_normalised(std::size_t k, const std::vector<double>& mean) const {
+        if (k >= pooled_pairs.size() || pooled_pairs[k] == 0) return std::numeric_limits<double>::quiet_NaN();
+        double num = pooled_sum[k], den = pooled_square[k];
+        const double n = static_cast<double>(pooled_pairs[k]);
+        for (std::size_t f = 0; f < mean.size() && f < pooled_linear.size(); ++f) {
+            const double c = -2 * mean[f] * pooled_linear[f][k] + n * mean[f] * mean[f];
+            num += c;
+            den += c;
+        }
+        return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+    }
     void save(std::ostream& out) const {
         series.save(out);
         ckpt::put(out, pairs);
@@ -230,6 +291,31 @@ struct Curve {
         series.load(in);
         ckpt::get(in, pairs);
         ckpt::get(in, width);
+    }
+    // Written after every older part of the observables' record, so that a record without
+    // it (a checkpoint of an older staples) still loads: the pooled sums then start empty.
+    void save_pooled(std::ostream& out) const {
+        ckpt::put(out, pooled_sum);
+        ckpt::put(out, pooled_square);
+        ckpt::put(out, pooled_linear);
+        ckpt::put(out, pooled_pairs);
+        ckpt::put(out, pooled_samples);
+        ckpt::put(out, uniform_density);
+        ckpt::put(out, density_samples);
+        out << '\n';
+    }
+    void load_pooled(std::istream& in) {
+        ckpt::get(in, pooled_sum);
+        ckpt::get(in, pooled_square);
+        ckpt::get(in, pooled_linear);
+        ckpt::get(in, pooled_pairs);
+        ckpt::get(in, pooled_samples);
+        ckpt::get(in, uniform_density);
+        ckpt::get(in, density_samples);
+        if (pooled_square.size() != pooled_sum.size() || pooled_pairs.size() != pooled_sum.size())
+            throw InputError("checkpoint: observables: pooled pair sums of different lengths");
+        for (const auto& l : pooled_linear)
+            if (l.size() != pooled_sum.size()) throw InputError("checkpoint: observables: pooled pair sums of different lengths");
     }
 };
 
@@ -315,14 +401,18 @@ public:
                 const int m = k == 0 ? 2 : 4;
                 std::vector<std::vector<double>> f(2, std::vector<double>(n));
                 for (int i = 0; i < n; ++i) { f[0][i] = std::cos(m * st.theta[i]); f[1][i] = std::sin(m * st.theta[i]); }
-                g_[k].add(pair_products(st.position, box, f, PairGeometry::radial, s_.bin_width, r_max));
+                g_[k].add(pair_products(st.position, box, f, PairGeometry::radial, s_.bin_width, r_max, s_.strip,
+                                        s_.min_pair_distance),
+                          n, st.L);
             }
         }
         if (on("c_y")) {
             // Non-affine velocity v_i = F_i (k_d A = 1); the affine flow has no y part.
             std::vector<std::vector<double>> f(1, std::vector<double>(n));
             for (int i = 0; i < n; ++i) f[0][i] = report.forces.force[i].y();
-            c_y_.add(pair_products(st.position, box, f, PairGeometry::along_flow, s_.bin_width, r_max, s_.strip));
+            c_y_.add(pair_products(st.position, box, f, PairGeometry::along_flow, s_.bin_width, r_max, s_.strip,
+                                   s_.min_pair_distance),
+                     n, st.L);
         }
         if (on("omega") || on("c_omega")) {
             const std::vector<double> w = angular_velocities(st, report.forces, in.shear_rate);
@@ -330,7 +420,9 @@ public:
             rot_.add({r.mean_rate, r.mean_abs_rate, r.mean_square, r.mean_f, r.mean_elastic});
             row += "," + fmt(r.mean_rate) + "," + fmt(r.mean_f);
             if (on("c_omega"))
-                c_w_.add(pair_products(st.position, box, {w}, PairGeometry::radial, s_.bin_width, r_max));
+                c_w_.add(pair_products(st.position, box, {w}, PairGeometry::radial, s_.bin_width, r_max, s_.strip,
+                                       s_.min_pair_distance),
+                         n, st.L);
         }
         if (on("fabric")) {
             const FabricTensors t = fabric_tensors(report, n);
@@ -359,6 +451,7 @@ public:
         close_window();
         const std::filesystem::path& dir = out_dir_;
         nlohmann::json j;
+        j["warnings"] = nlohmann::json::array();  // one line per flagged curve (correlations)
         j["samples"] = samples_;
         j["block"] = basic_.block();
         nlohmann::json sel = nlohmann::json::array();
@@ -413,6 +506,11 @@ public:
         put(out, window_.count);
         for (const auto* a : {&window_.sum, &window_.mean, &window_.m2})
             for (double x : *a) put(out, x);
+        // Added after the record of staples up to the first shear pass (which ends here):
+        // the correlations' pooled pair sums.
+        out << '\n';
+        put(out, std::string("pooled-pairs"));
+        for (const Curve* c : {&g_[0], &g_[1], &c_y_, &c_w_}) c->save_pooled(out);
     }
 
     void load(std::istream& in) override {
@@ -436,6 +534,13 @@ public:
         get(in, window_.count);
         for (auto* a : {&window_.sum, &window_.mean, &window_.m2})
             for (double& x : *a) x = ckpt::real(in);
+        // A record without the pooled pair sums (an older staples' checkpoint): they start
+        // empty here and cover the samples from now on (observables.json says how many).
+        in >> std::ws;
+        if (in.peek() != std::char_traits<char>::eof()) {
+            ckpt::expect(in, "pooled-pairs");
+            for (Curve* c : {&g_[0], &g_[1], &c_y_, &c_w_}) c->load_pooled(in);
+        }
         truncate_file(out_dir_ / "samples.csv", samples_bytes);
         if (on("stress")) truncate_file(out_dir_ / "stress_windows.csv", windows_bytes);
     }
@@ -570,17 +675,62 @@ private:
         write_file_atomic(dir / "order.csv", text, true);
     }
 
-    // Rows: separation 0 (the i = j term), then the bin centres.
-    std::string curve_text(const Curve& c, const std::string& name, double shift, double scale) const {
-        std::string text = "r," + name + "," + name + "_err,pairs\n";
+    // What a curve's bins say about themselves (docs/physics.md, "Pair counts and bounds").
+    struct BinFlags {
+        std::vector<double> density;
+        std::vector<bool> sparse;
+        long sparse_bins = 0;
+    };
+    BinFlags bin_flags(const Curve& c, PairGeometry g) const {
+        BinFlags f;
+        for (std::size_t k = 0; k < c.bins(); ++k) {
+            f.density.push_back(c.pair_density(k, g, s_.strip, s_.min_pair_distance));
+            f.sparse.push_back(sparse_bin(c.pairs_in(k), f.density.back(), s_.min_pairs, s_.min_pair_density));
+            f.sparse_bins += f.sparse.back();
+        }
+        return f;
+    }
+    // The flags' counts and one warning line per kind into observables.json.
+    static void report_flags(nlohmann::json& j, const std::string& name, const std::string& axis,
+                             const std::vector<double>& x, const BinFlags& f, const std::vector<bool>* out_of_range,
+                             const std::string& normalised) {
+        j[name + "_sparse_bins"] = f.sparse_bins;
+        auto list = [&](const std::vector<bool>& which) {
+            std::string xs;
+            for (std::size_t k = 0; k < which.size() && k < x.size(); ++k)
+                if (which[k]) xs += (xs.empty() ? "" : ", ") + fmt(x[k]);
+            return xs;
+        };
+        if (f.sparse_bins > 0)
+            j["warnings"].push_back(name + ": " + std::to_string(f.sparse_bins) + " sparse bin(s) (too few pairs) at " +
+                                    axis + " = " + list(f.sparse));
+        if (!out_of_range) return;
+        long n = 0;
+        for (bool b : *out_of_range) n += b;
+        j[name + "_out_of_range_bins"] = n;
+        if (n > 0)
+            j["warnings"].push_back(name + ": " + normalised + " outside [-1, 1] in " + std::to_string(n) + " bin(s) at " +
+                                    axis + " = " + list(*out_of_range));
+    }
+
+    // Rows: separation 0 (the i = j term), then the bin centres. Appended to the first
+    // four columns: pair_density, sparse (0/1).
+    std::string curve_text(const Curve& c, const std::string& name, double shift, double scale, const BinFlags& f) const {
+        std::string text = "r," + name + "," + name + "_err,pairs,pair_density,sparse\n";
         const BlockEstimate s0 = c.series.estimate(0);
-        text += row({0.0, (s0.mean - shift) * scale, s0.error * std::abs(scale), static_cast<double>(samples_)});
+        text += row({0.0, (s0.mean - shift) * scale, s0.error * std::abs(scale), static_cast<double>(samples_), nan, 0.0});
         for (std::size_t k = 0; k < c.bins(); ++k) {
             const BlockEstimate e = c.series.estimate(k + 1);
             text += row({(k + 0.5) * c.width, (e.mean - shift) * scale, e.error * std::abs(scale),
-                         static_cast<double>(k < c.pairs.size() ? c.pairs[k] : 0)});
+                         static_cast<double>(c.pairs_in(k)), f.density[k], f.sparse[k] ? 1.0 : 0.0});
         }
         return text;
+    }
+
+    std::vector<double> bin_centres(const Curve& c) const {
+        std::vector<double> x;
+        for (std::size_t k = 0; k < c.bins(); ++k) x.push_back((k + 0.5) * c.width);
+        return x;
     }
 
     void write_g(const std::filesystem::path& dir, nlohmann::json& j) const {
@@ -588,27 +738,39 @@ private:
             const OrderResult r = order_result(k + 1);  // m = 2, 4
             const double S2 = r.S * r.S;
             const std::string name = k == 0 ? "g2" : "g4";
-            write_file_atomic(dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0), true);
+            const BinFlags f = bin_flags(g_[k], PairGeometry::radial);
+            write_file_atomic(dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0, f), true);
             j[name + "_S_squared"] = json_number(S2);
+            report_flags(j, name, "r", bin_centres(g_[k]), f, nullptr, "");
         }
     }
 
     void write_c_y(const std::filesystem::path& dir, nlohmann::json& j) const {
-        std::string text = "x,C_y,C_y_err,C_y_norm,pairs\n";
+        // Appended to the first five columns: pair_density, sparse, out_of_range (0/1:
+        // |C_y_norm| > 1), C_y_pair_norm (normalised by the same pairs' variance).
+        std::string text = "x,C_y,C_y_err,C_y_norm,pairs,pair_density,sparse,out_of_range,C_y_pair_norm\n";
         const BlockSeries& c = c_y_.series;
         const BlockEstimate s0 = c.estimate(0);
-        text += row({0.0, s0.mean, s0.error, 1.0, static_cast<double>(samples_)});
+        const BinFlags f = bin_flags(c_y_, PairGeometry::along_flow);
+        text += row({0.0, s0.mean, s0.error, 1.0, static_cast<double>(samples_), nan, 0.0, 0.0, 1.0});
         std::vector<double> x, y;
+        std::vector<bool> out_of_range, flagged;
         for (std::size_t k = 0; k < c_y_.bins(); ++k) {
             const BlockEstimate e = c.estimate(k + 1);
             x.push_back((k + 0.5) * c_y_.width);
             y.push_back(e.mean);
-            text += row({x.back(), e.mean, e.error, e.mean / s0.mean,
-                         static_cast<double>(k < c_y_.pairs.size() ? c_y_.pairs[k] : 0)});
+            const double norm = e.mean / s0.mean;
+            out_of_range.push_back(out_of_unit_range(norm));
+            flagged.push_back(f.sparse[k]);
+            text += row({x.back(), e.mean, e.error, norm, static_cast<double>(c_y_.pairs_in(k)), f.density[k],
+                         f.sparse[k] ? 1.0 : 0.0, out_of_range.back() ? 1.0 : 0.0, c_y_.pair_normalised(k, {})});
         }
         write_file_atomic(dir / "c_y.csv", text, true);
-        // xi: the minimum of the mean curve; its error from the minima of block curves.
-        const double xi = minimum_position(x, y);
+        report_flags(j, "c_y", "x", x, f, &out_of_range, "C_y_norm = C_y(x)/C_y(0)");
+        j["c_y_pair_norm_samples"] = c_y_.pooled_samples;
+        // xi: the minimum of the mean curve over the bins not sparse; its error from the
+        // minima of block curves over the same bins.
+        const double xi = minimum_position(x, y, flagged);
         std::vector<double> block_xi;
         const std::size_t nb = c.block_means(0).size();
         std::vector<std::vector<double>> columns;
@@ -616,7 +778,7 @@ private:
         for (std::size_t b = 0; b < nb; ++b) {
             std::vector<double> yb;
             for (const auto& col : columns) yb.push_back(b < col.size() ? col[b] : nan);
-            block_xi.push_back(minimum_position(x, yb));
+            block_xi.push_back(minimum_position(x, yb, flagged));
         }
         const BlockEstimate xe = plain_average(block_xi);
         write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}), true);
@@ -649,8 +811,28 @@ private:
     void write_c_omega(const std::filesystem::path& dir, nlohmann::json& j, double rate) const {
         const BlockEstimate w = rot_.estimate(w_mean);
         const double scale = rate > 0 ? 1.0 / (rate * rate) : 1.0;
-        write_file_atomic(dir / "c_omega.csv", curve_text(c_w_, "C_omega", w.mean * w.mean, scale), true);
+        const BinFlags f = bin_flags(c_w_, PairGeometry::radial);
+        // Appended to curve_text's columns: C_omega_norm (C~_w(r)/C~_w(0)), out_of_range
+        // (0/1: |C_omega_norm| > 1), C_omega_pair_norm (centred on <w>, normalised by the
+        // same pairs' variance).
+        std::string text = curve_text(c_w_, "C_omega", w.mean * w.mean, scale, f);
         const BlockEstimate s0 = c_w_.series.estimate(0);
+        const double var = s0.mean - w.mean * w.mean;
+        std::vector<std::string> lines;
+        for (std::size_t at = 0, next; (next = text.find('\n', at)) != std::string::npos; at = next + 1)
+            lines.push_back(text.substr(at, next - at));
+        std::string out = lines[0] + ",C_omega_norm,out_of_range,C_omega_pair_norm\n";
+        out += lines[1] + "," + fmt(1.0) + ",0," + fmt(1.0) + "\n";
+        std::vector<bool> out_of_range;
+        for (std::size_t k = 0; k < c_w_.bins(); ++k) {
+            const double norm = (c_w_.series.estimate(k + 1).mean - w.mean * w.mean) / var;
+            out_of_range.push_back(out_of_unit_range(norm));
+            out += lines[k + 2] + "," + fmt(norm) + "," + (out_of_range.back() ? "1" : "0") + "," +
+                   fmt(c_w_.pair_normalised(k, {w.mean})) + "\n";
+        }
+        write_file_atomic(dir / "c_omega.csv", out, true);
+        report_flags(j, "c_omega", "r", bin_centres(c_w_), f, &out_of_range, "C_omega_norm = C~_omega(r)/C~_omega(0)");
+        j["c_omega_pair_norm_samples"] = c_w_.pooled_samples;
         j["c_omega_0"] = json_number((s0.mean - w.mean * w.mean) * scale);
         j["c_omega_0_err"] = json_number(s0.error * scale);
         j["c_omega_scaled_by_rate"] = rate > 0;

@@ -103,6 +103,9 @@ const std::vector<SceneKey>& scene_keys() {
         {"observables", "r_max", "number", "0 (L/2)", "D", "largest separation of the correlations"},
         {"observables", "strip", "number", "1", "D", "half-width in y of the pairs C_y(x) uses"},
         {"observables", "strain_window", "number", "5", "1", "width of the p(γ) windows"},
+        {"observables", "min_pairs", "integer", "100", "pairs", "a correlation bin (g_m, c_y, c_omega) with fewer pairs over all samples is flagged `sparse` and left out of ξ"},
+        {"observables", "min_pair_density", "number", "0.1", "1", "a correlation bin with fewer than this fraction of the pairs uniformly placed centres give is flagged `sparse` and left out of ξ"},
+        {"observables", "min_pair_distance", "number", "0 (none)", "D", "pairs of centres closer than this are left out of g_m, c_y and c_omega (e.g. 2: no deeply overlapping or interlocked pairs)"},
 
         {"view", "color", "string", "the viewer's", "", "colour mode the viewer starts in: `distinct`, `orientation`, `contacts`, `omega` or `energy`"},
         {"view", "contacts", "boolean", "false", "", "the viewer draws the contact network"},

@@ -207,6 +207,153 @@ TEST(Correlations, TransverseVelocityAlongFlow) {
     EXPECT_NEAR(minimum_position({1, 3, 5, 7}, {9, 1, 1, 9}), 4.0, 1e-12);
 }
 
+// Four centres on a line at 0, 1, 3, 7 (f = 1, 2, 3, 4) in a big box: separations 1, 3,
+// 7, 2, 6, 4 fall in bins 0, 1, 3, 1, 3, 2 of width 2, so the counts, product sums and
+// (f_i^2 + f_j^2)/2 sums of every bin are known by hand; a cutoff of 3 removes exactly
+// the pairs at 1 and 2 (a pair at exactly 3 stays).
+TEST(Correlations, PairCountsPerBinByHand) {
+    const std::vector<Eigen::Vector2d> r = {{0, 0}, {1, 0}, {3, 0}, {7, 0}};
+    const std::vector<std::vector<double>> f = {{1, 2, 3, 4}};
+    const PairBins b = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0);
+    ASSERT_EQ(b.count.size(), 10u);
+    EXPECT_EQ(b.count, (std::vector<long>{1, 2, 1, 2, 0, 0, 0, 0, 0, 0}));
+    EXPECT_EQ(b.sum[0], 2.0);    // 1 * 2
+    EXPECT_EQ(b.sum[1], 9.0);    // 1 * 3 + 2 * 3
+    EXPECT_EQ(b.sum[2], 12.0);   // 3 * 4
+    EXPECT_EQ(b.sum[3], 12.0);   // 1 * 4 + 2 * 4
+    EXPECT_EQ(b.square[0], 2.5);
+    EXPECT_EQ(b.square[1], 11.5);  // (1 + 9)/2 + (4 + 9)/2
+    EXPECT_EQ(b.square[2], 12.5);
+    EXPECT_EQ(b.square[3], 18.5);  // (1 + 16)/2 + (4 + 16)/2
+    ASSERT_EQ(b.linear.size(), 1u);
+    EXPECT_EQ(b.linear[0][1], 4.5);  // (1 + 3)/2 + (2 + 3)/2
+    EXPECT_EQ(b.self_count, 4);
+    EXPECT_EQ(b.self_sum, 30.0);
+
+    const PairBins cut = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0, 1.0, 3.0);
+    EXPECT_EQ(cut.count, (std::vector<long>{0, 1, 1, 2, 0, 0, 0, 0, 0, 0}));
+    EXPECT_EQ(cut.sum[1], 3.0);  // only (0, 2) at exactly 3
+    EXPECT_EQ(cut.self_sum, 30.0);  // the i = j terms are not pairs
+    // Zero cutoff is the default: every pair.
+    const PairBins zero = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0, 1.0, 0.0);
+    EXPECT_EQ(zero.count, b.count);
+}
+
+// Along the flow the cutoff is on the full centre distance |r_ij|, not on |dx|: a pair at
+// (1, 0.9) (|r| = 1.345) goes with a cutoff of 1.4 and stays with 1.3.
+TEST(Correlations, CutoffAlongFlowIsOnTheCentreDistance) {
+    const std::vector<Eigen::Vector2d> r = {{0, 0}, {1, 0.9}, {5, 0.2}};
+    const std::vector<std::vector<double>> f = {{1, 1, 1}};
+    auto counts = [&](double cutoff) {
+        return pair_products(r, Box{40, 0.0}, f, PairGeometry::along_flow, 2.0, 20.0, 1.0, cutoff).count;
+    };
+    EXPECT_EQ(counts(0.0)[0], 1);  // (0, 1); (1, 2) has |dy| = 0.7 and dx = 4: bin 2
+    EXPECT_EQ(counts(0.0)[2], 2);  // (0, 2) at dx = 5, (1, 2) at dx = 4
+    EXPECT_EQ(counts(1.3)[0], 1);
+    EXPECT_EQ(counts(1.4)[0], 0);
+    EXPECT_EQ(counts(1.4)[2], 2);
+    // Random centres: a cutoff removes exactly the pairs closer than it, bin by bin.
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> u(-10, 10);
+    std::vector<Eigen::Vector2d> p;
+    for (int i = 0; i < 200; ++i) p.emplace_back(u(gen), u(gen));
+    const std::vector<std::vector<double>> ones = {std::vector<double>(p.size(), 1.0)};
+    const Box box{20, 0.3};
+    for (PairGeometry g : {PairGeometry::radial, PairGeometry::along_flow}) {
+        const PairBins all = pair_products(p, box, ones, g, 1.0, 10.0, 1.5, 0.0);
+        const PairBins cut = pair_products(p, box, ones, g, 1.0, 10.0, 1.5, 2.0);
+        std::vector<long> close(all.count.size(), 0);
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (std::size_t j = i + 1; j < p.size(); ++j) {
+                const Eigen::Vector2d d = box.nearest_image(p[j] - p[i]);
+                const double x = g == PairGeometry::radial ? d.norm() : std::abs(d.x());
+                if (g == PairGeometry::along_flow && std::abs(d.y()) >= 1.5) continue;
+                if (x < 10.0 && d.norm() < 2.0) ++close[static_cast<std::size_t>(x / 1.0)];
+            }
+        long removed = 0;
+        for (std::size_t k = 0; k < all.count.size(); ++k) {
+            EXPECT_EQ(all.count[k] - cut.count[k], close[k]) << k;
+            removed += close[k];
+        }
+        EXPECT_GT(removed, 0);
+    }
+}
+
+// The area of a bin less the cutoff disk: the uniform expectation of pair_density.
+TEST(Correlations, BinAreaWithAndWithoutCutoff) {
+    EXPECT_NEAR(bin_area(PairGeometry::radial, 0, 2.0, 1.0, 0.0), 4 * pi, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::radial, 1, 2.0, 1.0, 0.0), 12 * pi, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::radial, 0, 2.0, 1.0, 1.0), 3 * pi, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::radial, 0, 2.0, 1.0, 5.0), 0.0, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::radial, 1, 2.0, 1.0, 3.0), 7 * pi, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 0.0), 8.0, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 3, 2.0, 1.0, 0.0), 8.0, 1e-12);
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 1.0), 8.0 - pi, 1e-5);  // the unit disk inside the strip
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 3.0), 0.0, 1e-12);       // corner at sqrt(5) < 3
+}
+
+// Sparse: too few pairs, or far fewer than uniform centres give; NaN density is not known.
+TEST(Correlations, SparseAndOutOfRangeFlags) {
+    EXPECT_TRUE(sparse_bin(99, 1.0, 100, 0.1));
+    EXPECT_FALSE(sparse_bin(100, 1.0, 100, 0.1));
+    EXPECT_TRUE(sparse_bin(5000, 0.05, 100, 0.1));
+    EXPECT_FALSE(sparse_bin(5000, std::nan(""), 100, 0.1));
+    EXPECT_FALSE(sparse_bin(0, 0.0, 0, 0.0));
+    EXPECT_TRUE(out_of_unit_range(-3.2));
+    EXPECT_TRUE(out_of_unit_range(1.0001));
+    EXPECT_FALSE(out_of_unit_range(-1.0));
+    EXPECT_FALSE(out_of_unit_range(0.3));
+    EXPECT_FALSE(out_of_unit_range(std::nan("")));
+}
+
+// One deeply overlapping pair among N = 8 staples, pushed apart along y with +-F: the
+// pair's product is -F^2 while C(0) = 2 F^2 / N, so C(x)/C(0) = -N/2 = -4, outside
+// [-1, 1]; the same pairs' (f_i^2 + f_j^2)/2 bound it: sum / square = -1.
+TEST(Correlations, GlobalNormalisationExceedsOneSamePairsDoNot) {
+    std::vector<Eigen::Vector2d> r = {{0, 0}, {0.5, 0.2}};
+    std::vector<double> v = {0.4, -0.4};
+    for (int k = 0; k < 6; ++k) {
+        r.emplace_back(-20 + 7.0 * k, 3.0 + 6.0 * k);
+        v.push_back(0.0);
+    }
+    const PairBins b = pair_products(r, Box{64, 0.0}, {v}, PairGeometry::along_flow, 2.0, 32.0, 1.0);
+    EXPECT_EQ(b.count[0], 1);
+    const double norm = b.means()[0] / b.self_mean();
+    EXPECT_NEAR(norm, -4.0, 1e-12);
+    EXPECT_TRUE(out_of_unit_range(norm));
+    EXPECT_NEAR(b.sum[0] / b.square[0], -1.0, 1e-12);
+    EXPECT_FALSE(out_of_unit_range(b.sum[0] / b.square[0]));
+    // Random features: |sum| <= square in every bin (pair by pair |ab| <= (a^2 + b^2)/2).
+    std::mt19937 gen(5);
+    std::normal_distribution<double> g(0, 1);
+    std::uniform_real_distribution<double> u(-16, 16);
+    std::vector<Eigen::Vector2d> p;
+    std::vector<std::vector<double>> f(2);
+    for (int i = 0; i < 300; ++i) {
+        p.emplace_back(u(gen), u(gen));
+        f[0].push_back(g(gen) * (i % 7 == 0 ? 30 : 1));
+        f[1].push_back(g(gen));
+    }
+    const PairBins rb = pair_products(p, Box{32, 0.1}, f, PairGeometry::radial, 2.0, 16.0);
+    for (std::size_t k = 0; k < rb.count.size(); ++k) EXPECT_LE(std::abs(rb.sum[k]), rb.square[k] + 1e-9) << k;
+}
+
+// xi is the minimum over the bins not flagged: a flagged first bin far below the rest
+// (the deep-overlap pairs) is neither the minimum nor a parabola neighbour.
+TEST(Correlations, XiIgnoresFlaggedBins) {
+    const std::vector<double> x = {1, 3, 5, 7, 9, 11};
+    const std::vector<double> y = {-50, 2, 0.5, -1, 0.5, 2};
+    EXPECT_NEAR(minimum_position(x, y), 1.0, 1e-12);
+    EXPECT_NEAR(minimum_position(x, y, {true}), 7.0, 1e-12);
+    EXPECT_NEAR(minimum_position(x, y, {true, false, false, false, false, false}), 7.0, 1e-12);
+    // A flagged neighbour of the minimum: no parabola through it, the bin's centre.
+    const std::vector<double> z = {5, 2, 0.2, 0, 1, 2};
+    EXPECT_NEAR(minimum_position(x, z), 7.0 + (0.2 - 1.0) / 1.2, 1e-12);  // x_b + h/2 (y- - y+)/(y- - 2 y_b + y+)
+    EXPECT_NEAR(minimum_position(x, z, {false, false, false, false, true}), 7.0, 1e-12);
+    // Everything flagged: no xi.
+    EXPECT_TRUE(std::isnan(minimum_position(x, y, std::vector<bool>(6, true))));
+}
+
 // ---- rotation, fabric, stress ----------------------------------------------------
 
 TEST(Rotation, FreeStaplesFollowTheFlow) {
