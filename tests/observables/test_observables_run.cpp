@@ -1,6 +1,7 @@
 // The observables inside a run: an isolated staple in shear against docs/physics.md's analytic
 // P(theta) and <|theta-dot|>, and the [observables] table's error messages.
 #include "error.hpp"
+#include "forces.hpp"
 #include "observables.hpp"
 #include "run.hpp"
 #include "scene.hpp"
@@ -135,4 +136,225 @@ TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
     EXPECT_EQ(message("during = \"sometimes\"\n").rfind(tmp + ":8: observables.during: must be", 0), 0u);
     EXPECT_EQ(message("", {"observables.bin_width=-1"}), "--set: observables.bin_width: must be > 0");
     EXPECT_EQ(message("strain_window = \"five\"\n"), tmp + ":8: observables.strain_window: expected a number");
+}
+
+// ---- pair counts, flags and the checkpoint record of the correlations -------------
+
+namespace {
+
+// N = 8 staples in a box of 64: staples 0 and 1 overlap deeply (centres 0.54 apart, |dy|
+// = 0.2 < strip), pushed apart along y with +-0.4 and turned with torques +-tau; the six
+// others are free and far from every other (|dy| >= 3, |r| > 2). So every sample has
+// one pair in the first bin of c_y and of c_omega and none elsewhere in it, and the
+// normalisation by the all-staple C(0) gives -N/2 = -4 there; the same pair's own
+// variance gives -1.
+struct OverlapPair {
+    State state;
+    ContactReport report;
+    OverlapPair() {
+        state.L = 64;
+        state.position = {{0, 0}, {0.5, 0.2}};
+        for (int k = 0; k < 6; ++k) state.position.emplace_back(-20 + 7.0 * k, 3.0 + 6.0 * k);
+        state.theta.assign(8, 0.3);
+        report.forces.force.assign(8, Eigen::Vector2d::Zero());
+        report.forces.torque.assign(8, 0.0);
+        report.forces.force[0] = {0, -0.4};
+        report.forces.force[1] = {0, 0.4};
+        report.forces.torque[0] = 0.05;
+        report.forces.torque[1] = -0.05;
+        report.contact_number.assign(8, 0);
+        report.staple_energy.assign(8, 0.0);
+    }
+};
+
+Scene pair_scene(const fs::path& out, const std::string& extra) {
+    std::ostringstream text;
+    text << "[system]\nN = 8\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n"
+         << "[output]\ndir = \"" << out.string() << "\"\n"
+         << "[observables]\nevery = 0\nselect = [\"c_y\", \"c_omega\"]\n" << extra;
+    return parse_scene(text.str(), (out.parent_path() / "pair.toml").string(), out.parent_path());
+}
+
+void sample(Writer& w, OverlapPair& p, int times) {
+    for (int k = 0; k < times; ++k) {
+        p.state.time += 1;
+        Moment m;
+        m.time = p.state.time;
+        Instant in{p.state, m};
+        in.report = &p.report;
+        w.write(in);
+    }
+}
+
+void finish(Writer& w, OverlapPair& p) {
+    Moment m;
+    Instant in{p.state, m};
+    in.report = &p.report;
+    w.finish(in);
+}
+
+nlohmann::json read_json(const fs::path& path) {
+    std::ifstream j(path);
+    return nlohmann::json::parse(j);
+}
+
+}  // namespace
+
+// The configuration that gave |C(x)/C(0)| > 1: flagged out of range (column and warning),
+// sparse (5 pairs < min_pairs), left out of xi; the pairs column counts one pair per
+// sample; the bounded column is -1. A cutoff above the pair's distance removes it.
+TEST(ObservablesRun, OverlappingPairIsFlaggedAndCutoffRemovesIt) {
+    const fs::path out = fs::path(STAPLES_TEST_TMP) / "pair_flags";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    OverlapPair p;
+    {
+        const Scene scene = pair_scene(out, "");
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(false);
+        sample(*w, p, 5);
+        finish(*w, p);
+    }
+    auto cy = read_csv(out / "c_y.csv");
+    ASSERT_EQ(cy.size(), 17u);  // r = 0, then 16 bins of 2 up to L/2
+    EXPECT_EQ(cy[0].at("C_y_norm"), 1.0);
+    EXPECT_EQ(cy[1].at("x"), 1.0);
+    EXPECT_EQ(cy[1].at("pairs"), 5.0);
+    EXPECT_NEAR(cy[1].at("C_y_norm"), -4.0, 1e-12);
+    EXPECT_EQ(cy[1].at("out_of_range"), 1.0);
+    EXPECT_EQ(cy[1].at("sparse"), 1.0);
+    EXPECT_NEAR(cy[1].at("C_y_pair_norm"), -1.0, 1e-12);
+    // One pair a sample where uniform centres give 28 * 8 / 64^2 of one.
+    EXPECT_NEAR(cy[1].at("pair_density"), 1.0 / (28.0 * 8 / (64.0 * 64)), 1e-7);
+    for (std::size_t k = 2; k < cy.size(); ++k) {
+        EXPECT_EQ(cy[k].at("pairs"), 0.0) << k;
+        EXPECT_EQ(cy[k].at("sparse"), 1.0) << k;
+        EXPECT_EQ(cy[k].at("out_of_range"), 0.0) << k;
+    }
+    auto cw = read_csv(out / "c_omega.csv");
+    EXPECT_EQ(cw[1].at("pairs"), 5.0);
+    EXPECT_NEAR(cw[1].at("C_omega_norm"), -4.0, 1e-12);
+    EXPECT_EQ(cw[1].at("out_of_range"), 1.0);
+    EXPECT_NEAR(cw[1].at("C_omega_pair_norm"), -1.0, 1e-12);
+    EXPECT_NEAR(cw[1].at("pair_density"), 1.0 / (28.0 * 4 * pi / (64.0 * 64)), 1e-7);
+    // xi: the only finite bin is sparse, so there is none (the old code said 1.0).
+    auto xi = read_csv(out / "xi.csv");
+    EXPECT_TRUE(std::isnan(xi[0].at("xi")));
+    auto j = read_json(out / "observables.json");
+    EXPECT_EQ(j["c_y_out_of_range_bins"].get<long>(), 1);
+    EXPECT_EQ(j["c_omega_out_of_range_bins"].get<long>(), 1);
+    EXPECT_EQ(j["c_y_sparse_bins"].get<long>(), 16);
+    EXPECT_EQ(j["c_y_pair_norm_samples"].get<long>(), 5);
+    bool warned = false;
+    for (const auto& line : j["warnings"])
+        warned = warned || line.get<std::string>().rfind("c_y: C_y_norm = C_y(x)/C_y(0) outside [-1, 1] in 1 bin(s) at x = 1", 0) == 0;
+    EXPECT_TRUE(warned) << j["warnings"].dump();
+
+    // With min_pairs = 1 and min_pair_density = 0 the bin is not sparse and is xi.
+    fs::remove_all(out);
+    fs::create_directories(out);
+    {
+        const Scene scene = pair_scene(out, "min_pairs = 1\nmin_pair_density = 0\n");
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(false);
+        sample(*w, p, 5);
+        finish(*w, p);
+    }
+    EXPECT_EQ(read_csv(out / "c_y.csv")[1].at("sparse"), 0.0);
+    EXPECT_EQ(read_csv(out / "xi.csv")[0].at("xi"), 1.0);
+
+    // A cutoff of 0.6 > 0.54: the pair is gone from every bin, nothing is out of range.
+    fs::remove_all(out);
+    fs::create_directories(out);
+    {
+        const Scene scene = pair_scene(out, "min_pair_distance = 0.6\n");
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(false);
+        sample(*w, p, 5);
+        finish(*w, p);
+    }
+    cy = read_csv(out / "c_y.csv");
+    EXPECT_EQ(cy[1].at("pairs"), 0.0);
+    EXPECT_TRUE(std::isnan(cy[1].at("C_y_norm")));
+    EXPECT_EQ(cy[1].at("out_of_range"), 0.0);
+    EXPECT_EQ(read_json(out / "observables.json")["c_y_out_of_range_bins"].get<long>(), 0);
+    // And 0.5 < 0.54 keeps it.
+    fs::remove_all(out);
+    fs::create_directories(out);
+    {
+        const Scene scene = pair_scene(out, "min_pair_distance = 0.5\n");
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(false);
+        sample(*w, p, 5);
+        finish(*w, p);
+    }
+    EXPECT_EQ(read_csv(out / "c_y.csv")[1].at("pairs"), 5.0);
+    fs::remove_all(out);
+}
+
+// A checkpoint record of the observables as staples wrote it before the pooled pair sums
+// (everything up to the strain window's sums, then nothing) still loads: the series and
+// pair counts carry on, the pooled sums cover the samples after the resume only. The old
+// record is this writer's record with the appended section cut off, which is the old
+// layout token for token (the section is only ever appended).
+TEST(ObservablesRun, CheckpointRecordWithoutPooledSumsResumes) {
+    const fs::path out = fs::path(STAPLES_TEST_TMP) / "pair_resume";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    OverlapPair p;
+    const Scene scene = pair_scene(out, "");
+    std::string record;
+    {
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(false);
+        sample(*w, p, 3);
+        std::ostringstream o;
+        w->save(o);
+        record = o.str();
+    }
+    const auto cut = record.find(" pooled-pairs");
+    ASSERT_NE(cut, std::string::npos);
+    const std::string old_record = record.substr(0, cut);
+    // The old layout ends with the strain window's 3 x 3 sums.
+    EXPECT_EQ(old_record.find("pooled"), std::string::npos);
+    const OverlapPair before = p;
+
+    for (const std::string& r : {old_record, record}) {
+        p = before;
+        auto w = make_observables(*scene.observables, scene);
+        w->begin(true);
+        std::istringstream in(r);
+        w->load(in);
+        sample(*w, p, 2);
+        finish(*w, p);
+        const auto cy = read_csv(out / "c_y.csv");
+        EXPECT_EQ(cy[0].at("pairs"), 5.0);  // samples
+        EXPECT_EQ(cy[1].at("pairs"), 5.0);
+        EXPECT_NEAR(cy[1].at("C_y_norm"), -4.0, 1e-12);
+        EXPECT_NEAR(cy[1].at("C_y_pair_norm"), -1.0, 1e-12);
+        EXPECT_NEAR(cy[1].at("pair_density"), 1.0 / (28.0 * 8 / (64.0 * 64)), 1e-7);
+        const auto j = read_json(out / "observables.json");
+        EXPECT_EQ(j["samples"].get<long>(), 5);
+        EXPECT_EQ(j["c_y_pair_norm_samples"].get<long>(), r == record ? 5 : 2);
+        // samples.csv: the header and five rows (three before the checkpoint).
+        std::ifstream s(out / "samples.csv");
+        int lines = 0;
+        for (std::string line; std::getline(s, line);) ++lines;
+        EXPECT_EQ(lines, 6);
+        // The next checkpoint is in the new layout.
+        std::ostringstream o;
+        w->save(o);
+        EXPECT_NE(o.str().find(" pooled-pairs"), std::string::npos);
+        // Back to the checkpoint's samples.csv (load truncates it to its length then).
+        std::istringstream again(record);
+        auto w2 = make_observables(*scene.observables, scene);
+        w2->begin(true);
+        w2->load(again);
+    }
+    // A damaged appended section is refused, not half read.
+    auto w = make_observables(*scene.observables, scene);
+    w->begin(true);
+    std::istringstream bad(old_record + " pooled-pairs 3 0x1p+0");
+    EXPECT_THROW(w->load(bad), InputError);
+    fs::remove_all(out);
 }
