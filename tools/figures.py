@@ -13,6 +13,14 @@ summary.json, scene.toml, measurements.csv and the observables' CSVs):
 G~_2, G~_4; omega-bar/gamma-dot and <f>; Delta-lambda; C~_omega with its variance).
 Each figure is written as a PNG named after its content (paper figure number in the
 title); --table FILE also writes the shear runs' averages and error bars as CSV. --label goes into every title so quick runs are never mistaken for the paper's.
+
+Correlation bins that are not to be trusted (docs/physics.md, "Pair counts and bounds")
+are drawn hollow and not joined to the curve: `sparse` ones (too few pairs) and those
+whose normalised value C(x)/C(0) lies outside [-1, 1]; each such bin is also printed as
+a warning line on stderr. --flags prints them all as CSV (run, phi, rate, file, x,
+value, normalised, pairs, pair_density, sparse, out_of_range, pair_norm) and draws
+nothing (bins without pairs are left out of both). Outputs written before these columns existed are read too: their
+out-of-range bins are found from C_y_norm and from C_omega / C_omega(0).
 Needs python3-numpy and python3-matplotlib (Agg backend, no display).
 """
 
@@ -172,6 +180,80 @@ def obs(run, key):
     return (math.nan if v is None else v), (math.nan if e is None else e)
 
 
+# Correlation files: the value column drawn, its normalised column (computed from the
+# r = 0 row when an older file lacks it) and the same-pairs normalised column.
+CURVES = {"c_y.csv": ("C_y", "C_y_norm", "C_y_pair_norm"), "c_omega.csv": ("C_omega", "C_omega_norm", "C_omega_pair_norm"),
+          "g2.csv": ("G", None, None), "g4.csv": ("G", None, None)}
+
+
+def curve_flags(c, name):
+    """Per row of a correlation file: (sparse, out_of_range, normalised) arrays; the
+    r = 0 row is never flagged."""
+    value, norm_key, _ = CURVES[name]
+    x = c["x"] if "x" in c else c["r"]
+    n = len(x)
+    sparse = c["sparse"] > 0.5 if "sparse" in c else np.zeros(n, dtype=bool)
+    if norm_key is None:
+        normalised = np.full(n, math.nan)
+    elif norm_key in c:
+        normalised = c[norm_key]
+    else:
+        normalised = c[value] / c[value][0]
+    with np.errstate(invalid="ignore"):
+        out_of_range = c["out_of_range"] > 0.5 if "out_of_range" in c else np.abs(normalised) > 1 + 1e-12
+    out_of_range = out_of_range & np.isfinite(normalised)
+    sparse = sparse & (x > 0)
+    out_of_range = out_of_range & (x > 0)
+    return sparse, out_of_range, normalised
+
+
+def flagged_rows(run, name):
+    """The flagged bins of one correlation file, as dicts (for --flags and the warnings)."""
+    if not run.has(name):
+        return []
+    c = read_csv(run.path(name))
+    if not c:
+        return []
+    value, _, pair_key = CURVES[name]
+    sparse, out_of_range, normalised = curve_flags(c, name)
+    x = c["x"] if "x" in c else c["r"]
+    rows = []
+    for k in np.nonzero((sparse | out_of_range) & (c["pairs"] > 0))[0]:  # an empty bin draws nothing
+        rows.append({"run": os.path.basename(run.folder), "phi": f"{run.phi:.4g}", "rate": f"{run.shear_rate:g}",
+                     "file": name, "x": f"{x[k]:g}", "value": f"{c[value][k]:.4g}", "normalised": f"{normalised[k]:.4g}",
+                     "pairs": f"{c['pairs'][k]:g}",
+                     "pair_density": f"{c['pair_density'][k]:.3g}" if "pair_density" in c else "nan",
+                     "sparse": int(sparse[k]), "out_of_range": int(out_of_range[k]),
+                     "pair_norm": f"{c[pair_key][k]:.4g}" if pair_key and pair_key in c else "nan"})
+    return rows
+
+
+def warn_flags(run, name):
+    for f in flagged_rows(run, name):
+        why = " and ".join(w for w, on in (("sparse (too few pairs)", f["sparse"]),
+                                           (f"normalised {f['normalised']} outside [-1, 1]", f["out_of_range"])) if on)
+        print(f"figures: warning: {run.folder}: {name}: bin at {f['x']} ({f['pairs']} pairs): {why}; drawn hollow",
+              file=sys.stderr)
+
+
+def plot_flagged(ax, x, y, flagged, color, label):
+    """The trusted bins filled and joined, the flagged ones hollow and on their own."""
+    good = np.where(flagged, math.nan, y)
+    ax.plot(x, good, "o-", ms=3, color=color, label=label)
+    if np.any(flagged):
+        ax.plot(x[flagged], y[flagged], "o", ms=4, mfc="none", color=color)
+
+
+def write_flags(runs, stream):
+    w = csv.DictWriter(stream, ["run", "phi", "rate", "file", "x", "value", "normalised", "pairs", "pair_density",
+                                "sparse", "out_of_range", "pair_norm"], lineterminator="\n")
+    w.writeheader()
+    for r in sorted(runs, key=lambda r: (-r.shear_rate, r.phi)):
+        for name in CURVES:
+            for row in flagged_rows(r, name):
+                w.writerow(row)
+
+
 def shear_pz_figure(runs, out, label):
     fig, (a, b) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
     for g, group in by_rate(runs):
@@ -226,10 +308,12 @@ def cy_figure(runs, out, label):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for r in group:
         c = read_csv(r.path("c_y.csv"))
-        ax.plot(c["x"], c["C_y_norm"], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
+        sparse, out_of_range, norm = curve_flags(c, "c_y.csv")
+        plot_flagged(ax, c["x"], norm, sparse | out_of_range, colors[r.phi], f"phi = {r.phi:.2f}")
+        warn_flags(r, "c_y.csv")
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlabel("x (along the flow)")
-    ax.set_ylabel("C_y(x) / C_y(0)")
+    ax.set_ylabel("C_y(x) / C_y(0) (hollow: flagged bins)")
     ax.legend(fontsize=7, loc="upper right")
     ins = ax.inset_axes([0.45, 0.45, 0.3, 0.3])
     for gg, grp in by_rate(runs):
@@ -291,7 +375,9 @@ def gm_figure(runs, out, label):
         for axis, name in ((a, "g2.csv"), (b, "g4.csv")):
             c = read_csv(r.path(name))
             sel = c["r"] > 0
-            axis.plot(c["r"][sel], c["G"][sel], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
+            sparse, _, _ = curve_flags(c, name)
+            plot_flagged(axis, c["r"][sel], c["G"][sel], sparse[sel], colors[r.phi], f"phi = {r.phi:.2f}")
+            warn_flags(r, name)
     for axis, m in ((a, 2), (b, 4)):
         axis.axhline(0, color="k", lw=0.6)
         axis.set_ylabel(f"G~_{m}(r)")
@@ -347,11 +433,14 @@ def comega_figure(runs, out, label):
     for r in group:
         c = read_csv(r.path("c_omega.csv"))
         sel = c["r"] > 0
-        ax.plot(c["r"][sel], c["C_omega"][sel], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
+        sparse, out_of_range, _ = curve_flags(c, "c_omega.csv")
+        plot_flagged(ax, c["r"][sel], c["C_omega"][sel], (sparse | out_of_range)[sel], colors[r.phi],
+                     f"phi = {r.phi:.2f}")
+        warn_flags(r, "c_omega.csv")
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlim(0, 30)
     ax.set_xlabel("r")
-    ax.set_ylabel("C~_omega(r), r > 0")
+    ax.set_ylabel("C~_omega(r), r > 0 (hollow: flagged bins)")
     ax.legend(fontsize=7, loc="lower right", ncol=2)
     ins = ax.inset_axes([0.5, 0.55, 0.3, 0.3])
     for gg, grp in by_rate(runs):
@@ -398,11 +487,21 @@ def main():
     ap.add_argument("--label", default="", help="put into every title (say QUICK and the sizes)")
     ap.add_argument("--window", type=float, default=5.0, help="strain window of p(gamma) (paper: 5)")
     ap.add_argument("--table", help="with --shear: also write this CSV, one row per run of its averages and errors")
+    ap.add_argument("--flags", action="store_true",
+                    help="with --shear: print the flagged correlation bins as CSV on stdout and draw nothing")
     args = ap.parse_args()
     if not args.compress and not args.shear:
         ap.error("give --compress and/or --shear")
     if args.table and not args.shear:
         ap.error("--table needs --shear")
+    if args.flags:
+        if not args.shear:
+            ap.error("--flags needs --shear")
+        runs = [r for r in load_runs(args.shear) if r.shear_rate]
+        if not runs:
+            sys.exit(f"figures: no finished shear runs in {args.shear}")
+        write_flags(runs, sys.stdout)
+        return
     os.makedirs(args.out, exist_ok=True)
     if args.compress:
         runs = load_runs(args.compress)
