@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -193,6 +194,11 @@ void finish(Writer& w, OverlapPair& p) {
     w.finish(in);
 }
 
+std::string test_read(const fs::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 nlohmann::json read_json(const fs::path& path) {
     std::ifstream j(path);
     return nlohmann::json::parse(j);
@@ -357,4 +363,43 @@ TEST(ObservablesRun, CheckpointRecordWithoutPooledSumsResumes) {
     std::istringstream bad(old_record + " pooled-pairs 3 0x1p+0");
     EXPECT_THROW(w->load(bad), InputError);
     fs::remove_all(out);
+}
+
+// A checkpoint written by staples 0.1.0-ecb3a93 (the main branch before the pooled pair
+// sums; fixtures/README.md) resumes: the run finishes, its old columns are those of the
+// same run uninterrupted, and the same-pairs normalisation covers the samples after the
+// resume (150 - 65).
+TEST(ObservablesRun, CheckpointOfAnOlderStaplesResumes) {
+    const fs::path root = fs::path(STAPLES_TEST_TMP) / "old_checkpoint";
+    fs::remove_all(root);
+    fs::create_directories(root);
+    const fs::path run = root / "run", fresh = root / "fresh";
+    fs::copy(fs::path(STAPLES_TEST_FIXTURES) / "checkpoint_ecb3a93", run, fs::copy_options::recursive);
+    auto shell = [](const std::string& args) { return std::system((std::string("\"") + STAPLES_BIN + "\" " + args).c_str()); };
+    ASSERT_EQ(shell("run --resume \"" + run.string() + "\" --quiet"), 0);
+    ASSERT_EQ(shell("run \"" + (run / "scene.toml").string() + "\" --out \"" + fresh.string() + "\" --quiet"), 0);
+    std::ifstream summary(run / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(summary)["status"], "ok");
+    const auto j = read_json(run / "observables.json");
+    EXPECT_EQ(j["samples"].get<long>(), 150);
+    EXPECT_EQ(j["c_y_pair_norm_samples"].get<long>(), 85);
+    EXPECT_EQ(j["c_omega_pair_norm_samples"].get<long>(), 85);
+    EXPECT_EQ(read_json(fresh / "observables.json")["c_y_pair_norm_samples"].get<long>(), 150);
+    for (const char* name : {"c_y.csv", "c_omega.csv"}) {
+        const auto a = read_csv(run / name), b = read_csv(fresh / name);
+        ASSERT_EQ(a.size(), b.size()) << name;
+        ASSERT_GT(a.size(), 3u);
+        for (std::size_t k = 0; k < a.size(); ++k)
+            for (const auto& [column, value] : b[k]) {
+                if (column.find("pair_norm") != std::string::npos) continue;  // fewer samples after the resume
+                if (std::isnan(value)) EXPECT_TRUE(std::isnan(a[k].at(column))) << name << " " << column << " " << k;
+                else EXPECT_EQ(a[k].at(column), value) << name << " " << column << " " << k;
+            }
+        for (std::size_t k = 1; k < a.size(); ++k) {
+            const double v = a[k].at(std::string(name) == "c_y.csv" ? "C_y_pair_norm" : "C_omega_pair_norm");
+            if (std::isfinite(v)) EXPECT_LE(std::abs(v), 1.0) << name << " " << k;
+        }
+    }
+    EXPECT_EQ(test_read(run / "xi.csv"), test_read(fresh / "xi.csv"));
+    fs::remove_all(root);
 }
