@@ -79,3 +79,39 @@ def test_figures_writes_every_figure_and_the_table(runs):
         # p / gamma-dot is p over the run's own rate
         assert float(row["p_over_rate"]) == pytest.approx(float(row["p"]) / float(row["rate"]), rel=1e-4)
         assert not math.isnan(float(row["omega_bar_over_rate"]))
+
+
+def fake_run(folder, phi, files):
+    """A finished shear run folder with only the files figures.py --flags reads."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "summary.json").write_text(json.dumps({"N": 1024, "status": "ok", "final": {"phi": phi}}))
+    (folder / "scene.toml").write_text('[[stage]]\nprotocol = "shear"\nrate = 1e-4\n')
+    (folder / "observables.json").write_text("{}")
+    for name, text in files.items():
+        (folder / name).write_text(text)
+
+
+def test_figures_flags_bins_outside_unit_range_and_sparse_bins():
+    d = scratch("tools_flags")
+    # The layout before the flag columns (as the first shear pass wrote it): the bin at
+    # x = 1 is -3.2 C_y(0) and must be found from C_y_norm; C_omega at r = 1 is 65 times
+    # C_omega(0) and must be found from the r = 0 row.
+    fake_run(d / "runs" / "old", 0.55, {
+        "c_y.csv": "x,C_y,C_y_err,C_y_norm,pairs\n0,2,0.1,1,140\n1,-6.4,1,-3.2,40\n3,0.5,0.1,0.25,9000\n",
+        "c_omega.csv": "r,C_omega,C_omega_err,pairs\n0,100,5,140\n1,-6500,900,80\n3,-20,3,40000\n"})
+    # The new layout: flags as written, a bin without pairs left out.
+    fake_run(d / "runs" / "new", 0.45, {
+        "c_y.csv": "x,C_y,C_y_err,C_y_norm,pairs,pair_density,sparse,out_of_range,C_y_pair_norm\n"
+                   "0,2,0.1,1,140,nan,0,0,1\n1,nan,nan,nan,0,0,1,0,nan\n3,0.1,0.1,0.05,12,0.01,1,0,0.04\n"
+                   "5,0.5,0.1,0.25,9000,0.9,0,0,0.24\n"})
+    r = subprocess.run([sys.executable, str(SOURCE / "tools/figures.py"), "--shear", str(d / "runs"), "--flags"],
+                       capture_output=True, text=True, cwd=d)
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(r.stdout.splitlines()))
+    got = {(row["run"], row["file"], row["x"]): row for row in rows}
+    assert set(got) == {("old", "c_y.csv", "1"), ("old", "c_omega.csv", "1"), ("new", "c_y.csv", "3")}, rows
+    assert got[("old", "c_y.csv", "1")]["out_of_range"] == "1" and got[("old", "c_y.csv", "1")]["normalised"] == "-3.2"
+    assert got[("old", "c_omega.csv", "1")]["out_of_range"] == "1"
+    assert float(got[("old", "c_omega.csv", "1")]["normalised"]) == pytest.approx(-65)
+    assert got[("new", "c_y.csv", "3")]["sparse"] == "1" and got[("new", "c_y.csv", "3")]["out_of_range"] == "0"
+    assert not (d / "docs").exists()  # --flags draws nothing (not even the default docs/figures)
