@@ -137,6 +137,10 @@ TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
     EXPECT_EQ(message("during = \"sometimes\"\n").rfind(tmp + ":8: observables.during: must be", 0), 0u);
     EXPECT_EQ(message("", {"observables.bin_width=-1"}), "--set: observables.bin_width: must be > 0");
     EXPECT_EQ(message("strain_window = \"five\"\n"), tmp + ":8: observables.strain_window: expected a number");
+    EXPECT_EQ(message("min_pair_distance = -1\n"), tmp + ":8: observables.min_pair_distance: must be >= 0");
+    EXPECT_EQ(message("min_pairs = 1.5\n"), tmp + ":8: observables.min_pairs: expected an integer");
+    EXPECT_EQ(message("min_pair_density = \"low\"\n"), tmp + ":8: observables.min_pair_density: expected a number");
+    EXPECT_EQ(message("min_pair_distanse = 2\n").rfind(tmp + ":8: observables.min_pair_distanse: unknown key; did you mean", 0), 0u);
 }
 
 // ---- pair counts, flags and the checkpoint record of the correlations -------------
