@@ -14,19 +14,20 @@ void add_view_subcommand(CLI::App& app) {
     auto script = std::make_shared<std::string>();
     auto screenshot = std::make_shared<std::string>();
     auto log = std::make_shared<std::string>();
-    auto size = std::make_shared<std::string>("1280x800");
+    auto size = std::make_shared<std::string>();
     CLI::App* view = app.add_subcommand("view", "Interactive viewer: watch, steer and plot a simulation (GLFW + Dear ImGui)");
     view->add_option("scene", *scene, "Scene file (TOML) to start from; default: the built-in demo");
     view->add_option("--set", options->overrides, "Override a scene key, e.g. --set system.N=128")->take_all();
     view->add_option("--script", *script, "Timed commands: lines 'at FRAME set KEY VALUE', 'at FRAME screenshot F', ...");
     view->add_option("--frames", options->frames, "Frames before --screenshot is taken and --exit quits")
         ->check(CLI::NonNegativeNumber);
-    view->add_option("--screenshot", *screenshot, "Write the window as PNG after --frames frames");
+    view->add_option("--screenshot", *screenshot, "Write the window as PNG after --frames frames (without --frames: the first frame that shows the "
+                     "scene; with --exit the viewer then quits)");
     view->add_flag("--exit", options->exit, "Quit after --frames frames (or the script's last command)");
     view->add_option("--log", *log,
                      "CSV of every frame: frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,"
                      "ui_fps,steps_per_second,ui_scale");
-    view->add_option("--size", *size, "Window size WxH");
+    view->add_option("--size", *size, "Window size WxH (default: the screen's work area)");
     view->add_option("--ui-scale", options->ui_scale,
                      "Scale of fonts, widgets and plots (1 = normal, 2 for a lecture hall; Ctrl +/- in the window)")
         ->check(CLI::Range(0.5f, 4.0f))
@@ -50,7 +51,7 @@ void add_view_subcommand(CLI::App& app) {
             "  at FRAME pause | resume | step | reset | clear\n"
             "  at FRAME preset NAME       a teaching preset or a scene file of assets/scenes/\n"
             "  at FRAME screenshot FILE   the whole window as PNG\n"
-            "  at FRAME record FILE       start recording the scene (.mp4 or .mpg)\n"
+            "  at FRAME record FILE       start recording the scene (.mp4 or .mpg; another name is an error)\n"
             "  at FRAME stop              stop recording\n"
             "  at FRAME quit\n"
             "Without a display it exits with code 2 (try `xvfb-run -a staples view ...`).");
@@ -62,8 +63,8 @@ void add_view_subcommand(CLI::App& app) {
         if (!screenshot->empty()) o.screenshot = *screenshot;
         if (!log->empty()) o.log = *log;
         char rest = 0;
-        if (std::sscanf(size->c_str(), "%dx%d%c", &o.width, &o.height, &rest) != 2 || o.width < 320 ||
-            o.height < 240 || o.width > 8192 || o.height > 8192) {
+        if (!size->empty() && (std::sscanf(size->c_str(), "%dx%d%c", &o.width, &o.height, &rest) != 2 ||
+                               o.width < 320 || o.height < 240 || o.width > 8192 || o.height > 8192)) {
             std::fprintf(stderr, "staples: error: view: --size must be WxH with W >= 320, H >= 240, not '%s'\n",
                          size->c_str());
             throw CLI::RuntimeError(1);

@@ -18,7 +18,9 @@ add_library(staples_viewer STATIC
   glfw_context.cpp
   physics_thread.cpp
   plots.cpp
+  layout.cpp
   presets.cpp
+  record_cadence.cpp
   scene_export.cpp
   view_script.cpp
   viewer.cpp
@@ -31,4 +33,4 @@ target_compile_definitions(staples_viewer PRIVATE
   STAPLES_UI_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
 target_link_libraries(staples_viewer
   PUBLIC staples_engine staples_render CLI11::CLI11
-  PRIVATE staples_warnings glfw PkgConfig::IMGUI ${CMAKE_DL_LIBS} Threads::Threads)
+  PRIVATE staples_warnings glfw PkgConfig::IMGUI nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads)

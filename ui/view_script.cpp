@@ -12,7 +12,7 @@ const std::vector<std::string>& setting_keys() {
     static const std::vector<std::string> keys = {
         "protocol", "target_phi", "compression_rate", "shear_rate", "integrator", "dt", "skin", "speed", "N",
         "A", "drag", "phi0", "seed", "color", "contacts", "images", "overlay", "ui_scale", "canvas_only",
-        "record_every", "record_clock"};
+        "record_every", "record_clock", "controls", "plots"};
     return keys;
 }
 
@@ -46,13 +46,13 @@ std::vector<ScriptCommand> parse_script(const std::string& script, const std::st
         c.args.assign(w.begin() + 3, w.end());
         std::size_t want = 0;
         if (c.verb == "set") want = 2;
-        else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record") want = 1;
+        else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record" || c.verb == "layout") want = 1;
         else if (c.verb != "pause" && c.verb != "resume" && c.verb != "step" && c.verb != "reset" &&
                  c.verb != "clear" && c.verb != "stop" && c.verb != "quit")
             fail("unknown command '" + c.verb + "'" +
                  did_you_mean(c.verb, {"set", "pause", "resume", "step", "reset", "clear", "preset", "screenshot",
-                                       "record", "stop", "quit"}) +
-                 " (set, pause, resume, step, reset, clear, preset, screenshot, record, stop, quit)");
+                                       "layout", "record", "stop", "quit"}) +
+                 " (set, pause, resume, step, reset, clear, preset, screenshot, layout, record, stop, quit)");
         if (c.verb == "preset") {
             // Preset names have spaces: the rest of the line is the name.
             std::string name;

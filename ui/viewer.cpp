@@ -20,7 +20,9 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +36,30 @@ namespace staples::ui {
 namespace {
 
 std::string last_glfw_error;
+
+// SIGINT and SIGTERM end the frame loop after the frame in hand, so that a recording is
+// finished (its index written) as when it is stopped by hand; the exit status is 130.
+std::atomic<bool> interrupted{false};
+extern "C" void on_view_signal(int) { interrupted.store(true); }
+
+class StopSignals {
+public:
+    StopSignals() {
+        interrupted.store(false);
+        previous_int_ = std::signal(SIGINT, on_view_signal);
+        previous_term_ = std::signal(SIGTERM, on_view_signal);
+    }
+    ~StopSignals() {
+        std::signal(SIGINT, previous_int_);
+        std::signal(SIGTERM, previous_term_);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+    void (*previous_int_)(int) = SIG_DFL;
+    void (*previous_term_)(int) = SIG_DFL;
+};
 void remember_glfw_error(int, const char* description) { last_glfw_error = description; }
 
 // Key presses as GLFW reports them, queued for the next frame: a press and its release
@@ -74,6 +100,11 @@ Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
         }
     }
     if (options_.script) script_ = read_script(*options_.script);
+    // A recording the encoder cannot write is refused before the window runs.
+    for (const ScriptCommand& c : script_)
+        if (c.verb == "record" && !render::is_video_file(c.args[0]))
+            throw InputError(c.where + ": record: " + c.args[0] +
+                             ": not a video file the viewer writes (.mp4 for H.264, .mpg for MPEG-1)");
     if (options_.log) {
         log_.open(*options_.log);
         if (!log_) throw InputError(options_.log->string() + ": cannot be written");
@@ -100,6 +131,11 @@ int Viewer::run() {
     auto fps_start = std::chrono::steady_clock::now();
     long fps_frames = 0;
     while (!glfwWindowShouldClose(window_) && !quit_) {
+        if (interrupted.load()) {
+            std::fprintf(stderr, "staples: view interrupted%s\n", recorder_ ? "; finishing the recording" : "");
+            exit_status_ = 130;
+            break;
+        }
         glfwPollEvents();
         physics_->latest(frame_);
         physics_->drain_samples(incoming_);
@@ -112,13 +148,18 @@ int Viewer::run() {
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
         handle_keys();
-        if (!canvas_only_) {
-            draw_controls();
-            draw_plots();
-        } else {
-            draw_legend();
-        }
+        update_layout();
+        panel_notes_.clear();
+        item_notes_.clear();
+        if (controls_visible()) draw_controls();
+        if (plots_visible()) draw_plots();
+        if (!controls_visible()) draw_legend();  // floating over the canvas, bottom left
+        if (layout_.plots_place == PanelPlace::closed) draw_plots_toggle();
         draw_scene();
+        if (layout_request_) {
+            write_layout(*layout_request_);
+            layout_request_.reset();
+        }
         ImGui::Render();
 
         int fb_width = 0, fb_height = 0;
@@ -131,6 +172,12 @@ int Viewer::run() {
 
         const bool last = options_.frames > 0 && frame_number_ + 1 >= options_.frames;
         if (last && options_.screenshot) screenshot_request_ = *options_.screenshot;
+        // --screenshot without --frames: the first frame that shows the scene.
+        const bool first_shot = options_.frames == 0 && options_.screenshot && !first_shot_taken_ && scene_shown_;
+        if (first_shot) {
+            screenshot_request_ = *options_.screenshot;
+            first_shot_taken_ = true;
+        }
         if (screenshot_request_) {
             write_screenshot(*screenshot_request_, fb_width, fb_height);
             screenshot_request_.reset();
@@ -150,7 +197,9 @@ int Viewer::run() {
         const auto now = std::chrono::steady_clock::now();
         const double window = std::chrono::duration<double>(now - fps_start).count();
         if (window > 0.5) { ui_fps_ = fps_frames / window; fps_frames = 0; fps_start = now; }
-        if (options_.exit && (last || (options_.frames == 0 && script_next_ >= script_.size()))) quit_ = true;
+        const bool shot_pending = options_.frames == 0 && options_.screenshot && !first_shot_taken_;
+        if (options_.exit && (last || (options_.frames == 0 && script_next_ >= script_.size() && !shot_pending)))
+            quit_ = true;
     }
     return exit_status_;
 }
@@ -297,12 +346,21 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
     } else if (key == "canvas_only") {
         if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
         canvas_only_ = flag;
+    } else if (key == "controls" || key == "plots") {
+        if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
+        if (flag != (key == "controls" ? controls_open_ : plots_open_)) {
+            if (key == "controls") toggle_controls();
+            else toggle_plots();
+        }
     }
     return true;
 }
 
 void Viewer::run_script() {
     while (script_next_ < script_.size() && script_[script_next_].frame <= frame_number_) {
+        // A recording starts from a drawn scene (its size is the movie's): until the
+        // first one is drawn, it and the commands after it wait.
+        if (script_[script_next_].verb == "record" && render_width_ <= 0) break;
         const ScriptCommand& c = script_[script_next_++];
         std::string message;
         bool ok = true;
@@ -312,7 +370,11 @@ void Viewer::run_script() {
         else if (c.verb == "reset") reset_system();
         else if (c.verb == "clear") physics_->push(ClearStatistics{});
         else if (c.verb == "screenshot") screenshot_request_ = c.args[0];
-        else if (c.verb == "record") start_recording(c.args[0]);
+        else if (c.verb == "layout") layout_request_ = c.args[0];
+        else if (c.verb == "record") {
+            ok = start_recording(c.args[0], &message);
+            if (!ok) message = "record: " + message;
+        }
         else if (c.verb == "stop") stop_recording();
         else if (c.verb == "quit") quit_ = true;
         else if (c.verb == "preset") {
@@ -363,7 +425,37 @@ void Viewer::handle_keys() {
         if (press.key == GLFW_KEY_R) reset_system();
         if (press.key == GLFW_KEY_F) screenshot_request_ = next_screenshot_name();
         if (press.key == GLFW_KEY_TAB) canvas_only_ = !canvas_only_;
+        // C and P open and close a collapsed panel (docked ones stay).
+        if (press.key == GLFW_KEY_C && !canvas_only_ && layout_.controls_place != PanelPlace::docked) toggle_controls();
+        if (press.key == GLFW_KEY_P && !canvas_only_ && layout_.plots_place != PanelPlace::docked) toggle_plots();
     }
+}
+
+void Viewer::update_layout() {
+    const ImGuiIO& io = ImGui::GetIO();
+    LayoutRequest request;
+    request.width = io.DisplaySize.x;
+    request.height = io.DisplaySize.y;
+    request.scale = ui_scale_;
+    request.canvas_only = canvas_only_;
+    request.controls_open = controls_open_;
+    request.plots_open = plots_open_;
+    layout_ = make_layout(request);
+}
+
+// Opening one overlay closes the other when the two would overlap.
+void Viewer::toggle_controls() {
+    controls_open_ = !controls_open_;
+    int width = 0, height = 0;
+    glfwGetWindowSize(window_, &width, &height);
+    if (controls_open_ && (base_controls_width + base_plots_width) * ui_scale_ > float(width)) plots_open_ = false;
+}
+
+void Viewer::toggle_plots() {
+    plots_open_ = !plots_open_;
+    int width = 0, height = 0;
+    glfwGetWindowSize(window_, &width, &height);
+    if (plots_open_ && (base_controls_width + base_plots_width) * ui_scale_ > float(width)) controls_open_ = false;
 }
 
 void Viewer::set_ui_scale(float scale) {
@@ -426,7 +518,20 @@ int run_viewer(const ViewerOptions& options) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    GLFWwindow* window = glfwCreateWindow(options.width, options.height, "staples view", nullptr, nullptr);
+    // Without --size the window takes the primary monitor's work area (the screen less
+    // the desktop's panels), maximised where a window manager runs.
+    int width = options.width, height = options.height;
+    if (width <= 0 || height <= 0) {
+        int x = 0, y = 0;
+        width = height = 0;
+        if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &width, &height);
+        if (width < 320 || height < 240) {
+            width = 1280;
+            height = 800;
+        }
+        glfwWindowHint(GLFW_MAXIMIZED, GLFW_TRUE);
+    }
+    GLFWwindow* window = glfwCreateWindow(width, height, "staples view", nullptr, nullptr);
     if (!window) {
         std::fprintf(stderr, "staples: error: view: cannot create an OpenGL 3.3 window (%s); use `staples run` instead\n",
                      last_glfw_error.c_str());
@@ -446,6 +551,7 @@ int run_viewer(const ViewerOptions& options) {
         status = 2;
     } else {
         try {
+            const StopSignals signals;
             detail::Viewer viewer(options, window);
             status = viewer.run();
         } catch (const InputError& e) {

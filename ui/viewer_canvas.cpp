@@ -18,6 +18,7 @@
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -43,8 +44,8 @@ double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, cons
 // ---- the scene ----
 void Viewer::draw_scene() {
     const ImGuiIO& io = ImGui::GetIO();
-    const ImVec2 origin(controls_width(), 0);
-    const ImVec2 corner(io.DisplaySize.x - plots_width(), io.DisplaySize.y);
+    const ImVec2 origin(layout_.canvas.x0, layout_.canvas.y0);
+    const ImVec2 corner(layout_.canvas.x1, layout_.canvas.y1);
     const float scale = io.DisplayFramebufferScale.x > 0 ? io.DisplayFramebufferScale.x : 1.0f;
     // Even sizes, so that H.264 recordings of the scene accept them.
     const int width = std::max(16, int((corner.x - origin.x) * scale) & ~1);
@@ -64,10 +65,9 @@ void Viewer::draw_scene() {
     if (rendered_serial_ != frame_.serial) {
         // The frame stays on the GPU, shown from the renderer's texture; only a recording
         // reads it back.
-        const long copies = recorder_ ? record_due(s) : 0;
-        renderer_->draw(s, copies > 0);
-        if (copies > 0 && renderer_->read_back(image_))
-            for (long k = 0; k < copies; ++k) recorder_->add_frame(image_);
+        const bool take = recorder_ && cadence_ && cadence_->take(s.time, s.strain);
+        renderer_->draw(s, take);
+        if (take && renderer_->read_back(image_)) recorder_->add_frame(image_);
         rendered_serial_ = frame_.serial;
     }
     gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -76,6 +76,7 @@ void Viewer::draw_scene() {
     // GL's first row is the bottom: the texture is shown flipped.
     draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(renderer_->color_texture())), origin,
                    shown, ImVec2(0, 1), ImVec2(1, 0));
+    scene_shown_ = true;
 
     const render::ViewTransform view = render::make_view_transform(s.L, width, height, style_.window);
     auto to_plane = [&](ImVec2 p) {
@@ -179,41 +180,65 @@ void Viewer::write_screenshot(const std::filesystem::path& file, int width, int 
     }
 }
 
-long Viewer::record_due(const Snapshot& s) {
-    const double clock = record_by_strain_ ? s.strain : s.time;
-    if (!record_origin_) {
-        record_origin_ = clock;
-        record_slot_ = 0;
-        return 1;
-    }
-    // The slack absorbs the rounding of a fixed time step, as the headless sink does.
-    const auto slot = static_cast<long>(std::floor(std::abs(clock - *record_origin_) / record_every_ + 1e-6));
-    if (slot <= record_slot_) return 0;
-    const long copies = slot - record_slot_;
-    record_slot_ = slot;
-    return copies;
-}
-
-void Viewer::start_recording(const std::filesystem::path& file) {
+bool Viewer::start_recording(const std::filesystem::path& file, std::string* message) {
     stop_recording();
-    record_origin_.reset();
     try {
         if (!render::is_video_file(file)) throw InputError(file.string() + ": must end in .mp4 or .mpg");
         if (render_width_ <= 0) throw InputError("nothing drawn yet");
         recorder_ = std::make_unique<render::VideoEncoder>(file, render_width_, render_height_, render::VideoSettings{});
         record_file_ = file;
+        cadence_.emplace(record_by_strain_ ? Clock::strain : Clock::time, record_every_);
         rendered_serial_ = -1;  // the movie starts with the snapshot on screen now
         status_ = "recording " + file.string();
+        return true;
     } catch (const std::exception& e) {
         status_ = std::string("cannot record: ") + e.what();
+        if (message) *message = e.what();
+        return false;
     }
 }
 
 void Viewer::stop_recording() {
     if (!recorder_) return;
     recorder_->finish();
-    status_ = "wrote " + record_file_.string() + " (" + std::to_string(recorder_->frames()) + " frames)";
+    status_ = "wrote " + record_file_.string() + " (" + std::to_string(recorder_->frames()) + " frames";
+    if (cadence_ && cadence_->dropped() > 0)
+        status_ += "; " + cadence_->dropped_message().substr(std::string("recording: ").size());
+    status_ += ")";
+    std::fprintf(stderr, "staples view: %s\n", status_.c_str());
     recorder_.reset();
+}
+
+// The layout drawn this frame, for tests and for checking a projector's size: the
+// window, the canvas and its share of the width, where each panel is, and the
+// rectangles of the windows and of the labelled widgets with their windows' content edge.
+void Viewer::write_layout(const std::filesystem::path& file) {
+    auto rect = [](const Rect& r) { return nlohmann::json::array({r.x0, r.y0, r.x1, r.y1}); };
+    const ImGuiIO& io = ImGui::GetIO();
+    nlohmann::json out;
+    out["window"] = {io.DisplaySize.x, io.DisplaySize.y};
+    out["ui_scale"] = ui_scale_;
+    out["min_canvas_share"] = min_canvas_share;
+    out["canvas"] = rect(layout_.canvas);
+    out["canvas_share"] = io.DisplaySize.x > 0 ? layout_.canvas.width() / io.DisplaySize.x : 0.0f;
+    out["recording_size"] = {render_width_, render_height_};
+    out["controls"] = panel_place_name(layout_.controls_place);
+    out["plots"] = panel_place_name(layout_.plots_place);
+    out["windows"] = nlohmann::json::array();
+    for (const PanelNote& n : panel_notes_)
+        out["windows"].push_back({{"name", n.name}, {"rect", rect(n.rect)}, {"content_right", n.content_right},
+                                  {"items_right", n.items_right}});
+    out["items"] = nlohmann::json::array();
+    for (const ItemNote& n : item_notes_)
+        out["items"].push_back(
+            {{"name", n.name}, {"window", n.window}, {"rect", rect(n.rect)}, {"content_right", n.content_right}});
+    std::ofstream stream(file);
+    stream << out.dump(1) << "\n";
+    if (!stream) {
+        status_ = "layout: cannot write " + file.string();
+        std::fprintf(stderr, "staples view: %s\n", status_.c_str());
+        exit_status_ = 1;
+    }
 }
 
 void Viewer::save_current_scene() {

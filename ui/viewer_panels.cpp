@@ -16,6 +16,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // the windows' item extents, for the `layout` report
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
@@ -80,7 +81,7 @@ ImU32 to_imgui(const render::Rgba& c) {
 
 // What the colours mean, for every colour mode (with or without the scene's overlay).
 void Viewer::draw_legend() {
-    const bool floating = canvas_only_;
+    const bool floating = !controls_visible();
     if (floating) {
         // Bottom left, clear of the scene's own overlay (state at the top left, colour bar at the top right).
         ImGui::SetNextWindowPos(ImVec2(8.0f * ui_scale_, ImGui::GetIO().DisplaySize.y - 8.0f * ui_scale_),
@@ -89,8 +90,14 @@ void Viewer::draw_legend() {
         ImGui::Begin("Legend", nullptr,
                      ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
                          ImGuiWindowFlags_NoFocusOnAppearing);
-        if (ImGui::SmallButton("Panels (Tab)")) canvas_only_ = false;
+        if (canvas_only_) {
+            if (ImGui::SmallButton("Panels (Tab)")) canvas_only_ = false;
+        } else if (ImGui::SmallButton("Controls (C)")) {
+            toggle_controls();
+        }
         ImGui::Text("%.0f frames/s   %.0f steps/s", ui_fps_, frame_.steps_per_second);
+        if (recorder_) ImGui::Text("recording %s: %ld frames", record_file_.string().c_str(), recorder_->frames());
+        draw_dropped_frames();
     }
     const Snapshot& s = frame_.snapshot;
     const render::StapleColors colors = render::color_staples(s, style_.color, style_.color_range);
@@ -139,18 +146,61 @@ void Viewer::draw_legend() {
         ImGui::SameLine(start + bar_width - ImGui::CalcTextSize(upper).x);
         ImGui::TextUnformatted(upper);
     }
-    if (style_.contact_network) ImGui::TextWrapped("dark lines: contact network, rod to contact to rod, width ~ |F|");
-    if (floating) ImGui::End();
+    if (style_.contact_network) {
+        if (floating) ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + bar_width);
+        ImGui::TextWrapped("dark lines: contact network, rod to contact to rod, width ~ |F|");
+        if (floating) ImGui::PopTextWrapPos();
+    }
+    if (floating) end_panel("legend");
+}
+
+// A collapsed, closed plots panel: its button at the bottom right of the canvas.
+void Viewer::draw_plots_toggle() {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8.0f * ui_scale_, io.DisplaySize.y - 8.0f * ui_scale_),
+                            ImGuiCond_Always, ImVec2(1.0f, 1.0f));
+    ImGui::SetNextWindowBgAlpha(0.75f);
+    ImGui::Begin("Plots toggle", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoFocusOnAppearing);
+    if (ImGui::SmallButton("Plots (P)")) toggle_plots();
+    end_panel("plots toggle");
+}
+
+void Viewer::end_panel(const char* name) {
+    const ImGuiWindow* window = ImGui::GetCurrentWindowRead();
+    const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    PanelNote note;
+    note.name = name;
+    note.rect = {pos.x, pos.y, pos.x + size.x, pos.y + size.y};
+    note.content_right = pos.x + ImGui::GetWindowContentRegionMax().x;
+    note.items_right = window->DC.CursorMaxPos.x;
+    panel_notes_.push_back(note);
+    ImGui::End();
+}
+
+void Viewer::note_item(const char* name) {
+    ItemNote note;
+    note.name = name;
+    note.window = ImGui::GetCurrentWindowRead()->Name;
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    note.rect = {lo.x, lo.y, hi.x, hi.y};
+    note.content_right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    item_notes_.push_back(note);
 }
 
 // The controls panel: the state line, then one collapsible section per topic. When the
 // sections are taller than the window (scale 2 on 1920x1080 with everything open) the
 // panel scrolls; the scroll bar takes its width from the content, so no row runs under it.
 void Viewer::draw_controls() {
-    const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(controls_width(), io.DisplaySize.y));
-    ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    const Rect& r = layout_.controls;
+    const bool overlay = layout_.controls_place == PanelPlace::overlay;
+    ImGui::SetNextWindowPos(ImVec2(r.x0, r.y0));
+    ImGui::SetNextWindowSize(ImVec2(r.width(), r.height()));
+    if (overlay) ImGui::SetNextWindowBgAlpha(1.0f);  // over the scene: opaque
+    // Collapsed and opened over the canvas: its title bar's cross (or C) closes it.
+    ImGui::Begin("Controls", overlay ? &controls_open_ : nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     draw_state_lines();
     draw_presets_section();
     draw_protocol_section();
@@ -159,17 +209,28 @@ void Viewer::draw_controls() {
     draw_files_section();
     draw_staple_section();
     draw_help_section();
-    ImGui::End();
+    end_panel("controls");
 }
 
 void Viewer::draw_state_lines() {
     const Snapshot& s = frame_.snapshot;
     ImGui::TextWrapped("N = %d   t = %.4g   phi = %.5f", s.N, s.time, s.packing_fraction);
     ImGui::TextWrapped("strain = %.4g   p = %.3e   <z> = %.3f", s.strain, s.pressure, s.mean_contact_number);
+    note_item("<z> = ...");
     ImGui::TextWrapped("%.0f steps/s   %.0f frames/s   %s", frame_.steps_per_second, ui_fps_,
                        frame_.controls.paused ? "PAUSED" : frame_.holding ? "holding at target" : "running");
     if (!frame_.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "error: %s", frame_.error.c_str());
     if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
+    draw_dropped_frames();
+}
+
+// While a recording drops frames (the clock moved more than one interval between two
+// drawn frames), a line in red says how many and why.
+void Viewer::draw_dropped_frames() {
+    if (!recorder_ || !cadence_ || cadence_->dropped() == 0) return;
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.45f, 1.0f));
+    ImGui::TextWrapped("%s", cadence_->dropped_message().c_str());
+    ImGui::PopStyleColor();
 }
 
 void Viewer::draw_presets_section() {
@@ -198,6 +259,7 @@ void Viewer::draw_protocol_section() {
     float target = float(controls_.target_phi);
     ImGui::SetNextItemWidth(-110.0f * ui_scale_);
     if (ImGui::SliderFloat("target phi", &target, 0.01f, 0.9f, "%.4f")) { controls_.target_phi = target; changed = true; }
+    note_item("target phi");
     double epsilon = controls_.drive == Drive::decompress ? -controls_.compression_rate : controls_.compression_rate;
     const float label_width = 110.0f * ui_scale_;
     if (signed_log_slider("epsilon", epsilon, 1e-7, 1e-1, "compress", "expand", label_width)) {
@@ -206,10 +268,13 @@ void Viewer::draw_protocol_section() {
             controls_.drive = epsilon < 0 ? Drive::decompress : Drive::compress;
         changed = true;
     }
+    note_item("epsilon");
     changed |= signed_log_slider("gamma-dot", controls_.shear_rate, 1e-7, 1.0, "shear +x", "shear -x", label_width);
+    note_item("gamma-dot");
     int method = int(controls_.stepping.method);
     ImGui::SetNextItemWidth(100.0f * ui_scale_);
     if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0heun_adaptive\0")) { controls_.stepping.method = Method(method); changed = true; }
+    note_item("integrator");
     same_line_if_fits(80.0f * ui_scale_ + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("dt").x);
     float dt = float(controls_.stepping.dt);
     ImGui::SetNextItemWidth(80.0f * ui_scale_);
@@ -217,10 +282,12 @@ void Viewer::draw_protocol_section() {
         controls_.stepping.dt = dt;
         changed = true;
     }
+    note_item("dt");
     if (changed) user_edit();
 
     bool fastest = controls_.speed == 0.0;
     if (ImGui::Checkbox("as fast as possible", &fastest)) { controls_.speed = fastest ? 0.0 : 10.0; push_controls(); }
+    note_item("as fast as possible");
     if (!fastest) {
         float speed = float(controls_.speed);
         ImGui::SetNextItemWidth(-110.0f * ui_scale_);
@@ -280,6 +347,7 @@ void Viewer::draw_display_section() {
     if (ImGui::SliderFloat("UI scale", &scale, smallest_ui_scale, largest_ui_scale, "%.2f"))
         set_ui_scale(scale);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("fonts, widgets and plots; also Ctrl +, Ctrl -, Ctrl 0");
+    note_item("UI scale");
 }
 
 void Viewer::draw_files_section() {
@@ -301,7 +369,9 @@ void Viewer::draw_files_section() {
     ImGui::SetNextItemWidth(100.0f * ui_scale_);
     if (ImGui::InputFloat("##record every", &every, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) && every > 0)
         record_every_ = every;
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("a frame each time the simulation clock advanced by this much");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("a frame each time the simulation clock advanced by this much (from the next Record); at "
+                          "most one per drawn frame, the rest are counted as dropped");
     same_line_if_fits(110.0f * ui_scale_);
     int clock = record_by_strain_ ? 1 : 0;
     ImGui::SetNextItemWidth(110.0f * ui_scale_);
@@ -332,15 +402,19 @@ void Viewer::draw_help_section() {
     if (!ImGui::CollapsingHeader("Help")) return;
     ImGui::TextUnformatted("space  pause / run\nS      single step\nR      reset (new random addition)\n"
                            "F      screenshot (PNG)\nTab    canvas only / panels\n"
+                           "C, P   open / close the controls, the plots (when collapsed)\n"
                            "Ctrl + / Ctrl -   larger / smaller UI\nCtrl 0  UI scale 1\nwheel  zoom about the cursor\n"
                            "drag   pan\nclick  select a staple (its contacts in red)");
 }
 
 void Viewer::draw_plots() {
-    const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - plots_width(), 0));
-    ImGui::SetNextWindowSize(ImVec2(plots_width(), io.DisplaySize.y));
-    ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    const Rect& r = layout_.plots;
+    const bool overlay = layout_.plots_place == PanelPlace::overlay;
+    ImGui::SetNextWindowPos(ImVec2(r.x0, r.y0));
+    ImGui::SetNextWindowSize(ImVec2(r.width(), r.height()));
+    if (overlay) ImGui::SetNextWindowBgAlpha(1.0f);
+    ImGui::Begin("Plots", overlay ? &plots_open_ : nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     const float top = ImGui::GetCursorPosY();
     ImGui::Checkbox("against strain", &plot_vs_strain_);
     ImGui::Checkbox("compression: against phi", &plot_against_phi_);
@@ -405,7 +479,7 @@ void Viewer::draw_plots() {
     ImGui::TextWrapped("statistics over %ld steps", frame_.statistics_steps);
     if (!frame_.statistics_note.empty()) ImGui::TextWrapped("%s", frame_.statistics_note.c_str());
     plots_rest_height_ = ImGui::GetCursorPosY() - top - 5.3f * height;
-    ImGui::End();
+    end_panel("plots");
 }
 
 }  // namespace staples::ui::detail

@@ -8,9 +8,11 @@
 #include "viewer.hpp"
 
 #include "glfw_context.hpp"
+#include "layout.hpp"
 #include "physics_thread.hpp"
 #include "plots.hpp"
 #include "presets.hpp"
+#include "record_cadence.hpp"
 #include "scene_renderer.hpp"
 #include "video_encoder.hpp"
 #include "view_script.hpp"
@@ -30,9 +32,6 @@
 
 namespace staples::ui::detail {
 
-// Panel widths at UI scale 1; they grow with the scale.
-constexpr float base_controls_width = 340.0f;
-constexpr float base_plots_width = 360.0f;
 constexpr float smallest_ui_scale = 0.5f, largest_ui_scale = 4.0f;
 constexpr std::size_t history_limit = 4000;
 
@@ -71,12 +70,28 @@ private:
     // Fonts and style for ui_scale_, rebuilt between frames when the scale changed.
     void apply_ui_scale();
     void set_ui_scale(float scale);
-    float controls_width() const { return canvas_only_ ? 0.0f : base_controls_width * ui_scale_; }
-    float plots_width() const { return canvas_only_ ? 0.0f : base_plots_width * ui_scale_; }
+    // The layout of this frame (layout.hpp), from the window's size, the scale, Tab and
+    // the collapsed panels' toggles.
+    void update_layout();
+    void toggle_controls();
+    void toggle_plots();
+    bool controls_visible() const {
+        return layout_.controls_place == PanelPlace::docked || layout_.controls_place == PanelPlace::overlay;
+    }
+    bool plots_visible() const {
+        return layout_.plots_place == PanelPlace::docked || layout_.plots_place == PanelPlace::overlay;
+    }
+    void draw_plots_toggle();
+    // Ends a panel's window, noting its rectangle and how far its items reach (for `layout`).
+    void end_panel(const char* name);
+    // Notes the last item's rectangle under `name` (for `layout`).
+    void note_item(const char* name);
+    void write_layout(const std::filesystem::path& file);
     void draw_legend();
     void draw_controls();
     // The controls panel's parts, top to bottom.
     void draw_state_lines();
+    void draw_dropped_frames();
     void draw_presets_section();
     void draw_protocol_section();
     void draw_system_section();
@@ -96,7 +111,8 @@ private:
 
     // ---- files ----
     void write_screenshot(const std::filesystem::path& file, int width, int height);
-    void start_recording(const std::filesystem::path& file);
+    // False with a message (also in status_) when it cannot start.
+    bool start_recording(const std::filesystem::path& file, std::string* message = nullptr);
     void stop_recording();
     void save_current_scene();
     void write_log_row();
@@ -130,19 +146,18 @@ private:
     std::unique_ptr<render::VideoEncoder> recorder_;
     std::filesystem::path record_file_;
     // Recording by the simulation's clock, like [render].every / every_strain: a frame
-    // each time t (or the strain) crossed the next multiple of record_every_ counted from
-    // the first frame, whatever the UI's frame rate. When the clock crossed several
-    // multiples between two snapshots the frame is repeated, so frame k of the movie is
-    // always at (within one snapshot of) origin + k * record_every_.
+    // each time t (or the strain) moved another record_every_ along a grid counted from
+    // the first frame, at most one per drawn frame (record_cadence.hpp); intervals that
+    // passed between two drawn frames without a frame are counted as dropped and shown.
     double record_every_ = 1.0;
     bool record_by_strain_ = false;
-    std::optional<double> record_origin_;
-    long record_slot_ = 0;
-    long record_due(const Snapshot& s);  // frames of the movie this snapshot stands for
+    std::optional<RecordCadence> cadence_;  // while recording
     char scene_file_[256] = "viewer-scene.toml";
     char video_file_[256] = "viewer.mp4";
     std::optional<std::filesystem::path> screenshot_request_;
     int screenshots_ = 0;
+    bool scene_shown_ = false;       // a frame has shown the scene
+    bool first_shot_taken_ = false;  // --screenshot without --frames: taken
     std::string status_;
 
     std::vector<ScriptCommand> script_;
@@ -155,6 +170,25 @@ private:
     float ui_scale_ = 1.0f;
     float applied_ui_scale_ = 0.0f;  // the scale the font atlas was built for
     bool canvas_only_ = false;       // the scene fills the window, no panels
+    bool controls_open_ = false;     // a collapsed controls panel is opened over the canvas
+    bool plots_open_ = false;        // a collapsed plots panel is opened over the canvas
+    Layout layout_;
+    // What this frame drew, for the script's `layout FILE`: each window's rectangle, the
+    // right edge of its content region and the furthest any of its items reached, and
+    // the rectangles of the labelled widgets noted.
+    struct PanelNote {
+        std::string name;
+        Rect rect;
+        float content_right = 0.0f, items_right = 0.0f;
+    };
+    struct ItemNote {
+        std::string name, window;
+        Rect rect;
+        float content_right = 0.0f;
+    };
+    std::vector<PanelNote> panel_notes_;
+    std::vector<ItemNote> item_notes_;
+    std::optional<std::filesystem::path> layout_request_;
     float plots_rest_height_ = 0.0f; // the plots panel's height less its plots, last frame
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point next_frame_ = started_;  // the frame cap's next slot

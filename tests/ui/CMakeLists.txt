@@ -11,7 +11,7 @@ target_compile_definitions(ui_tests PRIVATE STAPLES_EXECUTABLE="$<TARGET_FILE:st
                            STAPLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_link_libraries(ui_tests PRIVATE staples_viewer staples_render staples_internal staples_fixtures staples_warnings GTest::gtest_main
-                      PkgConfig::UI_TEST_FFMPEG)
+                      PkgConfig::UI_TEST_FFMPEG nlohmann_json::nlohmann_json)
 add_dependencies(ui_tests staples)
 
 if(XVFB_RUN)
@@ -33,3 +33,10 @@ add_executable(physics_thread_tests test_physics_thread.cpp)
 target_link_libraries(physics_thread_tests PRIVATE staples_viewer staples_internal staples_warnings GTest::gtest_main)
 add_test(NAME physics_thread_tests COMMAND $<TARGET_FILE:physics_thread_tests>)
 set_tests_properties(physics_thread_tests PROPERTIES LABELS ui TIMEOUT 180)
+
+# The viewer's logic without a display: the recording's cadence with a fake clock, the
+# layout of panels and canvas for a window size and scale.
+add_executable(viewer_logic_tests test_record_cadence.cpp test_layout.cpp)
+target_link_libraries(viewer_logic_tests PRIVATE staples_viewer staples_warnings GTest::gtest_main)
+add_test(NAME viewer_logic_tests COMMAND $<TARGET_FILE:viewer_logic_tests>)
+set_tests_properties(viewer_logic_tests PROPERTIES LABELS ui TIMEOUT 60)

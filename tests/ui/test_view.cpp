@@ -11,6 +11,7 @@
 #include "staple_coloring.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 #include <spawn.h>
@@ -26,6 +27,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -86,6 +88,16 @@ double measured_shear_rate(const std::vector<Row>& rows, double shear_rate, int&
     return (last->strain - first->strain) / (last->t - first->t);
 }
 
+// The count a finished recording reports on stderr ("... (N frames; D frames dropped
+// (...))"); 0 when it dropped none.
+long dropped_frames(const std::string& output) {
+    const auto at = output.find(" dropped (speed too high");
+    if (at == std::string::npos) return 0;
+    const auto start = output.rfind("; ", at);
+    if (start == std::string::npos) return -1;
+    return std::atol(output.c_str() + start + 2);
+}
+
 }  // namespace
 
 TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
@@ -104,7 +116,7 @@ TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
     fs::remove(log);
     fs::remove(shot);
     const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + (dir / "scene.toml").string() + " --script " +
-                          (dir / "script.txt").string() + " --frames 160 --screenshot " + shot.string() +
+                          (dir / "script.txt").string() + " --size 1280x800 --frames 160 --screenshot " + shot.string() +
                           " --exit --log " + log.string());
     ASSERT_EQ(c.status, 0) << c.output;
 
@@ -426,7 +438,7 @@ void expect_no_text_in_plot_areas(const staples::render::RgbaImage& image, int p
 
 TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
     const fs::path dir = fs::current_path() / "lecture2";
-    const staples::render::RgbaImage image = screenshot(dir, "1920x1080", "", "--ui-scale 2");
+    const staples::render::RgbaImage image = screenshot(dir, "1920x1080", "at 0 set plots on\n", "--ui-scale 2");
     ASSERT_EQ(image.width, 1920);
     ASSERT_EQ(image.height, 1080);
     // Window padding is 16 px at scale 2 and ImGui clips at half of it: text that ran
@@ -445,7 +457,7 @@ TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
 
 TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScript) {
     const fs::path dir = fs::current_path() / "lecture1";
-    const staples::render::RgbaImage image = screenshot(dir, "1280x720", "", "");
+    const staples::render::RgbaImage image = screenshot(dir, "1280x720", "at 0 set plots on\n", "");
     ASSERT_EQ(image.width, 1280);
     EXPECT_EQ(foreign_pixels_at_right_edge(image, 2, 6, 40), 0);
     expect_reference_labels_apart(image, 1280 - 360);
@@ -455,7 +467,7 @@ TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScr
     EXPECT_TRUE(scroll_grab_in_column(image, 340 - 7));
     EXPECT_EQ(foreign_pixels_in_columns(image, 340 - 14 - 7, 340 - 14 - 2, 40), 0);
     // The scale set while running (as the slider and Ctrl +/- do) takes effect.
-    const staples::render::RgbaImage larger = screenshot(dir, "1280x720", "at 5 set ui_scale 1.5\n", "");
+    const staples::render::RgbaImage larger = screenshot(dir, "1280x720", "at 0 set plots on\nat 5 set ui_scale 1.5\n", "");
     ASSERT_EQ(larger.width, 1280);
     EXPECT_EQ(foreign_pixels_at_right_edge(larger, 2, 9, 50), 0);
     EXPECT_TRUE(same_color(larger.at(larger.width - 520, larger.height - 3), larger.at(larger.width - 3, larger.height - 3)));
@@ -521,8 +533,43 @@ TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
     const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
     // The log's t of frames 30 and 149 bracket the recording up to one snapshot at either
     // end (the physics thread publishes between UI frames), hence +-1; a recording on the
-    // UI's clock would hold one frame per UI frame (120) instead.
-    EXPECT_NEAR(double(video.luma.size()), double(expected), 1.0) << "t from " << t_start << " to " << t_last;
+    // UI's clock would hold one frame per UI frame (120) instead. When the clock moved
+    // more than 0.5 between two drawn frames (a slow machine) the intervals without a
+    // frame of their own are counted as dropped, not written as copies.
+    const long dropped = dropped_frames(c.output);
+    EXPECT_LE(long(video.luma.size()), 120);
+    EXPECT_NEAR(double(video.luma.size() + dropped), double(expected), 1.0)
+        << "t from " << t_start << " to " << t_last << "; " << c.output;
+}
+
+// "As fast as possible" with an interval shorter than a step: every drawn frame is past
+// several intervals. The movie holds at most one frame per drawn frame (it used to hold a
+// copy for every interval: 1.5 GB in 10 minutes), and the viewer says how many it dropped.
+TEST(View, RecordAtFullSpeedWritesAtMostOneFramePerDrawnFrameAndCountsTheDropped) {
+    const fs::path dir = fs::current_path() / "record_full_speed";
+    const fs::path scene = lecture_scene(dir), movie = dir / "fast.mp4", log = dir / "log.csv";
+    fs::remove(movie);
+    fs::remove(log);
+    write(dir / "script.txt", "at 0 set record_every 0.001\nat 0 set speed max\nat 10 record " + movie.string() +
+                                  "\nat 40 screenshot " + (dir / "shot.png").string() + "\nat 70 stop\nat 71 quit\n");
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + scene.string() + " --size 640x480 --script " +
+                          (dir / "script.txt").string() + " --exit --log " + log.string());
+    ASSERT_EQ(c.status, 0) << c.output;
+    double t_start = -1, t_last = -1;
+    for (const Row& r : read_log(log)) {
+        if (r.frame == 10) t_start = r.t;
+        if (r.frame == 69) t_last = r.t;
+    }
+    ASSERT_GT(t_last, t_start);
+    const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
+    EXPECT_GE(video.luma.size(), 2u);
+    EXPECT_LE(video.luma.size(), 60u) << "more frames than were drawn while recording";
+    const long dropped = dropped_frames(c.output);
+    EXPECT_GT(dropped, 0) << c.output;
+    EXPECT_NE(c.output.find("frames dropped (speed too high for 1 frame per 0.001 t)"), std::string::npos) << c.output;
+    // Frames and dropped ones together: one per interval from the first frame to the last.
+    const long expected = 1 + long(std::floor((t_last - t_start) / 0.001 + 1e-6));
+    EXPECT_NEAR(double(long(video.luma.size()) + dropped), double(expected), 1.0) << c.output;
 }
 
 namespace {
@@ -687,4 +734,171 @@ TEST(View, CtrlPlusMinusAndZeroKeysScaleTheUi) {
     kill(viewer, SIGTERM);
     int status = 0;
     waitpid(viewer, &status, 0);
+}
+
+// SIGINT (and SIGTERM) while recording: the viewer finishes the movie as Stop does (its
+// index written, so the file plays) and exits with 130, as `staples render` does.
+TEST(View, SigintWhileRecordingFinishesTheMovie) {
+    const fs::path dir = fs::current_path() / "record_sigint";
+    const fs::path scene = lecture_scene(dir), movie = dir / "cut.mp4", log = dir / "log.csv";
+    fs::remove(movie);
+    fs::remove(log);
+    write(dir / "script.txt", "at 0 set record_every 0.1\nat 0 set speed 20\nat 5 record " + movie.string() + "\n");
+    const pid_t viewer = start_viewer({STAPLES_EXECUTABLE, "view", scene.string(), "--size", "640x480", "--script",
+                                       (dir / "script.txt").string(), "--log", log.string()});
+    ASSERT_GT(viewer, 0);
+    // Interrupt once the recording has run for a while (frame 40 of the log).
+    bool recording = false;
+    for (int k = 0; k < 1200 && !recording; ++k) {
+        const std::vector<Row> rows = read_log(log);
+        recording = !rows.empty() && rows.back().frame >= 40;
+        if (!recording) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(recording) << "the viewer did not reach frame 40";
+    ASSERT_TRUE(fs::exists(movie));
+    kill(viewer, SIGINT);
+    int status = 0;
+    ASSERT_EQ(waitpid(viewer, &status, 0), viewer);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal: the movie was not finished";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
+    EXPECT_GE(video.luma.size(), 1u);
+    EXPECT_EQ(video.width, 640);
+    // The index ("moov") is in the file: it was finished, not cut off.
+    std::ifstream in(movie, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(bytes.find("moov"), std::string::npos);
+}
+
+// A script's request the viewer cannot honour is an error naming the file, the line and
+// the command, before the window runs (it used to be ignored, exit 0).
+TEST(View, RecordingToAnUnsupportedContainerIsAnErrorNamingTheScriptLine) {
+    const fs::path dir = fs::current_path() / "record_avi";
+    fs::create_directories(dir);
+    fs::remove(dir / "x.avi");
+    write(dir / "script.txt", "at 2 set speed 5\nat 5 record " + (dir / "x.avi").string() + "\nat 20 quit\n");
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view --set system.N=16 --size 640x480 --script " +
+                          (dir / "script.txt").string() + " --exit");
+    EXPECT_EQ(c.status, 1) << c.output;
+    EXPECT_NE(c.output.find("staples: error: view: " + (dir / "script.txt").string() + ":2: record: "),
+              std::string::npos)
+        << c.output;
+    EXPECT_NE(c.output.find(".mp4"), std::string::npos) << c.output;
+    EXPECT_FALSE(fs::exists(dir / "x.avi"));
+}
+
+// --screenshot and --exit without --frames: the shot of the first frame that shows the
+// scene, then the viewer quits (it used to quit at once, writing nothing, with status 0).
+TEST(View, ScreenshotWithoutFramesIsTakenOnceTheSceneIsDrawn) {
+    const fs::path dir = fs::current_path() / "shot_no_frames";
+    fs::create_directories(dir);
+    const fs::path shot = dir / "first.png";
+    fs::remove(shot);
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + lecture_scene(dir).string() +
+                          " --size 800x600 --screenshot " + shot.string() + " --exit");
+    ASSERT_EQ(c.status, 0) << c.output;
+    ASSERT_TRUE(fs::exists(shot)) << c.output;
+    const RgbaImage image = staples::render::read_png(shot);
+    EXPECT_EQ(image.width, 800);
+    EXPECT_EQ(image.height, 600);
+    // The scene is in it: its white background in the canvas (right of the controls).
+    long white = 0, total = 0;
+    for (int y = 100; y < 500; y += 4)
+        for (int x = 400; x < 790; x += 4, ++total) white += *std::min_element(image.at(x, y), image.at(x, y) + 3) > 240;
+    EXPECT_GT(white, total / 5);
+}
+
+namespace {
+
+struct Box {
+    std::string name;
+    float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+Box box_of(const std::string& name, const nlohmann::json& rect) {
+    return {name, rect[0].get<float>(), rect[1].get<float>(), rect[2].get<float>(), rect[3].get<float>()};
+}
+
+// Checks one `layout` report: the canvas keeps its share, the windows drawn over it
+// (docked panels, overlays, the floating legend, the toggles) overlap neither each other
+// nor leave the window, no item of a window reaches past its content region (a label cut
+// off), and the labelled widgets lie inside their window's content region.
+void expect_layout_sound(const fs::path& file, float width, float height, const std::string& what) {
+    SCOPED_TRACE(what);
+    ASSERT_TRUE(fs::exists(file));
+    std::ifstream in(file);
+    const nlohmann::json layout = nlohmann::json::parse(in);
+    EXPECT_EQ(layout["window"][0].get<float>(), width);
+    const float share = layout["canvas_share"].get<float>();
+    EXPECT_GE(share, layout["min_canvas_share"].get<float>());
+    EXPECT_GE(share, 0.55f);
+    std::vector<Box> windows;
+    for (const auto& w : layout["windows"]) {
+        windows.push_back(box_of(w["name"].get<std::string>(), w["rect"]));
+        const Box& b = windows.back();
+        EXPECT_GE(b.x0, 0.0f) << b.name;
+        EXPECT_GE(b.y0, 0.0f) << b.name;
+        EXPECT_LE(b.x1, width) << b.name;
+        EXPECT_LE(b.y1, height) << b.name;
+        EXPECT_LE(w["items_right"].get<float>(), w["content_right"].get<float>() + 0.5f)
+            << b.name << ": an item reaches past the content region (a label cut off)";
+    }
+    for (std::size_t a = 0; a < windows.size(); ++a)
+        for (std::size_t b = a + 1; b < windows.size(); ++b)
+            EXPECT_FALSE(windows[a].overlaps(windows[b])) << windows[a].name << " overlaps " << windows[b].name;
+    // Docked panels lie beside the canvas, not over it.
+    const Box canvas = box_of("canvas", layout["canvas"]);
+    for (const auto& w : layout["windows"]) {
+        const std::string name = w["name"].get<std::string>();
+        if ((name == "controls" && layout["controls"] == "docked") || (name == "plots" && layout["plots"] == "docked")) {
+            EXPECT_FALSE(box_of(name, w["rect"]).overlaps(canvas)) << name << " covers the canvas";
+        }
+    }
+    for (const auto& item : layout["items"]) {
+        const Box b = box_of(item["name"].get<std::string>(), item["rect"]);
+        EXPECT_LE(b.x1, item["content_right"].get<float>() + 0.5f) << b.name << " is cut off at the right";
+        EXPECT_GT(b.x1, b.x0) << b.name;
+    }
+}
+
+}  // namespace
+
+// Lecture layout (issue 25): at UI scale 2 the scene keeps at least 55% of the width,
+// in a 1280x800 window (both panels collapse to toggles and open over the scene one at
+// a time) and in 1920x1080 (the controls stay docked, the plots collapse); no panel
+// covers another and no label is cut off, with each collapsed panel shut or opened; a
+// recording holds the canvas at its own size.
+TEST(View, AtScaleTwoTheSceneKeepsItsShareAndNoPanelCoversAnother) {
+    for (const auto& [size, width, height] :
+         {std::tuple{std::string("1280x800"), 1280.0f, 800.0f}, std::tuple{std::string("1920x1080"), 1920.0f, 1080.0f}}) {
+        const fs::path dir = fs::current_path() / ("lecture_layout_" + size);
+        const fs::path scene = lecture_scene(dir), movie = dir / "canvas.mp4";
+        fs::remove(movie);
+        auto file = [&](const std::string& name) { return (dir / name).string(); };
+        for (const char* name : {"shut.json", "controls.json", "plots.json", "shut.png", "controls.png", "plots.png"})
+            fs::remove(dir / name);
+        write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\nat 5 record " + file("canvas.mp4") +
+                                      "\nat 40 layout " + file("shut.json") + "\nat 40 screenshot " + file("shut.png") +
+                                      "\nat 41 set controls on\nat 60 layout " + file("controls.json") +
+                                      "\nat 60 screenshot " + file("controls.png") + "\nat 61 set plots on\n" +
+                                      "at 80 layout " + file("plots.json") + "\nat 80 screenshot " + file("plots.png") +
+                                      "\nat 81 stop\nat 82 quit\n");
+        const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + scene.string() + " --size " + size +
+                              " --ui-scale 2 --script " + file("script.txt") + " --exit");
+        ASSERT_EQ(c.status, 0) << c.output;
+        expect_layout_sound(dir / "shut.json", width, height, size + ", collapsed panels shut");
+        expect_layout_sound(dir / "controls.json", width, height, size + ", controls opened");
+        expect_layout_sound(dir / "plots.json", width, height, size + ", plots opened");
+        std::ifstream in(dir / "plots.json");
+        const nlohmann::json layout = nlohmann::json::parse(in);
+        EXPECT_EQ(layout["plots"], "overlay");
+        EXPECT_EQ(layout["controls"], size == "1280x800" ? "closed" : "docked");  // one overlay at a time at 1280
+        // The recording is the canvas alone, at the canvas's size.
+        const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
+        const float canvas_width = layout["canvas"][2].get<float>() - layout["canvas"][0].get<float>();
+        EXPECT_EQ(video.width, int(canvas_width) & ~1);
+        EXPECT_EQ(video.height, int(height) & ~1);
+        EXPECT_EQ(layout["recording_size"][0].get<int>(), video.width);
+    }
 }
