@@ -95,8 +95,11 @@ void Viewer::draw_legend() {
         } else if (ImGui::SmallButton("Controls (C)")) {
             toggle_controls();
         }
+        // Every line wraps at the colour bar's width, so the window keeps its size.
+        ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 220.0f * ui_scale_);
         ImGui::Text("%.0f frames/s   %.0f steps/s", ui_fps_, frame_.steps_per_second);
-        if (recorder_) ImGui::Text("recording %s: %ld frames", record_file_.string().c_str(), recorder_->frames());
+        if (recorder_)
+            ImGui::TextWrapped("recording %s: %ld frames", record_file_.filename().string().c_str(), recorder_->frames());
         draw_dropped_frames();
     }
     const Snapshot& s = frame_.snapshot;
@@ -146,12 +149,11 @@ void Viewer::draw_legend() {
         ImGui::SameLine(start + bar_width - ImGui::CalcTextSize(upper).x);
         ImGui::TextUnformatted(upper);
     }
-    if (style_.contact_network) {
-        if (floating) ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + bar_width);
-        ImGui::TextWrapped("dark lines: contact network, rod to contact to rod, width ~ |F|");
-        if (floating) ImGui::PopTextWrapPos();
+    if (style_.contact_network) ImGui::TextWrapped("dark lines: contact network, rod to contact to rod, width ~ |F|");
+    if (floating) {
+        ImGui::PopTextWrapPos();
+        end_panel("legend");
     }
-    if (floating) end_panel("legend");
 }
 
 // A collapsed, closed plots panel: its button at the bottom right of the canvas.

@@ -88,6 +88,12 @@ double measured_shear_rate(const std::vector<Row>& rows, double shear_rate, int&
     return (last->strain - first->strain) / (last->t - first->t);
 }
 
+// The frame a script's `record` at `scripted` started: a recording waits for a drawn
+// scene, and the log's first row is the frame that first drew one.
+long recording_start(const std::vector<Row>& rows, long scripted) {
+    return rows.empty() ? scripted : std::max(scripted, rows.front().frame + 1);
+}
+
 // The count a finished recording reports on stderr ("... (N frames; D frames dropped
 // (...))"); 0 when it dropped none.
 long dropped_frames(const std::string& output) {
@@ -514,13 +520,15 @@ TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
     std::getline(in, line);
     EXPECT_EQ(line, "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second,ui_scale");
     double t_start = -1, t_last = -1, last_fps = 0, last_rate = 0;
+    const long start = recording_start(read_log(log), 30);
+    ASSERT_LT(start, 100) << "the scene was drawn late";
     while (std::getline(in, line)) {
         long frame = 0;
         double t = 0, rest[7], fps = 0, rate = 0;
         if (std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &frame, &t, &rest[0], &rest[1],
                         &rest[2], &rest[3], &rest[4], &rest[5], &rest[6], &fps, &rate) != 11)
             continue;
-        if (frame == 30) t_start = t;
+        if (frame == start) t_start = t;
         if (frame == 149) t_last = t;
         last_fps = fps;
         last_rate = rate;
@@ -531,13 +539,13 @@ TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
     EXPECT_GT(last_rate, 0.0);
     const long expected = 1 + long(std::floor((t_last - t_start) / 0.5 + 1e-6));
     const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
-    // The log's t of frames 30 and 149 bracket the recording up to one snapshot at either
+    // The log's t of frames `start` and 149 bracket the recording up to one snapshot at either
     // end (the physics thread publishes between UI frames), hence +-1; a recording on the
     // UI's clock would hold one frame per UI frame (120) instead. When the clock moved
     // more than 0.5 between two drawn frames (a slow machine) the intervals without a
     // frame of their own are counted as dropped, not written as copies.
     const long dropped = dropped_frames(c.output);
-    EXPECT_LE(long(video.luma.size()), 120);
+    EXPECT_LE(long(video.luma.size()), 150 - start);
     EXPECT_NEAR(double(video.luma.size() + dropped), double(expected), 1.0)
         << "t from " << t_start << " to " << t_last << "; " << c.output;
 }
@@ -556,14 +564,18 @@ TEST(View, RecordAtFullSpeedWritesAtMostOneFramePerDrawnFrameAndCountsTheDropped
                           (dir / "script.txt").string() + " --exit --log " + log.string());
     ASSERT_EQ(c.status, 0) << c.output;
     double t_start = -1, t_last = -1;
-    for (const Row& r : read_log(log)) {
-        if (r.frame == 10) t_start = r.t;
+    const std::vector<Row> rows = read_log(log);
+    const long start = recording_start(rows, 10);
+    ASSERT_LT(start, 60) << "the scene was drawn late";
+    for (const Row& r : rows) {
+        if (r.frame == start) t_start = r.t;
         if (r.frame == 69) t_last = r.t;
     }
+    ASSERT_GE(t_start, 0.0);
     ASSERT_GT(t_last, t_start);
     const staples::render::testing::DecodedVideo video = staples::render::testing::decode_video(movie);
     EXPECT_GE(video.luma.size(), 2u);
-    EXPECT_LE(video.luma.size(), 60u) << "more frames than were drawn while recording";
+    EXPECT_LE(long(video.luma.size()), 70 - start) << "more frames than were drawn while recording";
     const long dropped = dropped_frames(c.output);
     EXPECT_GT(dropped, 0) << c.output;
     EXPECT_NE(c.output.find("frames dropped (speed too high for 1 frame per 0.001 t)"), std::string::npos) << c.output;
