@@ -51,9 +51,14 @@ void add_view_subcommand(CLI::App& app) {
             "  at FRAME pause | resume | step | reset | clear\n"
             "  at FRAME preset NAME       a teaching preset or a scene file of assets/scenes/\n"
             "  at FRAME screenshot FILE   the whole window as PNG\n"
+            "  at FRAME layout FILE       the layout drawn as JSON (canvas, panels, widgets' rectangles)\n"
             "  at FRAME record FILE       start recording the scene (.mp4 or .mpg; another name is an error)\n"
             "  at FRAME stop              stop recording\n"
             "  at FRAME quit\n"
+            "The scene keeps at least 55% of the window's width: panels that do not fit at the UI scale\n"
+            "collapse to buttons (C: controls, P: plots) that open them over the scene. Recording writes\n"
+            "the scene alone, at most one frame per drawn frame; SIGINT/SIGTERM finish it (exit 130).\n"
+            "Layout, recording and keys: docs/viewer.md.\n"
             "Without a display it exits with code 2 (try `xvfb-run -a staples view ...`).");
     }
     view->callback([=]() {

@@ -442,6 +442,9 @@ void expect_no_text_in_plot_areas(const staples::render::RgbaImage& image, int p
 
 }  // namespace
 
+// At scale 2 on 1920x1080 the plots panel is collapsed (docked beside the controls it
+// would leave the scene 27% of the width); the script opens it over the scene, where it
+// takes the same 720 px at the right it had when docked.
 TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
     const fs::path dir = fs::current_path() / "lecture2";
     const staples::render::RgbaImage image = screenshot(dir, "1920x1080", "at 0 set plots on\n", "--ui-scale 2");
@@ -461,6 +464,8 @@ TEST(View, AtScaleTwoOn1920x1080NothingReachesThePlotsPanelsRightEdge) {
     EXPECT_EQ(foreign_pixels_in_columns(image, 680 - 28 - 14, 680 - 28 - 2, 70), 0);
 }
 
+// At 1280 px the plots panel is collapsed at scale 1 too (the scene keeps 55% of the
+// width); the script opens it over the scene at the right, 360 px (540 at scale 1.5).
 TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScript) {
     const fs::path dir = fs::current_path() / "lecture1";
     const staples::render::RgbaImage image = screenshot(dir, "1280x720", "at 0 set plots on\n", "");
