@@ -896,11 +896,11 @@ TEST(View, AtScaleTwoTheSceneKeepsItsShareAndNoPanelCoversAnother) {
         for (const char* name : {"shut.json", "controls.json", "plots.json", "shut.png", "controls.png", "plots.png"})
             fs::remove(dir / name);
         write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\nat 5 record " + file("canvas.mp4") +
-                                      "\nat 40 layout " + file("shut.json") + "\nat 40 screenshot " + file("shut.png") +
-                                      "\nat 41 set controls on\nat 60 layout " + file("controls.json") +
-                                      "\nat 60 screenshot " + file("controls.png") + "\nat 61 set plots on\n" +
-                                      "at 80 layout " + file("plots.json") + "\nat 80 screenshot " + file("plots.png") +
-                                      "\nat 81 stop\nat 82 quit\n");
+                                      "\nat 20 layout " + file("shut.json") + "\nat 20 screenshot " + file("shut.png") +
+                                      "\nat 21 set controls on\nat 30 layout " + file("controls.json") +
+                                      "\nat 30 screenshot " + file("controls.png") + "\nat 31 set plots on\n" +
+                                      "at 40 layout " + file("plots.json") + "\nat 40 screenshot " + file("plots.png") +
+                                      "\nat 41 stop\nat 42 quit\n");
         const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + scene.string() + " --size " + size +
                               " --ui-scale 2 --script " + file("script.txt") + " --exit");
         ASSERT_EQ(c.status, 0) << c.output;
