@@ -238,7 +238,11 @@ void Viewer::draw_dropped_frames() {
 void Viewer::draw_presets_section() {
     if (!ImGui::CollapsingHeader("Presets", ImGuiTreeNodeFlags_DefaultOpen)) return;
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::BeginCombo("##preset", preset_name_.c_str())) {
+    // A scene given by path shows its file name (the whole path would not fit).
+    const std::string shown = preset_name_.find('/') != std::string::npos
+                                  ? std::filesystem::path(preset_name_).filename().string()
+                                  : preset_name_;
+    if (ImGui::BeginCombo("##preset", shown.c_str())) {
         for (const Preset& p : presets_) {
             if (ImGui::Selectable(p.name.c_str(), p.name == preset_name_)) apply_preset(p);
             if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.description.c_str());
