@@ -919,3 +919,18 @@ TEST(View, AtScaleTwoTheSceneKeepsItsShareAndNoPanelCoversAnother) {
         EXPECT_EQ(layout["recording_size"][0].get<int>(), video.width);
     }
 }
+
+// Without --size the window takes the screen's work area: under this Xvfb (tests/ui's
+// CMakeLists: -screen 0 1920x1080x24, no window manager, no desktop panels) all of it.
+TEST(View, WithoutASizeTheWindowTakesTheScreensWorkArea) {
+    const fs::path dir = fs::current_path() / "screen_size";
+    fs::create_directories(dir);
+    const fs::path shot = dir / "shot.png";
+    fs::remove(shot);
+    const Command c = run(std::string(STAPLES_EXECUTABLE) + " view --set system.N=16 --frames 3 --screenshot " +
+                          shot.string() + " --exit");
+    ASSERT_EQ(c.status, 0) << c.output;
+    const RgbaImage image = staples::render::read_png(shot);
+    EXPECT_EQ(image.width, 1920);
+    EXPECT_EQ(image.height, 1080);
+}
