@@ -60,6 +60,7 @@ private:
     void (*previous_int_)(int) = SIG_DFL;
     void (*previous_term_)(int) = SIG_DFL;
 };
+
 void remember_glfw_error(int, const char* description) { last_glfw_error = description; }
 
 // Key presses as GLFW reports them, queued for the next frame: a press and its release
