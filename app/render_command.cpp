@@ -97,7 +97,7 @@ FrameSettings settings_from(const RenderOptions& options) {
     if (options.gl != "auto" && options.gl != "osmesa" && options.gl != "egl")
         fail("gl", "must be auto, osmesa or egl");
     settings.gl = options.gl;
-    settings.cadence = {CadenceClock::time, 0.0};  // every frame of the trajectory
+    settings.cadence = {Clock::time, 0.0};  // every frame of the trajectory
     return settings;
 }
 

@@ -72,7 +72,7 @@ void pipelined_sink(benchmark::State& state) {
     settings.width = settings.height = side;
     settings.video = "sink.mp4";
     settings.gl = "osmesa";
-    settings.cadence = {CadenceClock::time, 0.0};
+    settings.cadence = {Clock::time, 0.0};
     auto sink = make_frame_sink(settings, out_dir);
     long frame = 0;
     for (auto _ : state) {

@@ -62,7 +62,7 @@ private:
 };
 
 void set_cadence(FrameSettings& settings, const TableReader& reader, const std::string& key,
-                 const toml::node& node, CadenceClock clock, bool& cadence_seen) {
+                 const toml::node& node, Clock clock, bool& cadence_seen) {
     if (cadence_seen) reader.fail(key, "give only one of every, every_strain, every_phi");
     cadence_seen = true;
     settings.cadence = {clock, reader.positive(key, node)};
@@ -98,10 +98,10 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
         const std::string key(toml_key.str());
         if (std::find(known.begin(), known.end(), key) == known.end())
             reader.fail(key, "unknown key" + did_you_mean(key, known));
-        if (key == "every") set_cadence(settings, reader, key, node, CadenceClock::time, cadence_seen);
-        else if (key == "every_strain") set_cadence(settings, reader, key, node, CadenceClock::strain, cadence_seen);
+        if (key == "every") set_cadence(settings, reader, key, node, Clock::time, cadence_seen);
+        else if (key == "every_strain") set_cadence(settings, reader, key, node, Clock::strain, cadence_seen);
         else if (key == "every_phi")
-            set_cadence(settings, reader, key, node, CadenceClock::packing_fraction, cadence_seen);
+            set_cadence(settings, reader, key, node, Clock::phi, cadence_seen);
         else if (key == "width") settings.width = int(reader.integer(key, node, 16, 8192));
         else if (key == "height") settings.height = int(reader.integer(key, node, 16, 8192));
         else if (key == "color") {

@@ -22,7 +22,7 @@ namespace staples::render {
 /// When frames are taken: each time `clock` has advanced by `interval` since the first
 /// frame's value (interval 0: at every call).
 struct FrameCadence {
-    CadenceClock clock = CadenceClock::time;
+    Clock clock = Clock::time;
     double interval = 0.0;
 };
 

@@ -38,10 +38,7 @@ public:
     FrameWriter(const FrameSettings& settings, const std::filesystem::path& out_dir) : settings_(settings) {
         // Frames fall on a grid of the cadence counted from the first frame (trigger.hpp).
         const FrameCadence& c = settings_.cadence;
-        const Clock clock = c.clock == CadenceClock::time     ? Clock::time
-                            : c.clock == CadenceClock::strain ? Clock::strain
-                                                              : Clock::phi;
-        trigger_ = c.interval > 0.0 ? Trigger::every(clock, c.interval) : Trigger::always();
+        trigger_ = c.interval > 0.0 ? Trigger::every(c.clock, c.interval) : Trigger::always();
         open_png(out_dir);
         open_video(out_dir);
         open_renderer();

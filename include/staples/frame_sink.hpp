@@ -12,9 +12,6 @@
 
 namespace staples {
 
-/// What a frame cadence is measured in.
-enum class CadenceClock { time, strain, packing_fraction };
-
 /// A consumer of snapshots (a PNG writer, a video encoder). Its trigger (trigger.hpp)
 /// says when it takes a frame: the run loop asks it once per instant, as it asks every
 /// writer's, and calls `consume` when it fires.
