@@ -1,20 +1,182 @@
 #include "team.hpp"
 
 #include <atomic>
+#include <cerrno>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
+
+#include <sched.h>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
 
 namespace staples {
+
+namespace cpu_limits {
 namespace {
 
+std::string_view trim(std::string_view t) {
+    while (!t.empty() && (t.front() == ' ' || t.front() == '\t' || t.front() == '\n' || t.front() == '\r')) t.remove_prefix(1);
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\t' || t.back() == '\n' || t.back() == '\r')) t.remove_suffix(1);
+    return t;
+}
+
+bool parse_integer(std::string_view t, long long& out) {
+    t = trim(t);
+    if (t.empty()) return false;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
+    return ec == std::errc() && end == t.data() + t.size();
+}
+
+// The lines of /proc/self/cgroup: "hierarchy:controllers:path".
+template <class F>
+void for_each_line(std::string_view text, F&& f) {
+    while (!text.empty()) {
+        const std::size_t nl = text.find('\n');
+        f(text.substr(0, nl));
+        if (nl == std::string_view::npos) break;
+        text.remove_prefix(nl + 1);
+    }
+}
+
+// "/a/b" -> "/a" -> "" (the root).
+std::string parent(const std::string& path) {
+    const std::size_t at = path.rfind('/');
+    return at == std::string::npos || at == 0 ? std::string() : path.substr(0, at);
+}
+
+}  // namespace
+
+int from_quota(long long quota, long long period) {
+    if (quota <= 0 || period <= 0) return 0;
+    const long long cpus = (quota + period - 1) / period;
+    return static_cast<int>(std::min<long long>(std::max<long long>(cpus, 1), 1 << 20));
+}
+
+int from_cpu_max(std::string_view text) {
+    text = trim(text);
+    const std::size_t space = text.find_first_of(" \t");
+    const std::string_view quota = text.substr(0, space);
+    if (quota == "max") return 0;
+    long long q = 0, p = 100000;  // the kernel's default period when only the quota is written
+    if (!parse_integer(quota, q)) return 0;
+    if (space != std::string_view::npos && !parse_integer(text.substr(space), p)) return 0;
+    return from_quota(q, p);
+}
+
+int from_cfs(std::string_view quota, std::string_view period) {
+    long long q = 0, p = 0;
+    if (!parse_integer(quota, q) || !parse_integer(period, p)) return 0;
+    return from_quota(q, p);
+}
+
+std::string v2_path(std::string_view proc_self_cgroup) {
+    std::string found;
+    for_each_line(proc_self_cgroup, [&](std::string_view line) {
+        if (line.substr(0, 3) == "0::") found = std::string(trim(line.substr(3)));
+    });
+    return found;
+}
+
+std::string v1_cpu_path(std::string_view proc_self_cgroup) {
+    std::string found;
+    for_each_line(proc_self_cgroup, [&](std::string_view line) {
+        const std::size_t a = line.find(':');
+        if (a == std::string_view::npos) return;
+        const std::size_t b = line.find(':', a + 1);
+        if (b == std::string_view::npos) return;
+        std::string_view controllers = line.substr(a + 1, b - a - 1);
+        for (;;) {
+            const std::size_t comma = controllers.find(',');
+            if (controllers.substr(0, comma) == "cpu") {
+                found = std::string(trim(line.substr(b + 1)));
+                return;
+            }
+            if (comma == std::string_view::npos) break;
+            controllers.remove_prefix(comma + 1);
+        }
+    });
+    return found;
+}
+
+int cgroup_quota(const std::function<std::optional<std::string>(const std::string&)>& read) {
+    const std::optional<std::string> self = read("/proc/self/cgroup");
+    if (!self) return 0;
+    int best = 0;
+    auto consider = [&](int cpus) {
+        if (cpus > 0 && (best == 0 || cpus < best)) best = cpus;
+    };
+    // Each level from the process's cgroup up to the root of the mount: a quota of an
+    // ancestor limits its descendants. (Inside a container the path may name a cgroup
+    // outside the mounted tree; the walk then finds the container's own at the root.)
+    auto walk = [](std::string path, auto&& at) {
+        if (path == "/") path.clear();
+        for (;;) {
+            at(path);
+            if (path.empty()) break;
+            path = parent(path);
+        }
+    };
+    if (self->find("0::") != std::string::npos) {
+        const std::string path = v2_path(*self);
+        for (const char* root : {"/sys/fs/cgroup", "/sys/fs/cgroup/unified"})
+            walk(path, [&](const std::string& p) {
+                if (const auto t = read(std::string(root) + p + "/cpu.max")) consider(from_cpu_max(*t));
+            });
+    }
+    const std::string v1 = v1_cpu_path(*self);
+    if (!v1.empty()) {
+        for (const char* root : {"/sys/fs/cgroup/cpu", "/sys/fs/cgroup/cpu,cpuacct", "/sys/fs/cgroup/cpuacct,cpu"})
+            walk(v1, [&](const std::string& p) {
+                const auto q = read(std::string(root) + p + "/cpu.cfs_quota_us");
+                const auto t = q ? read(std::string(root) + p + "/cpu.cfs_period_us") : std::nullopt;
+                if (q && t) consider(from_cfs(*q, *t));
+            });
+    }
+    return best;
+}
+
+}  // namespace cpu_limits
+
+namespace {
+
+std::optional<std::string> read_small_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) return std::nullopt;
+    return text.str();
+}
+
+int affinity_cpus() {
+    for (int cpus = 1024; cpus <= (1 << 16); cpus *= 4) {
+        cpu_set_t* set = CPU_ALLOC(cpus);
+        if (!set) break;
+        const std::size_t bytes = CPU_ALLOC_SIZE(cpus);
+        CPU_ZERO_S(bytes, set);
+        const int rc = sched_getaffinity(0, bytes, set);
+        const int count = rc == 0 ? CPU_COUNT_S(bytes, set) : 0;
+        CPU_FREE(set);
+        if (rc == 0) return count;
+        if (errno != EINVAL) break;  // EINVAL: a mask larger than this one
+    }
+    return static_cast<int>(std::thread::hardware_concurrency());
+}
+
 std::atomic<int> threads_set{0};
+std::atomic<bool> threads_pinned{false};
+std::atomic<bool> adaptive_on{true};
+std::atomic<int> size_limit{0};
 
 int threads_from_environment() {
     for (const char* name : {"STAPLES_THREADS", "OMP_NUM_THREADS"}) {
@@ -23,7 +185,20 @@ int threads_from_environment() {
             if (n >= 1) return n;
         }
     }
-    return std::max(1u, std::thread::hardware_concurrency());
+    return available_cpus();
+}
+
+bool adaptive_from_environment() {
+    const char* v = std::getenv("STAPLES_ADAPTIVE_THREADS");
+    return !(v && (std::string_view(v) == "0" || std::string_view(v) == "off" || std::string_view(v) == "no"));
+}
+
+bool team_log() {
+    static const bool on = [] {
+        const char* v = std::getenv("STAPLES_TEAM_LOG");
+        return v && *v && std::string_view(v) != "0";
+    }();
+    return on;
 }
 
 void pause() {
@@ -35,22 +210,24 @@ void pause() {
 // How a waiting thread waits: it spins briefly (the members of a busy team arrive a few
 // microseconds apart), then yields its core in a loop (on an idle core a yield returns at
 // once; on a shared one it lets a descheduled member, or another program, run), and only
-// after that sleeps until woken.
+// after that sleeps until woken. A team that has seen contention sleeps at once.
 constexpr std::chrono::microseconds spin_time{5};
 constexpr std::chrono::microseconds yield_time{2000};
 
 // Waits until word != seen.
-void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen, std::atomic<int>& sleepers) {
-    const auto start = std::chrono::steady_clock::now();
-    for (int k = 0;; ++k) {
-        if (word.load(std::memory_order_acquire) != seen) return;
-        pause();
-        if ((k & 63) == 63 && std::chrono::steady_clock::now() - start > spin_time) break;
-    }
-    for (int k = 0;; ++k) {
-        if (word.load(std::memory_order_acquire) != seen) return;
-        std::this_thread::yield();
-        if ((k & 15) == 15 && std::chrono::steady_clock::now() - start > yield_time) break;
+void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen, std::atomic<int>& sleepers, bool spin) {
+    if (spin) {
+        const auto start = std::chrono::steady_clock::now();
+        for (int k = 0;; ++k) {
+            if (word.load(std::memory_order_acquire) != seen) return;
+            pause();
+            if ((k & 63) == 63 && std::chrono::steady_clock::now() - start > spin_time) break;
+        }
+        for (int k = 0;; ++k) {
+            if (word.load(std::memory_order_acquire) != seen) return;
+            std::this_thread::yield();
+            if ((k & 15) == 15 && std::chrono::steady_clock::now() - start > yield_time) break;
+        }
     }
     sleepers.fetch_add(1, std::memory_order_seq_cst);
     while (word.load(std::memory_order_seq_cst) == seen) word.wait(seen, std::memory_order_seq_cst);
@@ -64,13 +241,103 @@ void change(std::atomic<std::uint32_t>& word, std::atomic<int>& sleepers) {
 
 }  // namespace
 
+int available_cpus() {
+    static const int cpus = cpu_limits::combine(affinity_cpus(), cpu_limits::cgroup_quota(read_small_file));
+    return cpus;
+}
+
 int max_threads() {
     const int set = threads_set.load(std::memory_order_relaxed);
     static const int from_environment = threads_from_environment();
     return set > 0 ? set : from_environment;
 }
 
-void set_threads(int threads) { threads_set.store(std::max(0, threads), std::memory_order_relaxed); }
+void set_threads(int threads, bool pin) {
+    threads = std::max(0, threads);
+    threads_set.store(threads, std::memory_order_relaxed);
+    threads_pinned.store(threads > 0 && pin, std::memory_order_relaxed);
+}
+
+bool adaptive_threads() {
+    static const bool from_environment = adaptive_from_environment();
+    return from_environment && adaptive_on.load(std::memory_order_relaxed) && !threads_pinned.load(std::memory_order_relaxed);
+}
+
+void set_adaptive_threads(bool on) { adaptive_on.store(on, std::memory_order_relaxed); }
+
+void set_team_size_limit(int limit) { size_limit.store(std::max(0, limit), std::memory_order_relaxed); }
+
+TeamSizer::TeamSizer(int max_size, Params params) : params_(params) { reset(max_size); }
+
+void TeamSizer::reset(int max_size) {
+    max_ = std::max(1, max_size);
+    size_ = max_;
+    spin_ = true;
+    probing_ = false;
+    interval_ = params_.probe_first;
+    since_change_ = 0.0;
+    skip_ = params_.settle_jobs;
+    jobs_ = 0;
+    wall_ = wait_ = last_fraction_ = 0.0;
+}
+
+double TeamSizer::shrink_threshold(int members) const {
+    if (members <= 1) return INFINITY;
+    const double t = static_cast<double>(members);
+    return std::max(params_.floor, (t - 1.0) / (t * t));
+}
+
+void TeamSizer::change_to(int size) {
+    size_ = std::clamp(size, 1, max_);
+    skip_ = params_.settle_jobs;
+    jobs_ = 0;
+    wall_ = wait_ = 0.0;
+    since_change_ = 0.0;
+}
+
+void TeamSizer::record(double wall, double wait) {
+    wall = std::isfinite(wall) ? std::max(0.0, wall) : 0.0;
+    wait = std::isfinite(wait) ? std::clamp(wait, 0.0, wall) : 0.0;
+    since_change_ += wall;
+    if (skip_ > 0) {
+        --skip_;
+        return;
+    }
+    ++jobs_;
+    wall_ += wall;
+    wait_ += wait;
+    if (jobs_ < params_.window_jobs || wall_ < params_.window_seconds) return;
+    const double waited = wall_ > 0.0 ? wait_ / wall_ : 0.0;
+    last_fraction_ = waited;
+    jobs_ = 0;
+    wall_ = wait_ = 0.0;
+    if (probing_) {
+        // One window at one member more: kept when the leader hardly waited.
+        probing_ = false;
+        if (waited <= grow_threshold(size_)) {
+            interval_ = params_.probe_first;
+            spin_ = true;
+            since_change_ = 0.0;
+        } else {
+            interval_ = std::min(2.0 * interval_, params_.probe_longest);
+            change_to(size_ - 1);
+            spin_ = false;
+        }
+        return;
+    }
+    if (size_ > 1 && waited > shrink_threshold(size_)) {
+        change_to(size_ - 1);
+        spin_ = false;
+        return;
+    }
+    if (waited <= grow_threshold(size_)) {
+        spin_ = true;
+        if (size_ < max_ && since_change_ >= interval_) {
+            probing_ = true;
+            change_to(size_ + 1);
+        }
+    }
+}
 
 namespace {
 std::atomic<int> parallel_threshold{default_parallel_min_staples};
@@ -98,21 +365,43 @@ public:
     }
     int size() const { return size_; }
 
-    void run(const std::function<void(const Team&)>& job) {
+    struct Timing {
+        double wall = 0.0, wait = 0.0;  // seconds
+    };
+
+    // Runs the job; with `measure`, times it and the leader's waits at its hand-offs.
+    Timing run(const std::function<void(const Team&)>& job, bool spin, bool measure) {
+        using clock = std::chrono::steady_clock;
         job_ = &job;
+        spin_.store(spin, std::memory_order_relaxed);
+        measure_ = measure;
+        leader_wait_ = clock::duration::zero();
+        const clock::time_point start = measure ? clock::now() : clock::time_point();
         change(start_, sleepers_);
         run_member(Team(0, size_, this));
-        barrier();  // the job's end: every member has finished
+        barrier(0);  // the job's end: every member has finished
+        Timing t;
+        if (measure) {
+            t.wall = std::chrono::duration<double>(clock::now() - start).count();
+            t.wait = std::chrono::duration<double>(leader_wait_).count();
+        }
+        return t;
     }
 
-    // A centralised barrier: the last to arrive opens the next phase.
-    void barrier() {
+    // A centralised barrier: the last to arrive opens the next phase. The leader (rank 0)
+    // adds the time it waits for the others to leader_wait_.
+    void barrier(int rank) {
         const std::uint32_t phase = phase_.load(std::memory_order_acquire);
+        const bool spin = spin_.load(std::memory_order_relaxed);
         if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size_) {
             arrived_.store(0, std::memory_order_relaxed);
             change(phase_, sleepers_);
+        } else if (rank == 0 && measure_) {
+            const auto from = std::chrono::steady_clock::now();
+            wait_for_change(phase_, phase, sleepers_, spin);
+            leader_wait_ += std::chrono::steady_clock::now() - from;
         } else {
-            wait_for_change(phase_, phase, sleepers_);
+            wait_for_change(phase_, phase, sleepers_, spin);
         }
     }
 
@@ -120,11 +409,11 @@ private:
     void work(int rank) {
         std::uint32_t seen = 0;
         for (;;) {
-            wait_for_change(start_, seen, sleepers_);
+            wait_for_change(start_, seen, sleepers_, spin_.load(std::memory_order_relaxed));
             ++seen;  // the caller starts the next job only after this one's last barrier
             if (stop_) return;
             run_member(Team(rank, size_, this));
-            barrier();
+            barrier(rank);
         }
     }
 
@@ -134,6 +423,9 @@ private:
     std::vector<std::thread> workers_;
     const std::function<void(const Team&)>* job_ = nullptr;
     bool stop_ = false;
+    bool measure_ = false;                                     // the leader's own
+    std::chrono::steady_clock::duration leader_wait_{};        // the leader's own
+    alignas(64) std::atomic<bool> spin_{true};
     alignas(64) std::atomic<std::uint32_t> start_{0};
     alignas(64) std::atomic<std::uint32_t> phase_{0};
     alignas(64) std::atomic<int> arrived_{0};
@@ -143,6 +435,24 @@ private:
 namespace {
 // The team the calling thread is a member of while it runs a job.
 thread_local const Team* current_team = nullptr;
+
+// A calling thread's pool and the sizer that adapts its teams.
+struct Teams {
+    std::unique_ptr<TeamPool> pool;
+    TeamSizer sizer;
+};
+
+Teams& my_teams() {
+    thread_local Teams teams;
+    return teams;
+}
+
+void log_change(const TeamSizer& sizer, int before) {
+    if (!team_log() || sizer.size() == before) return;
+    std::fprintf(stderr, "staples: team: %d -> %d threads (%s; the leader waited %.0f %% of the last window)\n", before,
+                 sizer.size(), sizer.probing() ? "probe" : sizer.size() < before ? "contended" : "probe kept",
+                 100.0 * sizer.last_wait_fraction());
+}
 }  // namespace
 
 void TeamPool::run_member(const Team& team) {
@@ -153,7 +463,24 @@ void TeamPool::run_member(const Team& team) {
 }
 
 void Team::barrier() const {
-    if (size_ > 1) pool_->barrier();
+    if (size_ > 1) pool_->barrier(rank_);
+}
+
+void set_team_sizer_params(const TeamSizer::Params& params) {
+    Teams& t = my_teams();
+    t.sizer = TeamSizer(t.sizer.max_size(), params);
+}
+
+int active_team_size(int threads) {
+    if (threads <= 1) return 1;
+    int size = threads;
+    const int limit = size_limit.load(std::memory_order_relaxed);
+    if (limit > 0) return std::min(size, limit);
+    if (adaptive_threads()) {
+        const TeamSizer& sizer = my_teams().sizer;
+        if (sizer.max_size() == threads) size = sizer.size();
+    }
+    return size;
 }
 
 void run_job(int threads, const std::function<void(const Team&)>& job) {
@@ -161,19 +488,48 @@ void run_job(int threads, const std::function<void(const Team&)>& job) {
         job(*current_team);
         return;
     }
-    if (threads <= 1) {
+    auto alone = [&] {
         const Team one;
         current_team = &one;
         job(one);
         current_team = nullptr;
+    };
+    if (threads <= 1) {
+        alone();
         return;
     }
-    thread_local std::unique_ptr<TeamPool> pool;
-    if (!pool || pool->size() != threads) {
-        pool.reset();
-        pool = std::make_unique<TeamPool>(threads);
+    Teams& t = my_teams();
+    const int limit = size_limit.load(std::memory_order_relaxed);
+    const bool adapt = limit == 0 && adaptive_threads();
+    if (t.sizer.max_size() != threads) t.sizer.reset(threads);  // a new maximum starts at it
+    int size = threads;
+    bool spin = true;
+    if (adapt) {
+        size = t.sizer.size();
+        spin = t.sizer.spin();
     }
-    pool->run(job);
+    if (limit > 0) size = std::min(size, limit);
+    const int before = t.sizer.size();
+    if (size <= 1) {
+        // The caller alone: timed, so that the sizer's probes start on time.
+        const auto start = adapt ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
+        alone();
+        if (adapt) {
+            t.sizer.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.0);
+            log_change(t.sizer, before);
+        }
+        return;
+    }
+    // (Running alone above keeps the pool: its workers sleep until the team grows again.)
+    if (!t.pool || t.pool->size() != size) {
+        t.pool.reset();
+        t.pool = std::make_unique<TeamPool>(size);
+    }
+    const TeamPool::Timing timing = t.pool->run(job, spin, adapt);
+    if (adapt) {
+        t.sizer.record(timing.wall, timing.wait);
+        log_change(t.sizer, before);
+    }
 }
 
 }  // namespace staples

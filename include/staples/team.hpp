@@ -7,13 +7,20 @@
 /// count: each thread writes its own slots, and reductions combine per-thread values
 /// that are order-free (max) or sum in a fixed order.
 ///
-/// The barrier spins for a few tens of microseconds and then sleeps (a futex), so that a
-/// machine shared with other programs (more threads than cores) degrades gracefully
-/// instead of spinning away the time slice a late thread needs.
+/// The team degrades gracefully on a shared machine (docs/performance-threads.md): the
+/// leader measures what it loses waiting for the other members at the hand-offs, and
+/// when they are off their cores (more threads than cores, a busy neighbour, a CPU
+/// quota) the team shrinks, down to the caller alone, and probes growing back now and
+/// then. Since no result depends on the team's size, it may change at any job. A
+/// waiting member spins for a few microseconds, then yields, then sleeps (a futex);
+/// once the team has seen contention it sleeps at once.
 
 #include <algorithm>
 #include <cstddef>
 #include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace staples {
@@ -27,13 +34,119 @@ int parallel_min_staples();
 /// back to the default.
 void set_parallel_min_staples(int n);
 
-/// Threads the engine may use: set_threads() if called, else OMP_NUM_THREADS or
-/// STAPLES_THREADS from the environment, else the number of cores.
+/// The CPUs this process may use: the number of CPUs in its affinity mask
+/// (sched_getaffinity), capped by its cgroup's CPU quota rounded up (cgroup v2 cpu.max,
+/// v1 cpu.cfs_quota_us / cpu.cfs_period_us, the smallest along the cgroup's ancestors);
+/// at least 1. Every default thread count in Staples is this number, or derived from it.
+int available_cpus();
+
+/// Threads the engine may use: set_threads() if called, else STAPLES_THREADS or
+/// OMP_NUM_THREADS from the environment, else available_cpus(). A team never has more
+/// members; it may have fewer while the cores are contended (adaptive_threads()).
 int max_threads();
-/// Sets the threads the engine may use; 0 goes back to the default.
-void set_threads(int threads);
+/// Sets the threads the engine may use; 0 goes back to the default. With pin (an explicit
+/// `--threads N`) teams keep exactly that many members (no adaptation); without it the
+/// count is a maximum that teams adapt under, like a default.
+void set_threads(int threads, bool pin = true);
 /// Threads for work on n staples: max_threads() from parallel_min_staples on, else one.
 inline int team_size(int n) { return n >= parallel_min_staples() ? max_threads() : 1; }
+
+/// Whether teams adapt their size to contended cores: yes, unless set_threads() pinned the
+/// count, set_adaptive_threads(false) was called or STAPLES_ADAPTIVE_THREADS=0 is set.
+bool adaptive_threads();
+/// Turns adaptation on or off for every team (a pin from set_threads() still wins).
+void set_adaptive_threads(bool on);
+/// Caps the size of every team below what it would be (tests that change the size at
+/// chosen jobs; the adaptation pauses meanwhile); 0 removes the cap.
+void set_team_size_limit(int limit);
+
+/// Parsers of the CPU limits (pure: the text of the files, for tests).
+namespace cpu_limits {
+/// CPUs a quota allows: ceil(quota / period); 0 for no limit (a negative quota, as v1's
+/// -1, or a non-positive period).
+int from_quota(long long quota, long long period);
+/// cgroup v2 cpu.max ("max 100000" or "150000 100000"): 0 for no limit or text that is
+/// not a quota.
+int from_cpu_max(std::string_view text);
+/// cgroup v1 cpu.cfs_quota_us and cpu.cfs_period_us: 0 for no limit or unreadable text.
+int from_cfs(std::string_view quota, std::string_view period);
+/// The process's cgroup from /proc/self/cgroup's text: the v2 path (the "0::" line),
+/// or the v1 path of the cpu controller; empty when there is none.
+std::string v2_path(std::string_view proc_self_cgroup);
+std::string v1_cpu_path(std::string_view proc_self_cgroup);
+/// The CPU quota of the process's cgroup, the smallest along its ancestors, read through
+/// `read` (a file's text, or nothing when it cannot be read) from /proc/self/cgroup and
+/// the cgroup file systems under /sys/fs/cgroup; 0 for no limit.
+int cgroup_quota(const std::function<std::optional<std::string>(const std::string&)>& read);
+/// The default thread count from an affinity count and a quota's CPUs (0: none).
+inline int combine(int affinity, int quota) {
+    const int a = std::max(1, affinity);
+    return quota > 0 ? std::min(a, quota) : a;
+}
+}  // namespace cpu_limits
+
+/// The adaptation policy of one team, a pure function of the jobs it is told about:
+/// each job's wall time (the leader's, from handing the job out to the team's last
+/// member finishing it) and the leader's wait in it (the time it spent at hand-offs
+/// waiting for the other members). Over a window of jobs it compares the waits with the
+/// wall time: a team whose leader waits a large part of the time has members off their
+/// cores, and one member fewer is faster; the size drops by one (down to 1, the caller
+/// alone). Below its maximum, after a probe interval (doubling after each failed probe,
+/// up to probe_longest), it tries one member more for one window and keeps it if the
+/// waits were small. Between the two thresholds nothing changes.
+class TeamSizer {
+public:
+    struct Params {
+        int window_jobs = 16;          ///< a decision needs at least this many jobs
+        double window_seconds = 0.01;  ///< and at least this much wall time
+        int settle_jobs = 1;           ///< jobs not counted after a change (new threads wake)
+        double probe_first = 0.1;      ///< seconds below the maximum before the first probe
+        double probe_longest = 10.0;   ///< the longest interval between probes
+        double floor = 0.1;            ///< the shrink threshold never goes below this
+    };
+    explicit TeamSizer(int max_size, Params params);
+    explicit TeamSizer(int max_size = 1) : TeamSizer(max_size, Params{}) {}
+
+    /// The size for the next job.
+    int size() const { return size_; }
+    int max_size() const { return max_; }
+    /// Whether waiting members may spin: no contention seen at this size (else they sleep
+    /// at once, leaving the core to whoever needs it).
+    bool spin() const { return spin_; }
+    bool probing() const { return probing_; }
+    /// The current interval between probes (seconds).
+    double probe_interval() const { return interval_; }
+    /// The leader's wait as a fraction of the wall time in the last whole window.
+    double last_wait_fraction() const { return last_fraction_; }
+    /// One job at size(), its wall time and the leader's wait in it (seconds).
+    void record(double wall, double wait);
+    /// A new maximum (and size).
+    void reset(int max_size);
+    const Params& params() const { return params_; }
+
+    /// The leader's wait, as a fraction of the wall time, above which one member fewer is
+    /// faster: with T members, stalls that cost a team of T what T - 1 gain leave the
+    /// leader waiting about (T - 1) / T^2 of the time; never below Params::floor.
+    double shrink_threshold(int members) const;
+    /// Below this fraction (half the shrink threshold) the waits count as small.
+    double grow_threshold(int members) const { return 0.5 * shrink_threshold(members); }
+
+private:
+    void change_to(int size);
+
+    Params params_;
+    int max_ = 1, size_ = 1;
+    bool spin_ = true, probing_ = false;
+    double interval_ = 0.0, since_change_ = 0.0;
+    int skip_ = 0, jobs_ = 0;
+    double wall_ = 0.0, wait_ = 0.0, last_fraction_ = 0.0;
+};
+
+/// The calling thread's team sizer (tests, diagnostics): set_team_sizer_params() replaces
+/// its parameters (and starts it again at its maximum).
+void set_team_sizer_params(const TeamSizer::Params& params);
+/// The size the calling thread's next team job of `threads` members at most would have.
+int active_team_size(int threads);
 
 /// A half-open index range.
 struct IndexRange {
@@ -73,8 +186,9 @@ private:
     TeamPool* pool_ = nullptr;
 };
 
-/// Runs job(team) on a team of `threads` threads of this thread's pool (this thread
-/// being member 0), or as a member of the current team when called inside a job. The
+/// Runs job(team) on a team of at most `threads` threads of this thread's pool (this
+/// thread being member 0; fewer while adaptive_threads() finds the cores contended), or
+/// as a member of the current team when called inside a job. The
 /// job must not throw (a worker could not pass an exception on): it records failures
 /// and the caller reports them after the job.
 void run_job(int threads, const std::function<void(const Team&)>& job);

@@ -1,0 +1,297 @@
+// The thread team's adaptation (issue 28): the sizing policy as a pure function of
+// measured jobs (a fake clock: the tests say how long each job took and how long the
+// leader waited), the CPU-limit parsers on fixture text, and the pool's wiring (a
+// member that stalls in every job makes the team shrink).
+#include "team.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <thread>
+
+namespace staples {
+namespace {
+
+TeamSizer::Params quick() {
+    TeamSizer::Params p;
+    p.window_jobs = 4;
+    p.window_seconds = 0.0;
+    p.settle_jobs = 1;
+    p.probe_first = 0.01;
+    p.probe_longest = 0.08;
+    return p;
+}
+
+// Feeds `jobs` jobs of wall time `wall` in which the leader waited `wait`; returns the
+// largest size seen.
+int feed(TeamSizer& s, int jobs, double wall, double wait) {
+    int largest = s.size();
+    for (int k = 0; k < jobs; ++k) {
+        s.record(wall, wait);
+        largest = std::max(largest, s.size());
+    }
+    return largest;
+}
+
+// Jobs in which the leader waits 90 % of the time, until the size is `size`.
+void shrink_to(TeamSizer& s, int size) {
+    for (int k = 0; k < 10000 && s.size() > size; ++k) s.record(1e-3, 0.9e-3);
+    ASSERT_EQ(s.size(), size);
+}
+
+TEST(TeamSizer, StartsAtItsMaximumAndSpins) {
+    const TeamSizer s(4, quick());
+    EXPECT_EQ(s.size(), 4);
+    EXPECT_EQ(s.max_size(), 4);
+    EXPECT_TRUE(s.spin());
+}
+
+TEST(TeamSizer, ThresholdsFollowTheBreakEven) {
+    const TeamSizer s(16, quick());
+    EXPECT_DOUBLE_EQ(s.shrink_threshold(2), 0.25);        // (T - 1) / T^2
+    EXPECT_DOUBLE_EQ(s.shrink_threshold(3), 2.0 / 9.0);
+    EXPECT_DOUBLE_EQ(s.shrink_threshold(16), 0.1);        // the floor
+    EXPECT_DOUBLE_EQ(s.grow_threshold(2), 0.125);
+    EXPECT_GT(s.shrink_threshold(1), 1.0);               // a team of one never shrinks
+}
+
+TEST(TeamSizer, PersistentWaitsMuchLargerThanWorkShrinkToOne) {
+    TeamSizer s(4, quick());
+    // The leader waits 80 % of every job: members are off their cores.
+    feed(s, 200, 1e-3, 0.8e-3);
+    EXPECT_EQ(s.size(), 1);
+    // Probes to two keep failing: the size is back at one after each, and they get rarer.
+    feed(s, 2000, 1e-3, 0.8e-3);
+    EXPECT_LE(s.size(), 2);
+    EXPECT_DOUBLE_EQ(s.probe_interval(), quick().probe_longest);
+}
+
+TEST(TeamSizer, ShrinksOneMemberAWindowAndStopsSpinning) {
+    TeamSizer s(4, quick());
+    feed(s, 1, 1e-3, 0.0);  // the settle job
+    feed(s, 3, 1e-3, 0.9e-3);
+    EXPECT_EQ(s.size(), 4);  // the window is not complete
+    s.record(1e-3, 0.9e-3);
+    EXPECT_EQ(s.size(), 3);
+    EXPECT_FALSE(s.spin());
+    EXPECT_FALSE(s.probing());
+}
+
+TEST(TeamSizer, GrowsBackToTheMaximumWhenTheStallEnds) {
+    TeamSizer s(4, quick());
+    shrink_to(s, 1);
+    // The cores are free again: alone the leader never waits, and the probes see no waits.
+    const int largest = feed(s, 2000, 1e-3, 0.0);
+    EXPECT_EQ(s.size(), 4);
+    EXPECT_EQ(largest, 4);  // never above the maximum
+    EXPECT_TRUE(s.spin());
+    EXPECT_DOUBLE_EQ(s.probe_interval(), quick().probe_first);  // a kept probe resets the back-off
+}
+
+TEST(TeamSizer, ProbesWaitForTheirInterval) {
+    TeamSizer::Params p = quick();
+    p.probe_first = 0.5;  // seconds of (fake) wall time
+    TeamSizer s(2, p);
+    shrink_to(s, 1);
+    // 0.4 s alone: no probe yet.
+    for (int k = 0; k < 400; ++k) {
+        s.record(1e-3, 0.0);
+        ASSERT_EQ(s.size(), 1) << "probed after " << k + 1 << " ms";
+    }
+    feed(s, 200, 1e-3, 0.0);
+    EXPECT_EQ(s.size(), 2);
+}
+
+TEST(TeamSizer, AFailedProbeGoesBackAndDoublesTheInterval) {
+    TeamSizer s(2, quick());
+    shrink_to(s, 1);
+    const double first = s.probe_interval();
+    int k = 0;
+    while (s.size() == 1 && k++ < 1000) s.record(1e-3, 0.0);
+    ASSERT_EQ(s.size(), 2);
+    ASSERT_TRUE(s.probing());
+    feed(s, 5, 1e-3, 0.5e-3);  // the settle job and a window of large waits
+    EXPECT_EQ(s.size(), 1);
+    EXPECT_DOUBLE_EQ(s.probe_interval(), 2 * first);
+}
+
+TEST(TeamSizer, NoiseBelowTheThresholdChangesNothing) {
+    for (const double waited : {0.0, 0.05, 0.12, 0.2, 0.24}) {
+        TeamSizer s(2, quick());
+        feed(s, 1000, 1e-3, waited * 1e-3);
+        EXPECT_EQ(s.size(), 2) << "waits " << waited;
+    }
+    // Between the thresholds nothing changes at a smaller size either: no probe.
+    TeamSizer s(3, quick());
+    shrink_to(s, 2);
+    const int largest = feed(s, 1000, 1e-3, 0.2e-3);  // 20 %: under 25 %, over 12.5 %
+    EXPECT_EQ(s.size(), 2);
+    EXPECT_EQ(largest, 2);
+}
+
+TEST(TeamSizer, NeverLeavesOneToItsMaximum) {
+    std::uint64_t x = 88172645463325252ull;
+    auto next = [&] {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        return static_cast<double>(x >> 11) / 9007199254740992.0;
+    };
+    for (int max : {1, 2, 3, 8}) {
+        TeamSizer s(max, quick());
+        for (int k = 0; k < 20000; ++k) {
+            const double wall = 1e-4 + 1e-3 * next();
+            s.record(wall, next() < 0.5 ? 0.0 : wall * next());
+            ASSERT_GE(s.size(), 1);
+            ASSERT_LE(s.size(), max);
+        }
+    }
+    TeamSizer one(1, quick());
+    feed(one, 100, 1e-3, 1e-3);
+    EXPECT_EQ(one.size(), 1);
+}
+
+TEST(TeamSizer, BadMeasurementsAreClamped) {
+    TeamSizer s(2, quick());
+    feed(s, 100, 1e-3, 5e-3);  // a wait longer than the job counts as the whole job
+    EXPECT_EQ(s.size(), 1);
+    TeamSizer t(2, quick());
+    feed(t, 100, std::numeric_limits<double>::quiet_NaN(), -1.0);
+    EXPECT_EQ(t.size(), 2);
+}
+
+TEST(CpuLimits, CgroupV2CpuMax) {
+    EXPECT_EQ(cpu_limits::from_cpu_max("max 100000"), 0);
+    EXPECT_EQ(cpu_limits::from_cpu_max("max 100000\n"), 0);
+    EXPECT_EQ(cpu_limits::from_cpu_max("150000 100000"), 2);
+    EXPECT_EQ(cpu_limits::from_cpu_max("50000 100000"), 1);
+    EXPECT_EQ(cpu_limits::from_cpu_max("100000 100000\n"), 1);
+    EXPECT_EQ(cpu_limits::from_cpu_max("400000 100000"), 4);
+    EXPECT_EQ(cpu_limits::from_cpu_max("1000 100000"), 1);
+    EXPECT_EQ(cpu_limits::from_cpu_max("200000"), 2);  // the default period
+    EXPECT_EQ(cpu_limits::from_cpu_max(""), 0);
+    EXPECT_EQ(cpu_limits::from_cpu_max("lots 100000"), 0);
+    EXPECT_EQ(cpu_limits::from_cpu_max("150000 0"), 0);
+}
+
+TEST(CpuLimits, CgroupV1Cfs) {
+    EXPECT_EQ(cpu_limits::from_cfs("-1\n", "100000\n"), 0);
+    EXPECT_EQ(cpu_limits::from_cfs("250000\n", "100000\n"), 3);
+    EXPECT_EQ(cpu_limits::from_cfs("50000", "100000"), 1);
+    EXPECT_EQ(cpu_limits::from_cfs("x", "100000"), 0);
+    EXPECT_EQ(cpu_limits::from_quota(150000, 100000), 2);
+    EXPECT_EQ(cpu_limits::from_quota(-1, 100000), 0);
+}
+
+TEST(CpuLimits, CombineTakesTheSmaller) {
+    EXPECT_EQ(cpu_limits::combine(8, 0), 8);
+    EXPECT_EQ(cpu_limits::combine(8, 2), 2);
+    EXPECT_EQ(cpu_limits::combine(2, 4), 2);
+    EXPECT_EQ(cpu_limits::combine(0, 0), 1);
+}
+
+TEST(CpuLimits, ProcSelfCgroup) {
+    EXPECT_EQ(cpu_limits::v2_path("0::/user.slice/session-1.scope\n"), "/user.slice/session-1.scope");
+    EXPECT_EQ(cpu_limits::v2_path("0::/\n"), "/");
+    EXPECT_EQ(cpu_limits::v2_path("4:cpu,cpuacct:/docker/abc\n"), "");
+    const char* hybrid = "9:name=systemd:/\n4:memory:/x\n2:cpuacct:/\n1:cpu:/batch/job7\n0::/\n";
+    EXPECT_EQ(cpu_limits::v1_cpu_path(hybrid), "/batch/job7");
+    EXPECT_EQ(cpu_limits::v1_cpu_path("3:cpuacct,cpu:/a\n"), "/a");
+    EXPECT_EQ(cpu_limits::v1_cpu_path("3:cpuacct:/a\n"), "");
+}
+
+using Files = std::map<std::string, std::string>;
+auto reader(const Files& files) {
+    return [&files](const std::string& path) -> std::optional<std::string> {
+        const auto it = files.find(path);
+        if (it == files.end()) return std::nullopt;
+        return it->second;
+    };
+}
+
+TEST(CpuLimits, TheSmallestQuotaAlongTheCgroupsAncestors) {
+    const Files v2 = {{"/proc/self/cgroup", "0::/a/b\n"},
+                      {"/sys/fs/cgroup/a/b/cpu.max", "max 100000\n"},
+                      {"/sys/fs/cgroup/a/cpu.max", "150000 100000\n"}};
+    EXPECT_EQ(cpu_limits::cgroup_quota(reader(v2)), 2);
+    const Files container = {{"/proc/self/cgroup", "0::/docker/abc\n"}, {"/sys/fs/cgroup/cpu.max", "50000 100000\n"}};
+    EXPECT_EQ(cpu_limits::cgroup_quota(reader(container)), 1);
+    const Files v1 = {{"/proc/self/cgroup", "4:cpu,cpuacct:/slurm/job1\n0::/\n"},
+                      {"/sys/fs/cgroup/cpu,cpuacct/slurm/job1/cpu.cfs_quota_us", "300000\n"},
+                      {"/sys/fs/cgroup/cpu,cpuacct/slurm/job1/cpu.cfs_period_us", "100000\n"},
+                      {"/sys/fs/cgroup/cpu,cpuacct/cpu.cfs_quota_us", "-1\n"},
+                      {"/sys/fs/cgroup/cpu,cpuacct/cpu.cfs_period_us", "100000\n"}};
+    EXPECT_EQ(cpu_limits::cgroup_quota(reader(v1)), 3);
+    const Files none = {{"/proc/self/cgroup", "0::/\n"}, {"/sys/fs/cgroup/cpu.max", "max 100000\n"}};
+    EXPECT_EQ(cpu_limits::cgroup_quota(reader(none)), 0);
+    EXPECT_EQ(cpu_limits::cgroup_quota(reader(Files{})), 0);
+}
+
+TEST(CpuLimits, AvailableCpusIsWithinTheMachine) {
+    const int cpus = available_cpus();
+    EXPECT_GE(cpus, 1);
+    const int machine = static_cast<int>(std::thread::hardware_concurrency());
+    if (machine > 0) EXPECT_LE(cpus, machine);
+}
+
+// The pool tells the sizer about its jobs: a member that sleeps through every job leaves
+// the leader waiting nearly all of it, whatever else the machine does, and the team
+// shrinks to the caller alone. (Sleeps make the stall, not a timing: the assertion holds
+// on any machine.)
+TEST(TeamPool, AMemberThatStallsShrinksTheTeam) {
+    if (!adaptive_threads()) GTEST_SKIP() << "adaptation is off (STAPLES_ADAPTIVE_THREADS)";
+    TeamSizer::Params p = quick();
+    p.probe_first = p.probe_longest = 1e9;  // no probe back in this test
+    set_team_sizer_params(p);
+    int size = 0;
+    for (int job = 0; job < 40; ++job) {
+        run_team(2, [&](const Team& team) {
+            if (team.rank() == 1) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            team.barrier();
+            if (team.leader()) size = team.size();
+        });
+    }
+    EXPECT_EQ(size, 1);
+    EXPECT_EQ(active_team_size(2), 1);
+    set_team_sizer_params(TeamSizer::Params{});  // starts again at the maximum
+    EXPECT_EQ(active_team_size(2), 2);
+}
+
+TEST(TeamPool, APinnedCountDoesNotAdapt) {
+    set_threads(2);  // as --threads 2
+    EXPECT_FALSE(adaptive_threads());
+    set_team_sizer_params(quick());
+    int smallest = 2;
+    for (int job = 0; job < 20; ++job) {
+        run_team(2, [&](const Team& team) {
+            if (team.rank() == 1) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            team.barrier();
+            if (team.leader()) smallest = std::min(smallest, team.size());
+        });
+    }
+    EXPECT_EQ(smallest, 2);
+    set_threads(2, false);  // a default, not a pin
+    EXPECT_EQ(max_threads(), 2);
+    set_threads(0);
+    set_team_sizer_params(TeamSizer::Params{});
+}
+
+TEST(TeamPool, TheSizeLimitCapsEveryTeam) {
+    set_team_size_limit(1);
+    int size = 0;
+    run_team(2, [&](const Team& team) { size = team.size(); });
+    EXPECT_EQ(size, 1);
+    set_team_size_limit(0);
+    set_adaptive_threads(false);
+    run_team(2, [&](const Team& team) {
+        if (team.leader()) size = team.size();
+    });
+    EXPECT_EQ(size, 2);
+    set_adaptive_threads(true);
+}
+
+}  // namespace
+}  // namespace staples
