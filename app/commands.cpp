@@ -387,7 +387,8 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     run->add_option("--set", run_args->sets, "Override a scene value: key.path=value (e.g. system.N=256, stage.0.rate=1e-4)");
     run->add_option("--out", run_args->out, "Output directory (overrides output.dir)");
     run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")->check(CLI::IsMember({"osmesa", "egl", "auto"}));
-    run->add_option("--threads", run_args->threads, "Worker threads, 1 .. 1024 (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--threads", run_args->threads, "Worker threads, 1 .. 1024, pinned (default: the CPUs the process may use, fewer while they are "
+                    "busy; docs/performance-threads.md)")->check(CLI::Range(1, 1024));
     run->add_option("--resume", run_args->resume, "Continue the run in DIR from DIR/checkpoint (scene: DIR/scene.toml)");
     run->add_flag("--quiet,-q", run_args->quiet, "No progress (unless --progress always) and no closing message");
     run->add_flag("--overwrite", run_args->overwrite,

@@ -5,6 +5,7 @@
 #include "staples/io.hpp"
 #include "staples/checkpoint_info.hpp"
 #include "staples/scene.hpp"
+#include "staples/team.hpp"
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -21,6 +22,7 @@
 #include <sstream>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <thread>
@@ -119,8 +121,7 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
     const fs::path out = string("out", true);
     sw.out = (out.is_absolute() ? out : dir / out).lexically_normal();
     sw.jobs = integer("jobs", 1, 1024);
-    sw.threads = integer("threads", 1, 1024);
-    if (sw.threads == 0) sw.threads = 1;
+    sw.threads = integer("threads", 1, 1024);  // 0: not given (sweep_command decides)
     if (const toml::node* n = root.get("set")) {
         const toml::array* a = n->as_array();
         if (!a) fail(n, "set", "expected an array of \"key=value\" strings");
@@ -344,7 +345,10 @@ std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
     // A fresh start replaces what an unfinished attempt left (--overwrite removes only the
     // files that run wrote); log.txt gets a progress line every 30 s.
     if (!l.resume) l.args.push_back("--overwrite");
-    l.args.insert(l.args.end(), {"--quiet", "--progress", "always", "--threads", std::to_string(sw.threads)});
+    l.args.insert(l.args.end(), {"--quiet", "--progress", "always"});
+    // Threads given pin the run's count; else it has its share (STAPLES_THREADS, set by
+    // local_command), a maximum it adapts under.
+    if (sw.threads > 0) l.args.insert(l.args.end(), {"--threads", std::to_string(sw.threads)});
     return l;
 }
 
@@ -490,6 +494,7 @@ std::string self_executable() {
 struct SweepArgs {
     std::string file;
     int jobs = 0;
+    int threads = 0;
     long max_runs = -1;
     long point = -1;
     bool dry_run = false;
@@ -603,9 +608,13 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
         else todo.push_back(&p);
     }
     if (args.max_runs >= 0 && static_cast<long>(todo.size()) > args.max_runs) todo.resize(args.max_runs);
+    // Threads not given: each run at once has its share of the CPUs, as a maximum.
+    const int at_once = std::max(1, std::min(sw.jobs, static_cast<int>(todo.size())));
+    const int threads = sw.threads > 0 ? sw.threads : std::max(1, available_cpus() / at_once);
+    if (sw.threads <= 0) setenv("STAPLES_THREADS", std::to_string(threads).c_str(), 1);
     if (!args.quiet)
-        std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once\n", points.size(), skipped,
-                     todo.size(), sw.jobs);
+        std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once, %d thread%s each\n",
+                     points.size(), skipped, todo.size(), sw.jobs, threads, threads == 1 ? "" : "s");
     if (args.dry_run) {
         for (const Point* p : todo) {
             std::printf("%s", p->name.c_str());
@@ -674,7 +683,11 @@ int sweep_command(const SweepArgs& args) {
     if (!args.sbatch.empty() && !args.slurm) throw InputError(located("--sbatch", 0, "", "goes with --slurm"));
     Sweep sw = read_sweep(args.file);
     if (args.jobs > 0) sw.jobs = args.jobs;
-    if (sw.jobs <= 0 && !args.slurm) sw.jobs = std::max(1u, std::thread::hardware_concurrency());
+    if (sw.jobs <= 0 && !args.slurm) sw.jobs = available_cpus();
+    if (args.threads > 0) sw.threads = args.threads;
+    // Off this machine's share (a Slurm task, an MPI rank, one --point) a run has one
+    // thread unless the file or --threads says otherwise.
+    if (sw.threads <= 0 && (args.slurm || args.mpi || args.point >= 0 || args.collect)) sw.threads = 1;
     const std::vector<Point> points = grid_points(sw);
     std::error_code ec;
     fs::create_directories(sw.out, ec);
@@ -740,6 +753,10 @@ void add_sweep_subcommand(CLI::App& app) {
     CLI::App* sw = app.add_subcommand("sweep", "Run a grid of scenes (SWEEP.toml), resumably, and tabulate their summaries");
     sw->add_option("sweep", args->file, "Sweep file (TOML)")->required();
     sw->add_option("--jobs,-j", args->jobs, "Runs at once (default: the file's jobs, else all cores; with --slurm the array's throttle)")
+        ->check(CLI::Range(1, 1024));
+    sw->add_option("--threads", args->threads,
+                   "Threads of each run, pinned (default: the file's threads, else the CPUs shared among the runs "
+                   "at once; with --slurm, --mpi or --point one)")
         ->check(CLI::Range(1, 1024));
     sw->add_option("--max-runs", args->max_runs, "Start at most this many runs now (the rest on a later call)")
         ->check(CLI::Range(0L, 1L << 40));

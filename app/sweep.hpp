@@ -9,7 +9,8 @@
 ///   scene = "base.toml"                # base scene, relative to the sweep file
 ///   out   = "out/my-sweep"             # root of the run directories (relative to the file)
 ///   jobs  = 2                          # runs at once (default: cores; --jobs overrides)
-///   threads = 1                        # engine threads per run (default 1)
+///   threads = 1                        # engine threads per run, pinned (default: the
+///                                      # CPUs shared among the runs at once, adapting)
 ///   set   = ["observables.every=50"]   # overrides applied to every run (optional)
 ///   [alias]                            # optional short names for one or more scene keys
 ///   phi  = ["stage.0.until_phi"]

@@ -47,7 +47,8 @@ const State& packing(int N, double phi) {
 
 void use_threads(benchmark::State& st) {
     const int threads = static_cast<int>(st.range(2));
-    staples::set_threads(threads);  // 0: all cores
+    // 0: all the CPUs the process may use; pinned either way (a benchmark measures a fixed team)
+    staples::set_threads(threads > 0 ? threads : staples::available_cpus());
 }
 
 void BM_ForceEvaluation(benchmark::State& st) {

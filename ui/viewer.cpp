@@ -412,7 +412,7 @@ int viewer_physics_threads(int cores) { return std::max(1, cores - 1); }
 int run_viewer(const ViewerOptions& options) {
     if (options.threads > 0) set_threads(options.threads);
     else if (!std::getenv("STAPLES_THREADS") && !std::getenv("OMP_NUM_THREADS"))
-        set_threads(viewer_physics_threads(int(std::thread::hardware_concurrency())));
+        set_threads(viewer_physics_threads(available_cpus()), false);  // a default: the team adapts
     glfwSetErrorCallback(remember_glfw_error);
     if (!glfwInit()) {
         std::fprintf(stderr,
