@@ -359,7 +359,8 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
         sid_.resize(nr);
         cell_of_.resize(nr);
         pos_of_.resize(nr);
-        parts_.resize(members);
+        // Never fewer parts: a team that shrinks and grows again (team.hpp) keeps their buffers.
+        if (parts_.size() < members) parts_.resize(members);
         const std::size_t ncells = static_cast<std::size_t>(std::max(nc_, 0)) * static_cast<std::size_t>(std::max(nc_, 0));
         hist_cell_.resize(members * ncells);
         hist_entry_.resize(members * n);
@@ -393,13 +394,14 @@ void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const s
     for (std::size_t t = 0; t < rank; ++t) first += parts_[t].pair_a.size();
     if (team.leader()) {
         std::size_t np = 0;
-        for (const Part& p : parts_) np += p.pair_a.size();
+        const std::size_t members = static_cast<std::size_t>(team.size());
+        for (std::size_t t = 0; t < members; ++t) np += parts_[t].pair_a.size();
         for (auto* v : {&rod_a_, &rod_b_}) set_size(*v, np);
         for (auto* v : {&alpha_a_, &beta_a_, &alpha_b_, &beta_b_}) set_size(*v, np);
         for (auto* v : {&slot_a_, &slot_b_}) set_size(*v, np);
         set_size(sort_key_, 2 * np);
-        part_first_.resize(parts_.size() + 1);
-        part_first_[parts_.size()] = np;
+        part_first_.resize(members + 1);
+        part_first_[members] = np;
     }
     std::uint32_t* entries = hist_entry_.data() + rank * n;
     std::fill(entries, entries + n, 0u);

@@ -349,36 +349,39 @@ void set_parallel_min_staples(int n) {
     parallel_threshold.store(n < 0 ? default_parallel_min_staples : n, std::memory_order_relaxed);
 }
 
-// The persistent workers of one calling thread: they wait for a job (a new value of
-// `start_`), run it as members 1.., and meet the caller at the job's end. Every worker
-// takes part in every job (a job of another size builds a new pool), so no worker can
-// miss one or take one twice.
+// The persistent workers of one calling thread, as many as its largest team needs: a job
+// of `size` members wakes workers 1 .. size-1 (each waits on a word of its own for a new
+// value), they run it and meet the caller at the job's end; the others sleep on. A worker
+// counts the jobs it was given, so none misses one or takes one twice, and a team that
+// changes its size creates no thread.
 class TeamPool {
 public:
-    explicit TeamPool(int size) : size_(size) {
-        for (int rank = 1; rank < size; ++rank) workers_.emplace_back([this, rank] { work(rank); });
+    explicit TeamPool(int capacity) : capacity_(capacity), slots_(static_cast<std::size_t>(capacity)) {
+        for (int rank = 1; rank < capacity; ++rank) workers_.emplace_back([this, rank] { work(rank); });
     }
     ~TeamPool() {
         stop_ = true;
-        change(start_, sleepers_);
+        for (int rank = 1; rank < capacity_; ++rank) change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
         for (auto& w : workers_) w.join();
     }
-    int size() const { return size_; }
+    int capacity() const { return capacity_; }
 
     struct Timing {
         double wall = 0.0, wait = 0.0;  // seconds
     };
 
-    // Runs the job; with `measure`, times it and the leader's waits at its hand-offs.
-    Timing run(const std::function<void(const Team&)>& job, bool spin, bool measure) {
+    // Runs the job on `size` members; with `measure`, times it and the leader's waits at
+    // its hand-offs.
+    Timing run(const std::function<void(const Team&)>& job, int size, bool spin, bool measure) {
         using clock = std::chrono::steady_clock;
         job_ = &job;
+        size_ = size;
         spin_.store(spin, std::memory_order_relaxed);
         measure_ = measure;
         leader_wait_ = clock::duration::zero();
         const clock::time_point start = measure ? clock::now() : clock::time_point();
-        change(start_, sleepers_);
-        run_member(Team(0, size_, this));
+        for (int rank = 1; rank < size; ++rank) change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
+        run_member(Team(0, size, this));
         barrier(0);  // the job's end: every member has finished
         Timing t;
         if (measure) {
@@ -391,9 +394,11 @@ public:
     // A centralised barrier: the last to arrive opens the next phase. The leader (rank 0)
     // adds the time it waits for the others to leader_wait_.
     void barrier(int rank) {
+        // (size_ read before arriving: once all have arrived the caller may set the next job's)
+        const int size = size_;
         const std::uint32_t phase = phase_.load(std::memory_order_acquire);
         const bool spin = spin_.load(std::memory_order_relaxed);
-        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size_) {
+        if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size) {
             arrived_.store(0, std::memory_order_relaxed);
             change(phase_, sleepers_);
         } else if (rank == 0 && measure_) {
@@ -407,10 +412,11 @@ public:
 
 private:
     void work(int rank) {
+        Slot& slot = slots_[static_cast<std::size_t>(rank)];
         std::uint32_t seen = 0;
         for (;;) {
-            wait_for_change(start_, seen, sleepers_, spin_.load(std::memory_order_relaxed));
-            ++seen;  // the caller starts the next job only after this one's last barrier
+            wait_for_change(slot.start, seen, slot.sleepers, spin_.load(std::memory_order_relaxed));
+            ++seen;  // the caller gives this worker its next job only after this one's end
             if (stop_) return;
             run_member(Team(rank, size_, this));
             barrier(rank);
@@ -419,14 +425,21 @@ private:
 
     void run_member(const Team& team);
 
-    const int size_;
+    struct alignas(64) Slot {
+        std::atomic<std::uint32_t> start{0};
+        std::atomic<int> sleepers{0};
+    };
+
+    const int capacity_;
+    std::vector<Slot> slots_;
     std::vector<std::thread> workers_;
+    // Written by the caller before it wakes the job's workers, read by them after.
     const std::function<void(const Team&)>* job_ = nullptr;
+    int size_ = 1;
     bool stop_ = false;
-    bool measure_ = false;                                     // the leader's own
-    std::chrono::steady_clock::duration leader_wait_{};        // the leader's own
+    bool measure_ = false;                               // the leader's own
+    std::chrono::steady_clock::duration leader_wait_{};  // the leader's own
     alignas(64) std::atomic<bool> spin_{true};
-    alignas(64) std::atomic<std::uint32_t> start_{0};
     alignas(64) std::atomic<std::uint32_t> phase_{0};
     alignas(64) std::atomic<int> arrived_{0};
     alignas(64) std::atomic<int> sleepers_{0};
@@ -520,12 +533,11 @@ void run_job(int threads, const std::function<void(const Team&)>& job) {
         }
         return;
     }
-    // (Running alone above keeps the pool: its workers sleep until the team grows again.)
-    if (!t.pool || t.pool->size() != size) {
+    if (!t.pool || t.pool->capacity() != threads) {
         t.pool.reset();
-        t.pool = std::make_unique<TeamPool>(size);
+        t.pool = std::make_unique<TeamPool>(threads);
     }
-    const TeamPool::Timing timing = t.pool->run(job, spin, adapt);
+    const TeamPool::Timing timing = t.pool->run(job, size, spin, adapt);
     if (adapt) {
         t.sizer.record(timing.wall, timing.wait);
         log_change(t.sizer, before);

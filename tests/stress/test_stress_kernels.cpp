@@ -229,6 +229,30 @@ TEST(Kernels, StepsAllocateNothing) {
     EXPECT_EQ(allocations.load() - before, 0);
 }
 
+// Nor when the team changes its size (issue 28: adaptation on a busy machine): the pool
+// keeps its threads and the list its members' buffers.
+TEST(Kernels, StepsAllocateNothingWhenTheTeamChangesSize) {
+    set_threads(2);
+    State s = stress::compressed(1024, 0.55, 12, 2e-2, 2.0);
+    ForceField field(s.shape, 0.5);
+    Integrator heun(Method::heun, field);
+    const Flow shear{0.0, 1e-2, s.time, s.L, s.strain};
+    int n = 1;
+    for (; n <= 300; ++n) {
+        set_team_size_limit(1 + n % 2);
+        heun.step(s, shear, 0.02, shear.t0 + n * 0.02);
+    }
+    const long rebuilds = field.rebuilds(), before = allocations.load();
+    for (; n <= 600; ++n) {
+        set_team_size_limit(1 + (n / 7) % 2);  // lists built by one member and by two
+        heun.step(s, shear, 0.02, shear.t0 + n * 0.02);
+    }
+    set_team_size_limit(0);
+    set_threads(0);
+    EXPECT_GT(field.rebuilds(), rebuilds + 2);
+    EXPECT_EQ(allocations.load() - before, 0);
+}
+
 // The Hilbert index visits every cell of a 2^k grid once, each next to the previous.
 TEST(Kernels, HilbertCurveIsAContinuousPath) {
     for (unsigned bits : {1u, 2u, 3u, 5u}) {
