@@ -165,10 +165,11 @@ int affinity_cpus() {
         const std::size_t bytes = CPU_ALLOC_SIZE(cpus);
         CPU_ZERO_S(bytes, set);
         const int rc = sched_getaffinity(0, bytes, set);
+        const int error = errno;
         const int count = rc == 0 ? CPU_COUNT_S(bytes, set) : 0;
         CPU_FREE(set);
-        if (rc == 0) return count;
-        if (errno != EINVAL) break;  // EINVAL: a mask larger than this one
+        if (rc == 0 && count > 0) return count;
+        if (rc == 0 || error != EINVAL) break;  // EINVAL: the kernel's mask is larger
     }
     return static_cast<int>(std::thread::hardware_concurrency());
 }

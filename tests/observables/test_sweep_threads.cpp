@@ -15,10 +15,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // `staples sweep FILE EXTRA --dry-run`: the exit status and stderr.
-int dry_run(const fs::path& file, const std::string& extra, std::string& err) {
+int dry_run(const fs::path& file, const std::string& extra, std::string& err, const std::string& prefix = "") {
     const fs::path log = file.parent_path() / "sweep.log";
     const std::string cmd =
-        std::string(STAPLES_BIN) + " sweep " + file.string() + " " + extra + " --dry-run > /dev/null 2> " + log.string();
+        prefix + std::string(STAPLES_BIN) + " sweep " + file.string() + " " + extra + " --dry-run > /dev/null 2> " + log.string();
     const int rc = std::system(cmd.c_str());
     std::ifstream in(log);
     std::stringstream s;
@@ -53,6 +53,19 @@ TEST(SweepThreads, EachRunAtOnceGetsItsShareOfTheCpus) {
     // Fewer runs than jobs: the runs that do run share the CPUs.
     ASSERT_EQ(dry_run(file, "--jobs 8 --max-runs 1", err), 0) << err;
     EXPECT_NE(err.find("8 at once" + each(cpus)), std::string::npos) << err;
+}
+
+// The CPUs are those of the affinity mask, not the machine's: under `taskset -c 0` one.
+TEST(SweepThreads, TheAffinityMaskBoundsTheShare) {
+    if (std::system("taskset -c 0 true > /dev/null 2>&1") != 0) GTEST_SKIP() << "no taskset";
+    std::string err;
+    const fs::path file = make_sweep("sweep_threads_affinity", "jobs = 1\n");
+    ASSERT_EQ(dry_run(file, "", err, "taskset -c 0 "), 0) << err;
+    EXPECT_NE(err.find("1 at once" + each(1)), std::string::npos) << err;
+    // Jobs not given: as many as the CPUs.
+    const fs::path no_jobs = make_sweep("sweep_threads_affinity_jobs", "");
+    ASSERT_EQ(dry_run(no_jobs, "", err, "taskset -c 0 "), 0) << err;
+    EXPECT_NE(err.find("1 at once" + each(1)), std::string::npos) << err;
 }
 
 TEST(SweepThreads, TheFileOrTheFlagSetsThem) {
