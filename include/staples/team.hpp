@@ -99,7 +99,7 @@ public:
     struct Params {
         int window_jobs = 16;          ///< a decision needs at least this many jobs
         double window_seconds = 0.01;  ///< and at least this much wall time
-        int settle_jobs = 1;           ///< jobs not counted after a change (new threads wake)
+        int settle_jobs = 1;           ///< jobs not counted after a change (sleeping members wake)
         double probe_first = 0.1;      ///< seconds below the maximum before the first probe
         double probe_longest = 10.0;   ///< the longest interval between probes
         double floor = 0.1;            ///< the shrink threshold never goes below this
