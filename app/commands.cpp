@@ -41,6 +41,7 @@ struct RunArgs {
     bool quiet = false;
     int threads = 0;
     bool overwrite = false;
+    bool force = false;
     bool from_previous = false;
     std::string progress = "auto";
     double progress_every = 30.0;
@@ -49,7 +50,14 @@ struct RunArgs {
 int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    const RunSummary summary = run_scene(scene, options);
+    RunSummary summary;
+    try {
+        summary = run_scene(scene, options);
+    } catch (const Interrupted& e) {
+        // Stopped before the first step (placement): nothing was written, nothing to resume.
+        std::fprintf(stderr, "staples: %s; nothing was written\n", e.what());
+        return 130;
+    }
     const std::string dir = scene.out_dir.string();
     if (summary.status == "complete") {
         if (!quiet)
@@ -88,6 +96,7 @@ RunOptions make_run_options(const Scene& scene, const std::string& command_line,
     options.progress_every = args.progress_every;
     options.stop = &stop_requested;
     options.overwrite = args.overwrite;
+    options.force = args.force;
     options.out_key = args.out.empty() ? "output.dir" : "--out";
     if (scene.render) {
 #ifdef STAPLES_HAVE_RENDER
@@ -95,6 +104,7 @@ RunOptions make_run_options(const Scene& scene, const std::string& command_line,
         // the state and the output directory have been validated.
         render::FrameSettings settings = render::parse_frame_settings(*scene.render, scene.file, scene.overridden);
         if (settings.png_pattern) options.output_patterns.push_back(*settings.png_pattern);
+        options.frame_budgets = render::frame_budgets(settings);  // for the estimate of the outputs
         const bool quiet = args.quiet;
         options.open_sinks = [settings, resuming, quiet, out_dir = scene.out_dir](RunOptions& o) mutable {
             if (resuming && settings.video && std::filesystem::exists(out_dir / *settings.video)) {
@@ -400,6 +410,8 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     run->add_option("--progress-every", run_args->progress_every, "Seconds between progress lines off a terminal")
         ->check(CLI::Range(0.01, 1e9))
         ->capture_default_str();
+    run->add_flag("--force", run_args->force,
+                  "Run even when the estimate of its memory or outputs exceeds what the machine has (docs/outputs.md)");
     run->add_flag("--from-previous", run_args->from_previous,
                   "With --resume: continue from DIR/checkpoint.prev (the checkpoint before the last one)");
     run->callback([run_args, command_line]() { throw CLI::RuntimeError(run_command(*run_args, command_line)); });

@@ -13,6 +13,7 @@
 #include "staples/trajectory_export.hpp"
 
 #ifdef STAPLES_HAVE_RENDER
+#include "frame_writer.hpp"
 #include "gl_context.hpp"
 #include "scene_renderer.hpp"
 #endif
@@ -218,9 +219,25 @@ public:
         state_ = initial_state(scene_);
     }
 
-    py::dict run() {
+    // As `staples run`: every output, the [render] table's frames and video included.
+    py::dict run(bool force) {
         RunOptions options;
         options.command_line = "python: staples.Simulation(" + scene_.file + ").run()";
+        options.force = force;
+        if (scene_.render) {
+#ifdef STAPLES_HAVE_RENDER
+            const render::FrameSettings settings = render::parse_frame_settings(*scene_.render, scene_.file, scene_.overridden);
+            if (settings.png_pattern) options.output_patterns.push_back(*settings.png_pattern);
+            options.frame_budgets = render::frame_budgets(settings);
+            options.open_sinks = [settings, out_dir = scene_.out_dir](RunOptions& o) {
+                o.sinks.push_back(render::make_frame_sink(settings, out_dir));
+            };
+#else
+            throw InputError(located(scene_.file, 0, "render",
+                                     "this staples module was built without the renderer, so it cannot write the "
+                                     "[render] table's frames: remove the table or run `staples run`"));
+#endif
+        }
         RunSummary summary;
         {
             py::gil_scoped_release release;
@@ -428,7 +445,7 @@ PYBIND11_MODULE(_core, m) {
     py::class_<Simulation>(m, "_Simulation")
         .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&>(),
              py::arg("scene"), py::arg("overrides"), py::arg("out"))
-        .def("run", &Simulation::run)
+        .def("run", &Simulation::run, py::arg("force") = false)
         .def("step", &Simulation::step, py::arg("n"))
         .def_property_readonly("state", &Simulation::state)
         .def_property_readonly("columns", &Simulation::columns)

@@ -143,4 +143,17 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
     return settings;
 }
 
+std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings) {
+    const char* key = settings.cadence.clock == CadenceClock::time     ? "render.every"
+                      : settings.cadence.clock == CadenceClock::strain ? "render.every_strain"
+                                                                       : "render.every_phi";
+    const double pixels = static_cast<double>(settings.width) * settings.height;
+    std::vector<staples::FrameBudget> out;
+    if (settings.png_pattern)
+        out.push_back({"PNG frames", key, settings.cadence.clock, settings.cadence.interval, 1.5 * pixels});
+    if (settings.video)
+        out.push_back({settings.video->string(), key, settings.cadence.clock, settings.cadence.interval, 0.05 * pixels});
+    return out;
+}
+
 }  // namespace staples::render

@@ -6,6 +6,7 @@
 #include "scene_style.hpp"
 #include "video_encoder.hpp"
 
+#include "staples/budget.hpp"
 #include "staples/frame_sink.hpp"
 
 #include <toml++/toml.h>
@@ -59,5 +60,10 @@ struct FrameSettings {
 /// name "--set" instead of the scene file.
 FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file,
                                    const std::set<std::string>& overridden = {});
+
+/// The frames these settings write, for the estimate of a run's outputs
+/// (staples/budget.hpp): a PNG about 1.5 bytes a pixel (the demo's 720 x 720 snapshot
+/// is 1.24), a video frame about 0.05 bytes a pixel.
+std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings);
 
 }  // namespace staples::render

@@ -13,6 +13,7 @@ add_custom_target(staples_version_file COMMAND ${STAPLES_VERSION_COMMAND} BYPROD
 
 add_library(staples_engine STATIC
   error.cpp
+  budget.cpp
   team.cpp
   staple.cpp
   shape.cpp

@@ -103,6 +103,7 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
 
     // Validation first: nothing is written for a bad scene or state.
     State state = initial_state(scene);
+    if (scene.state_file) check_scene_budget(scene, options, state);
     if (state.size() == 0) throw InputError(located(scene.file, 0, "system", "no particles to minimise"));
     const int dof = stage.dof.value_or(degrees_of_freedom(state.shape));
     QuasistaticSettings qs;

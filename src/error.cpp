@@ -17,6 +17,19 @@ std::string located(const std::string& file, int line, const std::string& key,
     return out;
 }
 
+namespace {
+std::atomic<const std::atomic<bool>*> current_stop{nullptr};
+}
+
+void set_stop_flag(const std::atomic<bool>* flag) { current_stop.store(flag); }
+
+const std::atomic<bool>* stop_flag() { return current_stop.load(); }
+
+void poll_stop(const char* what) {
+    const std::atomic<bool>* f = current_stop.load();
+    if (f && f->load()) throw Interrupted(std::string("interrupted during ") + what);
+}
+
 }  // namespace staples
 
 #include <algorithm>

@@ -419,6 +419,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
                 throw InputError(located(name, lineno, "", "expected " + std::to_string(ncols) + " columns, found " +
                                                                std::to_string(words.size())));
             double x = parse_double(words[pos_col], name, lineno, "pos");
+            const double x_pos = x;
             if (x_le_col >= 0) {
                 // The exact x of r_i; pos.x is the same point moved into the declared cell.
                 const double x_le = parse_double(words[x_le_col], name, lineno, "x_le");
@@ -427,7 +428,20 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
                     throw InputError(located(name, lineno, "x_le", "differs from pos by more than a whole box side"));
                 x = x_le;
             }
-            s.position.emplace_back(x, parse_double(words[pos_col + 1], name, lineno, "pos"));
+            const double y = parse_double(words[pos_col + 1], name, lineno, "pos");
+            // A point more than a box side outside the (tilted) cell is no typo the wrap
+            // should hide (docs/physics.md, "State files").
+            const double x_cell = x_pos - S / L * y;
+            const int bad_column = !(std::abs(y) <= 1.5 * L) ? pos_col + 2 : !(std::abs(x_cell) <= 1.5 * L) ? pos_col + 1 : 0;
+            if (bad_column || (x_le_col >= 0 && !(std::abs(x) <= 1.5 * L))) {
+                const int column = bad_column ? bad_column : x_le_col + 1;
+                char side[32];
+                std::snprintf(side, sizeof side, "%g", L);
+                throw InputError(located(name, lineno, column == pos_col + 2 ? "pos.y" : column == pos_col + 1 ? "pos.x" : "x_le",
+                                         "column " + std::to_string(column) + ": " + words[column - 1] +
+                                             " lies more than one box side (L = " + side + ") outside the box"));
+            }
+            s.position.emplace_back(x, y);
             s.theta.push_back(parse_double(words[theta_col], name, lineno, "theta"));
             if (sized) {
                 const double d = parse_double(words[size_col], name, lineno, "diameter");

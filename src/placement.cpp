@@ -45,7 +45,16 @@ bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vect
     return hit;
 }
 
-State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed) {
+double rsa_phi_limit(const StapleShape& shape) {
+    // Above the RSA jamming limit of every shape of the kind (docs/scenes.md): equal disks
+    // 0.547, ellipses and spherocylinders at most about 0.58 (near aspect ratio 2), and a
+    // staple, an L or any non-convex body less than the convex hull it fills; bodies of
+    // several sizes fill the gaps between the large ones with the small ones.
+    return shape.sized() ? 0.75 : 0.6;
+}
+
+State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed,
+                                 const std::atomic<bool>* stop) {
     State s;
     s.shape = shape;
     if (s.shape.sized() && s.shape.particle_D.size() != static_cast<std::size_t>(N))
@@ -76,6 +85,11 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
     const long long max_attempts = 10000LL * N;
     long long attempts = 0;
     while (s.size() < N) {
+        // A signal stops a long placement (N = 1e7 takes minutes) within a fraction of a second.
+        if ((attempts & 4095) == 0) {
+            if (stop ? stop->load() : false) throw Interrupted("interrupted during placement (random sequential addition)");
+            poll_stop("placement (random sequential addition)");
+        }
         if (attempts >= max_attempts) {
             std::ostringstream msg;
             msg << "random sequential addition gave up after " << attempts << " attempts: placed "

@@ -45,11 +45,23 @@ State initial_state(const Scene& scene) {
         }
         return s;
     }
+    const int line = scene_line(scene, "system.phi0");
     try {
         return random_sequential_addition(make_shape(scene.shape_spec()), scene.N, scene.phi0, scene.seed);
     } catch (const InputError& e) {
-        throw InputError(located(scene.origin("system.phi0"), 0, "system", e.what()));
+        throw InputError(located(scene.origin("system.phi0"), line, "system", e.what()));
+    } catch (const SimulationError& e) {
+        // Not a numerical failure: the scene asked for more than random placement reaches.
+        std::ostringstream msg;
+        msg << e.what() << "; give a smaller phi0 and reach " << scene.phi0 << " with a compress stage";
+        throw InputError(located(scene.origin("system.phi0"), line, "system.phi0", msg.str()));
     }
+}
+
+int scene_line(const Scene& scene, const std::string& key) {
+    if (scene.overridden.count(key)) return 0;
+    const toml::node* n = scene.as_run.at_path(key).node();
+    return n ? static_cast<int>(n->source().begin.line) : 0;
 }
 
 double measurement_value(const std::string& c, const State& s, const ContactReport* rep,
@@ -594,7 +606,46 @@ void Run::make_writers() {
 
 }  // namespace
 
+namespace {
+
+// The run's stop flag for the passes that poll it (error.hpp), for as long as it runs.
+class StopFlagScope {
+public:
+    explicit StopFlagScope(const std::atomic<bool>* flag) : previous_(stop_flag()) {
+        if (flag) set_stop_flag(flag);
+    }
+    ~StopFlagScope() { set_stop_flag(previous_); }
+    StopFlagScope(const StopFlagScope&) = delete;
+    StopFlagScope& operator=(const StopFlagScope&) = delete;
+
+private:
+    const std::atomic<bool>* previous_;
+};
+
+// Refuses what cannot fit (budget.hpp): from the scene's N and phi0 before placement, or
+// from the state file's particles.
+void check_scene_budget(const Scene& scene, const RunOptions& options, const StapleShape& shape, int N, double L) {
+    if (options.force || options.resume) return;
+    const std::vector<Leg> legs = is_energy_scene(scene) ? std::vector<Leg>{} : scene_legs(scene, shape, N, L);
+    check_budget(scene, estimate_run(scene, shape, N, L, legs, options.frame_budgets), available_resources(scene.out_dir));
+}
+
+}  // namespace
+
+void check_scene_budget(const Scene& scene, const RunOptions& options) {
+    if (options.force || options.resume || scene.state_file) return;
+    StapleShape shape = make_shape(scene.shape_spec());
+    assign_particle_sizes(shape, scene.N, scene.seed);
+    check_scene_budget(scene, options, shape, scene.N, shape.box_side(scene.N, scene.phi0));
+}
+
+void check_scene_budget(const Scene& scene, const RunOptions& options, const State& state) {
+    check_scene_budget(scene, options, state.shape, state.size(), state.L);
+}
+
 RunSummary run_scene(const Scene& scene, RunOptions& options) {
+    const StopFlagScope stop_scope(options.stop);
+    check_scene_budget(scene, options);  // before placement: N and phi0 are known
     if (is_energy_scene(scene)) return run_energy_scene(scene, options);  // minimize, quasistatic
     // Everything is validated before anything is written: the checkpoint, the state, the
     // stage lengths (so that no run fails after hours on bad input), the observables, the
@@ -602,6 +653,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     StartPoint start = read_start_point(scene, options);
     State state = start.ck ? start.ck->state : initial_state(scene);
     std::vector<Leg> legs = start.ck ? scene_legs(scene, start.ck->durations) : scene_legs(scene, state);
+    if (!start.ck && scene.state_file) check_scene_budget(scene, options, state);
     if (scene.observables) (void)make_observables(*scene.observables, scene);
     OutputDirectory dir(scene, options);
     if (!dir.open(start, state)) {

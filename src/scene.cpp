@@ -5,6 +5,7 @@
 #include "demo_scene_text.hpp"
 #include "error.hpp"
 #include "io.hpp"
+#include "placement.hpp"
 #include "scene_keys.hpp"
 
 #include <algorithm>
@@ -42,7 +43,11 @@ public:
     Reader(const Scene& scene) : scene_(scene) {}
 
     [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& msg) const {
-        const bool from_set = scene_.overridden.count(key) > 0;
+        // A key --set made, or a table it made ("--set foo.bar=1" makes the unknown [foo]).
+        bool from_set = scene_.overridden.count(key) > 0;
+        for (const std::string& o : scene_.overridden)
+            from_set = from_set || (o.size() > key.size() && o.compare(0, key.size(), key) == 0 && o[key.size()] == '.' &&
+                                    (!node || node->source().begin.line == 0));
         const int line = (!from_set && node) ? static_cast<int>(node->source().begin.line) : 0;
         throw InputError(located(from_set ? "--set" : scene_.file, line, key, msg));
     }
@@ -269,6 +274,13 @@ void parse_system(const Reader& rd, const toml::table& root, Scene& scene) {
         StapleShape shape = make_shape(scene.shape_spec());
         assign_particle_sizes(shape, scene.N, scene.seed);
         const double L = shape.box_side(scene.N, scene.phi0);
+        if (const double limit = rsa_phi_limit(shape); scene.phi0 > limit) {
+            std::ostringstream msg;
+            msg << scene.phi0 << " is beyond what random sequential addition reaches for shape = \""
+                << to_string(shape.kind) << "\" (at most " << limit
+                << "; docs/outputs.md): give a smaller phi0 and compress to it with a compress stage";
+            rd.fail(sys->get("phi0"), "system.phi0", msg.str());
+        }
         if (L < shape.min_box) {
             std::ostringstream msg;
             msg << "box side L = " << L << " for N = " << scene.N << " at phi0 = " << scene.phi0

@@ -23,7 +23,7 @@ const std::vector<SceneKey>& scene_keys() {
         {"system", "fractions", "array of numbers", "[1.0]", "1", "shape = \"disk\" or \"rod\": number fraction of each species (as many as diameters, summing to 1); sizes assigned from the seed"},
         {"system", "rods", "array of [x0, y0, x1, y1]", "required for composite", "D", "shape = \"composite\": 1 to 8 rod axes (diameter 1) in any body frame; centred and turned onto the drag's principal axes"},
         {"system", "drag", "string", "\"thin_rod\"", "", "drag model defining the reference point r_i: `thin_rod` or `area`"},
-        {"system", "phi0", "number", "0.2", "1", "packing fraction of the random sequential addition, in (0, 1); not with `state`"},
+        {"system", "phi0", "number", "0.2", "1", "packing fraction of the random sequential addition, in (0, 0.6] (0.75 for bodies of several sizes; docs/outputs.md, \"Limits\"); not with `state`"},
         {"system", "seed", "integer", "1", "", "seed of the random sequential addition, >= 0"},
         {"system", "state", "string (path)", "none", "", "start from this state file (extended XYZ, relative to the scene file) instead of N and phi0"},
 

@@ -50,8 +50,12 @@ Leg leg_of(const Stage& st, double duration) {
 }  // namespace
 
 std::vector<Leg> scene_legs(const Scene& scene, const State& start) {
+    return scene_legs(scene, start.shape, start.size(), start.L);
+}
+
+std::vector<Leg> scene_legs(const Scene& scene, const StapleShape& shape, int N, double L_start) {
     std::vector<Leg> legs;
-    double phi = start.packing_fraction(), L = start.L;
+    double L = L_start, phi = shape.packing_fraction(N, L);
     for (std::size_t k = 0; k < scene.stages.size(); ++k) {
         const Stage& st = scene.stages[k];
         if (st.protocol == Protocol::minimize || st.protocol == Protocol::quasistatic) {
@@ -59,11 +63,11 @@ std::vector<Leg> scene_legs(const Scene& scene, const State& start) {
             throw InputError(located(scene.origin(key), scene.origin(key) == scene.file ? st.line : 0, key,
                                      "a minimize or quasistatic stage is no time integration: `staples run` runs it"));
         }
-        const double T = stage_duration(scene, st, static_cast<int>(k), phi, L, start.shape);
+        const double T = stage_duration(scene, st, static_cast<int>(k), phi, L, shape);
         legs.push_back(leg_of(st, T));
         if (st.protocol == Protocol::compress) {
             L *= std::exp(-st.rate * T);
-            phi = start.shape.packing_fraction(start.size(), L);
+            phi = shape.packing_fraction(N, L);
         }
     }
     return legs;

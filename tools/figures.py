@@ -32,6 +32,11 @@ import numpy as np  # noqa: E402
 
 
 def read_csv(path):
+    """The columns of a CSV as arrays; None, with a warning naming the file, when it is
+    missing (a run without that observable): its curve is skipped."""
+    if not os.path.exists(path):
+        print(f"figures.py: warning: {path} is missing; skipping it", file=sys.stderr)
+        return None
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     out = {}
@@ -125,6 +130,8 @@ def compression_figure(runs, out, label):
     fig, (a, b) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
     for r in sorted(runs, key=lambda r: -r.compress_rate):
         m = read_csv(r.path("measurements.csv"))
+        if m is None:
+            continue
         a.plot(m["phi"], m["p"], label=f"epsilon = {sci(r.compress_rate)}")
         b.plot(m["phi"], m["z"], label=f"epsilon = {sci(r.compress_rate)}")
     a.set_ylabel("p")
@@ -133,6 +140,8 @@ def compression_figure(runs, out, label):
     ins = a.inset_axes([0.12, 0.45, 0.35, 0.4])
     for r in sorted(runs, key=lambda r: -r.compress_rate):
         m = read_csv(r.path("measurements.csv"))
+        if m is None:
+            continue
         ins.semilogy(m["phi"], np.maximum(m["p"], 1e-9))
     ins.set_ylim(1e-6, None)
     ins.set_title("log scale", fontsize=7)
@@ -151,6 +160,8 @@ def transient_figure(runs, out, label, window):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for r in group:
         m = read_csv(r.path("measurements.csv"))
+        if m is None:
+            continue
         sel = m["strain"] > 0
         s, p = m["strain"][sel], m["p"][sel]
         k = np.floor(s / window)
@@ -226,6 +237,8 @@ def cy_figure(runs, out, label):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for r in group:
         c = read_csv(r.path("c_y.csv"))
+        if c is None:
+            continue
         ax.plot(c["x"], c["C_y_norm"], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xlabel("x (along the flow)")
@@ -249,6 +262,8 @@ def ptheta_figure(runs, out, label):
     iso = None
     for r in group:
         p = read_csv(r.path("p_theta.csv"))
+        if p is None:
+            continue
         ax.plot(np.degrees(p["theta"]), p["P"], "-", color=colors[r.phi], label=f"phi = {r.phi:.2f}")
         iso = p
     if iso is not None:
@@ -290,6 +305,8 @@ def gm_figure(runs, out, label):
     for r in group:
         for axis, name in ((a, "g2.csv"), (b, "g4.csv")):
             c = read_csv(r.path(name))
+            if c is None:
+                continue
             sel = c["r"] > 0
             axis.plot(c["r"][sel], c["G"][sel], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
     for axis, m in ((a, 2), (b, 4)):
@@ -346,6 +363,8 @@ def comega_figure(runs, out, label):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for r in group:
         c = read_csv(r.path("c_omega.csv"))
+        if c is None:
+            continue
         sel = c["r"] > 0
         ax.plot(c["r"][sel], c["C_omega"][sel], "o-", ms=3, color=colors[r.phi], label=f"phi = {r.phi:.2f}")
     ax.axhline(0, color="k", lw=0.6)

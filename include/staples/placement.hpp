@@ -4,6 +4,7 @@
 
 #include "state.hpp"
 
+#include <atomic>
 #include <cstdint>
 
 namespace staples {
@@ -22,6 +23,15 @@ bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vect
 /// SimulationError saying how many were placed and what phi that is when it gives up,
 /// and InputError when the box would be smaller than docs/physics.md allows. Disks
 /// without sizes get them first (assign_particle_sizes with the same seed).
-State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed);
+/// Every 4096 attempts it looks at `stop` (and at the run's stop_flag(), error.hpp) and
+/// throws Interrupted when one is set.
+State random_sequential_addition(const StapleShape& shape, int N, double phi, std::uint64_t seed,
+                                 const std::atomic<bool>* stop = nullptr);
+
+/// The largest phi0 a scene may ask random sequential addition for: above the RSA
+/// jamming limit of any shape of its kind (docs/outputs.md, "Inputs checked at the
+/// door"), so a larger phi0 is refused when the scene is read. Below it RSA may still give up (a
+/// staple of A = 4 stops near 0.4): the run reports that as an input error too.
+double rsa_phi_limit(const StapleShape& shape);
 
 }  // namespace staples

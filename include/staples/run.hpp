@@ -4,6 +4,7 @@
 /// rows, trajectory frames, frame sinks) at their own cadences; final.xyz and
 /// summary.json at the end of every run, also a failed or interrupted one.
 
+#include "budget.hpp"
 #include "frame_sink.hpp"
 #include "output_dir.hpp"
 #include "scene.hpp"
@@ -46,6 +47,11 @@ struct RunOptions {
     std::string command_line;                       ///< recorded in summary.json
     std::vector<std::unique_ptr<FrameSink>> sinks;  ///< renderers, if any
     const std::atomic<bool>* stop = nullptr;        ///< set by a signal: stop cleanly
+    /// Run even when the estimate of its memory or outputs does not fit the machine
+    /// (budget.hpp; `staples run --force`). A resumed run is not estimated again.
+    bool force = false;
+    /// The frames the sinks will write, for the estimate of the outputs (budget.hpp).
+    std::vector<FrameBudget> frame_budgets;
     /// Continue from scene.out_dir/checkpoint (the scene must be out_dir/scene.toml as
     /// written by the interrupted run; checkpoint.hpp).
     bool resume = false;
@@ -66,7 +72,11 @@ struct RunSummary {
 /// The identity of a run (output_dir.hpp): the scene as run, its state file, the seed.
 RunIdentity run_identity(const Scene& scene);
 
-/// The initial state of a scene: its state file, or random sequential addition.
+/// The line of `key` in the scene file (0 when it was given with --set or not at all).
+int scene_line(const Scene& scene, const std::string& key);
+
+/// The initial state of a scene: its state file, or random sequential addition (a
+/// placement that gives up is an InputError naming system.phi0 and the phi reached).
 State initial_state(const Scene& scene);
 
 struct ContactReport;
@@ -83,10 +93,19 @@ struct MeasurementCounters {
 double measurement_value(const std::string& column, const State& s, const ContactReport* rep,
                          const MeasurementCounters& counters);
 
-/// Runs the scene. Throws InputError for bad input found before the simulation starts;
+/// Runs the scene. Throws InputError for bad input found before the simulation starts
+/// (a run whose estimate does not fit the machine included, unless options.force),
+/// Interrupted when options.stop is set during the placement before the first step;
 /// a numerical failure is reported in the summary's status (and final.xyz holds the
 /// last good state).
 RunSummary run_scene(const Scene& scene, RunOptions& options);
+
+/// Refuses a run whose memory or outputs (budget.hpp) do not fit the machine, with an
+/// InputError naming the key that decides the size and the estimate; nothing when
+/// options.force or options.resume. The first form estimates a scene placed by random
+/// sequential addition (nothing for a state file), the second a run from `state`.
+void check_scene_budget(const Scene& scene, const RunOptions& options);
+void check_scene_budget(const Scene& scene, const RunOptions& options, const State& state);
 
 /// Version string (git describe at build time).
 const char* version();

@@ -49,6 +49,8 @@ struct Leg {
 /// stage for one that cannot end (a rate away from until_phi, a box below its smallest
 /// side, a length past 1e15).
 std::vector<Leg> scene_legs(const Scene& scene, const State& start);
+/// The same from N particles of `shape` in a box of side L (before they are placed).
+std::vector<Leg> scene_legs(const Scene& scene, const StapleShape& shape, int N, double L);
 /// The same with the lengths known (a checkpoint's).
 std::vector<Leg> scene_legs(const Scene& scene, const std::vector<double>& durations);
 

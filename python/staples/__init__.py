@@ -18,6 +18,15 @@ import os as _os
 
 import numpy as _np
 
+try:
+    from . import _core  # noqa: F401
+except ImportError as _e:  # the compiled half is missing: say how to build it
+    raise ImportError(
+        "staples: the compiled module staples._core is missing from %s (%s); build it with "
+        "`cmake -S . -B build && cmake --build build --target staples_python` and put build/python on "
+        "PYTHONPATH, or install the package with `pip install .` (docs/outputs.md, \"Python\")"
+        % (_os.path.dirname(__file__), _e)) from None
+
 from ._core import (  # noqa: F401
     InputError,
     SimulationError,
@@ -92,8 +101,12 @@ class Simulation:
         self._sim = _core_Simulation(str(scene), _overrides(overrides), None if out is None else str(out))
         self._rows = None
 
-    def run(self):
-        summary = self._sim.run()
+    def run(self, force=False):
+        """Runs the scene as `staples run` does and writes what it writes: measurements,
+        trajectory, final state, summary, checkpoint, observables and the [render] table's
+        PNG frames and video. A run whose estimated memory or outputs do not fit the
+        machine is refused (InputError) unless force=True, as `staples run --force`."""
+        summary = self._sim.run(bool(force))
         self._rows = read_measurements(_os.path.join(self._sim.out_dir, "measurements.csv"))
         return summary
 

@@ -4,6 +4,7 @@ holds each run's phi, shear rate, strain and window averages as the run wrote th
 import csv
 import json
 import math
+import shutil
 import subprocess
 import sys
 
@@ -79,3 +80,19 @@ def test_figures_writes_every_figure_and_the_table(runs):
         # p / gamma-dot is p over the run's own rate
         assert float(row["p_over_rate"]) == pytest.approx(float(row["p"]) / float(row["rate"]), rel=1e-4)
         assert not math.isnan(float(row["omega_bar_over_rate"]))
+
+
+def test_figures_skips_a_missing_observable_with_a_warning(runs):
+    # A copy of the runs in which one observable's CSV is missing: its curve is skipped,
+    # with a warning naming the file, and every figure is still written.
+    d = runs / "missing"
+    if d.exists():
+        shutil.rmtree(d)
+    shutil.copytree(runs / "runs", d / "runs")
+    (d / "runs" / "slow" / "c_y.csv").unlink()
+    r = subprocess.run([sys.executable, str(SOURCE / "tools/figures.py"), "--shear", str(d / "runs"),
+                        "--out", str(d / "figures"), "--label", "test"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    assert f"figures.py: warning: {d / 'runs' / 'slow' / 'c_y.csv'} is missing; skipping it" in r.stderr, r.stderr
+    assert (d / "figures" / "shear_c_y.png").stat().st_size > 1000
