@@ -429,10 +429,12 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
                 x = x_le;
             }
             const double y = parse_double(words[pos_col + 1], name, lineno, "pos");
-            // A point more than a box side outside the (tilted) cell is no typo the wrap
-            // should hide (docs/physics.md, "State files").
-            const double x_cell = x_pos - S / L * y;
-            const int bad_column = !(std::abs(y) <= 1.5 * L) ? pos_col + 2 : !(std::abs(x_cell) <= 1.5 * L) ? pos_col + 1 : 0;
+            // A point more than a box side outside the box is no typo the wrap should hide
+            // (docs/outputs.md, "Inputs checked at the door"); a tilted cell reaches |S|
+            // further in x.
+            const int bad_column = !(std::abs(y) <= 1.5 * L)                   ? pos_col + 2
+                                   : !(std::abs(x_pos) <= 1.5 * L + std::abs(S)) ? pos_col + 1
+                                                                                  : 0;
             if (bad_column || (x_le_col >= 0 && !(std::abs(x) <= 1.5 * L))) {
                 const int column = bad_column ? bad_column : x_le_col + 1;
                 char side[32];

@@ -601,6 +601,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     parse_output(rd, root, scene);
     parse_minimizer(rd, root, scene);
     parse_tables(rd, root, scene);
+    // Moved, not copied, so that its nodes keep their lines (scene_line, run.hpp).
+    scene.as_run = std::move(root);
     return scene;
 }
 
