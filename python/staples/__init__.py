@@ -24,7 +24,7 @@ except ImportError as _e:  # the compiled half is missing: say how to build it
     raise ImportError(
         "staples: the compiled module staples._core is missing from %s (%s); build it with "
         "`cmake -S . -B build && cmake --build build --target staples_python` and put build/python on "
-        "PYTHONPATH, or install the package with `pip install .` (docs/outputs.md, \"Python\")"
+        "PYTHONPATH, or install the package with `pip install .` (docs/outputs.md, 'Python')"
         % (_os.path.dirname(__file__), _e)) from None
 
 from ._core import (  # noqa: F401
