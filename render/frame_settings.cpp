@@ -150,9 +150,9 @@ std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings) {
     const double pixels = static_cast<double>(settings.width) * settings.height;
     std::vector<staples::FrameBudget> out;
     if (settings.png_pattern)
-        out.push_back({"PNG frames", key, settings.cadence.clock, settings.cadence.interval, 1.5 * pixels});
+        out.push_back({"PNG frames", key, settings.cadence.clock, settings.cadence.interval, 3.0 * pixels});
     if (settings.video)
-        out.push_back({settings.video->string(), key, settings.cadence.clock, settings.cadence.interval, 0.05 * pixels});
+        out.push_back({settings.video->string(), key, settings.cadence.clock, settings.cadence.interval, 0.25 * pixels});
     return out;
 }
 

@@ -62,8 +62,8 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
                                    const std::set<std::string>& overridden = {});
 
 /// The frames these settings write, for the estimate of a run's outputs
-/// (staples/budget.hpp): a PNG about 1.5 bytes a pixel (the demo's 720 x 720 snapshot
-/// is 1.24), a video frame about 0.05 bytes a pixel.
+/// (staples/budget.hpp): a PNG 3 bytes a pixel (measured: 3.5 at 200 x 200, 1.24 for the
+/// demo's 720 x 720 snapshot), a video frame 0.25 bytes a pixel (measured at 200 x 200).
 std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings);
 
 }  // namespace staples::render

@@ -26,9 +26,10 @@ constexpr double bytes_per_particle = 1200.0;
 constexpr double bytes_per_rod = 260.0;
 constexpr double bytes_per_pair = 56.0;
 constexpr double bytes_fixed = 80.0e6;
-// Text of one number in a trajectory line (%.17g and a space), a measurement field
-// (%.12g and a comma), a checkpoint number (hex float).
-constexpr double trajectory_number = 25.0, measurement_number = 20.0, checkpoint_number = 25.0;
+// Text of one number in a trajectory line (%.17g and a space: 19 bytes on average in a
+// sheared run of 2000 staples, 25 at most), a measurement field (%.12g and a comma), a
+// checkpoint number (hex float).
+constexpr double trajectory_number = 19.0, measurement_number = 20.0, checkpoint_number = 25.0;
 
 // Rod pairs within the list cutoff, per rod: the rods whose centres lie within
 // (rod length + cutoff) of a rod's, at the area fraction phi of bodies of the given area
