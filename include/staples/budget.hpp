@@ -67,7 +67,8 @@ inline constexpr double output_cap_bytes = 100.0 * 1024 * 1024 * 1024;
 
 /// Throws InputError ("file:line: key: the run needs about ... ; --force runs it
 /// anyway") when the estimate's memory exceeds the memory available, or its outputs the
-/// free space or output_cap_bytes. `key_file` and `key_line` locate the key named.
+/// free space or output_cap_bytes. The key is the largest item's, located in the scene
+/// (or "--set" when it was given there).
 void check_budget(const Scene& scene, const RunEstimate& estimate, const Resources& resources);
 
 /// "1.5 GB", "312 MB", "12 kB" (powers of 1000).
