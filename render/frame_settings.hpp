@@ -6,6 +6,7 @@
 #include "scene_style.hpp"
 #include "video_encoder.hpp"
 
+#include "staples/budget.hpp"
 #include "staples/frame_sink.hpp"
 
 #include <toml++/toml.h>
@@ -59,5 +60,10 @@ struct FrameSettings {
 /// name "--set" instead of the scene file.
 FrameSettings parse_frame_settings(const toml::table& render_table, const std::string& scene_file,
                                    const std::set<std::string>& overridden = {});
+
+/// The frames these settings write, for the estimate of a run's outputs
+/// (staples/budget.hpp): a PNG 3 bytes a pixel (measured: 3.5 at 200 x 200, 1.24 for the
+/// demo's 720 x 720 snapshot), a video frame 0.25 bytes a pixel (measured at 200 x 200).
+std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings);
 
 }  // namespace staples::render

@@ -36,7 +36,7 @@ set(staples_room_scene_sources scene/scene.cpp scene/scene_keys.cpp scene/trigge
 set(staples_room_observables_sources observables/observables.cpp observables/observables_blocks.cpp
     observables/observables_angles.cpp observables/observables_correlations.cpp observables/observables_rotation.cpp
     observables/observables_fabric.cpp observables/observables_stress.cpp)
-set(staples_room_run_sources run/stepper.cpp run/run.cpp run/run_writers.cpp run/energy_run.cpp run/quasistatic.cpp
+set(staples_room_run_sources run/budget.cpp run/stepper.cpp run/run.cpp run/run_writers.cpp run/energy_run.cpp run/quasistatic.cpp
     run/frame_sink.cpp)
 
 add_library(staples_engine STATIC)

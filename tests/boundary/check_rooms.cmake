@@ -16,7 +16,7 @@ set(_public_io checkpoint_info.hpp io.hpp output_dir.hpp packing.hpp snapshot.hp
     trajectory_export.hpp)
 set(_public_scene scene.hpp scene_keys.hpp trigger.hpp)
 set(_public_observables "")
-set(_public_run frame_sink.hpp run.hpp stepper.hpp)
+set(_public_run budget.hpp frame_sink.hpp run.hpp stepper.hpp)
 # Generated headers: the version in base, the embedded demo scene in scene.
 list(APPEND _public_base version.hpp)
 list(APPEND _public_scene demo_scene_text.hpp)

@@ -4,6 +4,7 @@ holds each run's phi, shear rate, strain and window averages as the run wrote th
 import csv
 import json
 import math
+import shutil
 import subprocess
 import sys
 
@@ -115,3 +116,19 @@ def test_figures_flags_bins_outside_unit_range_and_sparse_bins():
     assert float(got[("old", "c_omega.csv", "1")]["normalised"]) == pytest.approx(-65)
     assert got[("new", "c_y.csv", "3")]["sparse"] == "1" and got[("new", "c_y.csv", "3")]["out_of_range"] == "0"
     assert not (d / "docs").exists()  # --flags draws nothing (not even the default docs/figures)
+
+
+def test_figures_skips_a_missing_observable_with_a_warning(runs):
+    # A copy of the runs in which one observable's CSV is missing: its curve is skipped,
+    # with a warning naming the file, and every figure is still written.
+    d = runs / "missing"
+    if d.exists():
+        shutil.rmtree(d)
+    shutil.copytree(runs / "runs", d / "runs")
+    (d / "runs" / "slow" / "c_y.csv").unlink()
+    r = subprocess.run([sys.executable, str(SOURCE / "tools/figures.py"), "--shear", str(d / "runs"),
+                        "--out", str(d / "figures"), "--label", "test"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    assert f"figures.py: warning: {d / 'runs' / 'slow' / 'c_y.csv'} is missing; skipping it" in r.stderr, r.stderr
+    assert (d / "figures" / "shear_c_y.png").stat().st_size > 1000
