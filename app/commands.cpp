@@ -132,6 +132,8 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
                                                     (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory")));
     if (!std::filesystem::exists(file, ec))
         throw InputError(located("--resume", 0, "", dir.string() + ": holds no run to resume (no scene.toml)"));
+    // One writer per directory: locked before its checkpoint is read, held to the end.
+    DirLock lock = DirLock::acquire(dir, "--resume");
     const std::string text = read_file(file);
     // The first line names the scene file the run was started from (messages, summary).
     std::string origin = file.string();
@@ -167,6 +169,7 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
     }
     RunOptions options = make_run_options(scene, command_line, args, true);
     options.resume = true;
+    options.lock = std::move(lock);
     options.resume_from = from;
     return finish_run(scene, options, args.quiet);
 }

@@ -5,12 +5,16 @@
 #include "staples/io.hpp"
 #include "staples/checkpoint_info.hpp"
 #include "staples/scene.hpp"
+#include "staples/scene_keys.hpp"
+#include "staples/run.hpp"
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <fcntl.h>
@@ -76,6 +80,35 @@ std::string sanitize(const std::string& s) {
     return out;
 }
 
+// "" when `key` names a scene key as --set takes it ("system.N", "stage.0.rate",
+// "render.png"), else why not, with the nearest valid key.
+std::string scene_key_problem(const std::string& key) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t dot = key.find('.', start);
+        parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    const bool indexed = parts.size() == 3 && parts[0] == "stage" && !parts[1].empty() &&
+                         parts[1].find_first_not_of("0123456789") == std::string::npos;
+    const std::string index = indexed ? parts[1] : "0";
+    std::vector<std::string> candidates;
+    std::string wanted;
+    for (const SceneKey& k : scene_keys()) {
+        const std::string section = k.section;
+        if (section.empty()) candidates.push_back(k.name);
+        else if (section == "stage") candidates.push_back("stage." + index + "." + k.name);
+        else candidates.push_back(section + "." + k.name);
+    }
+    if (parts.size() == 1 || parts.size() == 2 || indexed)
+        if (std::find(candidates.begin(), candidates.end(), key) != candidates.end()) return "";
+    if (parts.size() == 2 && parts[0] == "stage")
+        return "unknown scene key (a stage key needs the stage's index, e.g. stage.0." + parts[1] + ")";
+    return "unknown scene key" + did_you_mean(key, candidates);
+}
+
 }  // namespace
 
 Sweep parse_sweep(const std::string& text, const fs::path& path) {
@@ -116,6 +149,7 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
     };
     const fs::path scene = string("scene", true);
     sw.scene = scene.is_absolute() ? scene : dir / scene;
+    sw.scene_line = static_cast<int>(root.get("scene")->source().begin.line);
     const fs::path out = string("out", true);
     sw.out = (out.is_absolute() ? out : dir / out).lexically_normal();
     sw.jobs = integer("jobs", 1, 1024);
@@ -128,6 +162,7 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
             auto s = e.as_string();
             if (!s || s->get().find('=') == std::string::npos) fail(&e, "set", "expected \"key=value\" strings");
             sw.sets.push_back(s->get());
+            sw.keys.push_back({s->get().substr(0, s->get().find('=')), static_cast<int>(e.source().begin.line), "set"});
         }
     }
     std::map<std::string, std::vector<std::string>> alias;
@@ -142,8 +177,10 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
                     auto s = e.as_string();
                     if (!s) fail(&e, "alias." + std::string(k.str()), "expected scene keys as strings");
                     keys.push_back(s->get());
+                    sw.keys.push_back({s->get(), static_cast<int>(e.source().begin.line), "alias." + std::string(k.str())});
                 }
             }
+            if (auto s = v.as_string()) sw.keys.push_back({s->get(), static_cast<int>(v.source().begin.line), "alias." + std::string(k.str())});
             if (keys.empty()) fail(&v, "alias." + std::string(k.str()), "expected a scene key or an array of them");
             alias[std::string(k.str())] = keys;
         }
@@ -162,16 +199,34 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
         }
         auto it = alias.find(axis.name);
         axis.keys = it != alias.end() ? it->second : std::vector<std::string>{axis.name};
+        if (it == alias.end()) sw.keys.push_back({axis.name, static_cast<int>(v.source().begin.line), key});
         // Labels for directory names.
         std::vector<std::string> labels;
         for (const auto& e : *a) labels.push_back(label_text(e));
         axis.values.insert(axis.values.end(), labels.begin(), labels.end());  // second half: labels
         sw.axes.push_back(std::move(axis));
     }
+    // Every scene key it sets must be one: found now, before any point runs.
+    for (const KeyRef& k : sw.keys)
+        if (const std::string problem = scene_key_problem(k.key); !problem.empty())
+            throw InputError(located(sw.file, k.line, k.where, k.key + ": " + problem));
     return sw;
 }
 
-Sweep read_sweep(const fs::path& path) { return parse_sweep(read_file(path), path); }
+Sweep read_sweep(const fs::path& path) {
+    Sweep sw = parse_sweep(read_file(path), path);
+    // The base scene must be there before anything runs.
+    std::error_code ec;
+    errno = 0;
+    std::ifstream in(sw.scene);
+    if (fs::is_directory(sw.scene, ec) || !in)
+        throw InputError(located(sw.file, sw.scene_line, "scene",
+                                 "cannot read the base scene " + sw.scene.string() + ": " +
+                                     (fs::is_directory(sw.scene, ec) ? std::string("it is a directory")
+                                      : errno                        ? os_reason()
+                                                                     : std::string("unreadable"))));
+    return sw;
+}
 
 std::vector<Point> grid_points(const Sweep& sw) {
     // A grid is the product of its axes: refuse one too large to be meant.
@@ -230,9 +285,174 @@ nlohmann::json read_json(const fs::path& path) {
 
 }  // namespace
 
-// Where a point stands, from the files in its directory (sweep.hpp).
-PointState point_state(const fs::path& dir) {
+namespace {
+
+// A TOML value as text, floats in their shortest exact form (for comparing and messages).
+std::string value_text(const toml::node& n) {
+    if (auto f = n.as_floating_point()) {
+        char buf[64];
+        const auto r = std::to_chars(buf, buf + sizeof buf, f->get());
+        std::string t(buf, r.ptr);
+        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+        return t;
+    }
+    if (n.is_array()) {
+        std::string t = "[";
+        bool first = true;
+        for (const auto& e : *n.as_array()) {
+            t += (first ? "" : ", ") + value_text(e);
+            first = false;
+        }
+        return t + "]";
+    }
+    return toml_text(n);
+}
+
+// Every leaf of a scene as key path -> value text ("stage.0.rate" -> "0.01").
+void flatten(const toml::node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+    if (const toml::table* t = n.as_table()) {
+        if (t->empty() && !prefix.empty()) out[prefix] = "{}";
+        for (auto&& [k, v] : *t) flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+    } else if (n.is_array_of_tables()) {
+        std::size_t i = 0;
+        for (const auto& e : *n.as_array()) flatten(e, prefix + "." + std::to_string(i++), out);
+    } else {
+        out[prefix] = value_text(n);
+    }
+}
+
+// The keys in which a run's scene.toml differs from the scene as run now ("system.N: 64
+// -> 32, ..."); "" when they are the same scene.
+std::string scene_difference(const std::string& recorded, const std::string& now) {
+    const std::size_t eol = recorded.find('\n');
+    if (eol != std::string::npos && recorded.compare(eol + 1, std::string::npos, now + "\n") == 0) return "";
+    std::map<std::string, std::string> a, b;
+    try {
+        flatten(toml::parse(recorded), "", a);
+        flatten(toml::parse(now), "", b);
+    } catch (const toml::parse_error&) {
+        return "its scene.toml does not parse";
+    }
+    std::vector<std::string> changes;
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a) keys.insert(k);
+    for (const auto& [k, v] : b) keys.insert(k);
+    for (const std::string& k : keys) {
+        const auto x = a.find(k), y = b.find(k);
+        const std::string from = x == a.end() ? "(unset)" : x->second, to = y == b.end() ? "(unset)" : y->second;
+        if (from != to) changes.push_back(k + ": " + from + " -> " + to);
+    }
+    if (changes.empty()) return "";
+    std::string text;
+    for (std::size_t i = 0; i < changes.size() && i < 3; ++i) text += (i ? ", " : "") + changes[i];
+    if (changes.size() > 3) text += ", and " + std::to_string(changes.size() - 3) + " more";
+    return text;
+}
+
+std::string list_text(const std::vector<std::string>& v) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + v[i];
+    return t + "]";
+}
+
+bool holds_run(const fs::path& dir) {
+    std::error_code ec;
+    for (const char* f : {"manifest.json", "summary.json", "checkpoint", "scene.toml"})
+        if (fs::exists(dir / f, ec)) return true;
+    return false;
+}
+
+// Why the run in p's directory is not the run the sweep would make of p now; "" when it
+// is (or when the directory holds no run). The run's own files decide (scene.toml, the
+// manifest's hash of scene and state file), then statepoint.json's identity: a
+// statepoint of an older staples (scene_hash and overrides only) is read as far as it goes.
+std::string stale_reason(const Sweep& sw, const Point& p) {
+    if (!holds_run(p.dir)) return "";
+    const PointIdentity& now = point_identity(sw, p);
+    if (!now.loaded) return "its scene no longer loads (" + now.error + ")";
+    std::error_code ec;
+    const nlohmann::json sp = read_json(p.dir / "statepoint.json");
+    const nlohmann::json id = sp.is_object() && sp.contains("identity") ? sp["identity"] : nlohmann::json();
+    const std::string scene_change = "its scene differs from what the sweep runs now (";
+    if (fs::exists(p.dir / "scene.toml", ec)) {
+        std::string text;
+        try {
+            text = read_file(p.dir / "scene.toml");
+        } catch (const InputError& e) {
+            return std::string("its scene.toml cannot be read (") + e.what() + ")";
+        }
+        if (const std::string d = scene_difference(text, now.as_run); !d.empty()) return scene_change + d + ")";
+    } else if (sp.is_object() && sp.contains("scene_hash") && sp["scene_hash"] != now.scene_hash) {
+        return scene_change + "scene hash " + sp["scene_hash"].dump() + " -> \"" + now.scene_hash + "\")";
+    }
+    if (id.is_object()) {
+        if (!id.contains("version") || id["version"] != PointIdentity::format)
+            return "its identity was recorded in format " + (id.contains("version") ? id["version"].dump() : std::string("?")) +
+                   " (this staples writes format " + std::to_string(PointIdentity::format) + ")";
+        const std::string was = id.value("state_hash", std::string());
+        if (was != now.state_hash)
+            return was.empty()     ? "it read no state file; the sweep's scene now reads one"
+                   : now.state_hash.empty() ? "it read a state file; the sweep's scene now reads none"
+                                            : "its state file's contents differ from the one the sweep reads now (hash " + was +
+                                                  " -> " + now.state_hash + ")";
+    }
+    if (const std::optional<Manifest> m = [&]() -> std::optional<Manifest> {
+            try {
+                return read_manifest(p.dir);
+            } catch (const InputError&) {
+                return std::nullopt;
+            }
+        }()) {
+        if (m->identity.seed != now.seed)
+            return "its seed differs (" + std::to_string(m->identity.seed) + " -> " + std::to_string(now.seed) + ")";
+        if (m->identity.hash != now.run_hash)
+            return now.state_hash.empty() ? "its manifest's run identity differs (scene hash " + m->identity.hash + " -> " + now.run_hash + ")"
+                                          : "its state file's contents differ from the one the sweep reads now (run hash " +
+                                                m->identity.hash + " -> " + now.run_hash + ")";
+    }
+    if (id.is_object() && id.contains("seed") && id["seed"] != now.seed)
+        return "its seed differs (" + id["seed"].dump() + " -> " + std::to_string(now.seed) + ")";
+    const nlohmann::json& o = id.is_object() ? id : sp;
+    if (o.is_object() && o.contains("overrides") && o["overrides"] != nlohmann::json(now.overrides)) {
+        std::vector<std::string> was;
+        if (o["overrides"].is_array())
+            for (const auto& e : o["overrides"]) was.push_back(e.is_string() ? e.get<std::string>() : e.dump());
+        return "its overrides differ (" + list_text(was) + " -> " + list_text(now.overrides) + ")";
+    }
+    return "";
+}
+
+}  // namespace
+
+const PointIdentity& point_identity(const Sweep& sw, const Point& p) {
+    if (p.identity) return *p.identity;
+    auto id = std::make_shared<PointIdentity>();
+    id->overrides = sw.sets;
+    id->overrides.insert(id->overrides.end(), p.overrides.begin(), p.overrides.end());
+    try {
+        const Scene scene = load_scene(sw.scene, id->overrides);
+        std::ostringstream os;
+        os << scene.as_run;
+        id->as_run = os.str();
+        id->scene_hash = hex64(fnv1a64(id->as_run));
+        id->seed = scene.seed;
+        std::error_code ec;
+        if (scene.state_file && fs::exists(*scene.state_file, ec)) id->state_hash = hex64(fnv1a64(read_file(*scene.state_file)));
+        id->run_hash = run_identity(scene).hash;
+        id->loaded = true;
+    } catch (const InputError& e) {
+        id->error = e.what();
+    }
+    p.identity = id;
+    return *id;
+}
+
+// Where a point stands, from the files in its directory (sweep_grid.hpp).
+PointState point_state(const Sweep& sw, const Point& p) {
     PointState st;
+    const fs::path& dir = p.dir;
+    st.why = stale_reason(sw, p);
+    st.stale = !st.why.empty();
     if (run_status(dir) == "ok") {
         st.kind = PointState::finished;
         return st;
@@ -247,6 +467,31 @@ PointState point_state(const fs::path& dir) {
     std::error_code ec;
     st.kind = fs::exists(dir / "checkpoint", ec) ? PointState::interrupted : PointState::missing;
     return st;
+}
+
+std::string stale_message(const Point& p, const PointState& st) {
+    return "point " + std::to_string(p.index) + " (" + p.name + ") is stale: " + st.why + "; rerun it with --rerun-stale";
+}
+
+void refuse_stale(const Sweep& sw, const std::vector<Point>& points) {
+    if (sw.rerun_stale) return;
+    const Point* first = nullptr;
+    PointState first_state;
+    long stale = 0;
+    for (const Point& p : points) {
+        const PointState st = point_state(sw, p);
+        if (!st.stale) continue;
+        if (!first) {
+            first = &p;
+            first_state = st;
+        }
+        ++stale;
+    }
+    if (!first) return;
+    std::string msg = stale_message(*first, first_state);
+    if (stale > 1)
+        msg += " (" + std::to_string(stale) + " points are stale; `staples sweep " + sw.file + " --collect` lists them)";
+    throw InputError(located(sw.file, 0, "", msg));
 }
 
 namespace {
@@ -273,45 +518,30 @@ void write_exit(const fs::path& dir, int code, const std::string& error) {
 
 }  // namespace
 
-// Gets point p ready to run: its scene is loaded (a bad value is recorded as the point's
-// failure), statepoint.json written, and the command chosen: a fresh run, or a resume
-// where the directory holds a checkpoint of this same point.
+// Gets point p ready to run: its directory locked, its scene loaded (a bad value is
+// recorded as the point's failure), statepoint.json written, and the command chosen: a
+// fresh run, or a resume where the directory holds a checkpoint of this same point. A
+// stale point (its directory holds a run of another identity) is refused, or with
+// --rerun-stale started afresh (--overwrite removes the files the old run listed).
 std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
-    std::vector<std::string> all = sw.sets;
-    all.insert(all.end(), p.overrides.begin(), p.overrides.end());
     std::error_code ec;
     fs::create_directories(p.dir, ec);
     if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + p.dir.string() + ": " + ec.message()));
+    auto lock = std::make_shared<DirLock>(DirLock::acquire(p.dir, sw.file));
+    const PointState st = point_state(sw, p);
+    if (st.stale && !sw.rerun_stale) throw InputError(located(sw.file, 0, "", stale_message(p, st)));
+    const PointIdentity& id = point_identity(sw, p);
     auto fail = [&](const std::string& what) {
         const std::string msg = "staples: error: " + what;
         write_file_atomic(p.dir / "log.txt", msg + "\n");
         write_exit(p.dir, 1, msg);
         return std::nullopt;
     };
-    std::string as_run;
-    try {
-        std::ostringstream os;
-        os << load_scene(sw.scene, all).as_run;
-        as_run = os.str();
-    } catch (const InputError& e) {
-        return fail(e.what());
-    }
-    const std::string hash = hex64(fnv1a64(as_run));
-    // The run in the directory, if any, must be this point's: its scene.toml is the
-    // scene as run under a first comment line.
-    const bool has_run = fs::exists(p.dir / "checkpoint", ec) || fs::exists(p.dir / "summary.json", ec);
-    if (fs::exists(p.dir / "scene.toml", ec) && has_run) {
-        const std::string text = read_file(p.dir / "scene.toml");
-        const std::size_t eol = text.find('\n');
-        if (eol == std::string::npos || text.compare(eol + 1, std::string::npos, as_run + "\n") != 0)
-            throw InputError(located(sw.file, 0, "point " + std::to_string(p.index),
-                                     p.dir.string() + " holds a run of another scene (its scene.toml differs from point " +
-                                         std::to_string(p.index) + "'s); remove that directory or choose another `out`"));
-    }
-    // A checkpoint of an unfinished run is resumed; a bad one fails the point (it is
-    // kept, not overwritten).
+    if (!id.loaded) return fail(id.error);
+    // A checkpoint of an unfinished run of this same point is resumed; a bad one fails
+    // the point (it is kept, not overwritten).
     bool resume = false;
-    if (fs::exists(p.dir / "checkpoint", ec)) {
+    if (!st.stale && fs::exists(p.dir / "checkpoint", ec)) {
         try {
             const fs::path ck = p.dir / "checkpoint";
             resume = !read_checkpoint_info(read_file(ck), ck.string()).complete;
@@ -324,25 +554,31 @@ std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
     sp["name"] = p.name;
     sp["sweep"] = fs::absolute(sw.file).lexically_normal().string();
     sp["scene"] = fs::absolute(sw.scene).lexically_normal().string();
-    sp["scene_hash"] = hash;
+    sp["scene_hash"] = id.scene_hash;
     nlohmann::json grid = nlohmann::json::object();
     for (std::size_t a = 0; a < sw.axes.size(); ++a) grid[sw.axes[a].name] = p.labels[a];
     sp["grid"] = grid;
-    sp["overrides"] = all;
+    sp["overrides"] = id.overrides;
+    sp["identity"] = {{"version", PointIdentity::format},
+                      {"scene_hash", id.scene_hash},
+                      {"state_hash", id.state_hash},
+                      {"seed", id.seed},
+                      {"overrides", id.overrides}};
     write_file_atomic(p.dir / "statepoint.json", sp.dump(2) + "\n");
     fs::remove(p.dir / "exit.json", ec);
 
     PointLaunch l;
     l.resume = resume;
+    l.lock = lock;
     if (l.resume) {
         l.args = {"run", "--resume", p.dir.string()};
     } else {
         l.args = {"run", sw.scene.string()};
-        for (const auto& s : all) { l.args.push_back("--set"); l.args.push_back(s); }
+        for (const auto& s : id.overrides) { l.args.push_back("--set"); l.args.push_back(s); }
         l.args.insert(l.args.end(), {"--out", p.dir.string()});
     }
-    // A fresh start replaces what an unfinished attempt left (--overwrite removes only the
-    // files that run wrote); log.txt gets a progress line every 30 s.
+    // A fresh start replaces what an unfinished (or stale) attempt left (--overwrite
+    // removes only the files that run wrote); log.txt gets a progress line every 30 s.
     if (!l.resume) l.args.push_back("--overwrite");
     l.args.insert(l.args.end(), {"--quiet", "--progress", "always", "--threads", std::to_string(sw.threads)});
     return l;
@@ -357,6 +593,19 @@ pid_t spawn_point(const Point& p, const PointLaunch& l) {
     // A resumed point appends to the log of its earlier part.
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | (l.resume ? O_APPEND : O_TRUNC), 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    // The child takes over the directory's lock: a descriptor of the same open file
+    // (the lock belongs to it), named in its environment.
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e)
+        if (std::strncmp(*e, lock_fd_env, std::strlen(lock_fd_env)) != 0 || (*e)[std::strlen(lock_fd_env)] != '=') env.push_back(*e);
+    if (l.lock && l.lock->held()) {
+        const int target = l.lock->fd() == 3 ? 4 : 3;
+        posix_spawn_file_actions_adddup2(&fa, l.lock->fd(), target);
+        env.push_back(std::string(lock_fd_env) + "=" + std::to_string(target));
+    }
+    std::vector<char*> envp;
+    for (auto& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
     posix_spawnattr_t attr;
     posix_spawnattr_init(&attr);
     sigset_t none, dflt;
@@ -371,7 +620,7 @@ pid_t spawn_point(const Point& p, const PointLaunch& l) {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, &attr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, &attr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
     posix_spawnattr_destroy(&attr);
     if (rc != 0) throw std::runtime_error("cannot start `staples run` for " + p.name + ": " + std::strerror(rc));
@@ -416,11 +665,16 @@ void write_combined(const Sweep& sw, const std::vector<Point>& points) {
     std::set<std::string> obs_keys;
     for (const Point& p : points) {
         std::map<std::string, std::string> r;
-        const PointState ps = point_state(p.dir);
-        r["status"] = ps.kind == PointState::finished      ? "ok"
+        const PointState ps = point_state(sw, p);
+        r["status"] = ps.stale                             ? "stale"
+                      : ps.kind == PointState::finished    ? "ok"
                       : ps.kind == PointState::failed      ? "failed"
                       : ps.kind == PointState::interrupted ? "interrupted"
                                                            : "missing";
+        if (ps.stale) {  // not the sweep's run now: no values from it
+            rows.push_back(std::move(r));
+            continue;
+        }
         std::ifstream in(p.dir / "summary.json");
         nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
         if (s.is_object() && s.contains("final")) {
@@ -498,14 +752,17 @@ struct SweepArgs {
     bool submit = false;
     bool collect = false;
     bool mpi = false;
+    bool rerun_stale = false;
     std::vector<std::string> sbatch;
 };
 
 // OUT/sweep.sbatch: a job array over the unfinished points, each task one `--point`.
 int slurm_command(const Sweep& sw, const std::vector<Point>& points, const SweepArgs& args) {
     std::vector<std::size_t> todo;
-    for (const Point& p : points)
-        if (point_state(p.dir).kind != PointState::finished) todo.push_back(p.index);
+    for (const Point& p : points) {
+        const PointState st = point_state(sw, p);
+        if (st.kind != PointState::finished || st.stale) todo.push_back(p.index);
+    }
     std::error_code ec;
     fs::create_directories(sw.out / "slurm", ec);
     if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + (sw.out / "slurm").string() + ": " + ec.message()));
@@ -540,7 +797,8 @@ int slurm_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     for (const auto& o : args.sbatch) t += "#SBATCH " + o + "\n";
     t += "\n";
     t += "staples=" + shell_quote(self_executable()) + "\n";
-    t += "\"$staples\" sweep " + shell_quote(file) + " --point \"$SLURM_ARRAY_TASK_ID\" &\n";
+    t += "\"$staples\" sweep " + shell_quote(file) + " --point \"$SLURM_ARRAY_TASK_ID\"" +
+         (sw.rerun_stale ? " --rerun-stale" : "") + " &\n";
     t += "child=$!\n";
     t += "requeue=0\n";
     t += "trap 'requeue=1; kill -TERM \"$child\" 2>/dev/null' USR1\n";
@@ -580,7 +838,11 @@ int collect_command(const Sweep& sw, const std::vector<Point>& points) {
     long finished = 0;
     std::vector<std::string> lines;
     for (const Point& p : points) {
-        const PointState st = point_state(p.dir);
+        const PointState st = point_state(sw, p);
+        if (st.stale) {
+            lines.push_back("stale: " + p.name + ": " + st.why + " (--rerun-stale runs it again)");
+            continue;
+        }
         switch (st.kind) {
             case PointState::finished: ++finished; break;
             case PointState::failed:
@@ -597,45 +859,70 @@ int collect_command(const Sweep& sw, const std::vector<Point>& points) {
 
 int local_command(const Sweep& sw, const std::vector<Point>& points, const SweepArgs& args) {
     std::vector<const Point*> todo;
+    std::vector<std::pair<const Point*, std::string>> stale;  // why, for --dry-run
     long skipped = 0;
     for (const Point& p : points) {
-        if (point_state(p.dir).kind == PointState::finished) ++skipped;
-        else todo.push_back(&p);
+        const PointState st = point_state(sw, p);
+        if (st.stale) stale.emplace_back(&p, st.why);
+        if (st.kind == PointState::finished && !st.stale) ++skipped;
+        else if (!st.stale || sw.rerun_stale) todo.push_back(&p);
     }
     if (args.max_runs >= 0 && static_cast<long>(todo.size()) > args.max_runs) todo.resize(args.max_runs);
-    if (!args.quiet)
-        std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once\n", points.size(), skipped,
-                     todo.size(), sw.jobs);
+    if (!args.quiet) {
+        if (stale.empty())
+            std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once\n", points.size(),
+                         skipped, todo.size(), sw.jobs);
+        else
+            std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu stale%s, %zu to run now, %d at once\n",
+                         points.size(), skipped, stale.size(), sw.rerun_stale ? " (run again from the start)" : "",
+                         todo.size(), sw.jobs);
+    }
     if (args.dry_run) {
+        auto why = [&](const Point* p) -> std::string {
+            for (const auto& [q, w] : stale)
+                if (q == p) return w;
+            return "";
+        };
         for (const Point* p : todo) {
             std::printf("%s", p->name.c_str());
             for (const auto& o : p->overrides) std::printf(" --set %s", o.c_str());
+            if (const std::string w = why(p); !w.empty()) std::printf("  # stale: %s", w.c_str());
             std::printf("\n");
         }
+        if (!sw.rerun_stale)
+            for (const auto& [p, w] : stale) std::printf("%s  # stale, not run without --rerun-stale: %s\n", p->name.c_str(), w.c_str());
         return 0;
     }
 
     catch_stop_signals();
-    std::map<pid_t, const Point*> running;
+    std::map<pid_t, std::pair<const Point*, PointLaunch>> running;
     std::size_t next = 0;
     long ran = 0, failed = 0;
     bool forwarded = false;
     while (next < todo.size() || !running.empty()) {
         if (sweep_stop.load() && !forwarded) {
-            for (const auto& [pid, p] : running) kill(pid, SIGTERM);
+            for (const auto& [pid, entry] : running) kill(pid, SIGTERM);
             forwarded = true;
         }
         while (!sweep_stop.load() && next < todo.size() && static_cast<int>(running.size()) < sw.jobs) {
             const Point* p = todo[next++];
-            const std::optional<PointLaunch> l = prepare_point(sw, *p);
+            std::optional<PointLaunch> l;
+            try {
+                l = prepare_point(sw, *p);
+            } catch (const InputError& e) {
+                // Another process writes there (or it went stale meanwhile): left alone.
+                ++failed;
+                std::fprintf(stderr, "staples sweep: %s: not run: %s\n", p->name.c_str(), e.what());
+                continue;
+            }
             if (!l) {
                 ++ran;
                 ++failed;
                 if (!args.quiet)
-                    std::fprintf(stderr, "staples sweep: %s: failed: %s\n", p->name.c_str(), point_state(p->dir).error.c_str());
+                    std::fprintf(stderr, "staples sweep: %s: failed: %s\n", p->name.c_str(), point_state(sw, *p).error.c_str());
                 continue;
             }
-            running[spawn_point(*p, *l)] = p;
+            running.emplace(spawn_point(*p, *l), std::make_pair(p, *l));
             if (!args.quiet) std::fprintf(stderr, "staples sweep: %s %s\n", l->resume ? "resumed" : "started", p->name.c_str());
         }
         if (running.empty()) break;
@@ -647,13 +934,13 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
         }
         auto it = running.find(pid);
         if (it == running.end()) continue;
-        const Point* p = it->second;
-        running.erase(it);
+        const Point* p = it->second.first;
         ++ran;
         const int code = finish_point(*p, status);
+        running.erase(it);  // the point's lock goes with it, exit.json written
         if (code != 0) ++failed;
         if (!args.quiet) {
-            const PointState st = point_state(p->dir);
+            const PointState st = point_state(sw, *p);
             std::fprintf(stderr, "staples sweep: %s: %s\n", p->name.c_str(),
                          code == 0 ? "ok" : code == 130 ? "interrupted" : ("failed (exit " + std::to_string(code) + "): " + st.error).c_str());
         }
@@ -675,6 +962,7 @@ int sweep_command(const SweepArgs& args) {
     Sweep sw = read_sweep(args.file);
     if (args.jobs > 0) sw.jobs = args.jobs;
     if (sw.jobs <= 0 && !args.slurm) sw.jobs = std::max(1u, std::thread::hardware_concurrency());
+    sw.rerun_stale = args.rerun_stale;
     const std::vector<Point> points = grid_points(sw);
     std::error_code ec;
     fs::create_directories(sw.out, ec);
@@ -685,6 +973,8 @@ int sweep_command(const SweepArgs& args) {
                                                           std::to_string(points.size() - 1) + ")"));
         return run_point(sw, points[static_cast<std::size_t>(args.point)], args.quiet);
     }
+    // A stale point is refused before anything runs (--dry-run and --collect show it).
+    if (!args.collect && !args.dry_run) refuse_stale(sw, points);
     if (args.slurm) return slurm_command(sw, points, args);
     if (args.collect) return collect_command(sw, points);
     if (args.mpi) return sweep_mpi(sw, points, args.quiet);
@@ -694,13 +984,15 @@ int sweep_command(const SweepArgs& args) {
 }  // namespace
 
 int run_point(const Sweep& sw, const Point& p, bool quiet) {
-    if (point_state(p.dir).kind == PointState::finished) {
+    const PointState st = point_state(sw, p);
+    if (st.stale && !sw.rerun_stale) throw InputError(located(sw.file, 0, "", stale_message(p, st)));
+    if (st.kind == PointState::finished && !st.stale) {
         if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s) is finished; nothing to do\n", p.index, p.name.c_str());
         return 0;
     }
     const std::optional<PointLaunch> l = prepare_point(sw, p);
     if (!l) {
-        std::fprintf(stderr, "staples sweep: point %zu (%s) failed: %s\n", p.index, p.name.c_str(), point_state(p.dir).error.c_str());
+        std::fprintf(stderr, "staples sweep: point %zu (%s) failed: %s\n", p.index, p.name.c_str(), point_state(sw, p).error.c_str());
         return 1;
     }
     if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(), l->resume ? "resuming" : "starting");
@@ -721,7 +1013,7 @@ int run_point(const Sweep& sw, const Point& p, bool quiet) {
     if (!quiet)
         std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(),
                      code == 0 ? "ok" : code == 130 ? "interrupted (run the same command to resume)"
-                                                   : ("failed: " + point_state(p.dir).error).c_str());
+                                                   : ("failed: " + point_state(sw, p).error).c_str());
     return code;
 }
 
@@ -751,6 +1043,9 @@ void add_sweep_subcommand(CLI::App& app) {
         ->expected(1);
     sw->add_flag("--collect", args->collect, "Write OUT/sweep.csv from the finished points; list the missing and failed ones");
     sw->add_flag("--mpi", args->mpi, "Under mpirun: hand the points out to the ranks; rank 0 writes sweep.csv");
+    sw->add_flag("--rerun-stale", args->rerun_stale,
+                 "Run again, from the start, the points whose directories hold a run of another identity (another scene, "
+                 "state file, seed or overrides); without it such a point is refused");
     sw->add_flag("--dry-run", args->dry_run, "List the runs still to do and their overrides; run nothing");
     sw->add_flag("--quiet,-q", args->quiet, "No progress lines");
     sw->callback([args]() { throw CLI::RuntimeError(sweep_command(*args)); });

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <sys/wait.h>
 #include <thread>
@@ -28,17 +29,26 @@ extern "C" void on_mpi_signal(int) { mpi_stop = 1; }
 struct Slot {
     pid_t pid = -1;
     const Point* point = nullptr;
+    std::shared_ptr<DirLock> lock;  // the point directory's, until its exit.json is written
     bool forwarded = false;
 
     bool busy() const { return pid > 0; }
     // Starts p; false if it failed before starting (recorded in its directory).
     bool start(const Sweep& sw, const Point& p, bool quiet, int rank) {
-        const std::optional<PointLaunch> l = prepare_point(sw, p);
+        std::optional<PointLaunch> l;
+        try {
+            l = prepare_point(sw, p);
+        } catch (const InputError& e) {
+            // Another process writes there (or it went stale meanwhile): left alone.
+            std::fprintf(stderr, "staples sweep [rank %d]: %s: not run: %s\n", rank, p.name.c_str(), e.what());
+            return false;
+        }
         if (!l) {
-            if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s: failed: %s\n", rank, p.name.c_str(), point_state(p.dir).error.c_str());
+            if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s: failed: %s\n", rank, p.name.c_str(), point_state(sw, p).error.c_str());
             return false;
         }
         pid = spawn_point(p, *l);
+        lock = l->lock;
         point = &p;
         forwarded = false;
         if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s %s\n", rank, l->resume ? "resumed" : "started", p.name.c_str());
@@ -54,6 +64,7 @@ struct Slot {
         const pid_t r = waitpid(pid, &status, WNOHANG);
         if (r != pid) return std::nullopt;
         const int code = finish_point(*point, status);
+        lock.reset();
         if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s: exit %d\n", rank, point->name.c_str(), code);
         pid = -1;
         return code;
@@ -76,8 +87,10 @@ int sweep_mpi(const Sweep& sw, const std::vector<Point>& points, bool quiet) {
 
     if (rank == 0) {
         std::vector<std::size_t> todo;
-        for (const Point& p : points)
-            if (point_state(p.dir).kind != PointState::finished) todo.push_back(p.index);
+        for (const Point& p : points) {
+            const PointState st = point_state(sw, p);
+            if (st.kind != PointState::finished || st.stale) todo.push_back(p.index);  // stale: only with --rerun-stale
+        }
         if (!quiet)
             std::fprintf(stderr, "staples sweep: %zu points, %zu to run, on %d ranks\n", points.size(), todo.size(), ranks);
         std::size_t next = 0;

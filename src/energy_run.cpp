@@ -125,6 +125,11 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
     RunSummary summary;
     ClaimResult claim;
     std::vector<std::string> keep;
+    // One writer per directory (output_dir.hpp): locked before the directory is read.
+    auto lock = [&] {
+        if (!options.lock.held()) options.lock = DirLock::acquire(scene.out_dir, options.out_key);
+    };
+    if (fs::is_directory(scene.out_dir, ec)) lock();
     if (options.resume) {
         // No checkpoint: the run starts again from the beginning, into its own directory.
         if (const auto old = read_manifest(scene.out_dir)) {
@@ -156,6 +161,7 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
         throw InputError(located(options.out_key == "output.dir" ? scene.origin("output.dir") : options.out_key, 0,
                                  options.out_key == "output.dir" ? "output.dir" : "",
                                  "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
+    lock();
     take_noted_outputs(scene.out_dir);
     if (claim.remove) remove_run_files(scene.out_dir, *claim.remove, keep);
     auto update_manifest = [&](bool complete) {

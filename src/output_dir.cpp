@@ -8,7 +8,12 @@
 #include <algorithm>
 #include <cctype>
 #include <mutex>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <set>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace staples {
@@ -216,6 +221,118 @@ ClaimResult claim_output_dir(const fs::path& dir, const RunIdentity& id, bool ov
     legacy.files = legacy_outputs();
     legacy.files.push_back("scene.toml");
     return {Claim::fresh, legacy};
+}
+
+namespace {
+
+// An exclusive lock on the whole file: an open-file-description lock where the kernel has
+// them (owned by the descriptor, so it is inherited by a child and not dropped by closing
+// another descriptor of the file), else a classic process-owned fcntl lock.
+bool try_lock(int fd) {
+    struct flock fl {};
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    fl.l_start = 0;
+    fl.l_len = 0;
+#ifdef F_OFD_SETLK
+    if (::fcntl(fd, F_OFD_SETLK, &fl) == 0) return true;
+    if (errno != EINVAL) return false;
+    fl = {};
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+#endif
+    return ::fcntl(fd, F_SETLK, &fl) == 0;
+}
+
+std::string holder_of(int fd) {
+    char buf[512];
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    if (n <= 0) return "its pid and host not yet written";
+    const nlohmann::json j = nlohmann::json::parse(std::string(buf, static_cast<std::size_t>(n)), nullptr, false);
+    if (!j.is_object()) return "its pid and host unreadable";
+    std::string who = "pid " + (j.contains("pid") ? j["pid"].dump() : std::string("?"));
+    who += " on host " + j.value("host", std::string("?"));
+    return who;
+}
+
+bool same_file(int fd, const fs::path& path) {
+    struct stat a {}, b {};
+    if (::fstat(fd, &a) != 0 || ::stat(path.c_str(), &b) != 0) return false;
+    return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+}  // namespace
+
+DirLock::DirLock(DirLock&& o) noexcept : fd_(o.fd_), inherited_(o.inherited_), dir_(std::move(o.dir_)) { o.fd_ = -1; }
+
+DirLock& DirLock::operator=(DirLock&& o) noexcept {
+    if (this != &o) {
+        release();
+        fd_ = o.fd_;
+        inherited_ = o.inherited_;
+        dir_ = std::move(o.dir_);
+        o.fd_ = -1;
+    }
+    return *this;
+}
+
+DirLock::~DirLock() { release(); }
+
+void DirLock::release() {
+    if (fd_ < 0) return;
+    // Removed while still held, and only if it is still this lock's file: a process that
+    // opened it meanwhile finds, once it has the lock, that the name is gone, and retries.
+    if (!inherited_ && same_file(fd_, dir_ / lock_name)) ::unlink((dir_ / lock_name).c_str());
+    ::close(fd_);
+    fd_ = -1;
+}
+
+DirLock DirLock::acquire(const fs::path& dir, const std::string& key) {
+    const fs::path path = dir / lock_name;
+    DirLock lock;
+    lock.dir_ = dir;
+    if (const char* env = std::getenv(lock_fd_env)) {
+        char* end = nullptr;
+        const long fd = std::strtol(env, &end, 10);
+        if (end != env && *end == 0 && fd >= 0 && fd < 1 << 20 && same_file(static_cast<int>(fd), path)) {
+            ::unsetenv(lock_fd_env);
+            ::fcntl(static_cast<int>(fd), F_SETFD, FD_CLOEXEC);
+            lock.fd_ = static_cast<int>(fd);
+            lock.inherited_ = true;
+            return lock;
+        }
+    }
+    for (int attempt = 0;; ++attempt) {
+        const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0)
+            throw InputError(located(key, 0, "", dir.string() + ": cannot open its lock file " + path.string() + ": " + os_reason()));
+        if (!try_lock(fd)) {
+            const int err = errno;
+            const std::string who = holder_of(fd);
+            ::close(fd);
+            if (err == EAGAIN || err == EACCES)
+                throw DirLocked(located(key, 0, "", dir.string() + ": another staples is writing there (" + who +
+                                                        "); wait for it to end or stop it"));
+            errno = err;
+            throw InputError(located(key, 0, "", dir.string() + ": cannot lock " + path.string() + ": " + os_reason() +
+                                                     " (docs/sweeps.md: file systems without locks)"));
+        }
+        // The previous holder may have removed the name between our open and our lock.
+        if (!same_file(fd, path)) {
+            ::close(fd);
+            if (attempt > 100) throw InputError(located(key, 0, "", dir.string() + ": its lock file keeps changing"));
+            continue;
+        }
+        char host[256] = "?";
+        if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
+        host[sizeof host - 1] = 0;
+        const std::string text = nlohmann::json({{"pid", static_cast<long>(::getpid())}, {"host", std::string(host)}}).dump() + "\n";
+        if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
+            // The lock holds all the same; only the message of a refused writer is poorer.
+        }
+        lock.fd_ = fd;
+        return lock;
+    }
 }
 
 }  // namespace staples

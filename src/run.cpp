@@ -194,6 +194,9 @@ public:
         std::error_code ec;
         const bool existed = fs::exists(scene_.out_dir, ec);
         ClaimResult claim;
+        // One writer per directory: the lock comes before the claim reads the directory
+        // (or, for a new directory, right after it is made) and before any write.
+        if (fs::is_directory(scene_.out_dir, ec)) lock();
         if (!start.ck) {
             if (scene_.state_file && fs::equivalent(*scene_.state_file, scene_.out_dir / "final.xyz", ec))
                 throw InputError(located(options_.out_key, 0, "", "the run would overwrite its own state file " +
@@ -219,6 +222,7 @@ public:
                                      from_scene ? "output.dir" : "",
                                      "cannot create directory " + scene_.out_dir.string() + (ec ? ": " + ec.message() : "")));
         }
+        lock();
         take_noted_outputs(scene_.out_dir);  // only what this run writes from here on (its video included)
         open_sinks(existed);
         // Only now, with every check passed (the sinks' GL context and codec included), the
@@ -241,6 +245,10 @@ public:
     }
 
 private:
+    void lock() {
+        if (!options_.lock.held()) options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
+    }
+
     void open_sinks(bool dir_existed) {
         if (!options_.open_sinks) return;
         std::error_code ec;

@@ -6,6 +6,13 @@
 /// seed). A new run into a directory that holds another run's outputs is refused unless
 /// it is given --overwrite, which first removes exactly the files the manifest lists (and
 /// the numbered PNG frames of its patterns), so nothing stale stays behind.
+///
+/// One writer per directory: a run (and `staples sweep` for a point's directory) holds an
+/// exclusive advisory lock on DIR/.lock (DirLock) from before its first write to its end.
+/// The kernel drops the lock when the process dies, so a killed run never leaves a stale
+/// lock; a second writer is refused with the holder's pid and host.
+
+#include "error.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -77,6 +84,53 @@ ClaimResult claim_output_dir(const std::filesystem::path& dir, const RunIdentity
 /// removed.
 long remove_run_files(const std::filesystem::path& dir, const Manifest& manifest,
                       const std::vector<std::string>& keep = {}, const std::vector<std::string>& keep_patterns = {});
+
+/// The lock file in every run directory (never listed in a manifest, never another run's output).
+inline constexpr const char* lock_name = ".lock";
+
+/// The environment variable that hands a held DirLock to a child process: the number of
+/// an inherited descriptor of DIR/.lock (the open file description holds the lock).
+inline constexpr const char* lock_fd_env = "STAPLES_LOCK_FD";
+
+/// Refusal because another live process holds a directory's lock (an InputError: exit 1).
+class DirLocked : public InputError {
+public:
+    using InputError::InputError;
+};
+
+/// An exclusive advisory lock on DIR/.lock: an open-file-description lock (fcntl
+/// F_OFD_SETLK, Linux 3.15 and later; classic fcntl F_SETLK where the kernel has none),
+/// released by the kernel when the process dies. The file holds the holder's pid and
+/// host; it is removed when the lock is released normally (a killed holder leaves it
+/// behind, harmless: nobody holds its lock).
+class DirLock {
+public:
+    DirLock() = default;
+    DirLock(const DirLock&) = delete;
+    DirLock& operator=(const DirLock&) = delete;
+    DirLock(DirLock&& o) noexcept;
+    DirLock& operator=(DirLock&& o) noexcept;
+    ~DirLock();
+
+    /// Takes the lock of `dir` (an existing directory). When the environment's
+    /// STAPLES_LOCK_FD names an inherited descriptor of this very DIR/.lock (a parent
+    /// holding the lock started this process to write there), that lock is taken over
+    /// instead. Throws DirLocked naming the holder's pid and host when another process
+    /// holds it, InputError when the lock file cannot be made; `key` names what gave
+    /// the directory in messages.
+    static DirLock acquire(const std::filesystem::path& dir, const std::string& key);
+
+    bool held() const { return fd_ >= 0; }
+    int fd() const { return fd_; }
+    const std::filesystem::path& dir() const { return dir_; }
+    /// Drops the lock (and removes the lock file unless it was inherited).
+    void release();
+
+private:
+    int fd_ = -1;
+    bool inherited_ = false;
+    std::filesystem::path dir_;
+};
 
 /// Whether `name` is a file name of `pattern`'s numbering ("f_%05d.png" matches
 /// "f_00012.png"); only the file name part of the pattern is compared.

@@ -49,6 +49,10 @@ struct RunOptions {
     /// Continue from scene.out_dir/checkpoint (the scene must be out_dir/scene.toml as
     /// written by the interrupted run; checkpoint.hpp).
     bool resume = false;
+    /// The output directory's lock (output_dir.hpp): taken by the caller before it reads
+    /// the directory (`staples run --resume`), else by the run before its first write;
+    /// held until these options are destroyed.
+    DirLock lock;
 };
 
 /// What a run did.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -146,4 +147,186 @@ TEST(Sweep, SignalThenRestart) {
               std::string::npos)
         << err;
     EXPECT_EQ(slurp(first / "summary.json"), before);
+}
+
+// Issue 25: identity, not names, decides "done". A tiny two-point sweep (seeds 1 and 2)
+// over base.toml with `system.N = n`.
+namespace {
+
+fs::path make_small_sweep(const std::string& name, int n, const std::string& alias = "\"system.seed\"") {
+    const fs::path dir = fs::path(STAPLES_TEST_TMP) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "base.toml") << "[system]\nN = " << n << "\nphi0 = 0.2\nseed = 1\n"
+                                     << "[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n[output]\nevery = 0.2\n";
+    std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\njobs = 2\n"
+                                      << "[alias]\nseed = " << alias << "\n[grid]\nseed = [1, 2]\n";
+    return dir;
+}
+
+void set_n(const fs::path& dir, int n) {
+    std::ofstream(dir / "base.toml") << "[system]\nN = " << n << "\nphi0 = 0.2\nseed = 1\n"
+                                     << "[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n[output]\nevery = 0.2\n";
+}
+
+// Runs `staples sweep` keeping stdout too.
+int sweep_out(const fs::path& file, const std::string& extra, std::string* out, std::string* err) {
+    const fs::path o = file.parent_path() / "sweep.out", e = file.parent_path() / "sweep.log";
+    const std::string cmd =
+        std::string(STAPLES_BIN) + " sweep " + file.string() + " " + extra + " > " + o.string() + " 2> " + e.string();
+    const int rc = std::system(cmd.c_str());
+    *out = slurp(o);
+    *err = slurp(e);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+int lines_of(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+}  // namespace
+
+TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
+    const fs::path dir = make_small_sweep("sweep_stale", 16);
+    const fs::path p0 = dir / "runs" / "0000_seed-1";
+    std::string out, err;
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    ASSERT_EQ(run_status(p0), "ok");
+    const auto sp = nlohmann::json::parse(slurp(p0 / "statepoint.json"));
+    EXPECT_EQ(sp["identity"]["version"], 1);
+    EXPECT_EQ(sp["identity"]["seed"], 1);
+    EXPECT_FALSE(fs::exists(p0 / ".lock")) << "the lock file stayed behind";
+    const std::string summary = slurp(p0 / "summary.json");
+
+    set_n(dir, 8);
+    // A plain rerun refuses, naming what changed; nothing runs.
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+    EXPECT_EQ(lines_of(err), 1) << err;
+    EXPECT_NE(err.find("point 0 (0000_seed-1) is stale: its scene differs from what the sweep runs now (system.N: 16 -> 8)"),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("rerun it with --rerun-stale"), std::string::npos) << err;
+    EXPECT_NE(err.find("2 points are stale"), std::string::npos) << err;
+    EXPECT_EQ(slurp(p0 / "summary.json"), summary);
+    // So do --point and --slurm.
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--point 1", &out, &err), 1) << err;
+    EXPECT_NE(err.find("point 1 (0001_seed-2) is stale"), std::string::npos) << err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--slurm", &out, &err), 1) << err;
+    EXPECT_NE(err.find("is stale"), std::string::npos) << err;
+    // --dry-run and --collect show them; sweep.csv says stale, with no values.
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--dry-run", &out, &err), 0) << err;
+    EXPECT_NE(err.find("2 runs, 0 already done, 2 stale, 0 to run now"), std::string::npos) << err;
+    EXPECT_NE(out.find("0000_seed-1  # stale, not run without --rerun-stale: its scene differs"), std::string::npos) << out;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--collect", &out, &err), 3) << err;
+    EXPECT_NE(out.find("0 of 2 points finished"), std::string::npos) << out;
+    EXPECT_NE(out.find("stale: 0000_seed-1: its scene differs from what the sweep runs now (system.N: 16 -> 8)"),
+              std::string::npos)
+        << out;
+    const std::string csv = slurp(dir / "runs" / "sweep.csv");
+    EXPECT_NE(csv.find("0000_seed-1,1,stale,nan"), std::string::npos) << csv;
+    EXPECT_EQ(csv.find(",ok,"), std::string::npos) << csv;
+
+    // --rerun-stale runs them again, from the start, into clean directories.
+    std::ofstream(p0 / "notes.txt") << "mine\n";
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "--rerun-stale", &out, &err), 0) << err;
+    EXPECT_NE(err.find("2 runs, 0 already done, 2 stale (run again from the start), 2 to run now"), std::string::npos) << err;
+    EXPECT_NE(slurp(p0 / "scene.toml").find("N = 8"), std::string::npos);
+    EXPECT_EQ(nlohmann::json::parse(slurp(p0 / "summary.json"))["N"], 8);
+    EXPECT_TRUE(fs::exists(p0 / "notes.txt")) << "--overwrite removed a file the old run did not write";
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    EXPECT_NE(err.find("2 runs, 2 already done, 0 to run now"), std::string::npos) << err;
+    EXPECT_EQ(slurp(dir / "runs" / "sweep.csv").find("stale"), std::string::npos);
+}
+
+TEST(Sweep, MissingBaseSceneAndUnknownKeysAreErrorsBeforeAnythingRuns) {
+    std::string out, err;
+    {
+        const fs::path dir = make_small_sweep("sweep_no_base", 16);
+        fs::remove(dir / "base.toml");
+        EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+        EXPECT_EQ(lines_of(err), 1) << err;
+        EXPECT_NE(err.find("sweep.toml:1: scene: cannot read the base scene"), std::string::npos) << err;
+        EXPECT_NE(err.find("No such file"), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(dir / "runs"));
+    }
+    {
+        const fs::path dir = make_small_sweep("sweep_bad_alias", 16, "\"system.sed\"");
+        EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+        EXPECT_EQ(lines_of(err), 1) << err;
+        EXPECT_NE(err.find("sweep.toml:5: alias.seed: system.sed: unknown scene key; did you mean `system.seed`?"),
+                  std::string::npos)
+            << err;
+        EXPECT_FALSE(fs::exists(dir / "runs"));
+        // In an alias's array, a grid key and `set` too.
+        std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[alias]\nr = [\"stage.0.duration\",\n"
+                                          << "  \"stage.0.rte\"]\n[grid]\nr = [1, 2]\n";
+        EXPECT_EQ(sweep_out(dir / "sweep.toml", "--dry-run", &out, &err), 1) << err;
+        EXPECT_NE(err.find("sweep.toml:5: alias.r: stage.0.rte: unknown scene key; did you mean `stage.0.rate`?"),
+                  std::string::npos)
+            << err;
+        std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\nset = [\"system.N=8\", \"output.evry=1\"]\n"
+                                          << "[grid]\n\"system.seed\" = [1, 2]\n";
+        EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+        EXPECT_NE(err.find("sweep.toml:3: set: output.evry: unknown scene key; did you mean `output.every`?"), std::string::npos)
+            << err;
+        std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[grid]\n\"stage.rate\" = [1, 2]\n";
+        EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+        EXPECT_NE(err.find("sweep.toml:4: grid.stage.rate: stage.rate: unknown scene key"), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(dir / "runs"));
+    }
+}
+
+// Points written by an earlier staples (statepoint.json with scene_hash and overrides,
+// no identity) are still done when nothing changed, and stale when something did.
+TEST(Sweep, PointsOfTheEarlierStatepointFormatStillCount) {
+    const fs::path dir = make_small_sweep("sweep_legacy", 16);
+    std::string out, err;
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    for (const char* p : {"0000_seed-1", "0001_seed-2"}) {
+        auto sp = nlohmann::json::parse(slurp(dir / "runs" / p / "statepoint.json"));
+        sp.erase("identity");
+        std::ofstream(dir / "runs" / p / "statepoint.json") << sp.dump(2) << "\n";
+    }
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    EXPECT_NE(err.find("2 runs, 2 already done, 0 to run now"), std::string::npos) << err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--point 0", &out, &err), 0) << err;
+    EXPECT_NE(err.find("is finished; nothing to do"), std::string::npos) << err;
+    set_n(dir, 12);
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+    EXPECT_NE(err.find("(system.N: 16 -> 12)"), std::string::npos) << err;
+}
+
+// An interrupted point whose scene changed is not resumed: refused, or started afresh.
+TEST(Sweep, InterruptedStalePointIsNotResumed) {
+    const fs::path dir = make_small_sweep("sweep_stale_resume", 16);
+    std::ofstream(dir / "base.toml") << "[system]\nN = 16\nphi0 = 0.2\nseed = 1\n"
+                                     << "[[stage]]\nprotocol = \"relax\"\nduration = 1e6\n[output]\nevery = 0.2\n";
+    const fs::path p0 = dir / "runs" / "0000_seed-1";
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string file = (dir / "sweep.toml").string(), log = (dir / "first.log").string();
+        freopen(log.c_str(), "w", stderr);
+        execl(STAPLES_BIN, STAPLES_BIN, "sweep", file.c_str(), "--point", "0", static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    for (int i = 0; i < 600 && !fs::exists(p0 / "checkpoint"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(fs::exists(p0 / "checkpoint"));
+    // While it runs, the point's directory is locked: a second --point is refused.
+    std::string out, err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--point 0", &out, &err), 1) << err;
+    EXPECT_NE(err.find("another staples is writing there (pid "), std::string::npos) << err;
+    kill(pid, SIGINT);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFEXITED(st));
+    ASSERT_EQ(WEXITSTATUS(st), 130) << slurp(dir / "first.log");
+    ASSERT_EQ(run_status(p0), "interrupted");
+    std::ofstream(dir / "base.toml") << "[system]\nN = 16\nphi0 = 0.2\nseed = 1\n"
+                                     << "[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n[output]\nevery = 0.2\n";
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--point 0", &out, &err), 1) << err;
+    EXPECT_NE(err.find("(stage.0.duration: 1e+06 -> 0.4)"), std::string::npos) << err;
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "--point 0 --rerun-stale", &out, &err), 0) << err;
+    EXPECT_NE(err.find("point 0 (0000_seed-1): starting"), std::string::npos) << err;
+    const auto s = nlohmann::json::parse(slurp(p0 / "summary.json"));
+    EXPECT_EQ(s["status"], "ok");
+    EXPECT_EQ(s["resumed"], false);
 }
