@@ -971,7 +971,22 @@ int sweep_command(const SweepArgs& args) {
         if (args.point >= static_cast<long>(points.size()))
             throw InputError(located("--point", 0, "", std::to_string(args.point) + " is past the grid's last point (" +
                                                           std::to_string(points.size() - 1) + ")"));
-        return run_point(sw, points[static_cast<std::size_t>(args.point)], args.quiet);
+        const Point& p = points[static_cast<std::size_t>(args.point)];
+        if (args.dry_run) {
+            // What --point K would do, run nothing.
+            const PointState st = point_state(sw, p);
+            std::printf("%s", p.name.c_str());
+            for (const auto& o : p.overrides) std::printf(" --set %s", o.c_str());
+            if (st.stale)
+                std::printf("  # stale%s: %s\n", sw.rerun_stale ? " (runs again from the start)" : ", not run without --rerun-stale",
+                            st.why.c_str());
+            else
+                std::printf("  # %s\n", st.kind == PointState::finished      ? "finished: nothing to do"
+                                         : st.kind == PointState::interrupted ? "resumes from its checkpoint"
+                                                                              : "starts");
+            return 0;
+        }
+        return run_point(sw, p, args.quiet);
     }
     // A stale point is refused before anything runs (--dry-run and --collect show it).
     if (!args.collect && !args.dry_run) refuse_stale(sw, points);

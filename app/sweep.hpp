@@ -2,7 +2,9 @@
 /// \file sweep.hpp
 /// `staples sweep SWEEP.toml`: a grid of runs over a base scene, as many at once as
 /// there are cores, each `staples run` in its own output directory, resumable (a run
-/// whose summary.json says "ok" is skipped), with one combined CSV of their summaries.
+/// whose summary.json says "ok" and whose identity is the point's now is skipped), with
+/// one combined CSV of their summaries. docs/sweeps.md is the user's page: every key, the
+/// identity and stale rule (--rerun-stale), the directory lock.
 ///
 /// Sweep file:
 ///   title = "..."                      # optional
@@ -31,7 +33,11 @@
 ///   mpirun -np R staples sweep FILE --mpi
 ///                                      the points handed out to R ranks as they free up
 /// A point that fails (a bad value, a blow-up) is recorded in its exit.json and the
-/// others go on; every later call runs again only what is unfinished or failed.
+/// others go on; every later call runs again only what is unfinished or failed. A point
+/// whose directory holds a run of another identity (the base scene, `set`, a state file
+/// edited since) is stale: refused before anything runs, or with --rerun-stale run again
+/// from the start. A missing base scene, or a key that is no scene key, is an error
+/// before anything runs.
 
 #include <CLI/CLI.hpp>
 
@@ -40,8 +46,9 @@
 
 namespace staples::cli {
 
-/// Parses sweep text (`file` names it in messages) and expands its grid, without reading
-/// the base scene or running anything; returns the number of runs. Throws InputError.
+/// Parses sweep text (`file` names it in messages), checks that every key it sets is a
+/// scene key, and expands its grid, without reading the base scene or running anything;
+/// returns the number of runs. Throws InputError.
 std::size_t expand_sweep(const std::string& text, const std::string& file);
 
 /// Registers `sweep` on the app.

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <unistd.h>
 
 namespace staples {
 
@@ -129,7 +130,7 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
     auto lock = [&] {
         if (!options.lock.held()) options.lock = DirLock::acquire(scene.out_dir, options.out_key);
     };
-    if (fs::is_directory(scene.out_dir, ec)) lock();
+    if (fs::is_directory(scene.out_dir, ec) && ::access(scene.out_dir.c_str(), W_OK | X_OK) == 0) lock();
     if (options.resume) {
         // No checkpoint: the run starts again from the beginning, into its own directory.
         if (const auto old = read_manifest(scene.out_dir)) {

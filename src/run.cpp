@@ -23,6 +23,7 @@
 #include <functional>
 #include <optional>
 #include <sstream>
+#include <unistd.h>
 
 namespace staples {
 
@@ -196,7 +197,7 @@ public:
         ClaimResult claim;
         // One writer per directory: the lock comes before the claim reads the directory
         // (or, for a new directory, right after it is made) and before any write.
-        if (fs::is_directory(scene_.out_dir, ec)) lock();
+        if (fs::is_directory(scene_.out_dir, ec) && ::access(scene_.out_dir.c_str(), W_OK | X_OK) == 0) lock();
         if (!start.ck) {
             if (scene_.state_file && fs::equivalent(*scene_.state_file, scene_.out_dir / "final.xyz", ec))
                 throw InputError(located(options_.out_key, 0, "", "the run would overwrite its own state file " +

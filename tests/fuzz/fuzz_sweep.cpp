@@ -1,5 +1,6 @@
 // libFuzzer harness (issue 16): the sweep file (staples::cli::expand_sweep: TOML, keys,
-// aliases, the grid and its expansion into runs) and the viewer's script
+// aliases, the check that every key set is a scene key (issue 25), the grid and its
+// expansion into runs) and the viewer's script
 // (staples::ui::parse_script). The first byte picks the parser. Only InputError may
 // come out, and memory must stay bounded (a grid is capped at 100000 runs).
 #include "error.hpp"

@@ -211,6 +211,10 @@ TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
     EXPECT_NE(err.find("point 1 (0001_seed-2) is stale"), std::string::npos) << err;
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "--slurm", &out, &err), 1) << err;
     EXPECT_NE(err.find("is stale"), std::string::npos) << err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "--point 0 --dry-run", &out, &err), 0) << err;
+    EXPECT_NE(out.find("0000_seed-1 --set system.seed=1  # stale, not run without --rerun-stale: its scene differs"),
+              std::string::npos)
+        << out;
     // --dry-run and --collect show them; sweep.csv says stale, with no values.
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "--dry-run", &out, &err), 0) << err;
     EXPECT_NE(err.find("2 runs, 0 already done, 2 stale, 0 to run now"), std::string::npos) << err;
