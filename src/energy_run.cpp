@@ -128,7 +128,7 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
     std::vector<std::string> keep;
     // One writer per directory (output_dir.hpp): locked before the directory is read.
     auto lock = [&] {
-        if (!options.lock.held()) options.lock = DirLock::acquire(scene.out_dir, options.out_key);
+        if (!options.lock.held() || options.lock.dir() != scene.out_dir) options.lock = DirLock::acquire(scene.out_dir, options.out_key);
     };
     if (fs::is_directory(scene.out_dir, ec) && ::access(scene.out_dir.c_str(), W_OK | X_OK) == 0) lock();
     if (options.resume) {

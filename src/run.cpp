@@ -247,7 +247,7 @@ public:
 
 private:
     void lock() {
-        if (!options_.lock.held()) options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
+        if (!options_.lock.held() || options_.lock.dir() != scene_.out_dir) options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
     }
 
     void open_sinks(bool dir_existed) {

@@ -228,6 +228,11 @@ TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
     EXPECT_NE(csv.find("0000_seed-1,1,stale,nan"), std::string::npos) << csv;
     EXPECT_EQ(csv.find(",ok,"), std::string::npos) << csv;
 
+    // --slurm --rerun-stale: an array over the stale points whose tasks rerun them.
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "--slurm --rerun-stale -q", &out, &err), 0) << err;
+    const std::string sbatch = slurp(dir / "runs" / "sweep.sbatch");
+    EXPECT_NE(sbatch.find("#SBATCH --array=0-1%"), std::string::npos) << sbatch;
+    EXPECT_NE(sbatch.find("--point \"$SLURM_ARRAY_TASK_ID\" --rerun-stale &"), std::string::npos) << sbatch;
     // --rerun-stale runs them again, from the start, into clean directories.
     std::ofstream(p0 / "notes.txt") << "mine\n";
     ASSERT_EQ(sweep_out(dir / "sweep.toml", "--rerun-stale", &out, &err), 0) << err;
@@ -333,4 +338,30 @@ TEST(Sweep, InterruptedStalePointIsNotResumed) {
     const auto s = nlohmann::json::parse(slurp(p0 / "summary.json"));
     EXPECT_EQ(s["status"], "ok");
     EXPECT_EQ(s["resumed"], false);
+}
+
+// The bytes of the state file a point reads are part of its identity.
+TEST(Sweep, EditedStateFileMakesPointsStale) {
+    const fs::path dir = fs::path(STAPLES_TEST_TMP) / "sweep_state";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "gen.toml") << "[system]\nN = 8\nphi0 = 0.2\n[[stage]]\nprotocol = \"relax\"\nduration = 0.2\n";
+    for (const char* seed : {"1", "2"}) {
+        const std::string cmd = std::string(STAPLES_BIN) + " run " + (dir / "gen.toml").string() + " --set system.seed=" + seed +
+                                " --out " + (dir / ("gen" + std::string(seed))).string() + " --quiet";
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+    }
+    fs::copy_file(dir / "gen1" / "final.xyz", dir / "start.xyz");
+    std::ofstream(dir / "base.toml") << "[system]\nstate = \"start.xyz\"\n[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n";
+    std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[grid]\n\"output.every\" = [0.2]\n";
+    std::string out, err;
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    EXPECT_NE(err.find("1 runs, 1 already done, 0 to run now"), std::string::npos) << err;
+    fs::copy_file(dir / "gen2" / "final.xyz", dir / "start.xyz", fs::copy_options::overwrite_existing);
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
+    EXPECT_NE(err.find("is stale: its state file's contents differ from the one the sweep reads now"), std::string::npos) << err;
+    ASSERT_EQ(sweep_out(dir / "sweep.toml", "--rerun-stale", &out, &err), 0) << err;
+    EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
+    EXPECT_NE(err.find("1 runs, 1 already done, 0 to run now"), std::string::npos) << err;
 }
