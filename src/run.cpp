@@ -604,6 +604,11 @@ void Run::make_writers() {
 }  // namespace
 
 RunSummary run_scene(const Scene& scene, RunOptions& options) {
+    // The directory's lock (output_dir.hpp) is held to the end of the run, and no longer.
+    struct ReleaseLock {
+        DirLock& lock;
+        ~ReleaseLock() { lock.release(); }
+    } release_lock{options.lock};
     if (is_energy_scene(scene)) return run_energy_scene(scene, options);  // minimize, quasistatic
     // Everything is validated before anything is written: the checkpoint, the state, the
     // stage lengths (so that no run fails after hours on bad input), the observables, the

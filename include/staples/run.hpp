@@ -51,7 +51,7 @@ struct RunOptions {
     bool resume = false;
     /// The output directory's lock (output_dir.hpp): taken by the caller before it reads
     /// the directory (`staples run --resume`), else by the run before its first write;
-    /// held until these options are destroyed.
+    /// released when run_scene returns (or throws).
     DirLock lock;
 };
 
