@@ -840,7 +840,7 @@ int collect_command(const Sweep& sw, const std::vector<Point>& points) {
     for (const Point& p : points) {
         const PointState st = point_state(sw, p);
         if (st.stale) {
-            lines.push_back("stale: " + p.name + ": " + st.why + " (--rerun-stale runs it again)");
+            lines.push_back("stale: " + p.name + ": " + st.why + "; --rerun-stale runs it again");
             continue;
         }
         switch (st.kind) {
