@@ -23,6 +23,7 @@
 #include <functional>
 #include <optional>
 #include <sstream>
+#include <unistd.h>
 
 namespace staples {
 
@@ -206,6 +207,9 @@ public:
         std::error_code ec;
         const bool existed = fs::exists(scene_.out_dir, ec);
         ClaimResult claim;
+        // One writer per directory: the lock comes before the claim reads the directory
+        // (or, for a new directory, right after it is made) and before any write.
+        if (fs::is_directory(scene_.out_dir, ec) && ::access(scene_.out_dir.c_str(), W_OK | X_OK) == 0) lock();
         if (!start.ck) {
             if (scene_.state_file && fs::equivalent(*scene_.state_file, scene_.out_dir / "final.xyz", ec))
                 throw InputError(located(options_.out_key, 0, "", "the run would overwrite its own state file " +
@@ -231,6 +235,7 @@ public:
                                      from_scene ? "output.dir" : "",
                                      "cannot create directory " + scene_.out_dir.string() + (ec ? ": " + ec.message() : "")));
         }
+        lock();
         take_noted_outputs(scene_.out_dir);  // only what this run writes from here on (its video included)
         open_sinks(existed);
         // Only now, with every check passed (the sinks' GL context and codec included), the
@@ -253,6 +258,10 @@ public:
     }
 
 private:
+    void lock() {
+        if (!options_.lock.held() || options_.lock.dir() != scene_.out_dir) options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
+    }
+
     void open_sinks(bool dir_existed) {
         if (!options_.open_sinks) return;
         std::error_code ec;
@@ -644,6 +653,11 @@ void check_scene_budget(const Scene& scene, const RunOptions& options, const Sta
 }
 
 RunSummary run_scene(const Scene& scene, RunOptions& options) {
+    // The directory's lock (output_dir.hpp) is held to the end of the run, and no longer.
+    struct ReleaseLock {
+        DirLock& lock;
+        ~ReleaseLock() { lock.release(); }
+    } release_lock{options.lock};
     const StopFlagScope stop_scope(options.stop);
     check_scene_budget(scene, options);  // before placement: N and phi0 are known
     if (is_energy_scene(scene)) return run_energy_scene(scene, options);  // minimize, quasistatic
