@@ -9,6 +9,7 @@
 #include "staples/run.hpp"
 #include "staples/scene.hpp"
 #include "staples/scene_keys.hpp"
+#include "staples/state_checks.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -189,15 +190,15 @@ int run_command(const RunArgs& args, const std::string& command_line) {
     return finish_run(scene, options, args.quiet);
 }
 
-int eval_command(const std::string& path, const std::string& drag_name) {
-    std::optional<DragModel> drag;
-    if (!drag_name.empty()) {
-        DragModel d;
-        if (!parse_drag_model(drag_name, d))
-            throw InputError(located("--drag", 0, "", "unknown drag model '" + drag_name + "' (thin_rod or area)"));
-        drag = d;
-    }
-    const State s = read_state(path, drag);
+struct EvalArgs {
+    std::string path;
+    std::string drag;
+    bool all_frames = false;  ///< every frame of a trajectory, one JSON object a line
+    bool scalars = false;     ///< without the per-staple force and torque arrays
+};
+
+// One configuration's JSON object (docs/outputs.md, "staples eval").
+nlohmann::json eval_state(const State& s, const std::string& path, bool scalars) {
     if (s.L < s.shape.min_box)
         throw InputError(located(path, 2, "Lattice", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
     ForceField field(s.shape, 0.5);
@@ -217,6 +218,25 @@ int eval_command(const std::string& path, const std::string& drag_name) {
     j["crossings"] = rep.crossings;
     j["z"] = rep.mean_contact_number();
     j["max_overlap"] = rep.max_overlap;
+    // The shear cross-checks (state_checks.hpp; docs/outputs.md).
+    const StateChecks c = state_checks(s, rep);
+    const double deg = 180 / std::numbers::pi;
+    j["time"] = s.time;
+    j["overlap_gt_0.1"] = c.overlap_fraction[0];
+    j["overlap_gt_0.3"] = c.overlap_fraction[1];
+    j["overlap_gt_0.5"] = c.overlap_fraction[2];
+    j["mean_theta"] = c.mean_angle;
+    j["moment"] = c.moment;
+    j["elastic_rate"] = c.elastic_rate;
+    j["elastic_rate_from_stress"] = c.elastic_rate_from_stress;
+    j["antisymmetric_stress"] = c.antisymmetric_stress;
+    j["S2"] = c.order2_S;
+    j["theta2_deg"] = c.order2_angle * deg;
+    j["fabric"] = {{"dlambda", c.fabric.dlambda}, {"angle_deg", c.fabric.angle * deg},
+                   {"shape_dlambda", c.shape.dlambda}, {"shape_angle_deg", c.shape.angle * deg},
+                   {"rest_dlambda", c.rest.dlambda}, {"rest_angle_deg", c.rest.angle * deg},
+                   {"body_dlambda", c.body.dlambda}, {"body_angle_deg", c.body.angle * deg}};
+    if (scalars) return j;
     nlohmann::json force = nlohmann::json::array(), torque = nlohmann::json::array();
     for (int i = 0; i < s.size(); ++i) {
         force.push_back({rep.forces.force[i].x(), rep.forces.force[i].y()});
@@ -224,7 +244,22 @@ int eval_command(const std::string& path, const std::string& drag_name) {
     }
     j["force"] = force;
     j["torque"] = torque;
-    std::cout << j.dump() << "\n";
+    return j;
+}
+
+int eval_command(const EvalArgs& args) {
+    std::optional<DragModel> drag;
+    if (!args.drag.empty()) {
+        DragModel d;
+        if (!parse_drag_model(args.drag, d))
+            throw InputError(located("--drag", 0, "", "unknown drag model '" + args.drag + "' (thin_rod or area)"));
+        drag = d;
+    }
+    if (!args.all_frames) {
+        std::cout << eval_state(read_state(args.path, drag), args.path, args.scalars).dump() << "\n";
+        return 0;
+    }
+    for (const State& s : read_trajectory(args.path, drag)) std::cout << eval_state(s, args.path, args.scalars).dump() << "\n";
     return 0;
 }
 
@@ -404,12 +439,14 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
                   "With --resume: continue from DIR/checkpoint.prev (the checkpoint before the last one)");
     run->callback([run_args, command_line]() { throw CLI::RuntimeError(run_command(*run_args, command_line)); });
 
-    auto eval_path = std::make_shared<std::string>();
-    auto eval_drag = std::make_shared<std::string>();
+    auto eval_args = std::make_shared<EvalArgs>();
     CLI::App* ev = app.add_subcommand("eval", "Energy, stress, contacts, forces and torques of a state file, as JSON");
-    ev->add_option("state", *eval_path, "State file (extended XYZ)")->required();
-    ev->add_option("--drag", *eval_drag, "Drag model (default: the file's Drag=)");
-    ev->callback([eval_path, eval_drag]() { throw CLI::RuntimeError(eval_command(*eval_path, *eval_drag)); });
+    ev->add_option("state", eval_args->path, "State file (extended XYZ)")->required();
+    ev->add_option("--drag", eval_args->drag, "Drag model (default: the file's Drag=)");
+    ev->add_flag("--all-frames", eval_args->all_frames,
+                 "Every frame of a trajectory: one JSON object a line (default: the first frame)");
+    ev->add_flag("--scalars", eval_args->scalars, "Leave out the per-staple force and torque arrays");
+    ev->callback([eval_args]() { throw CLI::RuntimeError(eval_command(*eval_args)); });
 
     auto info_args = std::make_shared<InfoArgs>();
     CLI::App* info = app.add_subcommand("info", "Geometry constants of a shape: area, c, I, C, isolated rotation");

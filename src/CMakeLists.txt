@@ -32,6 +32,8 @@ add_library(staples_engine STATIC
   observables_correlations.cpp
   observables_rotation.cpp
   observables_fabric.cpp
+  observables_overlaps.cpp
+  state_checks.cpp
   observables_stress.cpp
   io.cpp
   scene.cpp

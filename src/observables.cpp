@@ -234,9 +234,17 @@ struct Curve {
 };
 
 // Components of the scalar series.
-enum Rot { w_mean, w_abs, w_sq, f_mean, w_elastic, rot_count };
+// w_dtheta, w_dt: the increments of the mean unwrapped angle and of time since the
+// previous sample (none at the first); w_stress: -<tau>/I from the antisymmetric stress.
+// A run resumed from a checkpoint of the layout before them has them from then on only.
+enum Rot { w_mean, w_abs, w_sq, f_mean, w_elastic, w_dtheta, w_dt, w_stress, rot_count };
 enum Str { s_pxx, s_pxy, s_pyx, s_pyy, s_p, s_sigma, s_z, s_energy, str_count };
 constexpr std::size_t fabric_stride = 5;  // per tensor: xx, xy, yy, trace, dlambda; then z
+// Then R-hat's split (observables_fabric.hpp): the real and imaginary parts of D, the
+// shape part, the rest and <b>, each sample (added after z, so a checkpoint of the layout
+// before them loads; they then count from the resume on).
+constexpr std::size_t split_offset = 2 * fabric_stride + 1;
+enum Split { sp_total, sp_shape = 2, sp_rest = 4, sp_body = 6, split_count = 8 };
 
 // The p(gamma) window being filled: its samples' sums (for the means) and Welford sums
 // of squares (for the errors) of p, sigma, z. A window's row goes to stress_windows.csv
@@ -327,7 +335,9 @@ public:
         if (on("omega") || on("c_omega")) {
             const std::vector<double> w = angular_velocities(st, report.forces, in.shear_rate);
             const RotationSample r = rotation_sample(st, report.forces, w);
-            rot_.add({r.mean_rate, r.mean_abs_rate, r.mean_square, r.mean_f, r.mean_elastic});
+            const auto step = increments_.add(st.time, mean_angle(st));
+            rot_.add({r.mean_rate, r.mean_abs_rate, r.mean_square, r.mean_f, r.mean_elastic, step ? step->dtheta : nan,
+                      step ? step->dt : nan, elastic_rate_from_stress(st, report.stress)});
             row += "," + fmt(r.mean_rate) + "," + fmt(r.mean_f);
             if (on("c_omega"))
                 c_w_.add(pair_products(st.position, box, {w}, PairGeometry::radial, s_.bin_width, r_max));
@@ -342,6 +352,8 @@ public:
             }
             x.push_back(report.mean_contact_number());
             row += "," + fmt(x.back()) + "," + fmt(x[4]);
+            const FabricSplit sp = fabric_split(report, st.theta);
+            for (std::complex<double> c : {sp.total, sp.shape, sp.rest, sp.body}) x.insert(x.end(), {c.real(), c.imag()});
             fabric_.add(x);
         }
         if (on("stress")) {
@@ -413,6 +425,13 @@ public:
         put(out, window_.count);
         for (const auto* a : {&window_.sum, &window_.mean, &window_.m2})
             for (double x : *a) put(out, x);
+        // Tagged sections after the layout above: a checkpoint written before them ends
+        // here, and load() reads it (they start afresh).
+        out << '\n';
+        put(out, std::string("angle-increments"));
+        put(out, increments_.has_previous);
+        put(out, increments_.previous_time);
+        put(out, increments_.previous_mean_angle);
     }
 
     void load(std::istream& in) override {
@@ -436,6 +455,14 @@ public:
         get(in, window_.count);
         for (auto* a : {&window_.sum, &window_.mean, &window_.m2})
             for (double& x : *a) x = ckpt::real(in);
+        increments_ = AngleIncrements{};
+        while ((in >> std::ws) && in.peek() != std::char_traits<char>::eof()) {
+            const std::string tag = ckpt::word(in);
+            if (tag != "angle-increments") throw InputError("checkpoint: observables: unknown section '" + tag + "'");
+            get(in, increments_.has_previous);
+            increments_.previous_time = ckpt::real(in);
+            increments_.previous_mean_angle = ckpt::real(in);
+        }
         truncate_file(out_dir_ / "samples.csv", samples_bytes);
         if (on("stress")) truncate_file(out_dir_ / "stress_windows.csv", windows_bytes);
     }
@@ -643,6 +670,15 @@ private:
         line("variance_over_rate2", var / (g * g), var_err / (g * g));
         line("mean_rate", w.mean, w.error);
         line("isolated_ratio", has_shape_ ? shape_.isolated_rotation_ratio() : nan, 0.0);
+        // Cross-checks (docs/physics.md): omega-bar from the unwrapped change of theta over
+        // the sampled window, and the collision part from the antisymmetric stress.
+        const BlockEstimate u = rot_.ratio(w_dtheta, w_dt), st = rot_.estimate(w_stress);
+        line("omega_bar_unwrapped_over_rate", std::abs(u.mean) / g, u.error / g);
+        line("mean_rate_unwrapped", u.mean, u.error);
+        line("elastic_from_stress_over_rate", st.mean / g, st.error / g);
+        const BlockEstimate dt = rot_.estimate(w_dt);
+        j["unwrapped_time"] = json_number(dt.samples > 0 ? dt.mean * static_cast<double>(dt.samples) : 0.0);
+        j["unwrapped_intervals"] = dt.samples;
         write_file_atomic(dir / "omega.csv", text, true);
     }
 
@@ -695,7 +731,35 @@ private:
         }
         const BlockEstimate z = fabric_.estimate(2 * fabric_stride);
         line("z", z.mean, z.error);
+        write_fabric_split(line, j);
         write_file_atomic(dir / "fabric.csv", text, true);
+    }
+
+    // R-hat's shape part and the rest (observables_fabric.hpp): Delta-lambda and lambda1's
+    // angle of each mean amplitude, errors from the block amplitudes; the total of the
+    // same samples beside them, and <b> in the body frame.
+    template <class Line>
+    void write_fabric_split(Line& line, nlohmann::json& j) const {
+        const char* names[4] = {"split_total_", "shape_", "rest_", "body_"};
+        const double deg = 180 / std::numbers::pi;
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t o = split_offset + 2 * k;
+            const BlockEstimate re = fabric_.estimate(o), im = fabric_.estimate(o + 1);
+            const FabricAnisotropy a = re.samples > 0 ? amplitude_anisotropy({re.mean, im.mean}) : FabricAnisotropy{nan, nan, nan, nan};
+            const auto bre = fabric_.block_means(o), bim = fabric_.block_means(o + 1);
+            std::vector<double> bd, ba;
+            for (std::size_t b = 0; b < bre.size() && b < bim.size(); ++b) {
+                if (!std::isfinite(bre[b]) || !std::isfinite(bim[b])) continue;
+                const FabricAnisotropy ab = amplitude_anisotropy({bre[b], bim[b]});
+                bd.push_back(ab.delta);
+                double da = ab.angle - a.angle;
+                da -= std::numbers::pi * std::round(da / std::numbers::pi);
+                ba.push_back(a.angle + da);
+            }
+            line(std::string(names[k]) + "dlambda", a.delta, plain_average(bd).error);
+            line(std::string(names[k]) + "angle_deg", a.angle * deg, plain_average(ba).error * deg);
+        }
+        j["fabric_split_samples"] = fabric_.estimate(split_offset).samples;
     }
 
     void write_stress(const std::filesystem::path& dir, nlohmann::json& j, double rate) const {
@@ -733,6 +797,7 @@ private:
     BlockSeries fabric_;   // two tensors of fabric_stride components, then z
     BlockSeries stress_;   // Str
     StrainWindowSums window_;
+    AngleIncrements increments_;  // omega-bar from the unwrapped angles
 };
 
 }  // namespace

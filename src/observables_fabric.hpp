@@ -15,6 +15,9 @@
 
 #include <Eigen/Core>
 
+#include <complex>
+#include <vector>
+
 namespace staples {
 
 /// R-hat and the literal R of one configuration of N staples.
@@ -32,5 +35,32 @@ struct FabricAnisotropy {
     double angle = 0.0;
 };
 FabricAnisotropy fabric_anisotropy(const Eigen::Matrix2d& R);
+
+/// R-hat split into the part that the staples' shape and orientational order alone give
+/// and the rest (docs/physics.md, "Cross-checks of the shear observables"). Each unit arm
+/// n-hat at angle phi adds n-hat n-hat^T = I/2 + (1/2)[[cos 2phi, sin 2phi], [sin 2phi,
+/// -cos 2phi]], so the traceless part of R-hat is the complex amplitude
+///   D = (1/N) sum_arms e^{2 i phi} = (R-hat_xx - R-hat_yy) + 2 i R-hat_xy,
+/// with Delta-lambda = |D| and lambda1's angle arg(D)/2. With phi = theta_i + phi_body
+/// (the arm's angle in its staple's body frame), D = (1/N) sum_i e^{2 i theta_i} b_i,
+/// b_i = sum over i's arms of e^{2 i phi_body}; writing b_i = <b> + (b_i - <b>),
+///   D = <b> <e^{2 i theta}> + (1/N) sum_i e^{2 i theta_i} (b_i - <b>) = shape + rest.
+/// The shape part lies along theta_2 + arg(<b>)/2 with size <b> S_2: the arms end on the
+/// staple, so ordered staples make an anisotropic R-hat even when where they touch is
+/// independent of their orientation. The rest is the contacts' own anisotropy.
+struct FabricSplit {
+    std::complex<double> total;   ///< D
+    std::complex<double> body;    ///< <b>: (1/N) sum over arms of e^{2 i phi_body}
+    std::complex<double> order2;  ///< <e^{2 i theta}> = S_2 e^{2 i theta_2}
+    std::complex<double> shape;   ///< <b> <e^{2 i theta}>
+    std::complex<double> rest;    ///< D - shape
+};
+/// The split of R-hat for contacts `report` of staples at angles `theta` (zero-length
+/// arms skipped, as in R-hat).
+FabricSplit fabric_split(const ContactReport& report, const std::vector<double>& theta);
+
+/// Delta-lambda (= |D|) and lambda1's angle (arg(D)/2 in (-pi/2, pi/2]) of a traceless
+/// amplitude D; lambda1, lambda2 are left at 0.
+FabricAnisotropy amplitude_anisotropy(std::complex<double> D);
 
 }  // namespace staples

@@ -31,4 +31,18 @@ RotationSample rotation_sample(const State& state, const Forces& forces, const s
     return s;
 }
 
+double mean_angle(const State& state) {
+    const int n = state.size();
+    if (n == 0) return 0.0;
+    double s = 0;
+    for (double t : state.theta) s += t;
+    return s / n;
+}
+
+double elastic_rate_from_stress(const State& state, const Eigen::Matrix2d& stress) {
+    const int n = state.size();
+    if (n == 0) return 0.0;
+    return state.L * state.L * (stress(0, 1) - stress(1, 0)) / (n * state.shape.moment);
+}
+
 }  // namespace staples

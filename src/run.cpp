@@ -7,6 +7,7 @@
 #include "integrator.hpp"
 #include "io.hpp"
 #include "observables.hpp"
+#include "observables_overlaps.hpp"
 #include "placement.hpp"
 #include "snapshot_builder.hpp"
 #include "run_writers.hpp"
@@ -71,6 +72,7 @@ double measurement_value(const std::string& c, const State& s, const ContactRepo
     if (c == "contacts") return static_cast<double>(rep->contacts.size());
     if (c == "crossings") return static_cast<double>(rep->crossings);
     if (c == "max_overlap") return rep->max_overlap;
+    if (const auto threshold = overlap_column_threshold(c)) return overlap_fraction(*rep, *threshold);
     return 0.0;
 }
 

@@ -21,6 +21,11 @@ const std::vector<std::string>& measurement_columns() {
     return names;
 }
 
+const std::vector<std::string>& optional_measurement_columns() {
+    static const std::vector<std::string> names = {"overlap_gt_0.1", "overlap_gt_0.3", "overlap_gt_0.5"};
+    return names;
+}
+
 bool Scene::needs_contacts() const {
     for (const auto& c : columns)
         if (c != "t" && c != "phi" && c != "L" && c != "strain" && c != "rebuilds" && c != "evaluations" && c != "dt")
@@ -464,8 +469,10 @@ void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
                 auto s = c.as_string();
                 if (!s) rd.fail(&c, "output.columns", "expected column names as strings");
                 bool known = false;
-                for (const auto& name : measurement_columns()) known = known || name == s->get();
-                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'" + did_you_mean(s->get(), measurement_columns()));
+                std::vector<std::string> names = measurement_columns();
+                names.insert(names.end(), optional_measurement_columns().begin(), optional_measurement_columns().end());
+                for (const auto& name : names) known = known || name == s->get();
+                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'" + did_you_mean(s->get(), names));
                 scene.columns.push_back(s->get());
             }
         }

@@ -69,6 +69,9 @@ struct Stage {
 
 /// The names of the measurement columns a scene may ask for.
 const std::vector<std::string>& measurement_columns();
+/// Columns a scene may ask for by name that are not among the default (all) columns:
+/// the overlap distribution, overlap_gt_0.1, overlap_gt_0.3, overlap_gt_0.5.
+const std::vector<std::string>& optional_measurement_columns();
 
 /// A parsed, validated scene.
 struct Scene {

@@ -22,8 +22,10 @@ add_test(NAME restart_threads_determinism
          COMMAND bash ${_here}/determinism.sh ${_bin} ${_here}/threads.toml ${_tmp}/threads)
 add_test(NAME restart_provenance
          COMMAND bash ${_here}/provenance.sh ${_bin} ${_here}/kill.toml ${_tmp}/provenance)
+add_test(NAME restart_old_checkpoint
+         COMMAND bash ${_here}/old_checkpoint.sh ${_bin} ${_here}/old_checkpoint ${_tmp}/old_checkpoint)
 set_tests_properties(restart_sigkill_resume restart_sigint_resume restart_adaptive_resume
-                     restart_threads_determinism restart_provenance
+                     restart_threads_determinism restart_provenance restart_old_checkpoint
                      PROPERTIES LABELS restart TIMEOUT 180)
 if(TARGET staples_render)
   add_test(NAME restart_render_resume
