@@ -234,6 +234,11 @@ class RunFolder:
         return os.path.exists(self.path(name))
 
 
+def spacing_of(strain):
+    """The median strain between successive samples (NaN for fewer than two)."""
+    return float(np.median(np.diff(strain))) if len(strain) > 1 else math.nan
+
+
 def shear_rows(table):
     """Rows of a measurements/samples table from the shear (|strain| > 0), with |strain|."""
     if "strain" not in table:
@@ -295,7 +300,7 @@ def analyse(folder, staples=None, min_blocks=5):
     if s_strain is not None and s_shear.any():
         keep = s_shear & (s_strain >= end)
         ss = s_strain[keep]
-        spacing = float(np.median(np.diff(ss))) if len(ss) > 1 else math.nan
+        spacing = spacing_of(ss)
         cols = run.s
         for k in ("p", "z"):
             if k in cols:
@@ -333,10 +338,11 @@ def analyse(folder, staples=None, min_blocks=5):
         if m_strain is not None and "Pxy" in run.m and "Pyx" in run.m and math.isfinite(rate):
             keep = m_shear & (m_strain >= end)
             a = L * L * (run.m["Pxy"][keep] - run.m["Pyx"][keep]) / (N * I * rate)
-            checks["collision_from_stress_measurements"] = blocked(a, 1.0, min_blocks)
+            checks["collision_from_stress_measurements"] = blocked(a, spacing_of(m_strain[keep]), min_blocks)
     if frames:
         fs = np.abs([f["strain"] for f in frames])
         after = [f for f, x in zip(frames, fs) if x >= end]
+        frame_spacing = spacing_of(fs[fs >= end])
         checks["frames_after_transient"] = len(after)
         if len(after) >= 2:
             t = [f["time"] for f in after]
@@ -356,8 +362,8 @@ def analyse(folder, staples=None, min_blocks=5):
                 ang = np.array([f["fabric"][part + "angle_deg"] for f in after])
                 dl = np.array([f["fabric"][part + "dlambda"] for f in after])
                 centre = circular_mean_deg(ang)
-                fab[part + "angle_deg"] = blocked(unwrap_axial_deg(ang, centre), 1.0, min_blocks)
-                fab[part + "dlambda"] = blocked(dl, 1.0, min_blocks)
+                fab[part + "angle_deg"] = blocked(unwrap_axial_deg(ang, centre), frame_spacing, min_blocks)
+                fab[part + "dlambda"] = blocked(dl, frame_spacing, min_blocks)
             checks["fabric_frames"] = fab
     if run.obs:
         o = run.obs
@@ -541,6 +547,7 @@ def plots(results, out):
             ax.axhline(paper, color="k", ls="--", lw=1, label=text)
         if any(math.isfinite(get(r, *path)) for r in results):
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         else:
             ax.text(0.5, 0.5, "no data", ha="center", transform=ax.transAxes)
         ax.set_xlabel("γ̇")

@@ -58,15 +58,15 @@ def test_few_blocks_are_marked_unreliable():
 def test_transient_of_an_exponential_relaxation_is_found(seed):
     # x = 10 sigma e^{-strain/0.5} + AR(1) noise (phi = 0.5), one sample per 0.01 of strain
     # over a strain of 20. The transient falls below the noise (sigma) at
-    # 0.5 ln 10 = 1.15; MSER ends it between 0.5 and 3 (it trades the bias left against
-    # the samples kept).
+    # 0.5 ln 10 = 1.15; MSER ends it at 0.95 ... 1.95 over seeds 1-8 (it trades the bias
+    # left against the samples kept); the tolerance is 0.7 ... 2.5.
     n, d = 2000, 0.01
     strain = d * np.arange(n)
     sigma = math.sqrt(1 / (1 - 0.25))
     x = 3.0 + 10 * sigma * np.exp(-strain / 0.5) + ar1(n, 0.5, seed)
     t = sa.transient(strain, x)
     assert t["settled"]
-    assert 0.5 <= t["end_strain"] <= 3.0, t
+    assert 0.7 <= t["end_strain"] <= 2.5, t
     keep = strain >= t["end_strain"]
     est = sa.blocked(x[keep])
     assert abs(est["mean"] - 3.0) < 4 * est["err"]
