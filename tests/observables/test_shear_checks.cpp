@@ -244,3 +244,59 @@ TEST(ShearChecks, IsolatedStapleUnwrappedOmega) {
     EXPECT_NEAR(j["omega_bar_unwrapped_over_rate"].get<double>(), ratio, 2e-4);
     EXPECT_NEAR(j["omega_bar_over_rate"].get<double>(), ratio, 2e-4);
 }
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
+// `staples eval` on the two pairs of OverlapFractionsOfTwoPairs written as a state file,
+// and --all-frames on a trajectory of that frame twice: the overlap fractions, the
+// identity of the collision part's two forms, and R-hat's split (both pairs at angle 0:
+// S_2 = 1, so the shape part is all of D and the rest 0).
+TEST(ShearChecks, EvalPrintsOverlapsAndFabricSplit) {
+    const fs::path dir = fs::path(STAPLES_TEST_TMP) / "eval_checks";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const double c = 8.0 / 7.0;
+    std::ostringstream frame;
+    frame.precision(17);
+    frame << "4\nLattice=\"60 0 0 0 60 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Time=2.5 Strain=0 A=4 D=1 "
+             "Drag=thin_rod\n"
+          << "St 0 0 0 0\nSt 0 " << 2 * c + 0.6 << " 0 " << pi << "\n"
+          << "St 25 0 0 0\nSt 25 " << 2 * c + 0.85 << " 0 " << pi << "\n";
+    std::ofstream(dir / "two.xyz") << frame.str();
+    std::ofstream(dir / "traj.xyz") << frame.str() << frame.str();
+    const std::string cmd = "'" STAPLES_BIN "' eval '" + (dir / "two.xyz").string() + "' > '" + (dir / "one.json").string() +
+                            "' && '" STAPLES_BIN "' eval '" + (dir / "traj.xyz").string() + "' --all-frames --scalars > '" +
+                            (dir / "all.jsonl").string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const auto j = nlohmann::json::parse(slurp(dir / "one.json"));
+    EXPECT_DOUBLE_EQ(j["overlap_gt_0.1"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(j["overlap_gt_0.3"].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(j["overlap_gt_0.5"].get<double>(), 0.0);
+    EXPECT_NEAR(j["max_overlap"].get<double>(), 0.4, 1e-12);
+    EXPECT_NEAR(j["time"].get<double>(), 2.5, 0);
+    EXPECT_NEAR(j["mean_theta"].get<double>(), pi / 2, 1e-15);
+    EXPECT_NEAR(j["elastic_rate_from_stress"].get<double>(), j["elastic_rate"].get<double>(), 1e-14);
+    EXPECT_NEAR(j["S2"].get<double>(), 1.0, 1e-12);
+    const auto& f = j["fabric"];
+    EXPECT_NEAR(f["shape_dlambda"].get<double>(), f["dlambda"].get<double>(), 1e-12);
+    EXPECT_NEAR(f["rest_dlambda"].get<double>(), 0.0, 1e-12);
+    EXPECT_TRUE(j.contains("torque"));
+
+    std::istringstream lines(slurp(dir / "all.jsonl"));
+    int frames = 0;
+    for (std::string line; std::getline(lines, line); ++frames) {
+        const auto k = nlohmann::json::parse(line);
+        EXPECT_FALSE(k.contains("torque"));
+        EXPECT_DOUBLE_EQ(k["overlap_gt_0.3"].get<double>(), 0.5);
+    }
+    EXPECT_EQ(frames, 2);
+}
