@@ -334,6 +334,7 @@ def analyse(folder, staples=None, min_blocks=5):
     checks = {}
     if final:
         checks["moment"] = final["moment"]
+        checks["fabric_final"] = final["fabric"]
         N, L, I = final["N"], final["L"], final["moment"]
         if m_strain is not None and "Pxy" in run.m and "Pyx" in run.m and math.isfinite(rate):
             keep = m_shear & (m_strain >= end)
@@ -374,6 +375,26 @@ def analyse(folder, staples=None, min_blocks=5):
             if k in o:
                 checks["observables_" + k] = [o[k], o.get(k + "_err")]
     out["checks"] = checks
+    # Where the frames are missing (no trajectory.xyz), the observables' values over their
+    # whole sampling window stand in (the table says which).
+    fallback = {"fabric_angle_deg": (("fabric_frames", "angle_deg"), "observables_fabric_Rhat_angle_deg"),
+                "fabric_shape_angle_deg": (("fabric_frames", "shape_angle_deg"), "observables_fabric_shape_angle_deg"),
+                "fabric_rest_angle_deg": (("fabric_frames", "rest_angle_deg"), "observables_fabric_rest_angle_deg"),
+                "omega_unwrapped_over_rate": (("omega_unwrapped_over_rate",), "observables_omega_bar_unwrapped_over_rate")}
+    chosen = {}
+    for key, (frames_path, obs_key) in fallback.items():
+        v = checks
+        for p in frames_path:
+            v = v.get(p, {}) if isinstance(v, dict) else {}
+        if isinstance(v, dict) and "mean" in v:
+            chosen[key] = {"mean": v["mean"], "err": v.get("err"), "source": "frames after the transient"}
+        elif obs_key in checks:
+            chosen[key] = {"mean": checks[obs_key][0], "err": checks[obs_key][1],
+                           "source": "observables.json (whole sampling window)"}
+        elif key.startswith("fabric") and "fabric_final" in checks:
+            chosen[key] = {"mean": checks["fabric_final"][key[len("fabric_"):]], "err": None,
+                           "source": "final.xyz (one configuration)"}
+    out["chosen"] = chosen
 
     # Overlap distribution.
     ov = {}
@@ -472,12 +493,15 @@ TABLE = [
     ("collision_over_rate_err", ("averages", "collision_over_rate", "err")),
     ("collision_from_stress", ("checks", "collision_from_stress_measurements", "mean")),
     ("collision_from_stress_err", ("checks", "collision_from_stress_measurements", "err")),
-    ("omega_unwrapped_over_rate", ("checks", "omega_unwrapped_over_rate", "mean")),
-    ("omega_unwrapped_over_rate_err", ("checks", "omega_unwrapped_over_rate", "err")),
-    ("fabric_angle_deg", ("checks", "fabric_frames", "angle_deg", "mean")),
-    ("fabric_angle_deg_err", ("checks", "fabric_frames", "angle_deg", "err")),
-    ("fabric_shape_angle_deg", ("checks", "fabric_frames", "shape_angle_deg", "mean")),
-    ("fabric_rest_angle_deg", ("checks", "fabric_frames", "rest_angle_deg", "mean")),
+    ("omega_unwrapped_over_rate", ("chosen", "omega_unwrapped_over_rate", "mean")),
+    ("omega_unwrapped_over_rate_err", ("chosen", "omega_unwrapped_over_rate", "err")),
+    ("omega_unwrapped_source", ("chosen", "omega_unwrapped_over_rate", "source")),
+    ("fabric_angle_deg", ("chosen", "fabric_angle_deg", "mean")),
+    ("fabric_angle_deg_err", ("chosen", "fabric_angle_deg", "err")),
+    ("fabric_shape_angle_deg", ("chosen", "fabric_shape_angle_deg", "mean")),
+    ("fabric_rest_angle_deg", ("chosen", "fabric_rest_angle_deg", "mean")),
+    ("fabric_angle_source", ("chosen", "fabric_angle_deg", "source")),
+    ("fabric_split_source", ("chosen", "fabric_shape_angle_deg", "source")),
     ("fabric_shape_dlambda", ("checks", "fabric_frames", "shape_dlambda", "mean")),
     ("fabric_rest_dlambda", ("checks", "fabric_frames", "rest_dlambda", "mean")),
     ("overlap_gt_0.1", ("overlap", "gt_0.1")), ("overlap_gt_0.3", ("overlap", "gt_0.3")),
@@ -515,10 +539,15 @@ def z6_crossing(phis, zs):
 
 
 def plots(results, out):
+    import warnings
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    warnings.filterwarnings("ignore", category=RuntimeWarning)  # all-NaN panels
 
     os.makedirs(out, exist_ok=True)
     panels = [("omega_over_rate", "ω̄/γ̇", PAPER["omega_over_rate"], "paper: plateau ½"),

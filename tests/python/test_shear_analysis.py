@@ -198,3 +198,26 @@ def test_tool_writes_run_files_table_and_figure(runs):
     r = subprocess.run([sys.executable, str(SOURCE / "tools/shear_analysis.py"), str(runs)],
                        capture_output=True, text=True)
     assert r.returncode == 1 and "not a run folder" in r.stderr
+
+
+def test_tool_on_the_files_of_a_run_by_the_binary_before_issue_26():
+    # tests/restart/old_checkpoint holds measurements.csv and samples.csv as staples
+    # 0.1.0-ecb3a93 wrote them (no overlap columns, no trajectory, no final.xyz).
+    import shutil
+
+    d = scratch("shear_analysis_old") / "run"
+    d.mkdir()
+    for name in ("scene.toml", "measurements.csv", "samples.csv"):
+        shutil.copy(SOURCE / "tests/restart/old_checkpoint" / name, d / name)
+    shutil.copy(SOURCE / "tests/restart/old_checkpoint/observables.main.json", d / "observables.json")
+    table = d.parent / "t.csv"
+    r = subprocess.run([sys.executable, str(SOURCE / "tools/shear_analysis.py"), str(d), "--table", str(table),
+                        "--staples", BIN], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    row = next(csv.DictReader(open(table)))
+    assert row["omega_unwrapped_over_rate"] == "nan"
+    assert row["fabric_angle_source"] == "observables.json (whole sampling window)"
+    assert float(row["omega_over_rate"]) > 0 and float(row["mean_f"]) > 0
+    assert row["collision_from_stress"] == "nan"  # no final.xyz: no N, L, I
+    j = json.load(open(d / "shear_analysis.json"))
+    assert j["overlap"]["measurements_max"] > 0
