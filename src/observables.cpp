@@ -244,7 +244,6 @@ constexpr std::size_t fabric_stride = 5;  // per tensor: xx, xy, yy, trace, dlam
 // shape part, the rest and <b>, each sample (added after z, so a checkpoint of the layout
 // before them loads; they then count from the resume on).
 constexpr std::size_t split_offset = 2 * fabric_stride + 1;
-enum Split { sp_total, sp_shape = 2, sp_rest = 4, sp_body = 6, split_count = 8 };
 
 // The p(gamma) window being filled: its samples' sums (for the means) and Welford sums
 // of squares (for the errors) of p, sigma, z. A window's row goes to stress_windows.csv
