@@ -165,6 +165,7 @@ def test_overlap_columns_and_eval_all_frames(runs):
 
 
 def test_tool_writes_run_files_table_and_figure(runs):
+    pytest.importorskip("matplotlib")
     table, figs, out = runs / "table.csv", runs / "figs", runs / "analysis"
     r = subprocess.run([sys.executable, str(SOURCE / "tools/shear_analysis.py"), "--sweep", str(runs / "sweep"),
                         "--out", str(out), "--table", str(table), "--plots", str(figs), "--staples", BIN],
