@@ -300,3 +300,23 @@ TEST(ShearChecks, EvalPrintsOverlapsAndFabricSplit) {
     }
     EXPECT_EQ(frames, 2);
 }
+
+// The overlap columns are opt-in: not among the default columns (default outputs stay as
+// they were), accepted by name, and a near miss is named.
+TEST(ShearChecks, OverlapColumnsAreOptIn) {
+    const std::string base = "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n[output]\n";
+    const Scene plain = parse_scene(base, "plain.toml", ".");
+    for (const std::string& c : plain.columns) EXPECT_EQ(c.find("overlap_gt"), std::string::npos) << c;
+    const Scene asked = parse_scene(base + "columns = [\"t\", \"overlap_gt_0.3\", \"max_overlap\"]\n", "asked.toml", ".");
+    EXPECT_EQ(asked.columns, (std::vector<std::string>{"t", "overlap_gt_0.3", "max_overlap"}));
+    EXPECT_TRUE(asked.needs_contacts());
+    try {
+        parse_scene(base + "columns = [\"overlap_gt_0.4\"]\n", "bad.toml", ".");
+        FAIL() << "accepted an unknown column";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("bad.toml:8"), std::string::npos) << m;
+        EXPECT_NE(m.find("output.columns"), std::string::npos) << m;
+        EXPECT_NE(m.find("did you mean `overlap_gt_0."), std::string::npos) << m;
+    }
+}
