@@ -8,6 +8,7 @@
 #include "staples/run.hpp"
 #include "staples/scene.hpp"
 #include "staples/shape.hpp"
+#include "staples/state_checks.hpp"
 #include "staples/snapshot_builder.hpp"
 #include "staples/stepper.hpp"
 #include "staples/trajectory_export.hpp"
@@ -26,6 +27,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -165,6 +167,30 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     j["crossings"] = report->crossings;
     j["z"] = report->mean_contact_number();
     j["max_overlap"] = report->max_overlap;
+    // The shear cross-checks, as staples eval (state_checks.hpp).
+    const StateChecks c = state_checks(s, *report);
+    const double deg = 180 / std::numbers::pi;
+    j["time"] = s.time;
+    j["overlap_gt_0.1"] = c.overlap_fraction[0];
+    j["overlap_gt_0.3"] = c.overlap_fraction[1];
+    j["overlap_gt_0.5"] = c.overlap_fraction[2];
+    j["mean_theta"] = c.mean_angle;
+    j["moment"] = c.moment;
+    j["elastic_rate"] = c.elastic_rate;
+    j["elastic_rate_from_stress"] = c.elastic_rate_from_stress;
+    j["antisymmetric_stress"] = c.antisymmetric_stress;
+    j["S2"] = c.order2_S;
+    j["theta2_deg"] = c.order2_angle * deg;
+    py::dict fabric;
+    fabric["dlambda"] = c.fabric.dlambda;
+    fabric["angle_deg"] = c.fabric.angle * deg;
+    fabric["shape_dlambda"] = c.shape.dlambda;
+    fabric["shape_angle_deg"] = c.shape.angle * deg;
+    fabric["rest_dlambda"] = c.rest.dlambda;
+    fabric["rest_angle_deg"] = c.rest.angle * deg;
+    fabric["body_dlambda"] = c.body.dlambda;
+    fabric["body_angle_deg"] = c.body.angle * deg;
+    j["fabric"] = fabric;
     auto* force = new std::vector<Eigen::Vector2d>(std::move(report->forces.force));
     auto* torque = new std::vector<double>(std::move(report->forces.torque));
     py::capsule force_owner(force, [](void* p) { delete static_cast<std::vector<Eigen::Vector2d>*>(p); });

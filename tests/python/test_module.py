@@ -45,7 +45,9 @@ def test_evaluate_equals_staples_eval(run_dir):
     want = json.loads(cli("eval", path).stdout)
     got = staples.evaluate(staples.read_state(path))
     assert set(got) == set(want)
-    for key in ("N", "L", "strain", "phi", "drag", "energy", "pressure", "contacts", "crossings", "z", "max_overlap"):
+    for key in ("N", "L", "strain", "phi", "drag", "energy", "pressure", "contacts", "crossings", "z", "max_overlap",
+                "time", "overlap_gt_0.1", "overlap_gt_0.3", "overlap_gt_0.5", "mean_theta", "elastic_rate",
+                "elastic_rate_from_stress", "S2", "fabric"):
         assert got[key] == want[key], key
     assert np.array_equal(got["stress"], np.array(want["stress"]))
     assert got["force"].shape == (48, 2) and np.array_equal(got["force"], np.array(want["force"]))
