@@ -35,7 +35,8 @@ set(staples_room_scene_sources scene/scene.cpp scene/scene_keys.cpp scene/trigge
     ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
 set(staples_room_observables_sources observables/observables.cpp observables/observables_blocks.cpp
     observables/observables_angles.cpp observables/observables_correlations.cpp observables/observables_rotation.cpp
-    observables/observables_fabric.cpp observables/observables_stress.cpp)
+    observables/observables_fabric.cpp observables/observables_stress.cpp observables/observables_overlaps.cpp
+    observables/state_checks.cpp)
 set(staples_room_run_sources run/budget.cpp run/stepper.cpp run/run.cpp run/run_writers.cpp run/energy_run.cpp run/quasistatic.cpp
     run/frame_sink.cpp)
 

@@ -153,7 +153,7 @@ RunEstimate estimate_run(const Scene& scene, const StapleShape& shape, int N, do
         e.outputs.push_back({"observables", "observables.every", samples * 200.0 + 1e5});
     }
     for (const FrameBudget& f : frames) {
-        const double extent = f.clock == CadenceClock::time ? T : f.clock == CadenceClock::strain ? strain : dphi;
+        const double extent = f.clock == Clock::time ? T : f.clock == Clock::strain ? strain : dphi;
         const double count = f.interval > 0 ? std::floor(extent / f.interval) + 2 : 0.0;
         std::ostringstream what;
         what << f.what << " (" << static_cast<long long>(count) << " frames)";
