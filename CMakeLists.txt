@@ -11,8 +11,26 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(STAPLES_RENDER "Build the OpenGL renderer (OSMesa/EGL, FFmpeg)" ON)
 option(STAPLES_VIEWER "Build the GLFW + Dear ImGui viewer" ON)
-option(STAPLES_TESTS "Build the tests" ON)
-option(STAPLES_BENCH "Build the benchmarks" ON)
+# Tests and benchmarks are built by default when GoogleTest and Google Benchmark are found
+# (`bash tools/install-deps.sh --tests` installs them); -DSTAPLES_TESTS=ON asks for them
+# whether found or not.
+find_package(GTest QUIET)
+find_package(benchmark QUIET)
+if(GTest_FOUND)
+  option(STAPLES_TESTS "Build the tests" ON)
+else()
+  option(STAPLES_TESTS "Build the tests" OFF)
+endif()
+if(benchmark_FOUND)
+  option(STAPLES_BENCH "Build the benchmarks" ON)
+else()
+  option(STAPLES_BENCH "Build the benchmarks" OFF)
+endif()
+if(NOT STAPLES_TESTS OR NOT STAPLES_BENCH)
+  message(STATUS "staples: tests ${STAPLES_TESTS}, benchmarks ${STAPLES_BENCH} "
+                 "(GoogleTest found: ${GTest_FOUND}, Google Benchmark found: ${benchmark_FOUND})")
+endif()
+option(STAPLES_WERROR "Treat compiler warnings as errors (CI builds with it ON)" OFF)
 option(STAPLES_PYTHON "Build the Python module when pybind11 is found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -23,6 +41,8 @@ find_package(nlohmann_json REQUIRED)
 # Boost.Geometry (header only): the union of a composite's rods for the GSD export.
 find_package(Boost 1.71 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# `cmake --install build --prefix DIR`: bin/staples and the Python package (below).
+include(GNUInstallDirs)
 
 include(${CMAKE_SOURCE_DIR}/cmake/simd.cmake)
 
@@ -32,6 +52,9 @@ add_library(staples_warnings INTERFACE)
 # inside Eigen's and xsimd's inlined intrinsics is reported (GCC bug 105593).
 target_compile_options(staples_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+if(STAPLES_WERROR)
+  target_compile_options(staples_warnings INTERFACE -Werror)
+endif()
 
 # Version string for provenance: git describe, taken at build time (src/CMakeLists.txt).
 find_package(Git QUIET)

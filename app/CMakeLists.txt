@@ -29,6 +29,7 @@ else()
   message(STATUS "Staples MPI: off (staples sweep --mpi not built)")
 endif()
 set_target_properties(staples PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS staples RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # What `staples --version` reports about this build (a generated header: the values hold
 # characters a compile definition would not survive).
 string(REPLACE ";" " " _staples_arch "${STAPLES_ARCH_FLAGS}")

@@ -21,7 +21,15 @@ add_custom_target(staples_python_files ALL
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/staples/__init__.py
           ${CMAKE_BINARY_DIR}/python/staples/__init__.py
   DEPENDS staples_python)
+# pip (scikit-build-core) installs into the wheel's root; `cmake --install build --prefix
+# DIR` into DIR/lib/pythonX.Y/site-packages, where that Python finds it for DIR = ~/.local
+# (the user site) or a virtual environment's directory.
 if(SKBUILD)
-  install(TARGETS staples_python LIBRARY DESTINATION staples)
-  install(FILES staples/__init__.py DESTINATION staples)
+  set(_staples_python_dir staples)
+else()
+  set(STAPLES_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+      CACHE STRING "Where `cmake --install` puts the Python package, relative to the prefix")
+  set(_staples_python_dir ${STAPLES_PYTHON_INSTALL_DIR}/staples)
 endif()
+install(TARGETS staples_python LIBRARY DESTINATION ${_staples_python_dir})
+install(FILES staples/__init__.py DESTINATION ${_staples_python_dir})
