@@ -21,10 +21,14 @@ nav:
   - Outputs: outputs.md
   - Resume and output safety: output-safety.md
   - Rendering: rendering.md
-  - Viewer: viewer-reference.md
+  - Viewer:
+      - viewer.md
+      - Reference: viewer-reference.md
   - Measurements: measurements.md
   - Python: python.md
+  - Sweep files: sweeps.md
   - Clusters: clusters.md
+  - Browser edition: web.md
   - Physics: physics.md
   - Design: design.md
   - Accuracy:
