@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-30}
 jobs=${FUZZ_JOBS:-2}
 build=build-fuzz
-command -v clang++ >/dev/null || { echo "fuzz: clang++ missing (bash tools/install-deps.sh)"; exit 1; }
+command -v clang++ >/dev/null || { echo "fuzz: clang++ missing (bash tools/install-deps.sh --tests)"; exit 1; }
 
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
 # The engine library, instrumented for coverage (fuzzer-no-link) and the sanitizers.

@@ -7,7 +7,7 @@
 # The venv is made from Debian's /usr/bin/python3 (the interpreter the staples module is
 # built for) without the system site-packages: the pinned numpy 2 must not meet
 # Debian's matplotlib, which is built for numpy 1. OVITO renders through Vulkan, so
-# headless it needs Mesa's software Vulkan driver (mesa-vulkan-drivers, in install-deps).
+# headless it needs Mesa's software Vulkan driver (mesa-vulkan-drivers, in install-deps --tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python=/usr/bin/python3

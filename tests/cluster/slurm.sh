@@ -9,7 +9,7 @@ set -euo pipefail
 staples=$1 slurm_local=$2 work=$3
 source "$(dirname "$0")/common.sh"
 if [ "$(id -u)" -ne 0 ] || ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
-  echo "SKIP: needs root, slurm-wlm and munge (tools/install-deps.sh installs them)"; exit 77
+  echo "SKIP: needs root, slurm-wlm and munge (tools/install-deps.sh --tests installs them)"; exit 77
 fi
 rm -rf "$work" && mkdir -p "$work"
 trap 'bash "$slurm_local" stop "$work/slurm"' EXIT

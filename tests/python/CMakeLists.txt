@@ -3,7 +3,7 @@
 # the tests that need ovito, gsd, freud or ase skip. Each file has its own scratch
 # directory (ctest runs them in parallel). A file whose tools are all missing skips as a
 # whole (pytest exit code 5): ctest shows it as skipped.
-set(_files test_module.py test_formats.py test_ovito.py test_gsd.py test_freud.py test_shapes.py test_tools.py test_docs.py)
+set(_files test_module.py test_formats.py test_ovito.py test_gsd.py test_freud.py test_shapes.py test_tools.py test_docs.py test_scripts.py)
 foreach(_file ${_files})
   get_filename_component(_name ${_file} NAME_WE)
   add_test(NAME python_${_name}

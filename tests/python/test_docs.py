@@ -30,8 +30,8 @@ def test_a_link_to_a_missing_file_fails():
     r = run(CHECK + [str(page)])
     assert r.returncode == 1
     lines = r.stderr.splitlines()
-    assert any(l.endswith("page.md:5: broken link: sub/gone.md") for l in lines), r.stderr
-    assert any(l.endswith("page.md:6: broken link: missing.txt") for l in lines), r.stderr
+    assert any(l.endswith("page.md:6: broken link: sub/gone.md") for l in lines), r.stderr
+    assert any(l.endswith("page.md:7: broken link: missing.txt") for l in lines), r.stderr
     assert "check_links: 2 broken link(s)" in r.stderr
     assert not any("there.md" in l or "pic.png" in l or "not/" in l for l in lines), r.stderr
 
