@@ -48,3 +48,26 @@ def test_format_and_install_deps_refuse_unknown_options():
         r = run(["bash", str(SOURCE / "tools" / script), "--no-such-option"])
         assert r.returncode == 1
         assert "unknown option '--no-such-option'" in r.stderr
+
+
+def test_cmake_install_puts_the_command_and_the_module_under_the_prefix():
+    import os
+    import sys
+    build = os.environ.get("STAPLES_PYTHONPATH")
+    if not build or shutil.which("cmake") is None:
+        pytest.skip("needs the build tree (ctest sets STAPLES_PYTHONPATH) and cmake")
+    build = os.path.dirname(build)
+    prefix = scratch("install_prefix")
+    r = run(["cmake", "--install", build, "--prefix", str(prefix)])
+    assert r.returncode == 0, r.stdout + r.stderr
+    staples = prefix / "bin" / "staples"
+    assert os.access(staples, os.X_OK)
+    r = run([str(staples), "--version"])
+    assert r.returncode == 0 and r.stdout.startswith("staples "), r.stdout + r.stderr
+    site = prefix / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages"
+    assert (site / "staples" / "__init__.py").is_file()
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONPATH"] = str(site)
+    r = run([sys.executable, "-c", "import staples; print(staples.__file__)"], env=env, cwd=prefix)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == str(site / "staples" / "__init__.py")
