@@ -8,33 +8,27 @@ theme:
   name: mkdocs
 validation:
   nav:
-    omitted_files: warn
-    not_found: warn
-  links:
-    not_found: warn
-    anchors: warn
-    unrecognized_links: warn
-nav:
   - Home: index.md
-  - Running and scenes: running.md
-  - Scene keys: scenes.md
-  - Outputs: outputs.md
-  - Resume and output safety: output-safety.md
-  - Rendering: rendering.md
-  - Viewer:
-      - viewer.md
-      - Reference: viewer-reference.md
-  - Measurements: measurements.md
-  - Python: python.md
-  - Sweep files: sweeps.md
-  - Clusters: clusters.md
-  - Browser edition: web.md
-  - Physics: physics.md
-  - Design: design.md
-  - Accuracy:
-      - accuracy.md
+  - Using Staples:
+      - Running and scenes: running.md
+      - Scene keys: scenes.md
+      - Outputs: outputs.md
+      - Resume and output safety: output-safety.md
+      - Rendering: rendering.md
+      - Viewer: viewer.md
+      - Viewer reference: viewer-reference.md
+      - Sweep files: sweeps.md
+      - Clusters: clusters.md
+      - Python: python.md
+      - Browser edition: web.md
+  - The science:
+      - Physics: physics.md
+      - Measurements: measurements.md
+      - The paper at its own scale: paper.md
+      - Figures: figures/README.md
+      - Validation: validation.md
+      - Accuracy: accuracy.md
       - Ensemble test: accuracy/ensemble.md
-  - Performance: performance.md
-  - Validation: validation.md
-  - The paper's measurements: paper.md
-  - Figures: figures/README.md
+  - The code:
+      - Design: design.md
+      - Performance: performance.md
