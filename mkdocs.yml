@@ -8,6 +8,13 @@ theme:
   name: mkdocs
 validation:
   nav:
+    omitted_files: warn
+    not_found: warn
+  links:
+    not_found: warn
+    anchors: warn
+    unrecognized_links: warn
+nav:
   - Home: index.md
   - Using Staples:
       - Running and scenes: running.md
