@@ -39,3 +39,4 @@ nav:
   - The code:
       - Design: design.md
       - Performance: performance.md
+      - Threads on a shared machine: performance-threads.md

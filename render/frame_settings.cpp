@@ -144,8 +144,8 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
 }
 
 std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings) {
-    const char* key = settings.cadence.clock == CadenceClock::time     ? "render.every"
-                      : settings.cadence.clock == CadenceClock::strain ? "render.every_strain"
+    const char* key = settings.cadence.clock == Clock::time     ? "render.every"
+                      : settings.cadence.clock == Clock::strain ? "render.every_strain"
                                                                        : "render.every_phi";
     const double pixels = static_cast<double>(settings.width) * settings.height;
     std::vector<staples::FrameBudget> out;

@@ -22,7 +22,7 @@ namespace staples {
 struct FrameBudget {
     std::string what;  ///< "PNG frames", "video"
     std::string key;   ///< the scene key that sets its cadence, for messages ("render.every")
-    CadenceClock clock = CadenceClock::time;
+    Clock clock = Clock::time;
     double interval = 0.0;
     double bytes_per_frame = 0.0;
 };
