@@ -15,6 +15,14 @@ option(STAPLES_TESTS "Build the tests" ON)
 option(STAPLES_BENCH "Build the benchmarks" ON)
 option(STAPLES_PYTHON "Build the Python module when pybind11 is found" ON)
 
+# The browser build (tools/web.sh, docs/web.md): configured with emcmake, it builds the
+# engine (scalar kernel, one thread) and the renderer's drawing code for WebGL2 into a
+# folder of static files, and nothing else.
+if(EMSCRIPTEN)
+  include(${CMAKE_SOURCE_DIR}/web/web.cmake)
+  return()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
