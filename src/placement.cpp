@@ -84,7 +84,12 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
             throw SimulationError(msg.str());
         }
         ++attempts;
-        const Eigen::Vector2d r((uniform01(rng) - 0.5) * L, (uniform01(rng) - 0.5) * L);
+        // The order of the draws is spelled out: the arguments of one call are evaluated in
+        // an unspecified order (GCC: last first, Clang: first first). y is drawn first, as
+        // GCC builds always did, so that every compiler places the same staples.
+        const double y = (uniform01(rng) - 0.5) * L;
+        const double x = (uniform01(rng) - 0.5) * L;
+        const Eigen::Vector2d r(x, y);
         const double theta = 2 * std::numbers::pi * uniform01(rng);
         bool rejected = false;
         if (use_cells) {

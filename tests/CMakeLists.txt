@@ -13,3 +13,8 @@ endif()
 if(TARGET staples_python AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()
+# The web page in headless Chromium (tests/web/), when a web build was named.
+set(STAPLES_WEB_SITE "" CACHE PATH "The web build's site folder (tools/web.sh); set, adds the browser tests (label web)")
+if(STAPLES_WEB_SITE)
+  add_subdirectory(web)
+endif()

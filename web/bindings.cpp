@@ -38,10 +38,12 @@ public:
     std::string set_drive(const std::string& drive, const std::string& rate, const std::string& target) {
         return session_.set_drive(drive, rate, target);
     }
+    // Step counts come from JavaScript as doubles; long is 32 bits in wasm32.
+    static long steps_of(double n) { return n >= 1e9 ? 1000000000L : n > 0 ? static_cast<long>(n) : 0L; }
     double advance(double budget_ms, double max_steps, double max_time) {
-        return double(session_.advance(budget_ms, static_cast<long>(max_steps), max_time));
+        return double(session_.advance(budget_ms, steps_of(max_steps), max_time));
     }
-    double run_stages(double max_steps) { return double(session_.run_stages(static_cast<long>(max_steps))); }
+    double run_stages(double max_steps) { return double(session_.run_stages(steps_of(max_steps))); }
 
     std::string set_style(const std::string& color, bool contacts, bool overlay) {
         const auto mode = render::parse_color_mode(color);

@@ -140,13 +140,17 @@ void Session::clear_statistics() {
 }
 
 long Session::advance(double budget_ms, long max_steps, double max_time) {
+    return advance_until(budget_ms, max_steps, max_time, false);
+}
+
+long Session::advance_until(double budget_ms, long max_steps, double max_time, bool stages_end) {
     if (!error_.empty()) return 0;
     const auto start = Clock::now();
     const double t0 = state_.time;
     const auto budget = std::chrono::duration<double, std::milli>(budget_ms);
     std::vector<double> theta_before;
     long n = 0;
-    while (n < max_steps) {
+    while (n < max_steps && !(stages_end && stages_done())) {
         if (max_time > 0.0 && state_.time - t0 + stepper_->current_dt() > max_time) break;
         const std::size_t leg = stepper_->leg();
         theta_before = state_.theta;
@@ -175,9 +179,7 @@ long Session::advance(double budget_ms, long max_steps, double max_time) {
 }
 
 long Session::run_stages(long max_steps) {
-    long n = 0;
-    while (!stages_done() && n < max_steps && error_.empty()) n += advance(1e9, std::min(max_steps - n, 1000L));
-    return n;
+    return advance_until(1e12, max_steps, 0.0, true);
 }
 
 bool Session::stages_done() const { return stepper_->leg() >= scene_legs_; }

@@ -92,6 +92,7 @@ public:
     std::size_t stage() const { return stepper_->leg(); }
 
 private:
+    long advance_until(double budget_ms, long max_steps, double max_time, bool stages_end);
     void adopt(Scene scene, State state);
     void clear_statistics();
 
