@@ -297,7 +297,9 @@ async function main() {
           timeBudget = Math.min(timeBudget + speed * wall, speed * 0.1);
           maxTime = Math.max(timeBudget, 1e-300);
         }
+        const before = performance.now();
         steps = page.advance(PHYSICS_BUDGET_MS, 1e12, maxTime);
+        staples.physicsMs = performance.now() - before;
       } else if (stepRequests > 0) {
         steps = page.advance(1e9, stepRequests, 0);
         stepRequests = 0;
@@ -306,7 +308,9 @@ async function main() {
       const dpr = window.devicePixelRatio || 1;
       const size = Math.max(64, Math.round(canvas.clientWidth * dpr)) & ~1;
       if (canvas.width !== size || canvas.height !== size) { canvas.width = size; canvas.height = size; }
+      const drawStart = performance.now();
       const status = JSON.parse(page.draw(canvas.width, canvas.height));
+      staples.drawMs = performance.now() - drawStart;
       // The simulated time the steps took comes off the time budget.
       if (!paused && Number($("speed").value) > 0 && staples.status) timeBudget -= status.t - staples.status.t;
       staples.status = status;
@@ -330,7 +334,9 @@ async function main() {
         `step ${status.steps}   dt = ${status.dt}\nfirst frame after ${staples.firstFrameMs.toFixed(0)} ms`;
       if (now - lastPlot >= PLOT_INTERVAL_MS) {
         lastPlot = now;
+        const plotStart = performance.now();
         updatePlots(status, JSON.parse(page.statistics()));
+        staples.plotMs = performance.now() - plotStart;
       }
     } catch (e) {
       staples.errors.push(String(e));
