@@ -13,8 +13,7 @@ endif()
 if(TARGET staples_python AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()
-# The web page in headless Chromium (tests/web/), when a web build was named.
+# The web page's session natively (label web_session), and in headless Chromium (label
+# web) when a web build was named (tools/web.sh --test).
 set(STAPLES_WEB_SITE "" CACHE PATH "The web build's site folder (tools/web.sh); set, adds the browser tests (label web)")
-if(STAPLES_WEB_SITE)
-  add_subdirectory(web)
-endif()
+add_subdirectory(web)

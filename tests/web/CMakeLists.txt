@@ -1,3 +1,17 @@
+# The page's simulation (web/session.cpp) natively, in every build: label `web_session`.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+include(${CMAKE_SOURCE_DIR}/web/presets.cmake)
+staples_web_presets(${CMAKE_CURRENT_BINARY_DIR}/embedded _web_preset_headers)
+add_executable(test_web_session test_session.cpp ${CMAKE_SOURCE_DIR}/web/session.cpp ${_web_preset_headers})
+target_include_directories(test_web_session PRIVATE ${CMAKE_SOURCE_DIR}/web ${CMAKE_CURRENT_BINARY_DIR}/embedded)
+target_link_libraries(test_web_session PRIVATE staples_engine GTest::gtest_main staples_warnings)
+gtest_discover_tests(test_web_session DISCOVERY_TIMEOUT 60 PROPERTIES LABELS web_session TIMEOUT 120)
+
+if(NOT STAPLES_WEB_SITE)
+  return()
+endif()
+
 # The page in a real browser (label `web`): headless Chromium (Debian's chromium and
 # chromium-driver, SwiftShader for WebGL2) driven by Selenium from the project's venv.
 # Added only when configured with -DSTAPLES_WEB_SITE=<the built site folder> (tools/web.sh
