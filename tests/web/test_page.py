@@ -188,7 +188,11 @@ def test_loads_without_errors_on_webgl2(browser):
         "return [c.getContext('webgl2') !== null, c.getContext('webgl') === null]")
     assert kinds == [True, True], "the canvas's context is not WebGL2"
     s = status(browser)
-    print(f"\nGL_RENDERER: {s['gl_renderer']}; first frame after {browser.execute_script('return staples.firstFrameMs'):.0f} ms")
+    unmasked = browser.execute_script(
+        "const gl = document.getElementById('scene').getContext('webgl2');"
+        "const info = gl.getExtension('WEBGL_debug_renderer_info');"
+        "return info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : ''")
+    print(f"\nGL_RENDERER: {s['gl_renderer']} ({unmasked}); first frame after {browser.execute_script('return staples.firstFrameMs'):.0f} ms")
     assert s["gl_renderer"]
     assert s["N"] == 256 and s["drive"] == "compress"
     presets = browser.execute_script("return staples.presets.map(p => p.file)")

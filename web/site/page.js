@@ -4,7 +4,11 @@
 // responsiveness. docs/web.md describes the page.
 "use strict";
 
-const PHYSICS_BUDGET_MS = 8;     // physics per animation frame
+// Physics per animation frame: 8 ms, or up to 40 % of the time between frames when the
+// browser delivers frames slowly (a busy machine, a software GPU), at most 20 ms, so that
+// input is still answered within a frame and the steps per second do not collapse.
+const PHYSICS_BUDGET_MS = 8;
+const PHYSICS_BUDGET_MAX_MS = 20;
 const PLOT_INTERVAL_MS = 250;    // how often the plots are redrawn
 const MAX_POINTS = 1500;         // plotted samples per curve (older ones are thinned)
 
@@ -285,9 +289,11 @@ async function main() {
     t.update("none");
   }
 
+  let frameInterval = 16.7;  // ms between animation frames, smoothed
   function frame(now) {
     const wall = Math.max(0, now - lastTime) / 1000;
     lastTime = now;
+    frameInterval = 0.8 * frameInterval + 0.2 * Math.min(1000, wall * 1000);
     let steps = 0;
     try {
       const speed = Number($("speed").value);
@@ -298,7 +304,9 @@ async function main() {
           maxTime = Math.max(timeBudget, 1e-300);
         }
         const before = performance.now();
-        steps = page.advance(PHYSICS_BUDGET_MS, 1e12, maxTime);
+        const budget = Math.min(PHYSICS_BUDGET_MAX_MS, Math.max(PHYSICS_BUDGET_MS, 0.4 * frameInterval));
+        steps = page.advance(budget, 1e12, maxTime);
+        staples.physicsBudgetMs = budget;
         staples.physicsMs = performance.now() - before;
       } else if (stepRequests > 0) {
         steps = page.advance(1e9, stepRequests, 0);
