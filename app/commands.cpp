@@ -62,13 +62,16 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
     const std::string dir = scene.out_dir.string();
     if (summary.status == "complete") {
         if (!quiet)
-            std::fprintf(stderr, "staples: %s already holds this run, finished (same scene and seed); nothing to do "
-                                 "(--overwrite runs it again)\n", dir.c_str());
+            std::fprintf(stderr,
+                         "staples: %s already holds this run, finished (same scene and seed); nothing to do "
+                         "(--overwrite runs it again)\n",
+                         dir.c_str());
         return 0;
     }
     if (summary.status == "interrupted") {
         // Said even with --quiet: it is what to do next.
-        std::fprintf(stderr, "staples: interrupted; continue with: staples run --resume %s (stopped after %ld steps, %.2f s)\n",
+        std::fprintf(stderr,
+                     "staples: interrupted; continue with: staples run --resume %s (stopped after %ld steps, %.2f s)\n",
                      dir.c_str(), summary.steps, summary.wall_seconds);
         return 130;
     }
@@ -88,7 +91,8 @@ int finish_run(const Scene& scene, RunOptions& options, bool quiet) {
 // A resumed run's renderer numbers its PNGs on from the checkpoint, but a video cannot
 // be appended to: it goes to the first free DIR/<name>.partK<ext> (K = 2, 3, ...), so the
 // video written before the interruption is kept.
-RunOptions make_run_options(const Scene& scene, const std::string& command_line, const RunArgs& args, [[maybe_unused]] bool resuming) {
+RunOptions make_run_options(const Scene& scene, const std::string& command_line, const RunArgs& args,
+                            [[maybe_unused]] bool resuming) {
     RunOptions options;
     options.command_line = command_line;
     const bool tty = isatty(STDERR_FILENO);
@@ -133,14 +137,16 @@ RunOptions make_run_options(const Scene& scene, const std::string& command_line,
 
 int resume_command(const RunArgs& args, const std::string& command_line) {
     if (!args.scene.empty() || !args.sets.empty() || !args.out.empty() || !args.gl.empty() || args.overwrite)
-        throw InputError(located("--resume", 0, "", "takes no scene, --set, --out, --gl or --overwrite: it runs DIR/scene.toml into DIR"));
+        throw InputError(located("--resume", 0, "",
+                                 "takes no scene, --set, --out, --gl or --overwrite: it runs DIR/scene.toml into DIR"));
     if (args.threads > 0) set_threads(args.threads);
     const std::filesystem::path dir = args.resume;
     const std::filesystem::path file = dir / "scene.toml";
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
-        throw InputError(located("--resume", 0, "", dir.string() + ": " +
-                                                    (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory")));
+        throw InputError(located(
+            "--resume", 0, "",
+            dir.string() + ": " + (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory")));
     if (!std::filesystem::exists(file, ec))
         throw InputError(located("--resume", 0, "", dir.string() + ": holds no run to resume (no scene.toml)"));
     // One writer per directory: locked before its checkpoint is read, held to the end.
@@ -172,9 +178,11 @@ int resume_command(const RunArgs& args, const std::string& command_line) {
         }
         const CheckpointInfo ck = read_checkpoint_info(ck_text, checkpoint.string());
         if (hex64(fnv1a64(text)) != ck.scene_hash)
-            throw InputError(located(checkpoint.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
+            throw InputError(located(checkpoint.string(), 0, "scene_hash",
+                                     "scene.toml has changed since the checkpoint was written"));
         if (ck.complete) {
-            if (!args.quiet) std::fprintf(stderr, "staples: %s: the run is complete; nothing to resume\n", dir.string().c_str());
+            if (!args.quiet)
+                std::fprintf(stderr, "staples: %s: the run is complete; nothing to resume\n", dir.string().c_str());
             return 0;
         }
     }
@@ -213,7 +221,8 @@ struct EvalArgs {
 // One configuration's JSON object (docs/outputs.md, "staples eval").
 nlohmann::json eval_state(const State& s, const std::string& path, bool scalars) {
     if (s.L < s.shape.min_box)
-        throw InputError(located(path, 2, "Lattice", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
+        throw InputError(
+            located(path, 2, "Lattice", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
     ForceField field(s.shape, 0.5);
     const ContactReport rep = field.report(s.position, s.theta, s.box());
     nlohmann::json j;
@@ -245,10 +254,10 @@ nlohmann::json eval_state(const State& s, const std::string& path, bool scalars)
     j["antisymmetric_stress"] = c.antisymmetric_stress;
     j["S2"] = c.order2_S;
     j["theta2_deg"] = c.order2_angle * deg;
-    j["fabric"] = {{"dlambda", c.fabric.dlambda}, {"angle_deg", c.fabric.angle * deg},
+    j["fabric"] = {{"dlambda", c.fabric.dlambda},      {"angle_deg", c.fabric.angle * deg},
                    {"shape_dlambda", c.shape.dlambda}, {"shape_angle_deg", c.shape.angle * deg},
-                   {"rest_dlambda", c.rest.dlambda}, {"rest_angle_deg", c.rest.angle * deg},
-                   {"body_dlambda", c.body.dlambda}, {"body_angle_deg", c.body.angle * deg}};
+                   {"rest_dlambda", c.rest.dlambda},   {"rest_angle_deg", c.rest.angle * deg},
+                   {"body_dlambda", c.body.dlambda},   {"body_angle_deg", c.body.angle * deg}};
     if (scalars) return j;
     nlohmann::json force = nlohmann::json::array(), torque = nlohmann::json::array();
     for (int i = 0; i < s.size(); ++i) {
@@ -272,7 +281,8 @@ int eval_command(const EvalArgs& args) {
         std::cout << eval_state(read_state(args.path, drag), args.path, args.scalars).dump() << "\n";
         return 0;
     }
-    for (const State& s : read_trajectory(args.path, drag)) std::cout << eval_state(s, args.path, args.scalars).dump() << "\n";
+    for (const State& s : read_trajectory(args.path, drag))
+        std::cout << eval_state(s, args.path, args.scalars).dump() << "\n";
     return 0;
 }
 
@@ -314,8 +324,8 @@ int shape_info(const InfoArgs& a, DragModel drag, ShapeKind kind) {
         s = make_shape(spec);
     } catch (const InputError& e) {
         const char* option = kind == ShapeKind::disk || (kind == ShapeKind::rod && a.sizes_given) ? "--diameters"
-                             : kind == ShapeKind::composite                                   ? "--rods"
-                                                                                              : "--A";
+                             : kind == ShapeKind::composite                                       ? "--rods"
+                                                                                                  : "--A";
         throw InputError(located(option, 0, "", e.what()));
     }
     nlohmann::json j;
@@ -368,8 +378,8 @@ int shape_info(const InfoArgs& a, DragModel drag, ShapeKind kind) {
         return 0;
     }
     for (auto it = j.begin(); it != j.end(); ++it)
-        std::printf("%-24s %s\n", it.key().c_str(), it.value().is_string() ? it.value().get<std::string>().c_str()
-                                                                           : it.value().dump().c_str());
+        std::printf("%-24s %s\n", it.key().c_str(),
+                    it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
     return 0;
 }
 
@@ -381,7 +391,8 @@ int info_command(const InfoArgs& args) {
         throw InputError(located("--drag", 0, "", "unknown drag model '" + args.drag + "' (thin_rod or area)"));
     ShapeKind kind;
     if (!parse_shape_kind(args.shape, kind))
-        throw InputError(located("--shape", 0, "", "unknown shape '" + args.shape + "' (staple, rod, disk or composite)"));
+        throw InputError(
+            located("--shape", 0, "", "unknown shape '" + args.shape + "' (staple, rod, disk or composite)"));
     if (!(A > 0) || !std::isfinite(A)) throw InputError(located("--A", 0, "", "must be a finite number > 0"));
     if (kind != ShapeKind::staple) return shape_info(args, drag, kind);
     const StapleShape s = StapleShape::make(A, drag);
@@ -432,12 +443,17 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     auto run_args = std::make_shared<RunArgs>();
     CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in demo when none is given)");
     run->add_option("scene", run_args->scene, "Scene file (TOML)");
-    run->add_option("--set", run_args->sets, "Override a scene value: key.path=value (e.g. system.N=256, stage.0.rate=1e-4)");
+    run->add_option("--set", run_args->sets,
+                    "Override a scene value: key.path=value (e.g. system.N=256, stage.0.rate=1e-4)");
     run->add_option("--out", run_args->out, "Output directory (overrides output.dir)");
-    run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")->check(CLI::IsMember({"osmesa", "egl", "auto"}));
-    run->add_option("--threads", run_args->threads, "Worker threads, 1 .. 1024, pinned (default: the CPUs the process may use, fewer while they are "
-                    "busy; docs/performance-threads.md)")->check(CLI::Range(1, 1024));
-    run->add_option("--resume", run_args->resume, "Continue the run in DIR from DIR/checkpoint (scene: DIR/scene.toml)");
+    run->add_option("--gl", run_args->gl, "GL context for [render]: osmesa, egl or auto")
+        ->check(CLI::IsMember({"osmesa", "egl", "auto"}));
+    run->add_option("--threads", run_args->threads,
+                    "Worker threads, 1 .. 1024, pinned (default: the CPUs the process may use, fewer while they are "
+                    "busy; docs/performance-threads.md)")
+        ->check(CLI::Range(1, 1024));
+    run->add_option("--resume", run_args->resume,
+                    "Continue the run in DIR from DIR/checkpoint (scene: DIR/scene.toml)");
     run->add_flag("--quiet,-q", run_args->quiet, "No progress (unless --progress always) and no closing message");
     run->add_flag("--overwrite", run_args->overwrite,
                   "Replace the run in the output directory: first remove the files its manifest.json lists");
@@ -480,7 +496,8 @@ void add_engine_commands(CLI::App& app, const std::string& command_line) {
     info->callback([info_args]() { throw CLI::RuntimeError(info_command(*info_args)); });
 
     auto keys_markdown = std::make_shared<bool>(false);
-    CLI::App* keys = app.add_subcommand("keys", "Every scene key with type, default, unit and meaning (docs/scenes.md)");
+    CLI::App* keys =
+        app.add_subcommand("keys", "Every scene key with type, default, unit and meaning (docs/scenes.md)");
     keys->add_flag("--markdown", *keys_markdown, "As docs/scenes.md (the default is the same text)");
     keys->callback([keys_markdown]() {  // keeps the flag's storage alive while CLI11 parses
         std::cout << scene_keys_markdown();

@@ -98,9 +98,11 @@ int main(int argc, char** argv) {
     CLI::App app{"staples: overdamped jamming of U-shaped particles in 2D (Marschall, Franklin & Teitel 2015)"};
     app.require_subcommand(1);
     bool version_flag = false;  // handled before parsing (it needs no subcommand); listed in --help
-    app.add_flag("-V,--version", version_flag, "Print the version and the build's options (SIMD, renderer, FFmpeg, viewer, MPI, Python)");
-    app.footer("Errors print one line `staples: error: ...` and exit 1; a run that goes numerically bad exits 3;\n"
-               "Ctrl-C exits 130 (continue with `staples run --resume DIR`); `staples view` without a display exits 2.");
+    app.add_flag("-V,--version", version_flag,
+                 "Print the version and the build's options (SIMD, renderer, FFmpeg, viewer, MPI, Python)");
+    app.footer(
+        "Errors print one line `staples: error: ...` and exit 1; a run that goes numerically bad exits 3;\n"
+        "Ctrl-C exits 130 (continue with `staples run --resume DIR`); `staples view` without a display exits 2.");
     staples::cli::add_engine_commands(app, command_line);
     staples::cli::add_sweep_subcommand(app);
     staples::cli::add_export_subcommand(app);
@@ -113,7 +115,8 @@ int main(int argc, char** argv) {
     CLI::App* view = app.add_subcommand("view", "Interactive viewer (not built)");
     view->allow_extras();
     view->callback([]() {
-        std::fprintf(stderr, "staples: error: the viewer was not built (needs GLFW and Dear ImGui); use `staples run`\n");
+        std::fprintf(stderr,
+                     "staples: error: the viewer was not built (needs GLFW and Dear ImGui); use `staples run`\n");
         throw CLI::RuntimeError(1);
     });
 #endif
@@ -139,7 +142,8 @@ int main(int argc, char** argv) {
             for (int i = 1; i < argc && word.empty(); ++i)
                 if (argv[i][0] != '-') word = argv[i];
             message = word.empty() ? "a command is required (" + list + ")"
-                                   : "unknown command `" + word + "`" + staples::did_you_mean(word, names) + " (commands: " + list + ")";
+                                   : "unknown command `" + word + "`" + staples::did_you_mean(word, names) +
+                                         " (commands: " + list + ")";
         } else if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
             message += suggestion(app, message);
         }

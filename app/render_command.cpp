@@ -77,8 +77,7 @@ FrameSettings settings_from(const RenderOptions& options) {
     settings.style.periodic_images = !options.no_images;
     settings.style.overlay = !options.no_overlay;
     if (!options.window.empty()) {
-        if (options.window.size() != 3 || !(options.window[2] > 0.0))
-            fail("window", "must be CX,CY,W with W > 0");
+        if (options.window.size() != 3 || !(options.window[2] > 0.0)) fail("window", "must be CX,CY,W with W > 0");
         settings.style.window = ViewWindow{options.window[0], options.window[1], options.window[2]};
     }
     if (!options.video.empty()) {
@@ -154,8 +153,9 @@ CLI::App* add_render_subcommand(CLI::App& app, std::ostream& report) {
         ->expected(3);
     command->add_option("--fps", options->fps, "Video frame rate")->capture_default_str();
     command->add_option("--crf", options->crf, "H.264 quality 0..51 (lower is better)")->capture_default_str();
-    command->add_option("--preset", options->preset,
-                        "x264 speed preset (ultrafast, superfast, veryfast, faster, ... : faster encodes, larger files)")
+    command
+        ->add_option("--preset", options->preset,
+                     "x264 speed preset (ultrafast, superfast, veryfast, faster, ... : faster encodes, larger files)")
         ->capture_default_str();
     command->add_option("--tune", options->tune, "x264 tuning (animation, film, stillimage, ... or none)")
         ->capture_default_str();

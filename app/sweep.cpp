@@ -53,16 +53,20 @@ void catch_stop_signals() {
 
 std::string toml_text(const toml::node& n) {
     std::ostringstream os;
-    if (auto s = n.as_string()) os << '"' << s->get() << '"';
-    else if (auto i = n.as_integer()) os << i->get();
+    if (auto s = n.as_string())
+        os << '"' << s->get() << '"';
+    else if (auto i = n.as_integer())
+        os << i->get();
     else if (auto f = n.as_floating_point()) {
         char buf[40];
         std::snprintf(buf, sizeof buf, "%.17g", f->get());
         std::string t = buf;
         if (t.find_first_of(".eEn") == std::string::npos) t += ".0";  // stay a float in TOML
         os << t;
-    } else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
-    else n.visit([&os](const auto& v) { os << v; });
+    } else if (auto b = n.as_boolean())
+        os << (b->get() ? "true" : "false");
+    else
+        n.visit([&os](const auto& v) { os << v; });
     return os.str();
 }
 
@@ -100,9 +104,12 @@ std::string scene_key_problem(const std::string& key) {
     std::string wanted;
     for (const SceneKey& k : scene_keys()) {
         const std::string section = k.section;
-        if (section.empty()) candidates.push_back(k.name);
-        else if (section == "stage") candidates.push_back("stage." + index + "." + k.name);
-        else candidates.push_back(section + "." + k.name);
+        if (section.empty())
+            candidates.push_back(k.name);
+        else if (section == "stage")
+            candidates.push_back("stage." + index + "." + k.name);
+        else
+            candidates.push_back(section + "." + k.name);
     }
     if (parts.size() == 1 || parts.size() == 2 || indexed)
         if (std::find(candidates.begin(), candidates.end(), key) != candidates.end()) return "";
@@ -125,7 +132,8 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
     auto fail = [&](const toml::node* n, const std::string& key, const std::string& msg) {
         throw InputError(located(sw.file, n ? static_cast<int>(n->source().begin.line) : 0, key, msg));
     };
-    const std::vector<std::string> known = {"title", "description", "scene", "out", "jobs", "threads", "set", "alias", "grid"};
+    const std::vector<std::string> known = {"title",   "description", "scene", "out", "jobs",
+                                            "threads", "set",         "alias", "grid"};
     for (auto&& [k, v] : root)
         if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
             fail(&v, std::string(k.str()), "unknown key" + did_you_mean(std::string(k.str()), known));
@@ -172,16 +180,19 @@ Sweep parse_sweep(const std::string& text, const fs::path& path) {
         if (!t) fail(n, "alias", "expected a table");
         for (auto&& [k, v] : *t) {
             std::vector<std::string> keys;
-            if (auto s = v.as_string()) keys.push_back(s->get());
+            if (auto s = v.as_string())
+                keys.push_back(s->get());
             else if (auto a = v.as_array()) {
                 for (const auto& e : *a) {
                     auto s = e.as_string();
                     if (!s) fail(&e, "alias." + std::string(k.str()), "expected scene keys as strings");
                     keys.push_back(s->get());
-                    sw.keys.push_back({s->get(), static_cast<int>(e.source().begin.line), "alias." + std::string(k.str())});
+                    sw.keys.push_back(
+                        {s->get(), static_cast<int>(e.source().begin.line), "alias." + std::string(k.str())});
                 }
             }
-            if (auto s = v.as_string()) sw.keys.push_back({s->get(), static_cast<int>(v.source().begin.line), "alias." + std::string(k.str())});
+            if (auto s = v.as_string())
+                sw.keys.push_back({s->get(), static_cast<int>(v.source().begin.line), "alias." + std::string(k.str())});
             if (keys.empty()) fail(&v, "alias." + std::string(k.str()), "expected a scene key or an array of them");
             alias[std::string(k.str())] = keys;
         }
@@ -313,7 +324,8 @@ std::string value_text(const toml::node& n) {
 void flatten(const toml::node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
     if (const toml::table* t = n.as_table()) {
         if (t->empty() && !prefix.empty()) out[prefix] = "{}";
-        for (auto&& [k, v] : *t) flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+        for (auto&& [k, v] : *t)
+            flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
     } else if (n.is_array_of_tables()) {
         std::size_t i = 0;
         for (const auto& e : *n.as_array()) flatten(e, prefix + "." + std::to_string(i++), out);
@@ -388,14 +400,16 @@ std::string stale_reason(const Sweep& sw, const Point& p) {
     }
     if (id.is_object()) {
         if (!id.contains("version") || id["version"] != PointIdentity::format)
-            return "its identity was recorded in format " + (id.contains("version") ? id["version"].dump() : std::string("?")) +
+            return "its identity was recorded in format " +
+                   (id.contains("version") ? id["version"].dump() : std::string("?")) +
                    " (this staples writes format " + std::to_string(PointIdentity::format) + ")";
         const std::string was = id.value("state_hash", std::string());
         if (was != now.state_hash)
-            return was.empty()     ? "it read no state file; the sweep's scene now reads one"
-                   : now.state_hash.empty() ? "it read a state file; the sweep's scene now reads none"
-                                            : "its state file's contents differ from the one the sweep reads now (hash " + was +
-                                                  " -> " + now.state_hash + ")";
+            return was.empty() ? "it read no state file; the sweep's scene now reads one"
+                   : now.state_hash.empty()
+                       ? "it read a state file; the sweep's scene now reads none"
+                       : "its state file's contents differ from the one the sweep reads now (hash " + was + " -> " +
+                             now.state_hash + ")";
     }
     if (const std::optional<Manifest> m = [&]() -> std::optional<Manifest> {
             try {
@@ -407,9 +421,11 @@ std::string stale_reason(const Sweep& sw, const Point& p) {
         if (m->identity.seed != now.seed)
             return "its seed differs (" + std::to_string(m->identity.seed) + " -> " + std::to_string(now.seed) + ")";
         if (m->identity.hash != now.run_hash)
-            return now.state_hash.empty() ? "its manifest's run identity differs (scene hash " + m->identity.hash + " -> " + now.run_hash + ")"
-                                          : "its state file's contents differ from the one the sweep reads now (run hash " +
-                                                m->identity.hash + " -> " + now.run_hash + ")";
+            return now.state_hash.empty()
+                       ? "its manifest's run identity differs (scene hash " + m->identity.hash + " -> " + now.run_hash +
+                             ")"
+                       : "its state file's contents differ from the one the sweep reads now (run hash " +
+                             m->identity.hash + " -> " + now.run_hash + ")";
     }
     if (id.is_object() && id.contains("seed") && id["seed"] != now.seed)
         return "its seed differs (" + id["seed"].dump() + " -> " + std::to_string(now.seed) + ")";
@@ -438,7 +454,8 @@ const PointIdentity& point_identity(const Sweep& sw, const Point& p) {
         id->scene_hash = hex64(fnv1a64(id->as_run));
         id->seed = scene.seed;
         std::error_code ec;
-        if (scene.state_file && fs::exists(*scene.state_file, ec)) id->state_hash = hex64(fnv1a64(read_file(*scene.state_file)));
+        if (scene.state_file && fs::exists(*scene.state_file, ec))
+            id->state_hash = hex64(fnv1a64(read_file(*scene.state_file)));
         id->run_hash = run_identity(scene).hash;
         id->loaded = true;
     } catch (const InputError& e) {
@@ -471,7 +488,8 @@ PointState point_state(const Sweep& sw, const Point& p) {
 }
 
 std::string stale_message(const Point& p, const PointState& st) {
-    return "point " + std::to_string(p.index) + " (" + p.name + ") is stale: " + st.why + "; rerun it with --rerun-stale";
+    return "point " + std::to_string(p.index) + " (" + p.name + ") is stale: " + st.why +
+           "; rerun it with --rerun-stale";
 }
 
 void refuse_stale(const Sweep& sw, const std::vector<Point>& points) {
@@ -491,7 +509,8 @@ void refuse_stale(const Sweep& sw, const std::vector<Point>& points) {
     if (!first) return;
     std::string msg = stale_message(*first, first_state);
     if (stale > 1)
-        msg += " (" + std::to_string(stale) + " points are stale; `staples sweep " + sw.file + " --collect` lists them)";
+        msg +=
+            " (" + std::to_string(stale) + " points are stale; `staples sweep " + sw.file + " --collect` lists them)";
     throw InputError(located(sw.file, 0, "", msg));
 }
 
@@ -575,7 +594,10 @@ std::optional<PointLaunch> prepare_point(const Sweep& sw, const Point& p) {
         l.args = {"run", "--resume", p.dir.string()};
     } else {
         l.args = {"run", sw.scene.string()};
-        for (const auto& s : id.overrides) { l.args.push_back("--set"); l.args.push_back(s); }
+        for (const auto& s : id.overrides) {
+            l.args.push_back("--set");
+            l.args.push_back(s);
+        }
         l.args.insert(l.args.end(), {"--out", p.dir.string()});
     }
     // A fresh start replaces what an unfinished (or stale) attempt left (--overwrite
@@ -601,7 +623,8 @@ pid_t spawn_point(const Point& p, const PointLaunch& l) {
     // (the lock belongs to it), named in its environment.
     std::vector<std::string> env;
     for (char** e = environ; *e; ++e)
-        if (std::strncmp(*e, lock_fd_env, std::strlen(lock_fd_env)) != 0 || (*e)[std::strlen(lock_fd_env)] != '=') env.push_back(*e);
+        if (std::strncmp(*e, lock_fd_env, std::strlen(lock_fd_env)) != 0 || (*e)[std::strlen(lock_fd_env)] != '=')
+            env.push_back(*e);
     if (l.lock && l.lock->held()) {
         const int target = l.lock->fd() == 3 ? 4 : 3;
         posix_spawn_file_actions_adddup2(&fa, l.lock->fd(), target);
@@ -698,7 +721,8 @@ void write_combined(const Sweep& sw, const std::vector<Point>& points) {
                 }
         rows.push_back(std::move(r));
     }
-    std::vector<std::string> cols = {"final_phi", "final_strain", "final_time", "final_p", "final_z", "final_energy", "final_Pxy"};
+    std::vector<std::string> cols = {"final_phi", "final_strain", "final_time", "final_p",
+                                     "final_z",   "final_energy", "final_Pxy"};
     cols.insert(cols.end(), obs_keys.begin(), obs_keys.end());
     std::string text = "run";
     for (const auto& ax : sw.axes) text += "," + ax.name;
@@ -709,7 +733,8 @@ void write_combined(const Sweep& sw, const std::vector<Point>& points) {
         text += points[i].name;
         for (const auto& l : points[i].labels) text += "," + l;
         std::string st = rows[i]["status"];
-        for (char& ch : st) if (ch == ',') ch = ';';
+        for (char& ch : st)
+            if (ch == ',') ch = ';';
         text += "," + (st.empty() ? std::string("missing") : st);
         for (const auto& c : cols) text += "," + (rows[i].count(c) ? rows[i][c] : std::string("nan"));
         text += "\n";
@@ -770,7 +795,9 @@ int slurm_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     }
     std::error_code ec;
     fs::create_directories(sw.out / "slurm", ec);
-    if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + (sw.out / "slurm").string() + ": " + ec.message()));
+    if (ec)
+        throw InputError(
+            located(sw.file, 0, "out", "cannot create " + (sw.out / "slurm").string() + ": " + ec.message()));
     const fs::path script = sw.out / "sweep.sbatch";
     if (todo.empty()) {
         std::fprintf(stderr, "staples sweep: all %zu points are finished; nothing to submit\n", points.size());
@@ -817,8 +844,8 @@ int slurm_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     write_file_atomic(script, t);
     fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
     if (!args.quiet)
-        std::fprintf(stderr, "staples sweep: wrote %s (%zu of %zu points, at most %d at once)\n", script.string().c_str(),
-                     todo.size(), points.size(), throttle);
+        std::fprintf(stderr, "staples sweep: wrote %s (%zu of %zu points, at most %d at once)\n",
+                     script.string().c_str(), todo.size(), points.size(), throttle);
     if (!args.submit) return 0;
     const std::string cmd = "sbatch --parsable " + shell_quote(script.string());
     std::FILE* f = popen(cmd.c_str(), "r");
@@ -829,8 +856,9 @@ int slurm_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     const int rc = pclose(f);
     while (!reply.empty() && (reply.back() == '\n' || reply.back() == '\r')) reply.pop_back();
     if (rc != 0 || reply.empty())
-        throw InputError(located("--submit", 0, "", "sbatch failed (exit " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) +
-                                                        ")" + (reply.empty() ? std::string() : ": " + reply)));
+        throw InputError(located("--submit", 0, "",
+                                 "sbatch failed (exit " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc) + ")" +
+                                     (reply.empty() ? std::string() : ": " + reply)));
     const std::string job = reply.substr(0, reply.find(';'));
     std::printf("%s\n", job.c_str());
     if (!args.quiet) std::fprintf(stderr, "staples sweep: submitted job array %s\n", job.c_str());
@@ -857,7 +885,8 @@ int collect_command(const Sweep& sw, const std::vector<Point>& points) {
             case PointState::missing: lines.push_back("missing: " + p.name); break;
         }
     }
-    std::printf("%ld of %zu points finished; table in %s\n", finished, points.size(), (sw.out / "sweep.csv").string().c_str());
+    std::printf("%ld of %zu points finished; table in %s\n", finished, points.size(),
+                (sw.out / "sweep.csv").string().c_str());
     for (const auto& l : lines) std::printf("  %s\n", l.c_str());
     return finished == static_cast<long>(points.size()) ? 0 : 3;
 }
@@ -869,8 +898,10 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     for (const Point& p : points) {
         const PointState st = point_state(sw, p);
         if (st.stale) stale.emplace_back(&p, st.why);
-        if (st.kind == PointState::finished && !st.stale) ++skipped;
-        else if (!st.stale || sw.rerun_stale) todo.push_back(&p);
+        if (st.kind == PointState::finished && !st.stale)
+            ++skipped;
+        else if (!st.stale || sw.rerun_stale)
+            todo.push_back(&p);
     }
     if (args.max_runs >= 0 && static_cast<long>(todo.size()) > args.max_runs) todo.resize(args.max_runs);
     // Threads not given: each run at once has its share of the CPUs, as a maximum.
@@ -880,10 +911,11 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
     if (!args.quiet) {
         const std::string each = std::to_string(threads) + (threads == 1 ? " thread" : " threads") + " each";
         if (stale.empty())
-            std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once, %s\n", points.size(),
-                         skipped, todo.size(), sw.jobs, each.c_str());
+            std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu to run now, %d at once, %s\n",
+                         points.size(), skipped, todo.size(), sw.jobs, each.c_str());
         else
-            std::fprintf(stderr, "staples sweep: %zu runs, %ld already done, %zu stale%s, %zu to run now, %d at once, %s\n",
+            std::fprintf(stderr,
+                         "staples sweep: %zu runs, %ld already done, %zu stale%s, %zu to run now, %d at once, %s\n",
                          points.size(), skipped, stale.size(), sw.rerun_stale ? " (run again from the start)" : "",
                          todo.size(), sw.jobs, each.c_str());
     }
@@ -900,7 +932,8 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
             std::printf("\n");
         }
         if (!sw.rerun_stale)
-            for (const auto& [p, w] : stale) std::printf("%s  # stale, not run without --rerun-stale: %s\n", p->name.c_str(), w.c_str());
+            for (const auto& [p, w] : stale)
+                std::printf("%s  # stale, not run without --rerun-stale: %s\n", p->name.c_str(), w.c_str());
         return 0;
     }
 
@@ -929,11 +962,13 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
                 ++ran;
                 ++failed;
                 if (!args.quiet)
-                    std::fprintf(stderr, "staples sweep: %s: failed: %s\n", p->name.c_str(), point_state(sw, *p).error.c_str());
+                    std::fprintf(stderr, "staples sweep: %s: failed: %s\n", p->name.c_str(),
+                                 point_state(sw, *p).error.c_str());
                 continue;
             }
             running.emplace(spawn_point(*p, *l), std::make_pair(p, *l));
-            if (!args.quiet) std::fprintf(stderr, "staples sweep: %s %s\n", l->resume ? "resumed" : "started", p->name.c_str());
+            if (!args.quiet)
+                std::fprintf(stderr, "staples sweep: %s %s\n", l->resume ? "resumed" : "started", p->name.c_str());
         }
         if (running.empty()) break;
         int status = 0;
@@ -952,7 +987,9 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
         if (!args.quiet) {
             const PointState st = point_state(sw, *p);
             std::fprintf(stderr, "staples sweep: %s: %s\n", p->name.c_str(),
-                         code == 0 ? "ok" : code == 130 ? "interrupted" : ("failed (exit " + std::to_string(code) + "): " + st.error).c_str());
+                         code == 0     ? "ok"
+                         : code == 130 ? "interrupted"
+                                       : ("failed (exit " + std::to_string(code) + "): " + st.error).c_str());
         }
         write_combined(sw, points);
     }
@@ -966,7 +1003,8 @@ int local_command(const Sweep& sw, const std::vector<Point>& points, const Sweep
 
 int sweep_command(const SweepArgs& args) {
     const int modes = (args.point >= 0) + args.slurm + args.collect + args.mpi;
-    if (modes > 1) throw InputError(located("--point", 0, "", "--point, --slurm, --collect and --mpi exclude each other"));
+    if (modes > 1)
+        throw InputError(located("--point", 0, "", "--point, --slurm, --collect and --mpi exclude each other"));
     if (args.submit && !args.slurm) throw InputError(located("--submit", 0, "", "goes with --slurm"));
     if (!args.sbatch.empty() && !args.slurm) throw InputError(located("--sbatch", 0, "", "goes with --slurm"));
     Sweep sw = read_sweep(args.file);
@@ -983,8 +1021,9 @@ int sweep_command(const SweepArgs& args) {
     if (ec) throw InputError(located(sw.file, 0, "out", "cannot create " + sw.out.string() + ": " + ec.message()));
     if (args.point >= 0) {
         if (args.point >= static_cast<long>(points.size()))
-            throw InputError(located("--point", 0, "", std::to_string(args.point) + " is past the grid's last point (" +
-                                                          std::to_string(points.size() - 1) + ")"));
+            throw InputError(located("--point", 0, "",
+                                     std::to_string(args.point) + " is past the grid's last point (" +
+                                         std::to_string(points.size() - 1) + ")"));
         const Point& p = points[static_cast<std::size_t>(args.point)];
         if (args.dry_run) {
             // What --point K would do, run nothing.
@@ -992,12 +1031,13 @@ int sweep_command(const SweepArgs& args) {
             std::printf("%s", p.name.c_str());
             for (const auto& o : p.overrides) std::printf(" --set %s", o.c_str());
             if (st.stale)
-                std::printf("  # stale%s: %s\n", sw.rerun_stale ? " (runs again from the start)" : ", not run without --rerun-stale",
+                std::printf("  # stale%s: %s\n",
+                            sw.rerun_stale ? " (runs again from the start)" : ", not run without --rerun-stale",
                             st.why.c_str());
             else
                 std::printf("  # %s\n", st.kind == PointState::finished      ? "finished: nothing to do"
-                                         : st.kind == PointState::interrupted ? "resumes from its checkpoint"
-                                                                              : "starts");
+                                        : st.kind == PointState::interrupted ? "resumes from its checkpoint"
+                                                                             : "starts");
             return 0;
         }
         return run_point(sw, p, args.quiet);
@@ -1016,15 +1056,19 @@ int run_point(const Sweep& sw, const Point& p, bool quiet) {
     const PointState st = point_state(sw, p);
     if (st.stale && !sw.rerun_stale) throw InputError(located(sw.file, 0, "", stale_message(p, st)));
     if (st.kind == PointState::finished && !st.stale) {
-        if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s) is finished; nothing to do\n", p.index, p.name.c_str());
+        if (!quiet)
+            std::fprintf(stderr, "staples sweep: point %zu (%s) is finished; nothing to do\n", p.index, p.name.c_str());
         return 0;
     }
     const std::optional<PointLaunch> l = prepare_point(sw, p);
     if (!l) {
-        std::fprintf(stderr, "staples sweep: point %zu (%s) failed: %s\n", p.index, p.name.c_str(), point_state(sw, p).error.c_str());
+        std::fprintf(stderr, "staples sweep: point %zu (%s) failed: %s\n", p.index, p.name.c_str(),
+                     point_state(sw, p).error.c_str());
         return 1;
     }
-    if (!quiet) std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(), l->resume ? "resuming" : "starting");
+    if (!quiet)
+        std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(),
+                     l->resume ? "resuming" : "starting");
     catch_stop_signals();
     const pid_t pid = spawn_point(p, *l);
     bool forwarded = false;
@@ -1041,8 +1085,9 @@ int run_point(const Sweep& sw, const Point& p, bool quiet) {
     const int code = finish_point(p, status);
     if (!quiet)
         std::fprintf(stderr, "staples sweep: point %zu (%s): %s\n", p.index, p.name.c_str(),
-                     code == 0 ? "ok" : code == 130 ? "interrupted (run the same command to resume)"
-                                                   : ("failed: " + point_state(sw, p).error).c_str());
+                     code == 0     ? "ok"
+                     : code == 130 ? "interrupted (run the same command to resume)"
+                                   : ("failed: " + point_state(sw, p).error).c_str());
     return code;
 }
 
@@ -1058,9 +1103,11 @@ int sweep_mpi(const Sweep&, const std::vector<Point>&, bool) {
 
 void add_sweep_subcommand(CLI::App& app) {
     auto args = std::make_shared<SweepArgs>();
-    CLI::App* sw = app.add_subcommand("sweep", "Run a grid of scenes (SWEEP.toml), resumably, and tabulate their summaries");
+    CLI::App* sw =
+        app.add_subcommand("sweep", "Run a grid of scenes (SWEEP.toml), resumably, and tabulate their summaries");
     sw->add_option("sweep", args->file, "Sweep file (TOML)")->required();
-    sw->add_option("--jobs,-j", args->jobs, "Runs at once (default: the file's jobs, else all cores; with --slurm the array's throttle)")
+    sw->add_option("--jobs,-j", args->jobs,
+                   "Runs at once (default: the file's jobs, else all cores; with --slurm the array's throttle)")
         ->check(CLI::Range(1, 1024));
     sw->add_option("--threads", args->threads,
                    "Threads of each run, pinned (default: the file's threads, else the CPUs shared among the runs "
@@ -1072,13 +1119,16 @@ void add_sweep_subcommand(CLI::App& app) {
         ->check(CLI::Range(0L, 1L << 40));
     sw->add_flag("--slurm", args->slurm, "Write OUT/sweep.sbatch, a Slurm job array over the unfinished points");
     sw->add_flag("--submit", args->submit, "With --slurm: submit it with sbatch and print the job id");
-    sw->add_option("--sbatch", args->sbatch, "With --slurm: an extra #SBATCH option, e.g. --sbatch=--time=4:00:00 (repeatable)")
+    sw->add_option("--sbatch", args->sbatch,
+                   "With --slurm: an extra #SBATCH option, e.g. --sbatch=--time=4:00:00 (repeatable)")
         ->expected(1);
-    sw->add_flag("--collect", args->collect, "Write OUT/sweep.csv from the finished points; list the missing and failed ones");
+    sw->add_flag("--collect", args->collect,
+                 "Write OUT/sweep.csv from the finished points; list the missing and failed ones");
     sw->add_flag("--mpi", args->mpi, "Under mpirun: hand the points out to the ranks; rank 0 writes sweep.csv");
-    sw->add_flag("--rerun-stale", args->rerun_stale,
-                 "Run again, from the start, the points whose directories hold a run of another identity (another scene, "
-                 "state file, seed or overrides); without it such a point is refused");
+    sw->add_flag(
+        "--rerun-stale", args->rerun_stale,
+        "Run again, from the start, the points whose directories hold a run of another identity (another scene, "
+        "state file, seed or overrides); without it such a point is refused");
     sw->add_flag("--dry-run", args->dry_run, "List the runs still to do and their overrides; run nothing");
     sw->add_flag("--quiet,-q", args->quiet, "No progress lines");
     sw->callback([args]() { throw CLI::RuntimeError(sweep_command(*args)); });

@@ -49,9 +49,9 @@ struct Sweep {
     int threads = 1;
     std::vector<std::string> sets;
     std::vector<Axis> axes;
-    int scene_line = 0;         ///< line of `scene`
-    std::vector<KeyRef> keys;   ///< every scene key it sets (set, alias, grid)
-    bool rerun_stale = false;   ///< --rerun-stale: a stale point runs again from the start
+    int scene_line = 0;        ///< line of `scene`
+    std::vector<KeyRef> keys;  ///< every scene key it sets (set, alias, grid)
+    bool rerun_stale = false;  ///< --rerun-stale: a stale point runs again from the start
 };
 
 /// What makes a point's run the one the sweep runs now (recorded in statepoint.json's
@@ -59,21 +59,21 @@ struct Sweep {
 /// point's grid values), the bytes of the state file it reads, the seed, the overrides.
 struct PointIdentity {
     static constexpr int format = 1;
-    bool loaded = false;      ///< false: the point's scene does not load (`error`)
+    bool loaded = false;  ///< false: the point's scene does not load (`error`)
     std::string error;
-    std::string as_run;       ///< the scene as run, as TOML text
-    std::string scene_hash;   ///< FNV-1a-64 of as_run (statepoint.json's scene_hash)
-    std::string state_hash;   ///< FNV-1a-64 of the state file's bytes; "" without one
-    std::string run_hash;     ///< run_identity's hash, as the run's manifest.json records it
+    std::string as_run;      ///< the scene as run, as TOML text
+    std::string scene_hash;  ///< FNV-1a-64 of as_run (statepoint.json's scene_hash)
+    std::string state_hash;  ///< FNV-1a-64 of the state file's bytes; "" without one
+    std::string run_hash;    ///< run_identity's hash, as the run's manifest.json records it
     std::uint64_t seed = 1;
     std::vector<std::string> overrides;  ///< the sweep's `set`, then the point's grid values
 };
 
 struct Point {
-    std::size_t index = 0;                ///< place in the grid's fixed order
-    std::string name;                     ///< directory name
-    std::vector<std::string> labels;      ///< value per axis, as text
-    std::vector<std::string> overrides;   ///< --set strings of its grid values
+    std::size_t index = 0;               ///< place in the grid's fixed order
+    std::string name;                    ///< directory name
+    std::vector<std::string> labels;     ///< value per axis, as text
+    std::vector<std::string> overrides;  ///< --set strings of its grid values
     std::filesystem::path dir;
     /// Its identity now (point_identity), worked out once.
     mutable std::shared_ptr<const PointIdentity> identity;

@@ -44,14 +44,18 @@ struct Slot {
             return false;
         }
         if (!l) {
-            if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s: failed: %s\n", rank, p.name.c_str(), point_state(sw, p).error.c_str());
+            if (!quiet)
+                std::fprintf(stderr, "staples sweep [rank %d]: %s: failed: %s\n", rank, p.name.c_str(),
+                             point_state(sw, p).error.c_str());
             return false;
         }
         pid = spawn_point(p, *l);
         lock = l->lock;
         point = &p;
         forwarded = false;
-        if (!quiet) std::fprintf(stderr, "staples sweep [rank %d]: %s %s\n", rank, l->resume ? "resumed" : "started", p.name.c_str());
+        if (!quiet)
+            std::fprintf(stderr, "staples sweep [rank %d]: %s %s\n", rank, l->resume ? "resumed" : "started",
+                         p.name.c_str());
         return true;
     }
     // The finished point's exit code, or nullopt while it runs.
@@ -92,14 +96,18 @@ int sweep_mpi(const Sweep& sw, const std::vector<Point>& points, bool quiet) {
             if (st.kind != PointState::finished || st.stale) todo.push_back(p.index);  // stale: only with --rerun-stale
         }
         if (!quiet)
-            std::fprintf(stderr, "staples sweep: %zu points, %zu to run, on %d ranks\n", points.size(), todo.size(), ranks);
+            std::fprintf(stderr, "staples sweep: %zu points, %zu to run, on %d ranks\n", points.size(), todo.size(),
+                         ranks);
         std::size_t next = 0;
         int stopped = 0;  // workers told to stop
         while (stopped < ranks - 1 || slot.busy() || (next < todo.size() && !mpi_stop)) {
             bool idle = true;
             // Rank 0's own point.
             if (slot.busy()) {
-                if (auto code = slot.poll(quiet, 0)) { failed += *code != 0; idle = false; }
+                if (auto code = slot.poll(quiet, 0)) {
+                    failed += *code != 0;
+                    idle = false;
+                }
             }
             while (!slot.busy() && next < todo.size() && !mpi_stop) {
                 idle = false;
@@ -116,15 +124,18 @@ int sweep_mpi(const Sweep& sw, const std::vector<Point>& points, bool quiet) {
                 MPI_Recv(msg, 2, MPI_LONG, st.MPI_SOURCE, tag_request, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
                 if (msg[0] >= 0 && msg[1] != 0) ++failed;
                 long assign = -1;
-                if (next < todo.size() && !mpi_stop) assign = static_cast<long>(todo[next++]);
-                else ++stopped;
+                if (next < todo.size() && !mpi_stop)
+                    assign = static_cast<long>(todo[next++]);
+                else
+                    ++stopped;
                 MPI_Send(&assign, 1, MPI_LONG, st.MPI_SOURCE, tag_assign, MPI_COMM_WORLD);
             }
             if (idle) nap();
         }
         write_combined(sw, points);
         if (!quiet)
-            std::fprintf(stderr, "staples sweep: done, %ld not ok; table in %s\n", failed, (sw.out / "sweep.csv").string().c_str());
+            std::fprintf(stderr, "staples sweep: done, %ld not ok; table in %s\n", failed,
+                         (sw.out / "sweep.csv").string().c_str());
     } else {
         long msg[2] = {-1, 0};
         for (;;) {

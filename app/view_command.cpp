@@ -15,13 +15,16 @@ void add_view_subcommand(CLI::App& app) {
     auto screenshot = std::make_shared<std::string>();
     auto log = std::make_shared<std::string>();
     auto size = std::make_shared<std::string>();
-    CLI::App* view = app.add_subcommand("view", "Interactive viewer: watch, steer and plot a simulation (GLFW + Dear ImGui)");
+    CLI::App* view =
+        app.add_subcommand("view", "Interactive viewer: watch, steer and plot a simulation (GLFW + Dear ImGui)");
     view->add_option("scene", *scene, "Scene file (TOML) to start from; default: the built-in demo");
     view->add_option("--set", options->overrides, "Override a scene key, e.g. --set system.N=128")->take_all();
-    view->add_option("--script", *script, "Timed commands: lines 'at FRAME set KEY VALUE', 'at FRAME screenshot F', ...");
+    view->add_option("--script", *script,
+                     "Timed commands: lines 'at FRAME set KEY VALUE', 'at FRAME screenshot F', ...");
     view->add_option("--frames", options->frames, "Frames before --screenshot is taken and --exit quits")
         ->check(CLI::NonNegativeNumber);
-    view->add_option("--screenshot", *screenshot, "Write the window as PNG after --frames frames (without --frames: the first frame that shows the "
+    view->add_option("--screenshot", *screenshot,
+                     "Write the window as PNG after --frames frames (without --frames: the first frame that shows the "
                      "scene; with --exit the viewer then quits)");
     view->add_flag("--exit", options->exit, "Quit after --frames frames (or the script's last command)");
     view->add_option("--log", *log,
@@ -47,7 +50,9 @@ void add_view_subcommand(CLI::App& app) {
         view->footer(
             "Script (--script FILE): one command a line, `#` starts a comment, FRAME counts UI frames from 0:\n"
             "  at FRAME set KEY VALUE     the edit a widget makes; KEY is one of:\n"
-            "                             " + keys + "\n"
+            "                             " +
+            keys +
+            "\n"
             "  at FRAME pause | resume | step | reset | clear\n"
             "  at FRAME preset NAME       a teaching preset or a scene file of assets/scenes/\n"
             "  at FRAME screenshot FILE   the whole window as PNG\n"

@@ -79,19 +79,19 @@ struct Config {
     std::string filter;  // regex on the setting's label, e.g. "heun dt=0.02$|heun_adaptive"
     int seeds = 1;       // independent starts per scene (first_seed, first_seed + 1, ...)
     int first_seed = 11;
-    bool floor = true;   // run the noise floor (off with --no-floor)
-    bool reuse = false;  // take the reference runs from DIR/runs when their scene is the same (--reuse)
+    bool floor = true;           // run the noise floor (off with --no-floor)
+    bool reuse = false;          // take the reference runs from DIR/runs when their scene is the same (--reuse)
     std::vector<double> dt_max;  // heun_adaptive caps to add (--dt-max 0.1,0.2)
     int ensemble = 0;            // --ensemble M: the ensemble mode, M starts per setting
     std::vector<double> tolerances{0.003, 0.01, 0.03, 0.1};  // heun_adaptive's in the ensemble (--tolerances)
-    std::vector<std::string> overrides;                       // --set key=value on the ensemble scenes
+    std::vector<std::string> overrides;                      // --set key=value on the ensemble scenes
 };
 
 // One integrator setting.
 struct Setting {
     Method method;
-    double dt;         // fixed step, or the first step of heun_adaptive
-    double tolerance;  // heun_adaptive only
+    double dt;            // fixed step, or the first step of heun_adaptive
+    double tolerance;     // heun_adaptive only
     double dt_max = 0.0;  // heun_adaptive's cap; 0: the default (1)
     std::string label() const {
         std::ostringstream s;
@@ -193,8 +193,8 @@ Outcome run(const Config& cfg, const std::string& system, const std::string& sta
             const std::string& tag, double every = 0.0, bool reference = false) {
     std::ostringstream text;
     const fs::path dir = cfg.out / "runs" / tag;
-    text << "[system]\n" << system << "\n[integrator]\nmethod = \"" << to_string(set.method) << "\"\ndt = " << num(set.dt)
-         << "\n";
+    text << "[system]\n"
+         << system << "\n[integrator]\nmethod = \"" << to_string(set.method) << "\"\ndt = " << num(set.dt) << "\n";
     if (set.method == Method::heun_adaptive) text << "tolerance = " << num(set.tolerance) << "\n";
     if (set.dt_max > 0) text << "dt_max = " << num(set.dt_max) << "\n";
     text << stages << "\n[output]\ndir = \"" << fs::absolute(dir).string()
@@ -239,8 +239,8 @@ struct Builder {
     int N = 256;
     double phi = 0.2;
     std::uint64_t seed = 11;
-    double rate = 2e-3;         // compressed only
-    double relax_time = 20.0;   // compressed only
+    double rate = 2e-3;        // compressed only
+    double relax_time = 20.0;  // compressed only
 };
 
 // Bumped when the overlapping builder in build() changes (random_sequential_addition and
@@ -357,16 +357,19 @@ FileStages stages_from(const std::string& file, const std::vector<std::string>& 
     for (const Leg& leg : scene_legs(scene, read_state(start))) out.duration += leg.duration;
     const Stage& first = scene.stages.front();
     out.horizon_head = "[[stage]]\nprotocol = \"" +
-                       std::string(first.protocol == Protocol::relax ? "relax" : first.protocol == Protocol::compress ? "compress" : "shear") +
-                       "\"\n" + (first.protocol == Protocol::relax ? std::string() : "rate = " + num(first.rate) + "\n");
+                       std::string(first.protocol == Protocol::relax      ? "relax"
+                                   : first.protocol == Protocol::compress ? "compress"
+                                                                          : "shear") +
+                       "\"\n" +
+                       (first.protocol == Protocol::relax ? std::string() : "rate = " + num(first.rate) + "\n");
     return out;
 }
 
 std::vector<Setting> settings(const Config& cfg) {
     std::vector<Setting> out;
-    const std::vector<double> dts = cfg.quick ? std::vector<double>{0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.14, 0.2}
-                                              : std::vector<double>{0.005, 0.01, 0.02, 0.03, 0.04, 0.06, 0.08, 0.1,
-                                                                    0.14, 0.2};
+    const std::vector<double> dts =
+        cfg.quick ? std::vector<double>{0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.14, 0.2}
+                  : std::vector<double>{0.005, 0.01, 0.02, 0.03, 0.04, 0.06, 0.08, 0.1, 0.14, 0.2};
     for (Method m : {Method::euler, Method::heun, Method::rk4})
         for (double dt : dts) out.push_back({m, dt, 0.0});
     for (double tol : {1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1}) {
@@ -397,16 +400,16 @@ Observables window_mean(const SceneDef& sc, const Series& s) {
 }
 
 // One CSV row: errors against the reference at the end and over the window.
-void write_row(std::ofstream& csv, const std::string& scene, std::uint64_t seed, const std::string& method, const Setting& set,
-               const Outcome& f, const std::string& status, double dr, double dth, const Observables& o,
-               const Observables& ref, const Observables& m, const Observables& ref_m, const std::string& dt_means,
-               const std::string& dt_ranges) {
-    csv << scene << "," << seed << "," << method << "," << set.dt << "," << set.tolerance << "," << set.dt_max << "," << f.wall << "," << f.evaluations << ","
-        << f.steps << ",\"" << status << "\"," << num(dr) << "," << num(dth) << "," << num(o.p) << "," << num(o.z) << ","
-        << num(o.energy) << "," << num(std::abs(o.p - ref.p)) << "," << num(std::abs(o.z - ref.z)) << ","
-        << num(std::abs(o.energy - ref.energy)) << "," << num(std::abs(m.p - ref_m.p)) << ","
-        << num(std::abs(m.z - ref_m.z)) << "," << num(std::abs(m.energy - ref_m.energy)) << "," << dt_means << ","
-        << dt_ranges << "\n";
+void write_row(std::ofstream& csv, const std::string& scene, std::uint64_t seed, const std::string& method,
+               const Setting& set, const Outcome& f, const std::string& status, double dr, double dth,
+               const Observables& o, const Observables& ref, const Observables& m, const Observables& ref_m,
+               const std::string& dt_means, const std::string& dt_ranges) {
+    csv << scene << "," << seed << "," << method << "," << set.dt << "," << set.tolerance << "," << set.dt_max << ","
+        << f.wall << "," << f.evaluations << "," << f.steps << ",\"" << status << "\"," << num(dr) << "," << num(dth)
+        << "," << num(o.p) << "," << num(o.z) << "," << num(o.energy) << "," << num(std::abs(o.p - ref.p)) << ","
+        << num(std::abs(o.z - ref.z)) << "," << num(std::abs(o.energy - ref.energy)) << ","
+        << num(std::abs(m.p - ref_m.p)) << "," << num(std::abs(m.z - ref_m.z)) << ","
+        << num(std::abs(m.energy - ref_m.energy)) << "," << dt_means << "," << dt_ranges << "\n";
     csv.flush();
 }
 
@@ -433,9 +436,11 @@ void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
     write_row(csv, sc.name, sc.seed, "reference_rk4", ref_full, rf, "ok", 0, 0, ref, ref, ref_m, ref_m, "", "");
     const Observables fo = observe(fl.final_state), fm = window_mean(sc, fl.series);
     if (cfg.floor) write_row(csv, sc.name, sc.seed, "floor", ref_full, fl, "ok", NAN, NAN, fo, ref, fm, ref_m, "", "");
-    if (cfg.floor) std::fprintf(stderr, "%-24s |dp| %-10.3g |dz| %-8.3g |de| %-10.3g  window: |dp| %-10.3g |dz| %-8.3g |de| %-10.3g\n",
-                 "floor (1e-9 perturbed)", std::abs(fo.p - ref.p), std::abs(fo.z - ref.z), std::abs(fo.energy - ref.energy),
-                 std::abs(fm.p - ref_m.p), std::abs(fm.z - ref_m.z), std::abs(fm.energy - ref_m.energy));
+    if (cfg.floor)
+        std::fprintf(
+            stderr, "%-24s |dp| %-10.3g |dz| %-8.3g |de| %-10.3g  window: |dp| %-10.3g |dz| %-8.3g |de| %-10.3g\n",
+            "floor (1e-9 perturbed)", std::abs(fo.p - ref.p), std::abs(fo.z - ref.z), std::abs(fo.energy - ref.energy),
+            std::abs(fm.p - ref_m.p), std::abs(fm.z - ref_m.z), std::abs(fm.energy - ref_m.energy));
     Method unstable_from = Method::heun_adaptive;
     bool skip = false;
     for (const Setting& set : settings(cfg)) {
@@ -444,25 +449,31 @@ void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
         // An rk4 run at or below the reference's step is the reference.
         if (set.method == Method::rk4 && set.dt <= ref_dt_full) continue;
         std::ostringstream tag;
-        tag << base << "_" << to_string(set.method) << "_" << (set.method == Method::heun_adaptive ? set.tolerance : set.dt);
+        tag << base << "_" << to_string(set.method) << "_"
+            << (set.method == Method::heun_adaptive ? set.tolerance : set.dt);
         if (set.dt_max > 0) tag << "_dtmax" << set.dt_max;
         const Outcome h = run(cfg, sc.horizon_system, sc.horizon_stages, set, tag.str() + "_horizon");
         const Outcome f = run(cfg, system, sc.stages, set, tag.str(), every);
         const bool ok = h.status == "ok" && f.status == "ok";
-        const auto [dr, dth] = h.status == "ok" ? difference(h.final_state, rt.final_state) : std::pair<double, double>{NAN, NAN};
+        const auto [dr, dth] =
+            h.status == "ok" ? difference(h.final_state, rt.final_state) : std::pair<double, double>{NAN, NAN};
         const Observables o = f.status == "ok" ? observe(f.final_state) : Observables{};
         const Observables m = f.status == "ok" ? window_mean(sc, f.series) : Observables{};
         // Step sizes per stage (heun_adaptive): dt_mean of each stage, ';'-separated.
         std::string dt_means, dt_ranges;
         for (const auto& st : f.stages) {
             dt_means += (dt_means.empty() ? "" : ";") + num(st.value("dt_mean", 0.0));
-            dt_ranges += (dt_ranges.empty() ? "" : ";") + num(st.value("dt_min", 0.0)) + "-" + num(st.value("dt_max", 0.0));
+            dt_ranges +=
+                (dt_ranges.empty() ? "" : ";") + num(st.value("dt_min", 0.0)) + "-" + num(st.value("dt_max", 0.0));
         }
         std::string status = ok ? "ok" : (f.status != "ok" ? f.status : h.status);
         std::replace(status.begin(), status.end(), ',', ';');
         std::replace(status.begin(), status.end(), '"', '\'');
-        write_row(csv, sc.name, sc.seed, to_string(set.method), set, f, status, dr, dth, o, ref, m, ref_m, dt_means, dt_ranges);
-        std::fprintf(stderr, "%-24s wall %8.2f s  evals %9ld  traj dr %-10.3g |dp| %-10.3g |dz| %-8.3g  window: |dp| %-10.3g |dz| %-8.3g %s\n",
+        write_row(csv, sc.name, sc.seed, to_string(set.method), set, f, status, dr, dth, o, ref, m, ref_m, dt_means,
+                  dt_ranges);
+        std::fprintf(stderr,
+                     "%-24s wall %8.2f s  evals %9ld  traj dr %-10.3g |dp| %-10.3g |dz| %-8.3g  window: |dp| %-10.3g "
+                     "|dz| %-8.3g %s\n",
                      set.label().c_str(), f.wall, f.evaluations, dr, std::abs(o.p - ref.p), std::abs(o.z - ref.z),
                      std::abs(m.p - ref_m.p), std::abs(m.z - ref_m.z), ok ? "" : status.c_str());
         // Past the stability limit every larger dt of this method fails too.
@@ -472,7 +483,6 @@ void bench_scene(const Config& cfg, const SceneDef& sc, std::ofstream& csv) {
         }
     }
 }
-
 
 // ---------------------------------------------------------------------------------------
 // Ensemble mode (--ensemble M, issue 17). A chaotic run started twice takes two different,
@@ -496,8 +506,10 @@ struct EnsembleSetting {
     double tolerance = 0.0;
     std::string label() const {
         std::ostringstream s;
-        if (method == Method::heun_adaptive) s << "heun_adaptive tol=" << tolerance;
-        else s << to_string(method) << " dt=" << dt;
+        if (method == Method::heun_adaptive)
+            s << "heun_adaptive tol=" << tolerance;
+        else
+            s << to_string(method) << " dt=" << dt;
         return s.str();
     }
     std::string tag() const {
@@ -509,9 +521,12 @@ struct EnsembleSetting {
 
 // The observables compared, with their observables.json keys.
 const std::vector<std::pair<std::string, std::string>>& ensemble_observables() {
-    static const std::vector<std::pair<std::string, std::string>> obs = {
-        {"p", "p"}, {"z", "z"}, {"S2", "S2"}, {"theta2_deg", "theta2_deg"}, {"omega_over_rate", "omega_bar_over_rate"},
-        {"energy", "energy"}};
+    static const std::vector<std::pair<std::string, std::string>> obs = {{"p", "p"},
+                                                                         {"z", "z"},
+                                                                         {"S2", "S2"},
+                                                                         {"theta2_deg", "theta2_deg"},
+                                                                         {"omega_over_rate", "omega_bar_over_rate"},
+                                                                         {"energy", "energy"}};
     return obs;
 }
 
@@ -525,7 +540,8 @@ struct EnsembleRun {
 
 EnsembleRun ensemble_run(const Config& cfg, const fs::path& file, const std::string& scene_name,
                          const EnsembleSetting& set, std::uint64_t seed) {
-    const fs::path dir = fs::absolute(cfg.out / "runs" / ("ensemble_" + scene_name + "_" + set.tag() + "_seed" + std::to_string(seed)));
+    const fs::path dir =
+        fs::absolute(cfg.out / "runs" / ("ensemble_" + scene_name + "_" + set.tag() + "_seed" + std::to_string(seed)));
     std::vector<std::string> overrides = cfg.overrides;
     overrides.push_back("integrator.method=" + to_string(set.method));
     overrides.push_back("integrator.dt=" + num(set.dt));
@@ -612,13 +628,14 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
             std::replace(status.begin(), status.end(), ',', ';');
             std::replace(status.begin(), status.end(), '"', '\'');
             csv << scene_name << "," << seed << "," << to_string(sets[i].method) << "," << sets[i].dt << ","
-                << sets[i].tolerance << "," << r.wall << "," << r.evaluations << "," << r.steps << ",\"" << status << "\"";
+                << sets[i].tolerance << "," << r.wall << "," << r.evaluations << "," << r.steps << ",\"" << status
+                << "\"";
             for (double v : r.obs) csv << "," << num(v);
             csv << "\n";
             csv.flush();
             std::fprintf(stderr, "seed %-4llu %-26s wall %8.2f s  evals %9ld  p %-10.4g z %-8.4g %s\n",
-                         static_cast<unsigned long long>(seed), sets[i].label().c_str(), r.wall, r.evaluations, r.obs[0],
-                         r.obs[1], r.status == "ok" ? "" : r.status.c_str());
+                         static_cast<unsigned long long>(seed), sets[i].label().c_str(), r.wall, r.evaluations,
+                         r.obs[0], r.obs[1], r.status == "ok" ? "" : r.status.c_str());
         }
     }
     // The comparison with the reference (sets[0]).
@@ -660,7 +677,8 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
         for (const EnsembleRun& r : runs[i]) ok += r.status == "ok";
         const auto [w, e] = wall_evals(i);
         sum << scene_name << "," << to_string(sets[i].method) << "," << sets[i].dt << "," << sets[i].tolerance << ","
-            << runs[i].size() << "," << ok << "," << num(w) << "," << num(w02 / w) << "," << num(e) << "," << num(e02 / e);
+            << runs[i].size() << "," << ok << "," << num(w) << "," << num(w02 / w) << "," << num(e) << ","
+            << num(e02 / e);
         char head[256];
         std::snprintf(head, sizeof head, "| %s | %d of %zu | %.1f | %.2fx | %.2fx |", sets[i].label().c_str(), ok,
                       runs[i].size(), w, w02 / w, e02 / e);
@@ -677,8 +695,8 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
             for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) d.push_back(a[k] - b[k]);
             const MeanSd md_ = mean_sd(d);
             const double zp = i == 0 ? 0.0 : md_.mean / (md_.sd / std::sqrt(static_cast<double>(md_.n)));
-            sum << "," << num(ma.mean) << "," << num(ma.sd) << "," << num(diff) << "," << num(se) << "," << num(z) << ","
-                << num(zp);
+            sum << "," << num(ma.mean) << "," << num(ma.sd) << "," << num(diff) << "," << num(se) << "," << num(z)
+                << "," << num(zp);
             char cell[64];
             if (i == 0) {
                 std::snprintf(cell, sizeof cell, " %s |", std::isfinite(ma.mean) ? "-" : "n/a");
@@ -696,15 +714,17 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
         const bool unbiased = ok == static_cast<int>(runs[i].size()) && any && max_z <= 2.0;
         sum << "," << num(any ? max_z : NAN) << "," << (i == 0 ? "reference" : unbiased ? "yes" : "no") << "\n";
         char tail[64];
-        if (i == 0) std::snprintf(tail, sizeof tail, " - | reference |\n");
-        else std::snprintf(tail, sizeof tail, " %.2f | %s |\n", max_z, unbiased ? "yes" : "no");
+        if (i == 0)
+            std::snprintf(tail, sizeof tail, " - | reference |\n");
+        else
+            std::snprintf(tail, sizeof tail, " %.2f | %s |\n", max_z, unbiased ? "yes" : "no");
         md << tail;
     }
     sum.flush();
     md.flush();
     std::ifstream back(cfg.out / (stem + ".md"));
-    std::cerr << back.rdbuf() << "wrote " << (cfg.out / (stem + ".csv")).string() << ", " << stem << "_summary.csv, " << stem
-              << ".md\n";
+    std::cerr << back.rdbuf() << "wrote " << (cfg.out / (stem + ".csv")).string() << ", " << stem << "_summary.csv, "
+              << stem << ".md\n";
     return 0;
 }
 
@@ -714,12 +734,18 @@ int main(int argc, char** argv) {
     Config cfg;
     for (int k = 1; k < argc; ++k) {
         const std::string a = argv[k];
-        if (a == "--quick") cfg.quick = true;
-        else if (a == "--out" && k + 1 < argc) cfg.out = argv[++k];
-        else if (a == "--scene" && k + 1 < argc) cfg.only = argv[++k];
-        else if (a == "--filter" && k + 1 < argc) cfg.filter = argv[++k];
-        else if (a == "--no-floor") cfg.floor = false;
-        else if (a == "--reuse") cfg.reuse = true;
+        if (a == "--quick")
+            cfg.quick = true;
+        else if (a == "--out" && k + 1 < argc)
+            cfg.out = argv[++k];
+        else if (a == "--scene" && k + 1 < argc)
+            cfg.only = argv[++k];
+        else if (a == "--filter" && k + 1 < argc)
+            cfg.filter = argv[++k];
+        else if (a == "--no-floor")
+            cfg.floor = false;
+        else if (a == "--reuse")
+            cfg.reuse = true;
         else if ((a == "--dt-max" || a == "--tolerances") && k + 1 < argc) {
             std::istringstream list(argv[++k]);
             std::string item;
@@ -734,26 +760,27 @@ int main(int argc, char** argv) {
                 }
                 into.push_back(v);
             }
-        }
-        else if (a == "--ensemble" && k + 1 < argc) {
+        } else if (a == "--ensemble" && k + 1 < argc) {
             cfg.ensemble = std::atoi(argv[++k]);
             if (cfg.ensemble < 2 || cfg.ensemble > 1000) {
                 std::cerr << "bench_accuracy: --ensemble: expected 2 to 1000 starts, got '" << argv[k] << "'\n";
                 return 2;
             }
-        }
-        else if (a == "--set" && k + 1 < argc) cfg.overrides.push_back(argv[++k]);
-        else if (a == "--first-seed" && k + 1 < argc) cfg.first_seed = std::max(1, std::atoi(argv[++k]));
+        } else if (a == "--set" && k + 1 < argc)
+            cfg.overrides.push_back(argv[++k]);
+        else if (a == "--first-seed" && k + 1 < argc)
+            cfg.first_seed = std::max(1, std::atoi(argv[++k]));
         else if (a == "--seeds" && k + 1 < argc) {
             cfg.seeds = std::atoi(argv[++k]);
             if (cfg.seeds < 1 || cfg.seeds > 100) {
                 std::cerr << "bench_accuracy: --seeds: expected 1 to 100, got '" << argv[k] << "'\n";
                 return 2;
             }
-        }
-        else {
-            std::cerr << "usage: bench_accuracy [--quick] [--out DIR] [--scene relax|compress|shear] [--filter REGEX] [--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]\n"
-                         "       bench_accuracy --ensemble M [--scene compress|shear] [--out DIR] [--first-seed S] [--tolerances A,B] [--filter REGEX] [--set key=value]\n";
+        } else {
+            std::cerr << "usage: bench_accuracy [--quick] [--out DIR] [--scene relax|compress|shear] [--filter REGEX] "
+                         "[--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]\n"
+                         "       bench_accuracy --ensemble M [--scene compress|shear] [--out DIR] [--first-seed S] "
+                         "[--tolerances A,B] [--filter REGEX] [--set key=value]\n";
             return 2;
         }
     }
@@ -761,7 +788,8 @@ int main(int argc, char** argv) {
         fs::create_directories(cfg.out / "runs");
         if (cfg.ensemble > 0) {
             if (!cfg.only.empty() && cfg.only != "compress" && cfg.only != "shear") {
-                std::cerr << "bench_accuracy: --ensemble: --scene must be compress or shear, got '" << cfg.only << "'\n";
+                std::cerr << "bench_accuracy: --ensemble: --scene must be compress or shear, got '" << cfg.only
+                          << "'\n";
                 return 2;
             }
             for (const std::string name : {"compress", "shear"})
@@ -786,8 +814,9 @@ int main(int argc, char** argv) {
             if (relax_on) {
                 const fs::path overlapping = cached(cfg, {"overlapping", 4.0, DragModel::thin_rod, N, 0.7, seed});
                 const FileStages st = stages_from("accuracy-relax.toml", {}, overlapping);
-                SceneDef relax{"relax", seed, overlapping, st.text, st.duration,
-                               "state = \"" + overlapping.string() + "\"\n", st.horizon(1.0), 1.0};
+                SceneDef relax{"relax",         seed,        overlapping,
+                               st.text,         st.duration, "state = \"" + overlapping.string() + "\"\n",
+                               st.horizon(1.0), 1.0};
                 relax.from = 0.5 * st.duration;
                 scenes.push_back(relax);
             }
@@ -803,17 +832,19 @@ int main(int argc, char** argv) {
             SceneDef shear{"shear", seed, dense, st.text, st.duration, dense_sys, st.horizon(10.0), 10.0};
             shear.column = &Series::strain;
             shear.from = 0.5 * std::abs(load_scene(fs::path(STAPLES_BENCH_SCENES) / "accuracy-shear.toml", shear_quick)
-                                            .stages.front().strain.value_or(0.0));
+                                            .stages.front()
+                                            .strain.value_or(0.0));
             scenes.push_back(shear);
         }
         // Scene by scene, seeds in order within each.
         auto rank = [](const SceneDef& d) { return d.name == "relax" ? 0 : d.name == "compress" ? 1 : 2; };
-        std::stable_sort(scenes.begin(), scenes.end(), [&](const SceneDef& x, const SceneDef& y) { return rank(x) < rank(y); });
-        const fs::path csv_path =
-            cfg.out / ((cfg.quick ? std::string("accuracy_quick") : std::string("accuracy")) +
-                       (cfg.only.empty() ? "" : "_" + cfg.only) + ".csv");
+        std::stable_sort(scenes.begin(), scenes.end(),
+                         [&](const SceneDef& x, const SceneDef& y) { return rank(x) < rank(y); });
+        const fs::path csv_path = cfg.out / ((cfg.quick ? std::string("accuracy_quick") : std::string("accuracy")) +
+                                             (cfg.only.empty() ? "" : "_" + cfg.only) + ".csv");
         std::ofstream csv(csv_path);
-        csv << "scene,seed,method,dt,tolerance,dt_max,wall_s,force_evaluations,steps,status,traj_dr,traj_dtheta,p,z,energy,"
+        csv << "scene,seed,method,dt,tolerance,dt_max,wall_s,force_evaluations,steps,status,traj_dr,traj_dtheta,p,z,"
+               "energy,"
                "err_p,err_z,err_energy,err_p_mean,err_z_mean,err_energy_mean,stage_dt_mean,stage_dt_range\n";
         for (const SceneDef& sc : scenes)
             if (cfg.only.empty() || cfg.only == sc.name) bench_scene(cfg, sc, csv);

@@ -60,7 +60,8 @@ void BM_ForceEvaluation(benchmark::State& st) {
         field.evaluate(s.position, s.theta, s.box(), out);
         benchmark::DoNotOptimize(out.force.data());
     }
-    st.counters["staple_evals/s"] = benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
+    st.counters["staple_evals/s"] =
+        benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
     st.counters["pairs"] = static_cast<double>(field.neighbours().size());
 }
 
@@ -81,10 +82,11 @@ void heun_steps(benchmark::State& st, double skin) {
         ++n;
         heun.step(s, flow, 0.02, flow.t0 + n * 0.02);
     }
-    st.counters["staple_steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
+    st.counters["staple_steps/s"] =
+        benchmark::Counter(static_cast<double>(st.iterations()) * s.size(), benchmark::Counter::kIsRate);
     st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
-    st.counters["rebuilds/step"] =
-        static_cast<double>(field.rebuilds() - rebuilds_before) / static_cast<double>(std::max<long>(n - steps_before, 1));
+    st.counters["rebuilds/step"] = static_cast<double>(field.rebuilds() - rebuilds_before) /
+                                   static_cast<double>(std::max<long>(n - steps_before, 1));
 }
 
 void BM_HeunStep(benchmark::State& st) { heun_steps(st, 0.5); }

@@ -87,14 +87,34 @@ void pipelined_sink(benchmark::State& state) {
     std::filesystem::remove_all(out_dir);
 }
 
-BENCHMARK_CAPTURE(draw_and_read_back, osmesa, "osmesa", PixelLayout::rgba)->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(draw_and_read_back, egl, "egl", PixelLayout::rgba)->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(draw_and_read_back, osmesa_yuv420p, "osmesa", PixelLayout::yuv420p)->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(draw_and_read_back, osmesa, "osmesa", PixelLayout::rgba)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(draw_and_read_back, egl, "egl", PixelLayout::rgba)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(draw_and_read_back, osmesa_yuv420p, "osmesa", PixelLayout::yuv420p)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(pipelined_sink)->Arg(1024)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(encode, h264_mp4, "bench_render.mp4", PixelLayout::yuv420p, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(encode, h264_mp4_from_rgba, "bench_render.mp4", PixelLayout::rgba, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(encode, h264_mp4_superfast_animation, "bench_render.mp4", PixelLayout::yuv420p, true)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(encode, mpeg1_mpg, "bench_render.mpg", PixelLayout::yuv420p, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(encode, h264_mp4, "bench_render.mp4", PixelLayout::yuv420p, false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(encode, h264_mp4_from_rgba, "bench_render.mp4", PixelLayout::rgba, false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(encode, h264_mp4_superfast_animation, "bench_render.mp4", PixelLayout::yuv420p, true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(encode, mpeg1_mpg, "bench_render.mpg", PixelLayout::yuv420p, false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace staples::render

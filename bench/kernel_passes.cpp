@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
     out.resize(list.size());
     const PairFrame frame(s.box(), s.shape);
     for (int p = 0; p < passes; ++p) pair_forces(kernel, rods, list, frame, IndexRange{0, list.size()}, out);
-    std::printf("%s kernel (%s): %d passes over %zu listed pairs\n", argv[2], describe(kernel).c_str(), passes, list.size());
+    std::printf("%s kernel (%s): %d passes over %zu listed pairs\n", argv[2], describe(kernel).c_str(), passes,
+                list.size());
     return 0;
 }

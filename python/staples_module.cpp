@@ -54,9 +54,10 @@ DragModel drag_from(const std::string& name, const char* key) {
 // r_i as an N x 2 view of the state's own storage (kept alive by `base`).
 py::array positions_view(State& s, py::handle base) {
     static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
-    return py::array_t<double>({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}},
-                               {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
-                               s.position.empty() ? nullptr : s.position.front().data(), base);
+    return py::array_t<double>(
+        {static_cast<py::ssize_t>(s.size()), py::ssize_t{2}},
+        {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
+        s.position.empty() ? nullptr : s.position.front().data(), base);
 }
 
 py::array vector_view(std::vector<double>& v, py::handle base) {
@@ -67,7 +68,8 @@ py::array vector_view(std::vector<double>& v, py::handle base) {
 // The shape of State(...): a staple or rod of axis A, disks or rods with one diameter per
 // particle (the species are the distinct diameters, their fractions the counts / N), or a
 // composite of rods [x0, y0, x1, y1].
-StapleShape shape_from(const std::string& kind_name, double A, DragModel drag, const std::optional<std::vector<double>>& diameters,
+StapleShape shape_from(const std::string& kind_name, double A, DragModel drag,
+                       const std::optional<std::vector<double>>& diameters,
                        const std::optional<std::vector<std::array<double, 4>>>& rods, std::size_t N) {
     ShapeKind kind;
     if (!parse_shape_kind(kind_name, kind))
@@ -80,14 +82,17 @@ StapleShape shape_from(const std::string& kind_name, double A, DragModel drag, c
         throw InputError(located("rods", 0, "", "only a composite has rods (shape='" + kind_name + "')"));
     std::vector<double> species, fractions;
     if (diameters) {
-        if (diameters->size() != N) throw InputError(located("diameters", 0, "", "must hold one diameter per particle"));
+        if (diameters->size() != N)
+            throw InputError(located("diameters", 0, "", "must hold one diameter per particle"));
         for (double d : *diameters) {
-            if (!(d > 0) || !std::isfinite(d)) throw InputError(located("diameters", 0, "", "must be finite numbers > 0"));
+            if (!(d > 0) || !std::isfinite(d))
+                throw InputError(located("diameters", 0, "", "must be finite numbers > 0"));
             if (std::find(species.begin(), species.end(), d) == species.end()) species.push_back(d);
         }
         std::sort(species.begin(), species.end());
         for (double d : species)
-            fractions.push_back(static_cast<double>(std::count(diameters->begin(), diameters->end(), d)) / static_cast<double>(N));
+            fractions.push_back(static_cast<double>(std::count(diameters->begin(), diameters->end(), d)) /
+                                static_cast<double>(N));
     }
     if (kind == ShapeKind::composite && (!rods || rods->empty()))
         throw InputError(located("rods", 0, "", "a composite needs rods [[x0, y0, x1, y1], ...]"));
@@ -95,17 +100,19 @@ StapleShape shape_from(const std::string& kind_name, double A, DragModel drag, c
     StapleShape shape;
     try {
         switch (kind) {
-        case ShapeKind::staple: shape = StapleShape::make(A, drag); break;
-        case ShapeKind::rod: shape = make_rod_shape(A, drag, species, fractions); break;
-        case ShapeKind::disk: shape = make_disk_shape(species, fractions, drag); break;
-        case ShapeKind::composite: shape = make_composite_shape(*rods, drag); break;
+            case ShapeKind::staple: shape = StapleShape::make(A, drag); break;
+            case ShapeKind::rod: shape = make_rod_shape(A, drag, species, fractions); break;
+            case ShapeKind::disk: shape = make_disk_shape(species, fractions, drag); break;
+            case ShapeKind::composite: shape = make_composite_shape(*rods, drag); break;
         }
     } catch (const InputError& e) {  // the shape's own checks, e.g. a rod of zero length
         throw InputError(located(kind == ShapeKind::composite ? "rods" : "diameters", 0, "", e.what()));
     }
     if (shape.sized()) {
-        if (diameters) shape.particle_D = *diameters;
-        else shape.particle_D.assign(N, 1.0);
+        if (diameters)
+            shape.particle_D = *diameters;
+        else
+            shape.particle_D.assign(N, 1.0);
     }
     return shape;
 }
@@ -121,7 +128,8 @@ State make_state(py::array_t<double, py::array::c_style | py::array::forcecast> 
         throw InputError(located("theta", 0, "", "must hold one angle per particle"));
     if (!(L > 0) || !std::isfinite(L)) throw InputError(located("L", 0, "", "must be a finite number > 0"));
     State s;
-    s.shape = shape_from(shape, A, drag_from(drag, "drag"), diameters, rods, static_cast<std::size_t>(positions.shape(0)));
+    s.shape =
+        shape_from(shape, A, drag_from(drag, "drag"), diameters, rods, static_cast<std::size_t>(positions.shape(0)));
     s.L = L;
     s.strain = strain;
     s.time = time;
@@ -142,7 +150,8 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     State s = input;
     if (drag) convert_drag(s, drag_from(*drag, "--drag"));
     if (s.L < s.shape.min_box)
-        throw InputError(located("state", 0, "L", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
+        throw InputError(
+            located("state", 0, "L", "box side below the smallest allowed " + std::to_string(s.shape.min_box)));
     auto report = std::make_unique<ContactReport>();
     {
         py::gil_scoped_release release;
@@ -195,11 +204,12 @@ py::dict evaluate(const State& input, const std::optional<std::string>& drag) {
     auto* force = new std::vector<Eigen::Vector2d>(std::move(report->forces.force));
     auto* torque = new std::vector<double>(std::move(report->forces.torque));
     py::capsule force_owner(force, [](void* p) { delete static_cast<std::vector<Eigen::Vector2d>*>(p); });
-    j["force"] = py::array_t<double>({static_cast<py::ssize_t>(force->size()), py::ssize_t{2}},
-                                     {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
-                                     force->empty() ? nullptr : force->front().data(), force_owner);
-    j["torque"] = py::array_t<double>({static_cast<py::ssize_t>(torque->size())}, {static_cast<py::ssize_t>(sizeof(double))},
-                                      torque->data(), owner(torque));
+    j["force"] = py::array_t<double>(
+        {static_cast<py::ssize_t>(force->size()), py::ssize_t{2}},
+        {static_cast<py::ssize_t>(sizeof(Eigen::Vector2d)), static_cast<py::ssize_t>(sizeof(double))},
+        force->empty() ? nullptr : force->front().data(), force_owner);
+    j["torque"] = py::array_t<double>({static_cast<py::ssize_t>(torque->size())},
+                                      {static_cast<py::ssize_t>(sizeof(double))}, torque->data(), owner(torque));
     return j;
 }
 
@@ -252,7 +262,8 @@ public:
         options.force = force;
         if (scene_.render) {
 #ifdef STAPLES_HAVE_RENDER
-            const render::FrameSettings settings = render::parse_frame_settings(*scene_.render, scene_.file, scene_.overridden);
+            const render::FrameSettings settings =
+                render::parse_frame_settings(*scene_.render, scene_.file, scene_.overridden);
             if (settings.png_pattern) options.output_patterns.push_back(*settings.png_pattern);
             options.frame_budgets = render::frame_budgets(settings);
             options.open_sinks = [settings, out_dir = scene_.out_dir](RunOptions& o) {
@@ -313,8 +324,9 @@ public:
     State state() const { return state_; }
     const std::vector<std::string>& columns() const { return scene_.columns; }
     py::array rows() const {
-        py::array_t<double> out({static_cast<py::ssize_t>(rows_.size() / std::max<std::size_t>(1, scene_.columns.size())),
-                                 static_cast<py::ssize_t>(scene_.columns.size())});
+        py::array_t<double> out(
+            {static_cast<py::ssize_t>(rows_.size() / std::max<std::size_t>(1, scene_.columns.size())),
+             static_cast<py::ssize_t>(scene_.columns.size())});
         std::copy(rows_.begin(), rows_.end(), out.mutable_data());
         return out;
     }
@@ -343,13 +355,14 @@ private:
 
 #ifdef STAPLES_HAVE_RENDER
 py::array render_state(const State& state, int width, int height, const std::string& color, bool contacts, bool images,
-                 bool overlay, const std::optional<std::vector<double>>& window, const std::string& gl) {
+                       bool overlay, const std::optional<std::vector<double>>& window, const std::string& gl) {
     if (width < 16 || height < 16 || width > 8192 || height > 8192)
         throw InputError(located("render", 0, "size", "must be WxH with 16 <= W, H <= 8192"));
     render::SceneStyle style;
     const auto mode = render::parse_color_mode(color);
     if (!mode)
-        throw InputError(located("render", 0, "color", "unknown colour mode '" + color + "' (" + render::color_mode_names() + ")"));
+        throw InputError(
+            located("render", 0, "color", "unknown colour mode '" + color + "' (" + render::color_mode_names() + ")"));
     style.color = *mode;
     style.contact_network = contacts;
     style.periodic_images = images;
@@ -378,8 +391,9 @@ py::array render_state(const State& state, int width, int height, const std::str
         render::RgbaImage image = renderer.render(snapshot);
         *pixels = std::move(image.pixels);
     }
-    return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{4}},
-                                     {static_cast<py::ssize_t>(4 * width), py::ssize_t{4}, py::ssize_t{1}}, pixels->data(), keep);
+    return py::array_t<std::uint8_t>(
+        {static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{4}},
+        {static_cast<py::ssize_t>(4 * width), py::ssize_t{4}, py::ssize_t{1}}, pixels->data(), keep);
 }
 #endif
 
@@ -395,78 +409,102 @@ PYBIND11_MODULE(_core, m) {
     py::class_<State, std::shared_ptr<State>>(
         m, "State",
         "N particles: positions r_i, angles theta_i, box side L, strain, time, and their shape.\n\n"
-        "State(positions, theta, L, strain=0, time=0, A=4, drag='thin_rod', shape='staple', diameters=None, rods=None):\n"
+        "State(positions, theta, L, strain=0, time=0, A=4, drag='thin_rod', shape='staple', diameters=None, "
+        "rods=None):\n"
         "shape 'staple' or 'rod' (axis A; a rod given diameters, one per particle, is size-polydisperse with one\n"
         "aspect ratio), 'disk' (diameters one per particle; default all 1), 'composite' (rods [[x0, y0, x1, y1], ...]\n"
         "of diameter 1 in any frame, centred and turned onto the drag's principal axes as in a scene)")
         .def(py::init(&make_state), py::arg("positions"), py::arg("theta"), py::arg("L"), py::arg("strain") = 0.0,
              py::arg("time") = 0.0, py::arg("A") = 4.0, py::arg("drag") = "thin_rod", py::arg("shape") = "staple",
              py::arg("diameters") = py::none(), py::arg("rods") = py::none())
-        .def_property_readonly("positions", [](py::object self) { return positions_view(self.cast<State&>(), self); },
-                               "N x 2 view of the reference points r_i (wrapped into [-L/2, L/2)^2)")
-        .def_property_readonly("theta", [](py::object self) { return vector_view(self.cast<State&>().theta, self); },
-                               "N view of the angles (radians, unwrapped)")
+        .def_property_readonly(
+            "positions", [](py::object self) { return positions_view(self.cast<State&>(), self); },
+            "N x 2 view of the reference points r_i (wrapped into [-L/2, L/2)^2)")
+        .def_property_readonly(
+            "theta", [](py::object self) { return vector_view(self.cast<State&>().theta, self); },
+            "N view of the angles (radians, unwrapped)")
         .def_readwrite("L", &State::L)
         .def_readwrite("strain", &State::strain)
         .def_readwrite("time", &State::time)
         .def_property_readonly("N", &State::size)
         .def_property_readonly("A", [](const State& s) { return s.shape.A; })
         .def_property_readonly("drag", [](const State& s) { return to_string(s.shape.drag); })
-        .def_property_readonly("shape", [](const State& s) { return to_string(s.shape.kind); },
-                               "'staple', 'rod', 'disk' or 'composite'")
-        .def_property_readonly("diameters", [](const State& s) {
-                                   // The snapshot's copy of the sizes (empty: every particle has D).
-                                   std::vector<double> d = make_snapshot(s, nullptr).diameter;
-                                   if (d.size() != static_cast<std::size_t>(s.size())) d.assign(static_cast<std::size_t>(s.size()), s.shape.D);
-                                   return d;
-                               }, "N diameters (a list): the state file's diameter column for disks and sized rods, else D = 1")
-        .def_property_readonly("species", [](const State& s) {
-                                   py::list out;
-                                   for (std::size_t k = 0; k < s.shape.species_D.size(); ++k)
-                                       out.append(py::make_tuple(s.shape.species_D[k], s.shape.species_fraction[k]));
-                                   return out;
-                               }, "(diameter, number fraction) of each size species (disks, sized rods); [] otherwise")
-        .def_property_readonly("rods", [](const State& s) -> py::object {
-                                   if (s.shape.kind != ShapeKind::composite) return py::none();
-                                   py::array_t<double> r({static_cast<py::ssize_t>(s.shape.input_rods.size()), py::ssize_t{4}});
-                                   auto o = r.mutable_unchecked<2>();
-                                   for (std::size_t k = 0; k < s.shape.input_rods.size(); ++k)
-                                       for (int c = 0; c < 4; ++c) o(static_cast<py::ssize_t>(k), c) = s.shape.input_rods[k][c];
-                                   return r;
-                               }, "a composite's rods as given (K x 4: x0, y0, x1, y1; the file's Rods=); None for other shapes")
-        .def_property_readonly("body_rods", &body_rods,
-                               "rod axes in the body frame about r_i (rods x 2 x 2: rod, end, xy), for a particle of diameter D")
+        .def_property_readonly(
+            "shape", [](const State& s) { return to_string(s.shape.kind); }, "'staple', 'rod', 'disk' or 'composite'")
+        .def_property_readonly(
+            "diameters",
+            [](const State& s) {
+                // The snapshot's copy of the sizes (empty: every particle has D).
+                std::vector<double> d = make_snapshot(s, nullptr).diameter;
+                if (d.size() != static_cast<std::size_t>(s.size()))
+                    d.assign(static_cast<std::size_t>(s.size()), s.shape.D);
+                return d;
+            },
+            "N diameters (a list): the state file's diameter column for disks and sized rods, else D = 1")
+        .def_property_readonly(
+            "species",
+            [](const State& s) {
+                py::list out;
+                for (std::size_t k = 0; k < s.shape.species_D.size(); ++k)
+                    out.append(py::make_tuple(s.shape.species_D[k], s.shape.species_fraction[k]));
+                return out;
+            },
+            "(diameter, number fraction) of each size species (disks, sized rods); [] otherwise")
+        .def_property_readonly(
+            "rods",
+            [](const State& s) -> py::object {
+                if (s.shape.kind != ShapeKind::composite) return py::none();
+                py::array_t<double> r({static_cast<py::ssize_t>(s.shape.input_rods.size()), py::ssize_t{4}});
+                auto o = r.mutable_unchecked<2>();
+                for (std::size_t k = 0; k < s.shape.input_rods.size(); ++k)
+                    for (int c = 0; c < 4; ++c) o(static_cast<py::ssize_t>(k), c) = s.shape.input_rods[k][c];
+                return r;
+            },
+            "a composite's rods as given (K x 4: x0, y0, x1, y1; the file's Rods=); None for other shapes")
+        .def_property_readonly(
+            "body_rods", &body_rods,
+            "rod axes in the body frame about r_i (rods x 2 x 2: rod, end, xy), for a particle of diameter D")
         .def_property_readonly("phi", &State::packing_fraction)
         .def("wrap", &State::wrap_positions, "Wraps the positions into the box (Lees-Edwards shift included)")
-        .def("write", [](const State& s, const std::filesystem::path& path) { write_state(path, s); }, py::arg("path"),
-             "Writes the state file (extended XYZ, reloads bit for bit)")
+        .def(
+            "write", [](const State& s, const std::filesystem::path& path) { write_state(path, s); }, py::arg("path"),
+            "Writes the state file (extended XYZ, reloads bit for bit)")
         .def("copy", [](const State& s) { return s; })
         .def("__len__", &State::size)
         .def("__repr__", [](const State& s) {
-            return "<staples.State shape=" + to_string(s.shape.kind) + " N=" + std::to_string(s.size()) + " L=" + std::to_string(s.L) +
-                   " phi=" + std::to_string(s.packing_fraction()) + " strain=" + std::to_string(s.strain) +
-                   " time=" + std::to_string(s.time) + ">";
+            return "<staples.State shape=" + to_string(s.shape.kind) + " N=" + std::to_string(s.size()) +
+                   " L=" + std::to_string(s.L) + " phi=" + std::to_string(s.packing_fraction()) +
+                   " strain=" + std::to_string(s.strain) + " time=" + std::to_string(s.time) + ">";
         });
 
-    m.def("read_state", [](const std::filesystem::path& path, const std::optional<std::string>& drag) {
-              std::optional<DragModel> d;
-              if (drag) d = drag_from(*drag, "--drag");
-              return read_state(path, d);
-          }, py::arg("path"), py::arg("drag") = py::none(),
-          "Reads the first frame of a state file (converted to `drag` when given)");
-    m.def("read_trajectory", [](const std::filesystem::path& path) { return read_trajectory(path); }, py::arg("path"),
-          "Reads every frame of an extended-XYZ trajectory");
-    m.def("write_state", [](const std::filesystem::path& path, const State& s) { write_state(path, s); },
-          py::arg("path"), py::arg("state"));
+    m.def(
+        "read_state",
+        [](const std::filesystem::path& path, const std::optional<std::string>& drag) {
+            std::optional<DragModel> d;
+            if (drag) d = drag_from(*drag, "--drag");
+            return read_state(path, d);
+        },
+        py::arg("path"), py::arg("drag") = py::none(),
+        "Reads the first frame of a state file (converted to `drag` when given)");
+    m.def(
+        "read_trajectory", [](const std::filesystem::path& path) { return read_trajectory(path); }, py::arg("path"),
+        "Reads every frame of an extended-XYZ trajectory");
+    m.def(
+        "write_state", [](const std::filesystem::path& path, const State& s) { write_state(path, s); }, py::arg("path"),
+        py::arg("state"));
     m.def("evaluate", &evaluate, py::arg("state"), py::arg("drag") = py::none(),
           "Energy, stress, contacts, forces and torques: the keys of `staples eval`");
     m.def("rod_axes", &rod_axes, py::arg("state"),
-          "Rod axis end points, N x rods x 2 x 2 (particle; rod: a staple's spine/left/right, other shapes' own rods; end: from/to; xy)");
-    m.def("export_trajectory", [](const std::filesystem::path& in, const std::string& to, const std::filesystem::path& out) {
-              py::gil_scoped_release release;
-              export_trajectory(in, to, out);
-          }, py::arg("trajectory"), py::arg("to"), py::arg("out"),
-          "Writes an extended-XYZ trajectory as `to` = 'ovito' (rods as spherocylinders) or 'gsd'");
+          "Rod axis end points, N x rods x 2 x 2 (particle; rod: a staple's spine/left/right, other shapes' own rods; "
+          "end: from/to; xy)");
+    m.def(
+        "export_trajectory",
+        [](const std::filesystem::path& in, const std::string& to, const std::filesystem::path& out) {
+            py::gil_scoped_release release;
+            export_trajectory(in, to, out);
+        },
+        py::arg("trajectory"), py::arg("to"), py::arg("out"),
+        "Writes an extended-XYZ trajectory as `to` = 'ovito' (rods as spherocylinders) or 'gsd'");
 
     py::class_<Simulation>(m, "_Simulation")
         .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&>(),

@@ -24,8 +24,8 @@ void set_axis(float (&axis)[4], const Vector2d& from, const Vector2d& to) {
 }
 
 // A lone capsule (a contact branch, a box side): one quad, one colour.
-void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const Vector2d& to,
-                 double radius, const Rgba& color) {
+void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const Vector2d& to, double radius,
+                 const Rgba& color) {
     CapsuleInstance capsule{};
     for (auto& axis : capsule.axes) set_axis(axis, from, to);
     capsule.own = 0.0f;
@@ -36,8 +36,8 @@ void add_capsule(std::vector<CapsuleInstance>& out, const Vector2d& from, const 
 
 // A body of up to three rods (a staple; a rod or a disk repeats its axis): one quad per
 // rod, each knowing all three axes, shaded as one body in one pass.
-void add_body(std::vector<CapsuleInstance>& out, const BodyRods& rods, const Vector2d& offset,
-              double radius, double fill_radius, const Rgba& fill, const Rgba& edge) {
+void add_body(std::vector<CapsuleInstance>& out, const BodyRods& rods, const Vector2d& offset, double radius,
+              double fill_radius, const Rgba& fill, const Rgba& edge) {
     if (rods.size() == 0) return;
     if (rods.size() > 3) {
         // More rods than an instance holds: the body in two passes of lone capsules, first
@@ -79,20 +79,18 @@ PlaneRect bounds_of(const BodyRods& rods, double radius) {
 }
 
 PlaneRect bounds_of_segment(const Vector2d& a, const Vector2d& b, double radius) {
-    return {std::min(a.x(), b.x()) - radius, std::min(a.y(), b.y()) - radius,
-            std::max(a.x(), b.x()) + radius, std::max(a.y(), b.y()) + radius};
+    return {std::min(a.x(), b.x()) - radius, std::min(a.y(), b.y()) - radius, std::max(a.x(), b.x()) + radius,
+            std::max(a.y(), b.y()) + radius};
 }
 
-std::vector<Vector2d> image_offsets(const PlaneRect& bounds, const Snapshot& snapshot,
-                                    const SceneStyle& style, const ViewTransform& view) {
-    if (style.periodic_images)
-        return periodic_image_offsets(bounds, view.visible, snapshot.L, snapshot.strain);
+std::vector<Vector2d> image_offsets(const PlaneRect& bounds, const Snapshot& snapshot, const SceneStyle& style,
+                                    const ViewTransform& view) {
+    if (style.periodic_images) return periodic_image_offsets(bounds, view.visible, snapshot.L, snapshot.strain);
     return {Vector2d::Zero()};
 }
 
-void add_staples(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
-                 const SceneStyle& style, const ViewTransform& view,
-                 const std::vector<Rgba>& fill) {
+void add_staples(std::vector<CapsuleInstance>& out, const Snapshot& snapshot, const SceneStyle& style,
+                 const ViewTransform& view, const std::vector<Rgba>& fill) {
     const double pixel = 1.0 / view.pixels_per_unit;
     const bool sized = snapshot.diameter.size() == snapshot.rods.size();
     for (std::size_t i = 0; i < snapshot.rods.size(); ++i) {
@@ -143,8 +141,8 @@ Vector2d touching_rod_center(std::uint32_t staple, const Vector2d& point, const 
 
 // Each contact as two branches: centre of i's touching rod to the contact point, and the
 // contact point to the centre of j's touching rod; width proportional to |F|.
-void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
-                         const SceneStyle& style, const ViewTransform& view) {
+void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snapshot, const SceneStyle& style,
+                         const ViewTransform& view) {
     double largest_force = 0.0;
     for (const auto& contact : snapshot.contacts) largest_force = std::max(largest_force, contact.force);
     if (largest_force <= 0.0) return;
@@ -162,24 +160,21 @@ void add_contact_network(std::vector<CapsuleInstance>& out, const Snapshot& snap
     }
 }
 
-void add_box_outline(std::vector<CapsuleInstance>& out, const Snapshot& snapshot,
-                     const ViewTransform& view) {
+void add_box_outline(std::vector<CapsuleInstance>& out, const Snapshot& snapshot, const ViewTransform& view) {
     const double half = 0.5 * snapshot.L;
     const double radius = 0.8 / view.pixels_per_unit;
     const Rgba line{0.15f, 0.15f, 0.18f, 1.0f};
     const Vector2d corners[] = {{-half, -half}, {half, -half}, {half, half}, {-half, half}};
-    for (int side = 0; side < 4; ++side)
-        add_capsule(out, corners[side], corners[(side + 1) % 4], radius, line);
+    for (int side = 0; side < 4; ++side) add_capsule(out, corners[side], corners[(side + 1) % 4], radius, line);
 }
 
 }  // namespace
 
-std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
-                                                     const SceneStyle& style,
-                                                     const ViewTransform& view,
-                                                     const std::vector<Rgba>& fill) {
+std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot, const SceneStyle& style,
+                                                     const ViewTransform& view, const std::vector<Rgba>& fill) {
     std::vector<CapsuleInstance> capsules;
-    const std::size_t per_body = snapshot.rods.empty() || snapshot.rods.front().size() <= 3 ? 3 : 2 * snapshot.rods.front().size();
+    const std::size_t per_body =
+        snapshot.rods.empty() || snapshot.rods.front().size() <= 3 ? 3 : 2 * snapshot.rods.front().size();
     capsules.reserve(snapshot.rods.size() * per_body * (style.periodic_images ? 2 : 1) + 4);
     add_staples(capsules, snapshot, style, view, fill);
     if (style.contact_network) add_contact_network(capsules, snapshot, style, view);

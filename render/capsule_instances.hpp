@@ -26,9 +26,7 @@ struct CapsuleInstance {
 
 /// Builds the capsules of `snapshot` under `style` as seen in `view`; `fill` holds one
 /// colour per staple.
-std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot,
-                                                     const SceneStyle& style,
-                                                     const ViewTransform& view,
-                                                     const std::vector<Rgba>& fill);
+std::vector<CapsuleInstance> build_capsule_instances(const Snapshot& snapshot, const SceneStyle& style,
+                                                     const ViewTransform& view, const std::vector<Rgba>& fill);
 
 }  // namespace staples::render

@@ -26,8 +26,7 @@ LinearRgb oklab_to_linear(double lightness, double a, double b) {
 
 bool in_gamut(const LinearRgb& c) {
     constexpr double slack = 1e-6;
-    return c.r >= -slack && c.r <= 1 + slack && c.g >= -slack && c.g <= 1 + slack &&
-           c.b >= -slack && c.b <= 1 + slack;
+    return c.r >= -slack && c.r <= 1 + slack && c.g >= -slack && c.g <= 1 + slack && c.b >= -slack && c.b <= 1 + slack;
 }
 
 float encode_srgb(double linear) {
@@ -42,9 +41,7 @@ double clamp01(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0
 
 Rgba oklch(double lightness, double chroma, double hue_degrees) {
     const double hue = hue_degrees * std::numbers::pi / 180.0;
-    auto at_chroma = [&](double c) {
-        return oklab_to_linear(lightness, c * std::cos(hue), c * std::sin(hue));
-    };
+    auto at_chroma = [&](double c) { return oklab_to_linear(lightness, c * std::cos(hue), c * std::sin(hue)); };
     LinearRgb color = at_chroma(chroma);
     if (!in_gamut(color)) {
         double inside = 0.0, outside = chroma;
@@ -96,8 +93,6 @@ Rgba contact_number_color(int contact_number, int lowest, int highest) {
     return oklch(lightness, 0.15, 255.0 - 250.0 * t);
 }
 
-Rgba darkened(Rgba color, float factor) {
-    return {color.r * factor, color.g * factor, color.b * factor, color.a};
-}
+Rgba darkened(Rgba color, float factor) { return {color.r * factor, color.g * factor, color.b * factor, color.a}; }
 
 }  // namespace staples::render

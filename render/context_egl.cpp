@@ -11,9 +11,7 @@
 namespace staples::render {
 namespace {
 
-void* egl_proc_address(const char* name) {
-    return reinterpret_cast<void*>(eglGetProcAddress(name));
-}
+void* egl_proc_address(const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
 
 bool has_extension(const char* list, const char* name) {
     if (list == nullptr) return false;
@@ -38,31 +36,25 @@ EglContext::EglContext() {
     const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!has_extension(client_extensions, "EGL_MESA_platform_surfaceless"))
         throw std::runtime_error("EGL lacks EGL_MESA_platform_surfaceless");
-    EGLDisplay display =
-        eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display == EGL_NO_DISPLAY) fail("eglGetPlatformDisplay(surfaceless)");
     if (!eglInitialize(display, nullptr, nullptr)) fail("eglInitialize");
     display_ = display;
     if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(OpenGL)");
 
     // EGL_SURFACE_TYPE defaults to windows, which the surfaceless platform has none of.
-    const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                        EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                        EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (!eglChooseConfig(display, config_attributes, &config, 1, &count) || count < 1) {
         const char* display_extensions = eglQueryString(display, EGL_EXTENSIONS);
-        if (!has_extension(display_extensions, "EGL_KHR_no_config_context"))
-            fail("eglChooseConfig(OpenGL, pbuffer)");
+        if (!has_extension(display_extensions, "EGL_KHR_no_config_context")) fail("eglChooseConfig(OpenGL, pbuffer)");
         config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
-                                         3,
-                                         EGL_CONTEXT_MINOR_VERSION,
-                                         3,
-                                         EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                         EGL_NONE};
+    const EGLint context_attributes[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context_ = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
     if (context_ == EGL_NO_CONTEXT) fail("eglCreateContext(core 3.3)");
     make_current();
@@ -76,8 +68,7 @@ EglContext::~EglContext() {
 }
 
 void EglContext::make_current() {
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-        fail("eglMakeCurrent(no surface)");
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) fail("eglMakeCurrent(no surface)");
 }
 
 GlLoader EglContext::loader() const { return &egl_proc_address; }

@@ -9,9 +9,7 @@ namespace {
 
 constexpr int default_buffer_side = 16;
 
-void* osmesa_proc_address(const char* name) {
-    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
-}
+void* osmesa_proc_address(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
 
 }  // namespace
 
@@ -30,18 +28,15 @@ OsmesaContext::OsmesaContext() : buffer_(4 * default_buffer_side * default_buffe
                               3,
                               0};
     context_ = OSMesaCreateContextAttribs(attributes, nullptr);
-    if (context_ == nullptr)
-        throw std::runtime_error("OSMesaCreateContextAttribs (core 3.3) failed");
+    if (context_ == nullptr) throw std::runtime_error("OSMesaCreateContextAttribs (core 3.3) failed");
     make_current();
 }
 
-OsmesaContext::~OsmesaContext() {
-    OSMesaDestroyContext(static_cast<OSMesaContext>(context_));
-}
+OsmesaContext::~OsmesaContext() { OSMesaDestroyContext(static_cast<OSMesaContext>(context_)); }
 
 void OsmesaContext::make_current() {
-    if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(),
-                           GL_UNSIGNED_BYTE, default_buffer_side, default_buffer_side))
+    if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(), GL_UNSIGNED_BYTE, default_buffer_side,
+                           default_buffer_side))
         throw std::runtime_error("OSMesaMakeCurrent failed");
 }
 

@@ -23,8 +23,8 @@ public:
     std::string backend() const override { return "osmesa"; }
 
 private:
-    void* context_ = nullptr;               // OSMesaContext
-    std::vector<unsigned char> buffer_;     // the default framebuffer OSMesa insists on
+    void* context_ = nullptr;            // OSMesaContext
+    std::vector<unsigned char> buffer_;  // the default framebuffer OSMesa insists on
 };
 
 }  // namespace staples::render

@@ -61,8 +61,8 @@ private:
     const FrameSettings& settings_;
 };
 
-void set_cadence(FrameSettings& settings, const TableReader& reader, const std::string& key,
-                 const toml::node& node, Clock clock, bool& cadence_seen) {
+void set_cadence(FrameSettings& settings, const TableReader& reader, const std::string& key, const toml::node& node,
+                 Clock clock, bool& cadence_seen) {
     if (cadence_seen) reader.fail(key, "give only one of every, every_strain, every_phi");
     cadence_seen = true;
     settings.cadence = {clock, reader.positive(key, node)};
@@ -98,12 +98,16 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
         const std::string key(toml_key.str());
         if (std::find(known.begin(), known.end(), key) == known.end())
             reader.fail(key, "unknown key" + did_you_mean(key, known));
-        if (key == "every") set_cadence(settings, reader, key, node, Clock::time, cadence_seen);
-        else if (key == "every_strain") set_cadence(settings, reader, key, node, Clock::strain, cadence_seen);
+        if (key == "every")
+            set_cadence(settings, reader, key, node, Clock::time, cadence_seen);
+        else if (key == "every_strain")
+            set_cadence(settings, reader, key, node, Clock::strain, cadence_seen);
         else if (key == "every_phi")
             set_cadence(settings, reader, key, node, Clock::phi, cadence_seen);
-        else if (key == "width") settings.width = int(reader.integer(key, node, 16, 8192));
-        else if (key == "height") settings.height = int(reader.integer(key, node, 16, 8192));
+        else if (key == "width")
+            settings.width = int(reader.integer(key, node, 16, 8192));
+        else if (key == "height")
+            settings.height = int(reader.integer(key, node, 16, 8192));
         else if (key == "color") {
             const std::string name = reader.text(key, node);
             const auto mode = parse_color_mode(name);
@@ -113,9 +117,12 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
             const auto range = reader.numbers(key, node, 2);
             if (!(range[1] > range[0])) reader.fail(key, "needs lower < upper");
             settings.style.color_range = std::array<double, 2>{range[0], range[1]};
-        } else if (key == "contacts") settings.style.contact_network = reader.boolean(key, node);
-        else if (key == "images") settings.style.periodic_images = reader.boolean(key, node);
-        else if (key == "overlay") settings.style.overlay = reader.boolean(key, node);
+        } else if (key == "contacts")
+            settings.style.contact_network = reader.boolean(key, node);
+        else if (key == "images")
+            settings.style.periodic_images = reader.boolean(key, node);
+        else if (key == "overlay")
+            settings.style.overlay = reader.boolean(key, node);
         else if (key == "window") {
             const auto window = reader.numbers(key, node, 3);
             if (!(window[2] > 0.0)) reader.fail(key, "width (third number) must be positive");
@@ -126,11 +133,16 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
             const std::filesystem::path file = reader.text(key, node);
             if (!is_video_file(file)) reader.fail(key, "must end in .mp4 (H.264) or .mpg (MPEG-1)");
             settings.video = file;
-        } else if (key == "fps") settings.video_settings.fps = reader.positive(key, node);
-        else if (key == "crf") settings.video_settings.crf = int(reader.integer(key, node, 0, 51));
-        else if (key == "preset") settings.video_settings.preset = reader.text(key, node);
-        else if (key == "tune") settings.video_settings.tune = reader.text(key, node);
-        else if (key == "bitrate") settings.video_settings.bitrate_kbps = int(reader.integer(key, node, 100, 1000000));
+        } else if (key == "fps")
+            settings.video_settings.fps = reader.positive(key, node);
+        else if (key == "crf")
+            settings.video_settings.crf = int(reader.integer(key, node, 0, 51));
+        else if (key == "preset")
+            settings.video_settings.preset = reader.text(key, node);
+        else if (key == "tune")
+            settings.video_settings.tune = reader.text(key, node);
+        else if (key == "bitrate")
+            settings.video_settings.bitrate_kbps = int(reader.integer(key, node, 100, 1000000));
         else if (key == "gl") {
             settings.gl = reader.text(key, node);
             if (settings.gl != "auto" && settings.gl != "osmesa" && settings.gl != "egl")
@@ -146,13 +158,14 @@ FrameSettings parse_frame_settings(const toml::table& render_table, const std::s
 std::vector<staples::FrameBudget> frame_budgets(const FrameSettings& settings) {
     const char* key = settings.cadence.clock == Clock::time     ? "render.every"
                       : settings.cadence.clock == Clock::strain ? "render.every_strain"
-                                                                       : "render.every_phi";
+                                                                : "render.every_phi";
     const double pixels = static_cast<double>(settings.width) * settings.height;
     std::vector<staples::FrameBudget> out;
     if (settings.png_pattern)
         out.push_back({"PNG frames", key, settings.cadence.clock, settings.cadence.interval, 3.0 * pixels});
     if (settings.video)
-        out.push_back({settings.video->string(), key, settings.cadence.clock, settings.cadence.interval, 0.25 * pixels});
+        out.push_back(
+            {settings.video->string(), key, settings.cadence.clock, settings.cadence.interval, 0.25 * pixels});
     return out;
 }
 

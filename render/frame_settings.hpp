@@ -17,7 +17,6 @@
 #include <set>
 #include <string>
 
-
 namespace staples::render {
 
 /// When frames are taken: each time `clock` has advanced by `interval` since the first
@@ -29,11 +28,11 @@ struct FrameCadence {
 
 /// Where a setting was written, for "file:line: key: message" errors.
 struct SettingsOrigin {
-    std::string source;                 ///< scene file, or "command line"
-    std::string key_prefix;             ///< "render." for scenes, "--" for options
-    std::string table_key;              ///< names the whole table in errors ("render")
-    std::map<std::string, int> lines;   ///< line of each key given (scenes only)
-    std::set<std::string> from_set;     ///< keys given with --set (reported as "--set")
+    std::string source;                        ///< scene file, or "command line"
+    std::string key_prefix;                    ///< "render." for scenes, "--" for options
+    std::string table_key;                     ///< names the whole table in errors ("render")
+    std::map<std::string, int> lines;          ///< line of each key given (scenes only)
+    std::set<std::string> from_set;            ///< keys given with --set (reported as "--set")
     std::map<std::string, std::string> names;  ///< key -> the option that carried it ("width" -> "size")
 };
 
@@ -43,10 +42,10 @@ struct FrameSettings {
     int width = 1024;
     int height = 1024;
     SceneStyle style;
-    std::optional<std::string> png_pattern;       ///< relative to the output directory
-    std::optional<std::filesystem::path> video;   ///< relative to the output directory
+    std::optional<std::string> png_pattern;      ///< relative to the output directory
+    std::optional<std::filesystem::path> video;  ///< relative to the output directory
     VideoSettings video_settings;
-    std::string gl = "auto";                      ///< "auto", "osmesa" or "egl"
+    std::string gl = "auto";  ///< "auto", "osmesa" or "egl"
     SettingsOrigin origin;
 
     /// An InputError message "source:line: key: message" for setting `key`.

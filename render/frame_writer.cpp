@@ -155,8 +155,7 @@ private:
         try {
             context_ = make_gl_context(settings_.gl);
             ++contexts_created;
-            renderer_ = std::make_unique<SceneRenderer>(*context_, settings_.width, settings_.height,
-                                                        settings_.style);
+            renderer_ = std::make_unique<SceneRenderer>(*context_, settings_.width, settings_.height, settings_.style);
         } catch (const std::runtime_error& error) {
             fail("gl", error.what());
         }
@@ -199,8 +198,7 @@ std::unique_ptr<staples::FrameSink> make_frame_sink(const FrameSettings& setting
     return std::make_unique<FrameWriter>(settings, out_dir);
 }
 
-std::unique_ptr<staples::FrameSink> make_frame_sink(const toml::table& render_table,
-                                                    const std::string& scene_file,
+std::unique_ptr<staples::FrameSink> make_frame_sink(const toml::table& render_table, const std::string& scene_file,
                                                     const std::filesystem::path& out_dir) {
     return make_frame_sink(parse_frame_settings(render_table, scene_file), out_dir);
 }

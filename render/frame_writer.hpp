@@ -44,8 +44,7 @@ namespace staples::render {
 /// A frame sink for the [render] table `render_table` of `scene_file`, writing under
 /// `out_dir`. Creates the GL context and opens the outputs; throws InputError
 /// ("scene.toml:12: render.fps: ...") for anything wrong with them.
-std::unique_ptr<staples::FrameSink> make_frame_sink(const toml::table& render_table,
-                                                    const std::string& scene_file,
+std::unique_ptr<staples::FrameSink> make_frame_sink(const toml::table& render_table, const std::string& scene_file,
                                                     const std::filesystem::path& out_dir);
 
 /// A frame sink from settings already parsed (the `staples render` command builds these

@@ -10,8 +10,7 @@ namespace staples::render {
 std::unique_ptr<GlContext> make_gl_context(const std::string& backend) {
     if (backend == "osmesa") return std::make_unique<OsmesaContext>();
     if (backend == "egl") return std::make_unique<EglContext>();
-    if (backend != "auto")
-        throw std::runtime_error("unknown GL backend '" + backend + "' (osmesa, egl, auto)");
+    if (backend != "auto") throw std::runtime_error("unknown GL backend '" + backend + "' (osmesa, egl, auto)");
     std::string egl_reason;
     try {
         return std::make_unique<EglContext>();
@@ -21,8 +20,7 @@ std::unique_ptr<GlContext> make_gl_context(const std::string& backend) {
     try {
         return std::make_unique<OsmesaContext>();
     } catch (const std::runtime_error& error) {
-        throw std::runtime_error("no headless GL context: egl: " + egl_reason +
-                                 "; osmesa: " + error.what());
+        throw std::runtime_error("no headless GL context: egl: " + egl_reason + "; osmesa: " + error.what());
     }
 }
 

@@ -96,9 +96,8 @@ std::vector<GlyphQuad> GlyphAtlas::layout(std::string_view text, float x, float 
     for (std::size_t at = 0; at < text.size();) {
         const PackedGlyph* glyph = find(next_codepoint(text, at));
         const float left = std::round(x);
-        quads.push_back({left + glyph->xoff, baseline + glyph->yoff, left + glyph->xoff2,
-                         baseline + glyph->yoff2, glyph->x0 * u_scale, glyph->y0 * v_scale,
-                         glyph->x1 * u_scale, glyph->y1 * v_scale});
+        quads.push_back({left + glyph->xoff, baseline + glyph->yoff, left + glyph->xoff2, baseline + glyph->yoff2,
+                         glyph->x0 * u_scale, glyph->y0 * v_scale, glyph->x1 * u_scale, glyph->y1 * v_scale});
         x += glyph->xadvance;
     }
     return quads;

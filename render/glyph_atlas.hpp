@@ -52,7 +52,7 @@ private:
     int atlas_width_ = 512;
     int atlas_height_ = 512;
     std::vector<std::uint8_t> coverage_;
-    std::vector<char32_t> codepoints_;   // sorted, parallel to glyphs_
+    std::vector<char32_t> codepoints_;  // sorted, parallel to glyphs_
     std::vector<PackedGlyph> glyphs_;
     float ascent_ = 0.0f;
     float line_height_ = 0.0f;

@@ -24,9 +24,7 @@ public:
         const OverlayVertex d{x1, y1, -1, -1, bottom.r, bottom.g, bottom.b, bottom.a};
         vertices_.insert(vertices_.end(), {a, b, c, b, d, c});
     }
-    void rectangle(float x0, float y0, float x1, float y1, Rgba color) {
-        rectangle(x0, y0, x1, y1, color, color);
-    }
+    void rectangle(float x0, float y0, float x1, float y1, Rgba color) { rectangle(x0, y0, x1, y1, color, color); }
     void frame(float x0, float y0, float x1, float y1) {
         rectangle(x0 - 1, y0 - 1, x1 + 1, y0, frame_color);
         rectangle(x0 - 1, y1, x1 + 1, y1 + 1, frame_color);
@@ -69,8 +67,8 @@ std::vector<std::string> state_lines(const Snapshot& snapshot) {
     return lines;
 }
 
-void add_text_panel(OverlayBuilder& builder, const GlyphAtlas& atlas,
-                    const std::vector<std::string>& lines, float margin) {
+void add_text_panel(OverlayBuilder& builder, const GlyphAtlas& atlas, const std::vector<std::string>& lines,
+                    float margin) {
     float widest = 0.0f;
     for (const auto& line : lines) widest = std::max(widest, atlas.text_width(line));
     const float pad = 0.4f * atlas.line_height();
@@ -83,8 +81,8 @@ void add_text_panel(OverlayBuilder& builder, const GlyphAtlas& atlas,
     }
 }
 
-void add_color_bar(OverlayBuilder& builder, const GlyphAtlas& atlas, ColorMode mode,
-                   const ColorScale& scale, int width, int height, float margin) {
+void add_color_bar(OverlayBuilder& builder, const GlyphAtlas& atlas, ColorMode mode, const ColorScale& scale, int width,
+                   int height, float margin) {
     const std::string upper = formatted("%.3g", scale.upper), lower = formatted("%.3g", scale.lower);
     const float line = atlas.line_height();
     const float bar_width = std::max(8.0f, 0.8f * line), bar_height = 0.32f * height;
@@ -121,8 +119,8 @@ std::vector<int> contact_legend_values(const std::array<int, 2>& range) {
     return values;
 }
 
-void add_contact_legend(OverlayBuilder& builder, const GlyphAtlas& atlas, const std::array<int, 2>& range,
-                        int width, float margin) {
+void add_contact_legend(OverlayBuilder& builder, const GlyphAtlas& atlas, const std::array<int, 2>& range, int width,
+                        float margin) {
     const float line = atlas.line_height();
     const std::string title = "z";
     const std::vector<int> values = contact_legend_values(range);
@@ -150,9 +148,8 @@ float overlay_font_pixels(int width, int height) {
     return std::clamp(std::round(std::min(width, height) / 38.0f), 10.0f, 32.0f);
 }
 
-std::vector<OverlayVertex> build_overlay(const Snapshot& snapshot, const SceneStyle& style,
-                                         const StapleColors& colors, const GlyphAtlas& atlas,
-                                         int width, int height) {
+std::vector<OverlayVertex> build_overlay(const Snapshot& snapshot, const SceneStyle& style, const StapleColors& colors,
+                                         const GlyphAtlas& atlas, int width, int height) {
     OverlayBuilder builder(atlas);
     const float margin = std::max(4.0f, 0.5f * atlas.line_height());
     add_text_panel(builder, atlas, state_lines(snapshot), margin);

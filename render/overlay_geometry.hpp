@@ -23,8 +23,7 @@ struct OverlayVertex {
 float overlay_font_pixels(int width, int height);
 
 /// Triangles of the overlay of `snapshot` for a `width` x `height` image.
-std::vector<OverlayVertex> build_overlay(const Snapshot& snapshot, const SceneStyle& style,
-                                         const StapleColors& colors, const GlyphAtlas& atlas,
-                                         int width, int height);
+std::vector<OverlayVertex> build_overlay(const Snapshot& snapshot, const SceneStyle& style, const StapleColors& colors,
+                                         const GlyphAtlas& atlas, int width, int height);
 
 }  // namespace staples::render

@@ -16,8 +16,7 @@ double lees_edwards_shift(double box_side, double strain);
 
 /// Offsets (k_x L + k_y S, k_y L) of every image, the original (0, 0) included, of an
 /// object with bounding box `bounds` that overlaps `visible`. Empty when none does.
-std::vector<Eigen::Vector2d> periodic_image_offsets(const PlaneRect& bounds,
-                                                    const PlaneRect& visible, double box_side,
+std::vector<Eigen::Vector2d> periodic_image_offsets(const PlaneRect& bounds, const PlaneRect& visible, double box_side,
                                                     double strain);
 
 }  // namespace staples::render

@@ -76,8 +76,8 @@ void SceneRenderer::create_framebuffer() {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_texture_, 0);
     if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        throw std::runtime_error("framebuffer of " + std::to_string(width_) + "x" +
-                                 std::to_string(height_) + " is not complete");
+        throw std::runtime_error("framebuffer of " + std::to_string(width_) + "x" + std::to_string(height_) +
+                                 " is not complete");
     gl_.GenBuffers(pixel_buffer_count, pixel_buffers_);
     for (const GLuint buffer : pixel_buffers_) {
         gl_.BindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
@@ -98,8 +98,7 @@ void SceneRenderer::create_capsule_pipeline() {
         gl_.VertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, attribute_offset(offset));
         gl_.VertexAttribDivisor(location, 1);
     };
-    for (GLuint rod = 0; rod < 3; ++rod)
-        attribute(rod, 4, offsetof(CapsuleInstance, axes) + rod * 4 * sizeof(float));
+    for (GLuint rod = 0; rod < 3; ++rod) attribute(rod, 4, offsetof(CapsuleInstance, axes) + rod * 4 * sizeof(float));
     attribute(3, 3, offsetof(CapsuleInstance, own));
     attribute(4, 4, offsetof(CapsuleInstance, fill));
     attribute(5, 4, offsetof(CapsuleInstance, edge));
@@ -125,8 +124,8 @@ void SceneRenderer::create_overlay_pipeline() {
     gl_.ActiveTexture(GL_TEXTURE0);
     gl_.BindTexture(GL_TEXTURE_2D, atlas_texture_);
     gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlas_->width(), atlas_->height(), 0, GL_RED,
-                   GL_UNSIGNED_BYTE, atlas_->coverage().data());
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, atlas_->width(), atlas_->height(), 0, GL_RED, GL_UNSIGNED_BYTE,
+                   atlas_->coverage().data());
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -151,7 +150,8 @@ void SceneRenderer::create_yuv_pipeline() {
     gl_.GenVertexArrays(1, &yuv_vertex_array_);
     gl_.GenTextures(1, &yuv_texture_);
     gl_.BindTexture(GL_TEXTURE_2D, yuv_texture_);
-    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width_ / 4, height_ + height_ / 2, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width_ / 4, height_ + height_ / 2, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   nullptr);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl_.BindTexture(GL_TEXTURE_2D, 0);
@@ -191,8 +191,8 @@ void SceneRenderer::draw_capsules(const Snapshot& snapshot, const std::vector<Rg
     const double scale_y = 2.0 / (view.visible.y_max - view.visible.y_min);
     // plane -> clip is plane * plane_scale + plane_offset.
     gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_scale"), float(scale_x), float(scale_y));
-    gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_offset"),
-                  float(-1.0 - view.visible.x_min * scale_x), float(-1.0 - view.visible.y_min * scale_y));
+    gl_.Uniform2f(gl_.GetUniformLocation(capsule_program_, "plane_offset"), float(-1.0 - view.visible.x_min * scale_x),
+                  float(-1.0 - view.visible.y_min * scale_y));
     gl_.Uniform1f(gl_.GetUniformLocation(capsule_program_, "pixel_size"), float(1.0 / view.pixels_per_unit));
     // Window -> plane, the inverse of plane -> clip -> window (gl_FragCoord is the pixel centre).
     const double window_x = 2.0 / (width_ * scale_x), window_y = 2.0 / (height_ * scale_y);
@@ -200,8 +200,8 @@ void SceneRenderer::draw_capsules(const Snapshot& snapshot, const std::vector<Rg
                   float(view.visible.x_min), float(view.visible.y_min));
     gl_.BindVertexArray(capsule_vertex_array_);
     gl_.BindBuffer(GL_ARRAY_BUFFER, capsule_buffer_);
-    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capsules.size() * sizeof(CapsuleInstance)),
-                   capsules.data(), GL_STREAM_DRAW);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(capsules.size() * sizeof(CapsuleInstance)), capsules.data(),
+                   GL_STREAM_DRAW);
     gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(capsules.size()));
 }
 
@@ -214,8 +214,8 @@ void SceneRenderer::draw_overlay(const Snapshot& snapshot, const StapleColors& c
     gl_.BindTexture(GL_TEXTURE_2D, atlas_texture_);
     gl_.BindVertexArray(overlay_vertex_array_);
     gl_.BindBuffer(GL_ARRAY_BUFFER, overlay_buffer_);
-    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(OverlayVertex)),
-                   vertices.data(), GL_STREAM_DRAW);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(OverlayVertex)), vertices.data(),
+                   GL_STREAM_DRAW);
     gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size()));
 }
 

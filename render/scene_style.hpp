@@ -42,12 +42,12 @@ struct ViewWindow {
 /// Everything that decides what a frame looks like, apart from its size in pixels.
 struct SceneStyle {
     ColorMode color = ColorMode::distinct;
-    bool contact_network = false;  ///< force-weighted branches through each contact
-    bool periodic_images = true;   ///< draw the images of staples that cross the box edge
-    bool overlay = true;           ///< t, phi, strain, p, <z> and a colour bar
-    std::optional<ViewWindow> window;               ///< nothing: the whole box
+    bool contact_network = false;                      ///< force-weighted branches through each contact
+    bool periodic_images = true;                       ///< draw the images of staples that cross the box edge
+    bool overlay = true;                               ///< t, phi, strain, p, <z> and a colour bar
+    std::optional<ViewWindow> window;                  ///< nothing: the whole box
     std::optional<std::array<double, 2>> color_range;  ///< fixed [lo, hi] of continuous modes
-    float overlay_scale = 1.0f;    ///< the overlay's font size relative to the frame's default
+    float overlay_scale = 1.0f;                        ///< the overlay's font size relative to the frame's default
 };
 
 }  // namespace staples::render

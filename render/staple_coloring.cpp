@@ -9,24 +9,22 @@ namespace {
 
 ColorScale default_scale(const Snapshot& snapshot, ColorMode mode) {
     switch (mode) {
-    case ColorMode::orientation:
-        return {0.0, 2.0 * std::numbers::pi, "θ mod 2π"};
-    case ColorMode::omega: {
-        double largest = 0.0;
-        for (double omega : snapshot.angular_velocity)
-            if (std::isfinite(omega)) largest = std::max(largest, std::abs(omega));
-        if (largest == 0.0) largest = 1e-12;
-        return {-largest, largest, "ω = dθ/dt"};
-    }
-    case ColorMode::energy: {
-        double largest = 0.0;
-        for (double energy : snapshot.energy)
-            if (std::isfinite(energy)) largest = std::max(largest, energy);
-        if (largest == 0.0) largest = 1e-12;
-        return {0.0, largest, "energy"};
-    }
-    default:
-        return {};
+        case ColorMode::orientation: return {0.0, 2.0 * std::numbers::pi, "θ mod 2π"};
+        case ColorMode::omega: {
+            double largest = 0.0;
+            for (double omega : snapshot.angular_velocity)
+                if (std::isfinite(omega)) largest = std::max(largest, std::abs(omega));
+            if (largest == 0.0) largest = 1e-12;
+            return {-largest, largest, "ω = dθ/dt"};
+        }
+        case ColorMode::energy: {
+            double largest = 0.0;
+            for (double energy : snapshot.energy)
+                if (std::isfinite(energy)) largest = std::max(largest, energy);
+            if (largest == 0.0) largest = 1e-12;
+            return {0.0, largest, "energy"};
+        }
+        default: return {};
     }
 }
 
@@ -40,14 +38,10 @@ Rgba unknown_value_color() { return oklch(0.8, 0.0, 0.0); }
 
 Rgba color_map_at(ColorMode mode, double fraction) {
     switch (mode) {
-    case ColorMode::orientation:
-        return cyclic_color(fraction);
-    case ColorMode::omega:
-        return diverging_color(fraction);
-    case ColorMode::energy:
-        return sequential_color(fraction);
-    default:
-        return unknown_value_color();
+        case ColorMode::orientation: return cyclic_color(fraction);
+        case ColorMode::omega: return diverging_color(fraction);
+        case ColorMode::energy: return sequential_color(fraction);
+        default: return unknown_value_color();
     }
 }
 
@@ -90,8 +84,7 @@ StapleColors color_staples(const Snapshot& snapshot, ColorMode mode,
     if (mode == ColorMode::omega) values = &snapshot.angular_velocity;
     if (mode == ColorMode::energy) values = &snapshot.energy;
     if (values->size() == count)
-        for (std::size_t i = 0; i < count; ++i)
-            colors.fill[i] = color_map_at(mode, fraction_of((*values)[i], scale));
+        for (std::size_t i = 0; i < count; ++i) colors.fill[i] = color_map_at(mode, fraction_of((*values)[i], scale));
     colors.scale = scale;
     return colors;
 }

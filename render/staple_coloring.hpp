@@ -30,8 +30,7 @@ struct StapleColors {
 /// snapshot's values: omega symmetric about 0, energy from 0 to its maximum, contacts from
 /// the smallest nonzero z_i present to the largest (0 is always grey). Staples whose
 /// value the snapshot lacks (no angular velocities, no contacts) are grey.
-StapleColors color_staples(const Snapshot& snapshot, ColorMode mode,
-                           const std::optional<std::array<double, 2>>& range);
+StapleColors color_staples(const Snapshot& snapshot, ColorMode mode, const std::optional<std::array<double, 2>>& range);
 
 /// The colour of a continuous mode's map at `fraction` in [0, 1] (for the colour bar).
 Rgba color_map_at(ColorMode mode, double fraction);

@@ -63,25 +63,24 @@ bool is_video_file(const std::filesystem::path& file) {
     return extension == ".mp4" || extension == ".mpg" || extension == ".mpeg";
 }
 
-VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int height,
-                           const VideoSettings& settings)
+VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int height, const VideoSettings& settings)
     : streams_(std::make_unique<Streams>()) {
     if (!is_video_file(file))
         throw std::invalid_argument("video file must end in .mp4 (H.264) or .mpg (MPEG-1): " + file.string());
     const bool h264 = lowercase_extension(file) == ".mp4";
     if (h264 && (width % 2 != 0 || height % 2 != 0))
-        throw std::invalid_argument("H.264 needs an even width and height, not " + std::to_string(width) +
-                                    "x" + std::to_string(height));
-    if (!(settings.fps > 0.0) || settings.fps > 240.0)
-        throw std::invalid_argument("fps must be in (0, 240]");
+        throw std::invalid_argument("H.264 needs an even width and height, not " + std::to_string(width) + "x" +
+                                    std::to_string(height));
+    if (!(settings.fps > 0.0) || settings.fps > 240.0) throw std::invalid_argument("fps must be in (0, 240]");
     av_log_set_level(AV_LOG_WARNING);  // hide x264's informational banner and statistics
 
     Streams& s = *streams_;
     if (avformat_alloc_output_context2(&s.format, nullptr, h264 ? "mp4" : "mpeg", file.c_str()) < 0)
         throw std::runtime_error("FFmpeg has no muxer for " + file.string());
-    const AVCodec* codec = h264 ? avcodec_find_encoder_by_name("libx264")
-                                : avcodec_find_encoder(AV_CODEC_ID_MPEG1VIDEO);
-    if (codec == nullptr) throw std::runtime_error(std::string("FFmpeg lacks the ") + (h264 ? "libx264" : "mpeg1video") + " encoder");
+    const AVCodec* codec =
+        h264 ? avcodec_find_encoder_by_name("libx264") : avcodec_find_encoder(AV_CODEC_ID_MPEG1VIDEO);
+    if (codec == nullptr)
+        throw std::runtime_error(std::string("FFmpeg lacks the ") + (h264 ? "libx264" : "mpeg1video") + " encoder");
     codec_name_ = codec->name;
     s.stream = avformat_new_stream(s.format, nullptr);
     s.codec = avcodec_alloc_context3(codec);
@@ -120,9 +119,8 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int hei
     const int opened = avcodec_open2(s.codec, codec, nullptr);
     av_log_set_level(AV_LOG_WARNING);
     if (const int code = opened; code < 0)
-        throw std::invalid_argument(codec_name_ + " refuses " + std::to_string(width) + "x" +
-                                    std::to_string(height) + " at " + fps_text(settings.fps) +
-                                    " fps (" + av_error_text(code) + ")" +
+        throw std::invalid_argument(codec_name_ + " refuses " + std::to_string(width) + "x" + std::to_string(height) +
+                                    " at " + fps_text(settings.fps) + " fps (" + av_error_text(code) + ")" +
                                     (h264 ? "" : "; MPEG-1 takes 23.976, 24, 25, 29.97, 30, 50, 59.94 or 60 fps"));
     if (avcodec_parameters_from_context(s.stream->codecpar, s.codec) < 0)
         throw std::runtime_error("FFmpeg cannot copy the encoder's parameters");
@@ -155,8 +153,8 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& file, int width, int hei
     s.frame->width = width;
     s.frame->height = height;
     if (av_frame_get_buffer(s.frame, 0) < 0) throw std::runtime_error("FFmpeg out of memory");
-    s.converter = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
-                                 SWS_BILINEAR, nullptr, nullptr, nullptr);
+    s.converter = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
+                                 nullptr, nullptr, nullptr);
     if (s.converter == nullptr) throw std::runtime_error("swscale cannot convert RGBA to yuv420p");
 }
 
@@ -220,8 +218,7 @@ void VideoEncoder::finish() {
     Streams& s = *streams_;
     avcodec_send_frame(s.codec, nullptr);  // drain the frames the encoder still holds
     write_packets();
-    if (s.header_written && av_write_trailer(s.format) < 0)
-        throw std::runtime_error("cannot finish the video file");
+    if (s.header_written && av_write_trailer(s.format) < 0) throw std::runtime_error("cannot finish the video file");
     avio_closep(&s.format->pb);
 }
 

@@ -13,15 +13,15 @@ namespace staples::render {
 
 /// Encoder settings; which apply depends on the container.
 struct VideoSettings {
-    double fps = 30.0;               ///< frames per second of the video
-    int crf = 20;                    ///< H.264 constant rate factor, 0 (lossless) .. 51
+    double fps = 30.0;  ///< frames per second of the video
+    int crf = 20;       ///< H.264 constant rate factor, 0 (lossless) .. 51
     /// x264 speed preset and tuning ("none": no tuning). Measured in `staples render` of a
     /// 1024 x 1024 movie of N = 1024 (README): superfast encodes faster but blurs (lower
     /// PSNR and SSIM), the animation tuning is crisper but slower and larger, so the
     /// default stays veryfast untuned.
     std::string preset = "veryfast";
     std::string tune = "none";
-    int bitrate_kbps = 0;            ///< MPEG-1 bit rate; 0 picks one from size and fps
+    int bitrate_kbps = 0;  ///< MPEG-1 bit rate; 0 picks one from size and fps
 };
 
 /// Whether `file`'s extension names a container the encoder writes (.mp4, .mpg, .mpeg).

@@ -4,8 +4,7 @@
 
 namespace staples::render {
 
-ViewTransform make_view_transform(double box_side, int width, int height,
-                                  const std::optional<ViewWindow>& window) {
+ViewTransform make_view_transform(double box_side, int width, int height, const std::optional<ViewWindow>& window) {
     ViewTransform view;
     view.width = width;
     view.height = height;
@@ -20,8 +19,7 @@ ViewTransform make_view_transform(double box_side, int width, int height,
     }
     const double half_width = 0.5 * width / view.pixels_per_unit;
     const double half_height = 0.5 * height / view.pixels_per_unit;
-    view.visible = {center_x - half_width, center_y - half_height, center_x + half_width,
-                    center_y + half_height};
+    view.visible = {center_x - half_width, center_y - half_height, center_x + half_width, center_y + half_height};
     return view;
 }
 

@@ -33,7 +33,6 @@ inline constexpr double whole_box_margin = 0.03;
 
 /// The view of a `width` x `height` image onto a box of side `box_side`: the whole box
 /// centred with a margin, or `window` when given.
-ViewTransform make_view_transform(double box_side, int width, int height,
-                                  const std::optional<ViewWindow>& window);
+ViewTransform make_view_transform(double box_side, int width, int height, const std::optional<ViewWindow>& window);
 
 }  // namespace staples::render

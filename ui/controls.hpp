@@ -27,11 +27,11 @@ bool parse_drive(const std::string& text, Drive& out);
 /// The drive and integration of the physics thread.
 struct Controls {
     Drive drive = Drive::relax;
-    double target_phi = 0.5;        ///< compress / decompress run towards it, then hold
-    double compression_rate = 1e-3; ///< |epsilon|; the drive gives the sign
-    double shear_rate = 1e-3;       ///< gamma-dot, signed
-    StepperSettings stepping;       ///< method, dt, skin, the guard, heun_adaptive's controller
-    double speed = 0.0;             ///< simulated time per wall second; 0: as fast as possible
+    double target_phi = 0.5;         ///< compress / decompress run towards it, then hold
+    double compression_rate = 1e-3;  ///< |epsilon|; the drive gives the sign
+    double shear_rate = 1e-3;        ///< gamma-dot, signed
+    StepperSettings stepping;        ///< method, dt, skin, the guard, heun_adaptive's controller
+    double speed = 0.0;              ///< simulated time per wall second; 0: as fast as possible
     bool paused = false;
 
     /// The signed epsilon this drive compresses at (0 unless compressing or decompressing).
@@ -68,7 +68,9 @@ struct SystemSpec {
 
 /// Replaces the drive; the flow is re-anchored at the current state. A programme running
 /// stops (an edit by hand).
-struct SetControls { Controls controls; };
+struct SetControls {
+    Controls controls;
+};
 /// Changes only the speed and the pause (a programme goes on).
 struct SetPace {
     double speed = 0.0;
@@ -85,9 +87,13 @@ struct RunProgramme {
 /// One step while paused.
 struct StepOnce {};
 /// A new random sequential addition.
-struct ResetSystem { SystemSpec system; };
+struct ResetSystem {
+    SystemSpec system;
+};
 /// The initial state of a scene (its state file or random sequential addition).
-struct LoadScene { Scene scene; };
+struct LoadScene {
+    Scene scene;
+};
 /// Forgets the accumulated P(theta) and <|theta-dot|>.
 struct ClearStatistics {};
 

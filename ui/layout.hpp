@@ -45,8 +45,8 @@ struct LayoutRequest {
 };
 
 struct Layout {
-    Rect canvas;          ///< the scene (and what a recording holds)
-    Rect controls, plots; ///< empty unless docked or overlay
+    Rect canvas;           ///< the scene (and what a recording holds)
+    Rect controls, plots;  ///< empty unless docked or overlay
     PanelPlace controls_place = PanelPlace::docked, plots_place = PanelPlace::docked;
     /// Whether both panels may be open as overlays at once (they fit side by side).
     bool overlays_fit_together = true;

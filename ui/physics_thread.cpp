@@ -36,17 +36,20 @@ double wrapped_angle(double theta) {
 
 const char* drive_name(Drive drive) {
     switch (drive) {
-    case Drive::relax: return "relax";
-    case Drive::compress: return "compress";
-    case Drive::decompress: return "decompress";
-    case Drive::shear: return "shear";
+        case Drive::relax: return "relax";
+        case Drive::compress: return "compress";
+        case Drive::decompress: return "decompress";
+        case Drive::shear: return "shear";
     }
     return "relax";
 }
 
 bool parse_drive(const std::string& text, Drive& out) {
     for (Drive d : {Drive::relax, Drive::compress, Drive::decompress, Drive::shear})
-        if (text == drive_name(d)) { out = d; return true; }
+        if (text == drive_name(d)) {
+            out = d;
+            return true;
+        }
     return false;
 }
 
@@ -108,7 +111,8 @@ struct PhysicsThread::Simulation {
             // (an exact test would re-anchor forever with steps of 1e-14).
             const double reached = 1e-9 * target;
             to_target = 0.0;
-            if (epsilon != 0.0 && !(epsilon > 0.0 && phi >= target - reached) && !(epsilon < 0.0 && phi <= target + reached))
+            if (epsilon != 0.0 && !(epsilon > 0.0 && phi >= target - reached) &&
+                !(epsilon < 0.0 && phi <= target + reached))
                 to_target = std::log(target / phi) / (2.0 * epsilon);
         }
         if (in_programme()) {
@@ -146,8 +150,11 @@ struct PhysicsThread::Simulation {
         apply_settings(next.stepping);
         controls = next;
         char what[96];
-        if (in_programme()) std::snprintf(what, sizeof what, "programme stage %zu of %zu (%s)", k + 1, programme.size(), drive_name(controls.drive));
-        else std::snprintf(what, sizeof what, "programme over (relax)");
+        if (in_programme())
+            std::snprintf(what, sizeof what, "programme stage %zu of %zu (%s)", k + 1, programme.size(),
+                          drive_name(controls.drive));
+        else
+            std::snprintf(what, sizeof what, "programme over (relax)");
         clear_statistics(what);
         start_protocol();
         // A stage already over where it starts (a target already reached) passes on at once.
@@ -341,7 +348,8 @@ void PhysicsThread::run() {
         {
             std::unique_lock lock(edit_mutex_);
             const bool idle = sim.controls.paused && step_requests == 0;
-            if (idle) edit_signal_.wait(lock, [&] { return stopping_ || !edits_.empty(); });
+            if (idle)
+                edit_signal_.wait(lock, [&] { return stopping_ || !edits_.empty(); });
             else if (sim.controls.speed > 0.0 && time_budget < sim.stepper->current_dt())
                 edit_signal_.wait_for(lock, std::chrono::milliseconds(2), [&] { return stopping_ || !edits_.empty(); });
             if (stopping_) return;
@@ -349,15 +357,18 @@ void PhysicsThread::run() {
         }
         const bool edited = !edits.empty();
         for (Edit& edit : edits) {
-            if (auto* set = std::get_if<SetControls>(&edit)) sim.set_controls(set->controls);
-            else if (auto* run = std::get_if<RunProgramme>(&edit)) sim.run_programme(*run);
+            if (auto* set = std::get_if<SetControls>(&edit))
+                sim.set_controls(set->controls);
+            else if (auto* run = std::get_if<RunProgramme>(&edit))
+                sim.run_programme(*run);
             else if (auto* pace = std::get_if<SetPace>(&edit)) {
                 sim.controls.speed = pace->speed;
                 sim.controls.paused = pace->paused;
                 if (!pace->paused) sim.error.clear();
-            }
-            else if (std::holds_alternative<StepOnce>(edit)) ++step_requests;
-            else if (auto* reset = std::get_if<ResetSystem>(&edit)) build(reset->system);
+            } else if (std::holds_alternative<StepOnce>(edit))
+                ++step_requests;
+            else if (auto* reset = std::get_if<ResetSystem>(&edit))
+                build(reset->system);
             else if (auto* load = std::get_if<LoadScene>(&edit)) {
                 try {
                     // The scene's integration: its method (heun_adaptive too), skin and guard.
@@ -366,7 +377,8 @@ void PhysicsThread::run() {
                 } catch (const std::exception& e) {
                     sim.error = e.what();
                 }
-            } else if (std::holds_alternative<ClearStatistics>(edit)) sim.clear_statistics("cleared by hand");
+            } else if (std::holds_alternative<ClearStatistics>(edit))
+                sim.clear_statistics("cleared by hand");
         }
         edits.clear();
 
@@ -381,7 +393,10 @@ void PhysicsThread::run() {
         try {
             if (sim.controls.paused) {
                 time_budget = 0.0;
-                for (; step_requests > 0; --step_requests) { sim.step(); stepped = true; }
+                for (; step_requests > 0; --step_requests) {
+                    sim.step();
+                    stepped = true;
+                }
             } else {
                 step_requests = 0;
                 while (Clock::now() - start < publish_interval) {

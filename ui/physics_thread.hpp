@@ -34,25 +34,25 @@ inline constexpr int orientation_bins = 48;
 
 /// What the physics thread publishes after a batch of steps.
 struct ViewFrame {
-    long serial = 0;                        ///< increases with every publication
-    Snapshot snapshot;                      ///< with contacts and theta-dot_i
-    std::vector<Eigen::Vector2d> force;     ///< F_i
-    std::vector<double> torque;             ///< tau_i
+    long serial = 0;                     ///< increases with every publication
+    Snapshot snapshot;                   ///< with contacts and theta-dot_i
+    std::vector<Eigen::Vector2d> force;  ///< F_i
+    std::vector<double> torque;          ///< tau_i
     StapleShape shape;
-    Controls controls;                      ///< as applied
-    long programme_id = 0;                  ///< the last RunProgramme's id (0: none)
-    std::size_t programme_stage = 0;        ///< its stage running now
-    bool programme_done = false;            ///< it ran out, or an edit by hand stopped it
-    bool holding = false;                   ///< at the target phi, relaxing
-    long steps = 0;                         ///< since the thread started
-    long neighbour_rebuilds = 0;            ///< of the current force field
-    double dt = 0.0;                        ///< the step the integrator takes now (heun_adaptive: its controller's)
-    double steps_per_second = 0.0;          ///< over the last second of wall time
-    std::string error;                      ///< last failure (the state is the last good one)
-    std::vector<double> orientation_counts; ///< P(theta) histogram, time-averaged over steps
-    double mean_abs_rotation_rate = 0.0;    ///< <|theta-dot|> over staples and steps
+    Controls controls;                       ///< as applied
+    long programme_id = 0;                   ///< the last RunProgramme's id (0: none)
+    std::size_t programme_stage = 0;         ///< its stage running now
+    bool programme_done = false;             ///< it ran out, or an edit by hand stopped it
+    bool holding = false;                    ///< at the target phi, relaxing
+    long steps = 0;                          ///< since the thread started
+    long neighbour_rebuilds = 0;             ///< of the current force field
+    double dt = 0.0;                         ///< the step the integrator takes now (heun_adaptive: its controller's)
+    double steps_per_second = 0.0;           ///< over the last second of wall time
+    std::string error;                       ///< last failure (the state is the last good one)
+    std::vector<double> orientation_counts;  ///< P(theta) histogram, time-averaged over steps
+    double mean_abs_rotation_rate = 0.0;     ///< <|theta-dot|> over staples and steps
     long statistics_steps = 0;
-    std::string statistics_note;            ///< why and when the statistics last restarted
+    std::string statistics_note;  ///< why and when the statistics last restarted
 };
 
 /// Runs the simulation of one viewer.

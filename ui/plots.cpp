@@ -20,15 +20,21 @@ struct Range {
         hi = std::max(hi, v);
     }
     void settle() {
-        if (lo > hi) { lo = 0.0f; hi = 1.0f; }
-        if (hi - lo < 1e-12f * std::max(1.0f, std::abs(hi))) { lo -= 0.5f; hi += 0.5f; }
+        if (lo > hi) {
+            lo = 0.0f;
+            hi = 1.0f;
+        }
+        if (hi - lo < 1e-12f * std::max(1.0f, std::abs(hi))) {
+            lo -= 0.5f;
+            hi += 0.5f;
+        }
     }
 };
 
 }  // namespace
 
-void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines,
-             float height, const char* x_label, bool x_range) {
+void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines, float height,
+             const char* x_label, bool x_range) {
     Range xr, yr;
     for (const Curve& c : curves) {
         for (float v : c.x) xr.include(v);
@@ -71,7 +77,9 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
     ImFont* face = ImGui::GetFont();
     const float size = range_text_scale * font, gap = 0.3f * font;
     auto extent = [&](const char* text) { return face->CalcTextSizeA(size, 1e9f, 0.0f, text).x; };
-    auto label = [&](ImVec2 at, const char* text) { ImGui::GetWindowDrawList()->AddText(face, size, at, text_color, text); };
+    auto label = [&](ImVec2 at, const char* text) {
+        ImGui::GetWindowDrawList()->AddText(face, size, at, text_color, text);
+    };
     const float gutter = std::max(extent(y_hi), extent(y_lo)) + gap;
     height = std::max(height, shortest_plot_height(font));
     const ImVec2 start = ImGui::GetCursorScreenPos();
@@ -113,8 +121,8 @@ void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vec
     ImGui::Dummy(ImVec2(full_width, size));
 }
 
-void plot_histogram_with_curve(const char* title, const std::vector<float>& values,
-                               const std::vector<float>& overlay, float height) {
+void plot_histogram_with_curve(const char* title, const std::vector<float>& values, const std::vector<float>& overlay,
+                               float height) {
     float top = 0.0f;
     for (float v : values) top = std::max(top, v);
     for (float v : overlay) top = std::max(top, v);

@@ -33,13 +33,13 @@ struct ReferenceLine {
 /// reference lines' legend: the y range's ends in a gutter at the frame's left and, with
 /// `x_range`, the x range's ends and `x_label` on a line under it (plots stacked on one
 /// x axis show it under the last), so no text covers a curve.
-void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines,
-             float height, const char* x_label, bool x_range = true);
+void plot_xy(const char* title, const std::vector<Curve>& curves, const std::vector<ReferenceLine>& lines, float height,
+             const char* x_label, bool x_range = true);
 
 /// Draws `values` as a histogram (PlotHistogram) with `overlay` on the same scale as a
 /// line on top (the analytic curve, one value per bin edge: values.size() + 1 of them),
 /// both over [0, max].
-void plot_histogram_with_curve(const char* title, const std::vector<float>& values,
-                               const std::vector<float>& overlay, float height);
+void plot_histogram_with_curve(const char* title, const std::vector<float>& values, const std::vector<float>& overlay,
+                               float height);
 
 }  // namespace staples::ui

@@ -7,9 +7,7 @@
 
 namespace staples::ui {
 
-void set_integration(Controls& c, const Scene& scene) {
-    c.stepping = StepperSettings::of(scene);
-}
+void set_integration(Controls& c, const Scene& scene) { c.stepping = StepperSettings::of(scene); }
 
 std::vector<Preset> teaching_presets() {
     // The presets are scenes like any other (assets/scenes/viewer/, which `staples run`

@@ -19,12 +19,12 @@ struct Preset {
     std::string name;
     std::string description;
     SystemSpec system;
-    std::optional<Scene> scene;               ///< set for scene files (their initial state)
-    std::vector<ProgrammeStage> programme;    ///< never empty
+    std::optional<Scene> scene;             ///< set for scene files (their initial state)
+    std::vector<ProgrammeStage> programme;  ///< never empty
     render::ColorMode color = render::ColorMode::distinct;
     bool contact_network = false;
-    bool isolated_staple = false;             ///< shows the analytic P(theta) and <|theta-dot|>
-    bool plot_against_phi = false;            ///< compression plots p, <z> against phi
+    bool isolated_staple = false;   ///< shows the analytic P(theta) and <|theta-dot|>
+    bool plot_against_phi = false;  ///< compression plots p, <z> against phi
 };
 
 /// The teaching presets: the scenes in assets/scenes/viewer/ (jamming by compression,

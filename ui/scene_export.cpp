@@ -42,8 +42,8 @@ Scene save_scene(const std::filesystem::path& scene_file, const Snapshot& snapsh
     if (shape.kind != ShapeKind::staple) toml << "shape = \"" << to_string(shape.kind) << "\"\n";
     if (shape.kind == ShapeKind::staple || shape.kind == ShapeKind::rod) toml << "A = " << number(shape.A) << "\n";
     toml << "drag = \"" << to_string(shape.drag) << "\"\n\n";
-    toml << "[integrator]\nmethod = \"" << to_string(controls.stepping.method) << "\"\ndt = " << number(controls.stepping.dt)
-         << "\n\n";
+    toml << "[integrator]\nmethod = \"" << to_string(controls.stepping.method)
+         << "\"\ndt = " << number(controls.stepping.dt) << "\n\n";
     toml << "[[stage]]\n";
     const double phi = snapshot.packing_fraction;
     const bool compressing = (controls.drive == Drive::compress || controls.drive == Drive::decompress) && !holding;

@@ -9,10 +9,14 @@
 namespace staples::ui {
 
 const std::vector<std::string>& setting_keys() {
-    static const std::vector<std::string> keys = {
-        "protocol", "target_phi", "compression_rate", "shear_rate", "integrator", "dt", "skin", "speed", "N",
-        "A", "drag", "phi0", "seed", "color", "contacts", "images", "overlay", "ui_scale", "canvas_only",
-        "record_every", "record_clock", "controls", "plots"};
+    static const std::vector<std::string> keys = {"protocol",    "target_phi",   "compression_rate",
+                                                  "shear_rate",  "integrator",   "dt",
+                                                  "skin",        "speed",        "N",
+                                                  "A",           "drag",         "phi0",
+                                                  "seed",        "color",        "contacts",
+                                                  "images",      "overlay",      "ui_scale",
+                                                  "canvas_only", "record_every", "record_clock",
+                                                  "controls",    "plots"};
     return keys;
 }
 
@@ -45,8 +49,10 @@ std::vector<ScriptCommand> parse_script(const std::string& script, const std::st
         c.verb = w[2];
         c.args.assign(w.begin() + 3, w.end());
         std::size_t want = 0;
-        if (c.verb == "set") want = 2;
-        else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record" || c.verb == "layout") want = 1;
+        if (c.verb == "set")
+            want = 2;
+        else if (c.verb == "preset" || c.verb == "screenshot" || c.verb == "record" || c.verb == "layout")
+            want = 1;
         else if (c.verb != "pause" && c.verb != "resume" && c.verb != "step" && c.verb != "reset" &&
                  c.verb != "clear" && c.verb != "stop" && c.verb != "quit")
             fail("unknown command '" + c.verb + "'" +
@@ -61,7 +67,8 @@ std::vector<ScriptCommand> parse_script(const std::string& script, const std::st
         }
         if (c.args.size() != want || (want == 1 && c.args[0].empty()))
             fail("'" + c.verb + "' takes " + std::to_string(want) + " argument(s)");
-        if (c.verb == "set" && std::find(setting_keys().begin(), setting_keys().end(), c.args[0]) == setting_keys().end()) {
+        if (c.verb == "set" &&
+            std::find(setting_keys().begin(), setting_keys().end(), c.args[0]) == setting_keys().end()) {
             std::string keys;
             for (const auto& k : setting_keys()) keys += (keys.empty() ? "" : ", ") + k;
             fail("unknown setting '" + c.args[0] + "'" + did_you_mean(c.args[0], setting_keys()) + " (" + keys + ")");

@@ -21,7 +21,7 @@ namespace staples::ui {
 /// One scripted command.
 struct ScriptCommand {
     long frame = 0;
-    std::string verb;               ///< set, pause, resume, step, reset, clear, preset, screenshot, layout, record, stop, quit
+    std::string verb;  ///< set, pause, resume, step, reset, clear, preset, screenshot, layout, record, stop, quit
     std::vector<std::string> args;  ///< KEY VALUE for set; NAME or FILE for the others
     std::string where;              ///< "file:line" for messages
 };

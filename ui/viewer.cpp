@@ -79,8 +79,14 @@ void queue_key(GLFWwindow* window, int key, int scancode, int action, int mods) 
 }
 
 bool parse_bool(const std::string& text, bool& out) {
-    if (text == "1" || text == "true" || text == "on") { out = true; return true; }
-    if (text == "0" || text == "false" || text == "off") { out = false; return true; }
+    if (text == "1" || text == "true" || text == "on") {
+        out = true;
+        return true;
+    }
+    if (text == "0" || text == "false" || text == "off") {
+        out = false;
+        return true;
+    }
     return false;
 }
 
@@ -111,8 +117,8 @@ Viewer::Viewer(const ViewerOptions& options, GLFWwindow* window)
         if (!log_) throw InputError(options_.log->string() + ": cannot be written");
         log_ << "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second,ui_scale\n";
     }
-    const Scene scene = options_.scene ? load_scene(*options_.scene, options_.overrides)
-                                       : demo_scene(options_.overrides);
+    const Scene scene =
+        options_.scene ? load_scene(*options_.scene, options_.overrides) : demo_scene(options_.overrides);
     Preset start = preset_from_scene(scene);
     system_ = start.system;
     controls_ = start.programme.front().controls;
@@ -197,7 +203,11 @@ int Viewer::run() {
         }
         const auto now = std::chrono::steady_clock::now();
         const double window = std::chrono::duration<double>(now - fps_start).count();
-        if (window > 0.5) { ui_fps_ = fps_frames / window; fps_frames = 0; fps_start = now; }
+        if (window > 0.5) {
+            ui_fps_ = fps_frames / window;
+            fps_frames = 0;
+            fps_start = now;
+        }
         const bool shot_pending = options_.frames == 0 && options_.screenshot && !first_shot_taken_;
         if (options_.exit && (last || (options_.frames == 0 && script_next_ >= script_.size() && !shot_pending)))
             quit_ = true;
@@ -228,8 +238,10 @@ void Viewer::apply_preset(const Preset& preset, bool rebuild) {
     preset_name_ = preset.name;
     const double speed = controls_.speed;
     const bool paused = controls_.paused;
-    if (preset.scene && rebuild) physics_->push(LoadScene{*preset.scene});
-    else if (rebuild) physics_->push(ResetSystem{system_});
+    if (preset.scene && rebuild)
+        physics_->push(LoadScene{*preset.scene});
+    else if (rebuild)
+        physics_->push(ResetSystem{system_});
     history_.clear();
     selected_ = -1;
     programme_ = preset.programme;
@@ -275,12 +287,15 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
     }();
     auto need_number = [&](double lo, double hi) {
         if (numeric && number >= lo && number <= hi) return true;
-        message = key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" +
-                  value + "'";
+        message =
+            key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" + value + "'";
         return false;
     };
     if (key == "protocol") {
-        if (!parse_drive(value, controls_.drive)) { message = "unknown protocol '" + value + "'"; return false; }
+        if (!parse_drive(value, controls_.drive)) {
+            message = "unknown protocol '" + value + "'";
+            return false;
+        }
         user_edit();
     } else if (key == "target_phi") {
         if (!need_number(1e-4, 0.95)) return false;
@@ -288,7 +303,10 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         user_edit();
     } else if (key == "compression_rate") {
         if (!need_number(-10, 10)) return false;
-        if (number == 0.0) { message = "compression_rate must be non-zero (use protocol relax)"; return false; }
+        if (number == 0.0) {
+            message = "compression_rate must be non-zero (use protocol relax)";
+            return false;
+        }
         controls_.compression_rate = std::abs(number);
         if (number < 0 && controls_.drive == Drive::compress) controls_.drive = Drive::decompress;
         user_edit();
@@ -297,7 +315,10 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         controls_.shear_rate = number;
         user_edit();
     } else if (key == "integrator") {
-        if (!parse_method(value, controls_.stepping.method)) { message = "unknown integrator '" + value + "'"; return false; }
+        if (!parse_method(value, controls_.stepping.method)) {
+            message = "unknown integrator '" + value + "'";
+            return false;
+        }
         user_edit();
     } else if (key == "dt") {
         if (!need_number(1e-6, 1.0)) return false;
@@ -308,8 +329,10 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         controls_.stepping.skin = number;
         user_edit();
     } else if (key == "speed") {
-        if (value == "max") number = 0.0;
-        else if (!need_number(0, 1e9)) return false;
+        if (value == "max")
+            number = 0.0;
+        else if (!need_number(0, 1e9))
+            return false;
         controls_.speed = number;
         push_controls();
     } else if (key == "N") {
@@ -319,7 +342,10 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         if (!need_number(0.1, 100)) return false;
         system_.A = number;
     } else if (key == "drag") {
-        if (!parse_drag_model(value, system_.drag)) { message = "unknown drag model '" + value + "'"; return false; }
+        if (!parse_drag_model(value, system_.drag)) {
+            message = "unknown drag model '" + value + "'";
+            return false;
+        }
     } else if (key == "phi0") {
         if (!need_number(1e-4, 0.9)) return false;
         system_.phi0 = number;
@@ -328,11 +354,17 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         system_.seed = std::uint64_t(number);
     } else if (key == "color") {
         const auto mode = render::parse_color_mode(value);
-        if (!mode) { message = "unknown colour mode '" + value + "' (" + render::color_mode_names() + ")"; return false; }
+        if (!mode) {
+            message = "unknown colour mode '" + value + "' (" + render::color_mode_names() + ")";
+            return false;
+        }
         style_.color = *mode;
         style_dirty_ = true;
     } else if (key == "contacts" || key == "images" || key == "overlay") {
-        if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
+        if (!parse_bool(value, flag)) {
+            message = key + " must be on or off";
+            return false;
+        }
         (key == "contacts" ? style_.contact_network : key == "images" ? style_.periodic_images : style_.overlay) = flag;
         style_dirty_ = true;
     } else if (key == "ui_scale") {
@@ -342,16 +374,27 @@ bool Viewer::apply_setting(const std::string& key, const std::string& value, std
         if (!need_number(1e-9, 1e12)) return false;
         record_every_ = number;
     } else if (key == "record_clock") {
-        if (value != "time" && value != "strain") { message = "record_clock must be time or strain"; return false; }
+        if (value != "time" && value != "strain") {
+            message = "record_clock must be time or strain";
+            return false;
+        }
         record_by_strain_ = value == "strain";
     } else if (key == "canvas_only") {
-        if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
+        if (!parse_bool(value, flag)) {
+            message = key + " must be on or off";
+            return false;
+        }
         canvas_only_ = flag;
     } else if (key == "controls" || key == "plots") {
-        if (!parse_bool(value, flag)) { message = key + " must be on or off"; return false; }
+        if (!parse_bool(value, flag)) {
+            message = key + " must be on or off";
+            return false;
+        }
         if (flag != (key == "controls" ? controls_open_ : plots_open_)) {
-            if (key == "controls") toggle_controls();
-            else toggle_plots();
+            if (key == "controls")
+                toggle_controls();
+            else
+                toggle_plots();
         }
     }
     return true;
@@ -365,25 +408,37 @@ void Viewer::run_script() {
         const ScriptCommand& c = script_[script_next_++];
         std::string message;
         bool ok = true;
-        if (c.verb == "set") ok = apply_setting(c.args[0], c.args[1], message);
-        else if (c.verb == "pause" || c.verb == "resume") { controls_.paused = c.verb == "pause"; push_controls(); }
-        else if (c.verb == "step") step_once();
-        else if (c.verb == "reset") reset_system();
-        else if (c.verb == "clear") physics_->push(ClearStatistics{});
-        else if (c.verb == "screenshot") screenshot_request_ = c.args[0];
-        else if (c.verb == "layout") layout_request_ = c.args[0];
+        if (c.verb == "set")
+            ok = apply_setting(c.args[0], c.args[1], message);
+        else if (c.verb == "pause" || c.verb == "resume") {
+            controls_.paused = c.verb == "pause";
+            push_controls();
+        } else if (c.verb == "step")
+            step_once();
+        else if (c.verb == "reset")
+            reset_system();
+        else if (c.verb == "clear")
+            physics_->push(ClearStatistics{});
+        else if (c.verb == "screenshot")
+            screenshot_request_ = c.args[0];
+        else if (c.verb == "layout")
+            layout_request_ = c.args[0];
         else if (c.verb == "record") {
             ok = start_recording(c.args[0], &message);
             if (!ok) message = "record: " + message;
-        }
-        else if (c.verb == "stop") stop_recording();
-        else if (c.verb == "quit") quit_ = true;
+        } else if (c.verb == "stop")
+            stop_recording();
+        else if (c.verb == "quit")
+            quit_ = true;
         else if (c.verb == "preset") {
             auto it = std::find_if(presets_.begin(), presets_.end(), [&](const Preset& p) {
                 return p.name == c.args[0] || std::filesystem::path(p.name).stem() == c.args[0];
             });
-            if (it == presets_.end()) { ok = false; message = "unknown preset '" + c.args[0] + "'"; }
-            else apply_preset(*it);
+            if (it == presets_.end()) {
+                ok = false;
+                message = "unknown preset '" + c.args[0] + "'";
+            } else
+                apply_preset(*it);
         }
         if (!ok) {
             std::fprintf(stderr, "staples: error: view: %s: %s\n", c.where.c_str(), message.c_str());
@@ -394,7 +449,10 @@ void Viewer::run_script() {
 }
 
 void Viewer::step_once() {
-    if (!controls_.paused) { controls_.paused = true; push_controls(); }
+    if (!controls_.paused) {
+        controls_.paused = true;
+        push_controls();
+    }
     physics_->push(StepOnce{});
 }
 
@@ -422,7 +480,10 @@ void Viewer::handle_keys() {
         }
         if (press.key == GLFW_KEY_S) step_once();  // repeats while held
         if (press.repeat) continue;
-        if (press.key == GLFW_KEY_SPACE) { controls_.paused = !controls_.paused; push_controls(); }
+        if (press.key == GLFW_KEY_SPACE) {
+            controls_.paused = !controls_.paused;
+            push_controls();
+        }
         if (press.key == GLFW_KEY_R) reset_system();
         if (press.key == GLFW_KEY_F) screenshot_request_ = next_screenshot_name();
         if (press.key == GLFW_KEY_TAB) canvas_only_ = !canvas_only_;
@@ -499,11 +560,11 @@ std::filesystem::path Viewer::next_screenshot_name() {
 
 }  // namespace detail
 
-
 int viewer_physics_threads(int cores) { return std::max(1, cores - 1); }
 
 int run_viewer(const ViewerOptions& options) {
-    if (options.threads > 0) set_threads(options.threads);
+    if (options.threads > 0)
+        set_threads(options.threads);
     else if (!std::getenv("STAPLES_THREADS") && !std::getenv("OMP_NUM_THREADS"))
         set_threads(viewer_physics_threads(available_cpus()), false);  // a default: the team adapts
     glfwSetErrorCallback(remember_glfw_error);
@@ -534,7 +595,8 @@ int run_viewer(const ViewerOptions& options) {
     }
     GLFWwindow* window = glfwCreateWindow(width, height, "staples view", nullptr, nullptr);
     if (!window) {
-        std::fprintf(stderr, "staples: error: view: cannot create an OpenGL 3.3 window (%s); use `staples run` instead\n",
+        std::fprintf(stderr,
+                     "staples: error: view: cannot create an OpenGL 3.3 window (%s); use `staples run` instead\n",
                      last_glfw_error.c_str());
         glfwTerminate();
         return 2;

@@ -12,18 +12,19 @@ namespace staples::ui {
 
 /// What `staples view` was asked to do.
 struct ViewerOptions {
-    std::optional<std::filesystem::path> scene;  ///< nothing: the built-in demo
-    std::vector<std::string> overrides;          ///< --set key=value, applied to the scene
-    std::optional<std::filesystem::path> script; ///< timed commands (view_script.hpp)
-    long frames = 0;                             ///< with --screenshot/--exit: after this many frames
+    std::optional<std::filesystem::path> scene;   ///< nothing: the built-in demo
+    std::vector<std::string> overrides;           ///< --set key=value, applied to the scene
+    std::optional<std::filesystem::path> script;  ///< timed commands (view_script.hpp)
+    long frames = 0;                              ///< with --screenshot/--exit: after this many frames
     std::optional<std::filesystem::path> screenshot;
-    bool exit = false;                           ///< quit after --frames (or the script's last command)
-    std::optional<std::filesystem::path> log;    ///< CSV: frame, t, strain, phi, rates, steps, holding, wall seconds, UI frames/s, physics steps/s
-    int width = 0;                               ///< 0 (with height 0): the screen's work area
+    bool exit = false;  ///< quit after --frames (or the script's last command)
+    std::optional<std::filesystem::path>
+        log;        ///< CSV: frame, t, strain, phi, rates, steps, holding, wall seconds, UI frames/s, physics steps/s
+    int width = 0;  ///< 0 (with height 0): the screen's work area
     int height = 0;
-    float ui_scale = 1.0f;                       ///< fonts, widgets and plots together (0.5 .. 4)
-    double max_fps = 60.0;                       ///< the UI draws at most this many frames a second (0: no cap)
-    int threads = 0;                             ///< the physics' threads (0: viewer_physics_threads())
+    float ui_scale = 1.0f;  ///< fonts, widgets and plots together (0.5 .. 4)
+    double max_fps = 60.0;  ///< the UI draws at most this many frames a second (0: no cap)
+    int threads = 0;        ///< the physics' threads (0: viewer_physics_threads())
 };
 
 /// The physics' threads when neither --threads nor STAPLES_THREADS / OMP_NUM_THREADS

@@ -74,8 +74,8 @@ void Viewer::draw_scene() {
     const ImVec2 shown(origin.x + width / scale, origin.y + height / scale);
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
     // GL's first row is the bottom: the texture is shown flipped.
-    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(renderer_->color_texture())), origin,
-                   shown, ImVec2(0, 1), ImVec2(1, 0));
+    draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(renderer_->color_texture())), origin, shown,
+                   ImVec2(0, 1), ImVec2(1, 0));
     scene_shown_ = true;
 
     const render::ViewTransform view = render::make_view_transform(s.L, width, height, style_.window);
@@ -97,8 +97,7 @@ void Viewer::handle_mouse(const render::ViewTransform& view, ImVec2 origin, ImVe
     const bool inside = mouse.x >= origin.x && mouse.x < corner.x && mouse.y >= origin.y && mouse.y < corner.y;
     if (io.WantCaptureMouse || !inside) return;
     render::ViewWindow window{0.5 * (view.visible.x_min + view.visible.x_max),
-                              0.5 * (view.visible.y_min + view.visible.y_max),
-                              view.visible.x_max - view.visible.x_min};
+                              0.5 * (view.visible.y_min + view.visible.y_max), view.visible.x_max - view.visible.x_min};
     bool moved = false;
     if (io.MouseWheel != 0.0f) {
         // Zoom about the point under the cursor, which stays where it is.
@@ -135,7 +134,10 @@ void Viewer::select_at(const Eigen::Vector2d& point) {
         const Eigen::Vector2d near = s.position[i] + box.nearest_image(point - s.position[i]);
         for (const RodAxis& rod : s.rods[i]) {
             const double d = segment_distance(near, rod.from, rod.to);
-            if (d < best) { best = d; selected_ = i; }
+            if (d < best) {
+                best = d;
+                selected_ = i;
+            }
         }
     }
 }
@@ -185,7 +187,8 @@ bool Viewer::start_recording(const std::filesystem::path& file, std::string* mes
     try {
         if (!render::is_video_file(file)) throw InputError(file.string() + ": must end in .mp4 or .mpg");
         if (render_width_ <= 0) throw InputError("nothing drawn yet");
-        recorder_ = std::make_unique<render::VideoEncoder>(file, render_width_, render_height_, render::VideoSettings{});
+        recorder_ =
+            std::make_unique<render::VideoEncoder>(file, render_width_, render_height_, render::VideoSettings{});
         record_file_ = file;
         cadence_.emplace(record_by_strain_ ? Clock::strain : Clock::time, record_every_);
         rendered_serial_ = -1;  // the movie starts with the snapshot on screen now
@@ -226,7 +229,9 @@ void Viewer::write_layout(const std::filesystem::path& file) {
     out["plots"] = panel_place_name(layout_.plots_place);
     out["windows"] = nlohmann::json::array();
     for (const PanelNote& n : panel_notes_)
-        out["windows"].push_back({{"name", n.name}, {"rect", rect(n.rect)}, {"content_right", n.content_right},
+        out["windows"].push_back({{"name", n.name},
+                                  {"rect", rect(n.rect)},
+                                  {"content_right", n.content_right},
                                   {"items_right", n.items_right}});
     out["items"] = nlohmann::json::array();
     for (const ItemNote& n : item_notes_)
@@ -255,8 +260,8 @@ void Viewer::write_log_row() {
     const Snapshot& s = frame_.snapshot;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     char row[320];
-    std::snprintf(row, sizeof row, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%ld,%d,%.6f,%.2f,%.1f,%.2f\n", frame_number_, s.time,
-                  s.strain, s.packing_fraction, s.shear_rate, s.compression_rate, frame_.steps,
+    std::snprintf(row, sizeof row, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%ld,%d,%.6f,%.2f,%.1f,%.2f\n", frame_number_,
+                  s.time, s.strain, s.packing_fraction, s.shear_rate, s.compression_rate, frame_.steps,
                   frame_.holding ? 1 : 0, wall, ui_fps_, frame_.steps_per_second, double(ui_scale_));
     log_ << row;
     log_.flush();

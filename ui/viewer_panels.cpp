@@ -40,7 +40,10 @@ bool signed_log_slider(const char* label, double& value, double lo, double hi, c
     ImGui::PushID(label);
     const float button_width = std::max(ImGui::CalcTextSize(positive).x, ImGui::CalcTextSize(negative).x) +
                                2.0f * ImGui::GetStyle().FramePadding.x;
-    if (ImGui::Button(value < 0 ? negative : positive, ImVec2(button_width, 0))) { value = -value; changed = true; }
+    if (ImGui::Button(value < 0 ? negative : positive, ImVec2(button_width, 0))) {
+        value = -value;
+        changed = true;
+    }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("click to reverse the sign of %s", label);
     ImGui::SameLine();
     float magnitude = float(std::clamp(std::abs(value), lo, hi));
@@ -99,7 +102,8 @@ void Viewer::draw_legend() {
         ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 220.0f * ui_scale_);
         ImGui::Text("%.0f frames/s   %.0f steps/s", ui_fps_, frame_.steps_per_second);
         if (recorder_)
-            ImGui::TextWrapped("recording %s: %ld frames", record_file_.filename().string().c_str(), recorder_->frames());
+            ImGui::TextWrapped("recording %s: %ld frames", record_file_.filename().string().c_str(),
+                               recorder_->frames());
         draw_dropped_frames();
     }
     const Snapshot& s = frame_.snapshot;
@@ -121,8 +125,10 @@ void Viewer::draw_legend() {
             char label[16];
             std::snprintf(label, sizeof label, "%d", z);
             const float item = swatch + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
-            if (used > 0.0f && used + item + ImGui::GetStyle().ItemSpacing.x <= bar_width) ImGui::SameLine();
-            else used = 0.0f;
+            if (used > 0.0f && used + item + ImGui::GetStyle().ItemSpacing.x <= bar_width)
+                ImGui::SameLine();
+            else
+                used = 0.0f;
             const ImVec2 at = ImGui::GetCursorScreenPos();
             draw->AddRectFilled(at, ImVec2(at.x + swatch, at.y + swatch),
                                 to_imgui(render::contact_number_color(z, lowest, highest)));
@@ -220,7 +226,9 @@ void Viewer::draw_state_lines() {
     ImGui::TextWrapped("strain = %.4g   p = %.3e   <z> = %.3f", s.strain, s.pressure, s.mean_contact_number);
     note_item("<z> = ...");
     ImGui::TextWrapped("%.0f steps/s   %.0f frames/s   %s", frame_.steps_per_second, ui_fps_,
-                       frame_.controls.paused ? "PAUSED" : frame_.holding ? "holding at target" : "running");
+                       frame_.controls.paused ? "PAUSED"
+                       : frame_.holding       ? "holding at target"
+                                              : "running");
     if (!frame_.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "error: %s", frame_.error.c_str());
     if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
     draw_dropped_frames();
@@ -250,7 +258,8 @@ void Viewer::draw_presets_section() {
         ImGui::EndCombo();
     }
     if (!programme_.empty())
-        ImGui::TextWrapped("programme: stage %zu of %zu (%s)", stage_ + 1, programme_.size(), drive_name(controls_.drive));
+        ImGui::TextWrapped("programme: stage %zu of %zu (%s)", stage_ + 1, programme_.size(),
+                           drive_name(controls_.drive));
 }
 
 void Viewer::draw_protocol_section() {
@@ -264,7 +273,10 @@ void Viewer::draw_protocol_section() {
     controls_.drive = Drive(drive);
     float target = float(controls_.target_phi);
     ImGui::SetNextItemWidth(-110.0f * ui_scale_);
-    if (ImGui::SliderFloat("target phi", &target, 0.01f, 0.9f, "%.4f")) { controls_.target_phi = target; changed = true; }
+    if (ImGui::SliderFloat("target phi", &target, 0.01f, 0.9f, "%.4f")) {
+        controls_.target_phi = target;
+        changed = true;
+    }
     note_item("target phi");
     double epsilon = controls_.drive == Drive::decompress ? -controls_.compression_rate : controls_.compression_rate;
     const float label_width = 110.0f * ui_scale_;
@@ -279,7 +291,10 @@ void Viewer::draw_protocol_section() {
     note_item("gamma-dot");
     int method = int(controls_.stepping.method);
     ImGui::SetNextItemWidth(100.0f * ui_scale_);
-    if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0heun_adaptive\0")) { controls_.stepping.method = Method(method); changed = true; }
+    if (ImGui::Combo("integrator", &method, "euler\0heun\0rk4\0heun_adaptive\0")) {
+        controls_.stepping.method = Method(method);
+        changed = true;
+    }
     note_item("integrator");
     same_line_if_fits(80.0f * ui_scale_ + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("dt").x);
     float dt = float(controls_.stepping.dt);
@@ -292,7 +307,10 @@ void Viewer::draw_protocol_section() {
     if (changed) user_edit();
 
     bool fastest = controls_.speed == 0.0;
-    if (ImGui::Checkbox("as fast as possible", &fastest)) { controls_.speed = fastest ? 0.0 : 10.0; push_controls(); }
+    if (ImGui::Checkbox("as fast as possible", &fastest)) {
+        controls_.speed = fastest ? 0.0 : 10.0;
+        push_controls();
+    }
     note_item("as fast as possible");
     if (!fastest) {
         float speed = float(controls_.speed);
@@ -302,7 +320,10 @@ void Viewer::draw_protocol_section() {
             push_controls();
         }
     }
-    if (ImGui::Button(controls_.paused ? "Run (space)" : "Pause (space)")) { controls_.paused = !controls_.paused; push_controls(); }
+    if (ImGui::Button(controls_.paused ? "Run (space)" : "Pause (space)")) {
+        controls_.paused = !controls_.paused;
+        push_controls();
+    }
     same_line_if_fits(button_width("Step (S)"));
     if (ImGui::Button("Step (S)")) step_once();
     same_line_if_fits(button_width("Clear statistics"));
@@ -344,14 +365,16 @@ void Viewer::draw_display_section() {
     style_dirty_ |= ImGui::Checkbox("images", &style_.periodic_images);
     same_line_if_fits(check_width("overlay"));
     style_dirty_ |= ImGui::Checkbox("overlay", &style_.overlay);
-    if (ImGui::Button("Whole box")) { style_.window.reset(); style_dirty_ = true; }
+    if (ImGui::Button("Whole box")) {
+        style_.window.reset();
+        style_dirty_ = true;
+    }
     same_line_if_fits(button_width("Canvas only (Tab)"));
     if (ImGui::Button("Canvas only (Tab)")) canvas_only_ = true;
     draw_legend();
     float scale = ui_scale_;
     ImGui::SetNextItemWidth(-110.0f * ui_scale_);
-    if (ImGui::SliderFloat("UI scale", &scale, smallest_ui_scale, largest_ui_scale, "%.2f"))
-        set_ui_scale(scale);
+    if (ImGui::SliderFloat("UI scale", &scale, smallest_ui_scale, largest_ui_scale, "%.2f")) set_ui_scale(scale);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("fonts, widgets and plots; also Ctrl +, Ctrl -, Ctrl 0");
     note_item("UI scale");
 }
@@ -368,16 +391,19 @@ void Viewer::draw_files_section() {
     ImGui::InputText("##video", video_file_, sizeof video_file_);
     same_line_if_fits(button_width(recorder_ ? "Stop" : "Record"));
     if (recorder_ ? ImGui::Button("Stop") : ImGui::Button("Record")) {
-        if (recorder_) stop_recording();
-        else start_recording(video_file_);
+        if (recorder_)
+            stop_recording();
+        else
+            start_recording(video_file_);
     }
     float every = float(record_every_);
     ImGui::SetNextItemWidth(100.0f * ui_scale_);
     if (ImGui::InputFloat("##record every", &every, 0, 0, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) && every > 0)
         record_every_ = every;
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("a frame each time the simulation clock advanced by this much (from the next Record); at "
-                          "most one per drawn frame, the rest are counted as dropped");
+        ImGui::SetTooltip(
+            "a frame each time the simulation clock advanced by this much (from the next Record); at "
+            "most one per drawn frame, the rest are counted as dropped");
     same_line_if_fits(110.0f * ui_scale_);
     int clock = record_by_strain_ ? 1 : 0;
     ImGui::SetNextItemWidth(110.0f * ui_scale_);
@@ -398,7 +424,8 @@ void Viewer::draw_staple_section() {
     ImGui::TextWrapped("staple %d   r = (%.3f, %.3f)", i, s.position[i].x(), s.position[i].y());
     ImGui::TextWrapped("theta = %.4f (%.1f deg mod 360)", s.theta[i],
                        std::fmod(std::fmod(s.theta[i] * 180 / std::numbers::pi, 360.0) + 360.0, 360.0));
-    if (i < int(s.contact_number.size())) ImGui::TextWrapped("z = %d   energy = %.3e", s.contact_number[i], s.energy[i]);
+    if (i < int(s.contact_number.size()))
+        ImGui::TextWrapped("z = %d   energy = %.3e", s.contact_number[i], s.energy[i]);
     if (i < int(frame_.force.size()))
         ImGui::TextWrapped("F = (%.3e, %.3e)   tau = %.3e", frame_.force[i].x(), frame_.force[i].y(), frame_.torque[i]);
     if (i < int(s.angular_velocity.size())) ImGui::TextWrapped("theta-dot = %.3e", s.angular_velocity[i]);
@@ -406,11 +433,12 @@ void Viewer::draw_staple_section() {
 
 void Viewer::draw_help_section() {
     if (!ImGui::CollapsingHeader("Help")) return;
-    ImGui::TextUnformatted("space  pause / run\nS      single step\nR      reset (new random addition)\n"
-                           "F      screenshot (PNG)\nTab    canvas only / panels\n"
-                           "C, P   open / close the controls, the plots (when collapsed)\n"
-                           "Ctrl + / Ctrl -   larger / smaller UI\nCtrl 0  UI scale 1\nwheel  zoom about the cursor\n"
-                           "drag   pan\nclick  select a staple (its contacts in red)");
+    ImGui::TextUnformatted(
+        "space  pause / run\nS      single step\nR      reset (new random addition)\n"
+        "F      screenshot (PNG)\nTab    canvas only / panels\n"
+        "C, P   open / close the controls, the plots (when collapsed)\n"
+        "Ctrl + / Ctrl -   larger / smaller UI\nCtrl 0  UI scale 1\nwheel  zoom about the cursor\n"
+        "drag   pan\nclick  select a staple (its contacts in red)");
 }
 
 void Viewer::draw_plots() {
@@ -475,12 +503,10 @@ void Viewer::draw_plots() {
     plot_histogram_with_curve("P(theta) on [0, 2 pi); red: isolated", density, analytic, 1.3f * height);
     ImGui::Checkbox("analytic isolated-staple curve", &show_analytic_);
     const double rate = std::abs(frame_.snapshot.shear_rate);
-    if (rate > 0.0)
-    {
+    if (rate > 0.0) {
         ImGui::TextWrapped("<|theta-dot|>/gamma-dot = %.4f", frame_.mean_abs_rotation_rate / rate);
         ImGui::TextWrapped("  isolated staple: %.4f", frame_.shape.isolated_rotation_ratio());
-    }
-    else
+    } else
         ImGui::TextWrapped("<|theta-dot|>/gamma-dot: needs shear");
     ImGui::TextWrapped("statistics over %ld steps", frame_.statistics_steps);
     if (!frame_.statistics_note.empty()) ImGui::TextWrapped("%s", frame_.statistics_note.c_str());

@@ -46,8 +46,10 @@ private:
     // Sends the controls; while a programme runs only its speed and pause (the stages
     // are the physics thread's), else the whole drive.
     void push_controls() {
-        if (!programme_.empty()) physics_->push(SetPace{controls_.speed, controls_.paused});
-        else physics_->push(SetControls{controls_});
+        if (!programme_.empty())
+            physics_->push(SetPace{controls_.speed, controls_.paused});
+        else
+            physics_->push(SetControls{controls_});
     }
 
     // A change made by hand (or by a script's `set`): the preset's programme stops.
@@ -189,7 +191,7 @@ private:
     std::vector<PanelNote> panel_notes_;
     std::vector<ItemNote> item_notes_;
     std::optional<std::filesystem::path> layout_request_;
-    float plots_rest_height_ = 0.0f; // the plots panel's height less its plots, last frame
+    float plots_rest_height_ = 0.0f;  // the plots panel's height less its plots, last frame
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point next_frame_ = started_;  // the frame cap's next slot
 };

@@ -120,7 +120,9 @@ public:
         nlohmann::json stages = nlohmann::json::array();
         for (const Stage& stage : scene.stages) {
             nlohmann::json st;
-            st["protocol"] = stage.protocol == Protocol::shear ? "shear" : stage.protocol == Protocol::compress ? "compress" : "relax";
+            st["protocol"] = stage.protocol == Protocol::shear      ? "shear"
+                             : stage.protocol == Protocol::compress ? "compress"
+                                                                    : "relax";
             st["rate"] = stage.rate;
             if (stage.until_phi) st["until_phi"] = *stage.until_phi;
             if (stage.strain) st["strain"] = *stage.strain;

@@ -31,10 +31,10 @@ std::string toml_text(const toml::table& table) {
 void check_stages(const Scene& scene) {
     for (const Stage& stage : scene.stages)
         if (stage.protocol == Protocol::minimize || stage.protocol == Protocol::quasistatic)
-            throw InputError(scene.file + ": stage: the page runs relax, compress and shear stages; `staples run` runs "
+            throw InputError(scene.file +
+                             ": stage: the page runs relax, compress and shear stages; `staples run` runs "
                              "minimize and quasistatic");
-    if (scene.state_file)
-        throw InputError(scene.file + ": system.state: the page has no files; give N, phi0 and seed");
+    if (scene.state_file) throw InputError(scene.file + ": system.state: the page has no files; give N, phi0 and seed");
 }
 
 double wrapped_angle(double theta) {
@@ -118,7 +118,8 @@ std::string Session::set_drive(const std::string& drive, const std::string& rate
             Stage& stage = scene.stages.front();
             stage.rate = -std::abs(stage.rate);
             if (auto* stages = scene.as_run["stage"].as_array())
-                if (auto* first = stages->empty() ? nullptr : (*stages)[0].as_table()) first->insert_or_assign("rate", stage.rate);
+                if (auto* first = stages->empty() ? nullptr : (*stages)[0].as_table())
+                    first->insert_or_assign("rate", stage.rate);
         }
         std::vector<Leg> legs = scene_legs(scene, state_);
         scene_legs_ = legs.size();
@@ -163,7 +164,8 @@ long Session::advance_until(double budget_ms, long max_steps, double max_time, b
         }
         ++n;
         ++steps_;
-        if (stepper_->leg() != leg) clear_statistics();  // a new stage or the target reached
+        if (stepper_->leg() != leg)
+            clear_statistics();  // a new stage or the target reached
         else if (info.h > 0.0) {
             const double bin_width = 2.0 * std::numbers::pi / orientation_bins;
             for (int i = 0; i < state_.size(); ++i) {
@@ -178,9 +180,7 @@ long Session::advance_until(double budget_ms, long max_steps, double max_time, b
     return n;
 }
 
-long Session::run_stages(long max_steps) {
-    return advance_until(1e12, max_steps, 0.0, true);
-}
+long Session::run_stages(long max_steps) { return advance_until(1e12, max_steps, 0.0, true); }
 
 bool Session::stages_done() const { return stepper_->leg() >= scene_legs_; }
 

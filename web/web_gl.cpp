@@ -38,7 +38,7 @@ WebGlContext::WebGlContext(const std::string& selector) {
     attributes.alpha = false;
     attributes.depth = false;
     attributes.stencil = false;
-    attributes.antialias = false;           // the capsule shader anti-aliases its edges itself
+    attributes.antialias = false;             // the capsule shader anti-aliases its edges itself
     attributes.preserveDrawingBuffer = true;  // so that a screenshot (canvas.toBlob) sees the frame
     handle_ = static_cast<int>(emscripten_webgl_create_context(selector.c_str(), &attributes));
     if (handle_ <= 0) throw std::runtime_error("this browser gives the page no WebGL2 context");

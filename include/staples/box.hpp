@@ -14,7 +14,7 @@ namespace staples {
 /// kept (no -ffast-math here). The nearest image only differs at exact ties, where both
 /// images are equally near.
 inline double round_nearest(double x) {
-    constexpr double magic = 6755399441055744.0;  // 1.5 * 2^52
+    constexpr double magic = 6755399441055744.0;                    // 1.5 * 2^52
     if (!(std::abs(x) < 2251799813685248.0)) return std::round(x);  // 2^51
     return (x + magic) - magic;
 }
@@ -38,7 +38,11 @@ struct Box {
         r.x() -= ny * shift();
         r.x() -= std::floor((r.x() + 0.5 * L) / L) * L;
         // Rounding can leave a coordinate exactly at +L/2; the box is half-open.
-        if (r.y() >= 0.5 * L) { r.y() -= L; r.x() -= shift(); r.x() -= std::floor((r.x() + 0.5 * L) / L) * L; }
+        if (r.y() >= 0.5 * L) {
+            r.y() -= L;
+            r.x() -= shift();
+            r.x() -= std::floor((r.x() + 0.5 * L) / L) * L;
+        }
         if (r.x() >= 0.5 * L) r.x() -= L;
         return r;
     }
@@ -66,8 +70,7 @@ struct Box {
             const double dx = d.x() + ny * s;
             const int nx_lo = static_cast<int>(std::ceil((-cutoff - dx) / L));
             const int nx_hi = static_cast<int>(std::floor((cutoff - dx) / L));
-            for (int nx = nx_lo; nx <= nx_hi; ++nx)
-                visit(Eigen::Vector2d(ny * s + nx * L, ny * L));
+            for (int nx = nx_lo; nx <= nx_hi; ++nx) visit(Eigen::Vector2d(ny * s + nx * L, ny * L));
         }
     }
 };

@@ -49,10 +49,10 @@ RunEstimate estimate_run(const Scene& scene, const StapleShape& shape, int N, do
 
 /// What the machine offers the run.
 struct Resources {
-    double memory = 0.0;            ///< bytes of memory available
-    std::string memory_source;      ///< "MemAvailable", "cgroup memory.max", "STAPLES_MEMORY_AVAILABLE"
-    double disk = 0.0;              ///< bytes free on the output directory's file system
-    std::string disk_source;        ///< the directory statvfs was asked about, or the variable
+    double memory = 0.0;        ///< bytes of memory available
+    std::string memory_source;  ///< "MemAvailable", "cgroup memory.max", "STAPLES_MEMORY_AVAILABLE"
+    double disk = 0.0;          ///< bytes free on the output directory's file system
+    std::string disk_source;    ///< the directory statvfs was asked about, or the variable
 };
 
 /// MemAvailable of /proc/meminfo, lowered to the cgroup's limit (memory.max less

@@ -24,12 +24,12 @@ struct ClosestPoints {
 };
 
 /// Closest points of segments a0-a1 and b0-b1 following docs/physics.md's rule.
-ClosestPoints closest_points(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
-                             const Eigen::Vector2d& b0, const Eigen::Vector2d& b1);
+ClosestPoints closest_points(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
+                             const Eigen::Vector2d& b1);
 
 /// Distance between two segments (no contact rule needed; used for lists and placement).
-double segment_distance(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
-                        const Eigen::Vector2d& b0, const Eigen::Vector2d& b1);
+double segment_distance(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
+                        const Eigen::Vector2d& b1);
 
 /// One rod-rod contact, with a on the lower-index staple.
 struct RodContact {
@@ -42,8 +42,7 @@ struct RodContact {
 };
 
 /// Contact of rods a and b with diameter D; returns false when d >= D (no contact).
-bool rod_contact(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
-                 const Eigen::Vector2d& b0, const Eigen::Vector2d& b1, double D,
-                 RodContact& out);
+bool rod_contact(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
+                 const Eigen::Vector2d& b1, double D, RodContact& out);
 
 }  // namespace staples

@@ -31,8 +31,7 @@ public:
 };
 
 /// Formats "file:line: key: message" (line omitted when 0, key omitted when empty).
-std::string located(const std::string& file, int line, const std::string& key,
-                    const std::string& message);
+std::string located(const std::string& file, int line, const std::string& key, const std::string& message);
 
 }  // namespace staples
 

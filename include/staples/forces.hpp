@@ -17,14 +17,14 @@ namespace staples {
 
 /// One contact between rod a of staple i and rod b of an image of staple j (i < j).
 struct ContactRecord {
-    std::uint32_t i = 0, j = 0;   ///< staples
+    std::uint32_t i = 0, j = 0;         ///< staples
     std::uint8_t rod_i = 0, rod_j = 0;  ///< 0 spine, 1 left barb, 2 right barb
-    Eigen::Vector2d p, q;         ///< closest points (q on j's image)
-    Eigen::Vector2d point;        ///< contact point c_ab
-    Eigen::Vector2d force;        ///< F_ab, on i
-    Eigen::Vector2d separation;   ///< r_j' - r_i, with r_j' the image of j that touches
-    Eigen::Vector2d arm_i;        ///< c_ab - r_i
-    Eigen::Vector2d arm_j;        ///< c_ab - r_j'
+    Eigen::Vector2d p, q;               ///< closest points (q on j's image)
+    Eigen::Vector2d point;              ///< contact point c_ab
+    Eigen::Vector2d force;              ///< F_ab, on i
+    Eigen::Vector2d separation;         ///< r_j' - r_i, with r_j' the image of j that touches
+    Eigen::Vector2d arm_i;              ///< c_ab - r_i
+    Eigen::Vector2d arm_j;              ///< c_ab - r_j'
     double energy = 0.0;
     double overlap = 0.0;
     bool crossing = false;
@@ -40,12 +40,12 @@ struct Forces {
 struct ContactReport {
     std::vector<ContactRecord> contacts;  ///< ascending (rod a, rod b) in the user numbering
     Forces forces;
-    double energy = 0.0;                  ///< total elastic energy
+    double energy = 0.0;                               ///< total elastic energy
     Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();  ///< P_ab (keeps the index order)
     double max_overlap = 0.0;
     long crossings = 0;
-    std::vector<int> contact_number;      ///< z_i
-    std::vector<double> staple_energy;    ///< half of each contact's energy to each staple
+    std::vector<int> contact_number;    ///< z_i
+    std::vector<double> staple_energy;  ///< half of each contact's energy to each staple
     /// p = Tr P / 2.
     double pressure() const { return 0.5 * stress.trace(); }
     /// <z> = 2 contacts / N.
@@ -76,17 +76,17 @@ public:
 
     /// Forces and torques at positions r (real, possibly unwrapped) and angles theta,
     /// on team_size(N) threads.
-    void evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
-                  const Box& box, Forces& out);
+    void evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta, const Box& box,
+                  Forces& out);
     /// The same as one member of a team: every member calls it with the same arguments
     /// (out is complete for all of them on return).
-    void evaluate(const Team& team, const std::vector<Eigen::Vector2d>& position,
-                  const std::vector<double>& theta, const Box& box, Forces& out);
+    void evaluate(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                  const Box& box, Forces& out);
 
     /// The detailed pass: every contact, the energy, the stress tensor, z_i. Contacts
     /// come in the user's order of (rod a, rod b).
-    ContactReport report(const std::vector<Eigen::Vector2d>& position,
-                         const std::vector<double>& theta, const Box& box);
+    ContactReport report(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                         const Box& box);
 
     /// Rebuilds the list, and renews the internal order, when the motion since the last
     /// build may exceed the skin (always the first time and after invalidate()); true
@@ -123,15 +123,17 @@ public:
     /// Forgets the neighbour list (after a jump in the configuration).
     void invalidate() { built_ = false; }
     /// Rebuilds the list (and the internal order) for this configuration now.
-    void rebuild_list(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
-                      const Box& box);
+    void rebuild_list(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta, const Box& box);
 
     /// The pair loop (default: the vector one where the build has SIMD).
     void set_pair_kernel(PairKernel kernel) { kernel_ = kernel; }
     PairKernel pair_kernel() const { return kernel_; }
     /// Whether rebuilds renew the internal spatial order (on by default; off keeps the
     /// user's order, for benchmarks of its effect).
-    void set_spatial_order(bool on) { spatial_order_ = on; built_ = false; }
+    void set_spatial_order(bool on) {
+        spatial_order_ = on;
+        built_ = false;
+    }
 
     const StapleShape& shape() const { return shape_; }
     long evaluations() const { return evaluations_; }
@@ -182,13 +184,13 @@ private:
 
     // Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
     std::vector<std::uint32_t> order_, rank_, user_rod_;
-    std::vector<std::size_t> bounds_;  // the members' shares of the staples (balance())
+    std::vector<std::size_t> bounds_;    // the members' shares of the staples (balance())
     std::vector<double> x_, y_, theta_;  // a configuration gathered from the user's order
     std::vector<double> cos_, sin_;      // of the configuration last placed
     RodArrays rods_;
     NeighbourList list_;
     PairForces pair_forces_;
-    InternalForces internal_;            // evaluate()'s forces before the scatter
+    InternalForces internal_;  // evaluate()'s forces before the scatter
     PerThread<double> drift_;
     // At the last build: scaled positions and angles (internal order), box.
     std::vector<double> sx_build_, sy_build_, theta_build_;

@@ -47,8 +47,8 @@ struct AdaptiveControl {
 /// Outcome of one adaptive attempt.
 struct AdaptiveAttempt {
     bool accepted = false;
-    double error = 0.0;       ///< local error / tolerance
-    double h_skin = 0.0;      ///< the step at which the fastest rod end moves skin/2
+    double error = 0.0;   ///< local error / tolerance
+    double h_skin = 0.0;  ///< the step at which the fastest rod end moves skin/2
 };
 
 /// Safety bounds checked after every step.
@@ -72,8 +72,7 @@ public:
     /// corrector differ by the local error estimate. The state is replaced only when the
     /// error is within tolerance, h is within the skin cap and the step guard holds;
     /// otherwise the state is kept and k1 is reused by the next attempt from it.
-    AdaptiveAttempt attempt(State& state, const Flow& flow, double h, double t_new,
-                            const AdaptiveControl& control);
+    AdaptiveAttempt attempt(State& state, const Flow& flow, double h, double t_new, const AdaptiveControl& control);
 
     Method method() const { return method_; }
 
@@ -121,9 +120,9 @@ private:
     Rates k1_, k2_, k3_, k4_;
     PerThread<Move> moves_;
     PerThread<double> speeds_;
-    bool k1_valid_ = false;     // k1_ holds the rates at the current state (after a rejection)
+    bool k1_valid_ = false;  // k1_ holds the rates at the current state (after a rejection)
     double k1_time_ = 0.0;
-    long k1_order_ = -1;        // ... in this internal order of the force field
+    long k1_order_ = -1;  // ... in this internal order of the force field
 };
 
 }  // namespace staples

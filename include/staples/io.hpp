@@ -26,12 +26,10 @@ double cell_x(const Box& box, const Eigen::Vector2d& r);
 std::string format_frame(const State& state, const ExtraColumns& extra = {});
 
 /// Writes one frame to a temporary file beside `path`, fsync'd, and renames it into place.
-void write_state(const std::filesystem::path& path, const State& state,
-                 const ExtraColumns& extra = {});
+void write_state(const std::filesystem::path& path, const State& state, const ExtraColumns& extra = {});
 
 /// Appends one whole frame to a trajectory file.
-void append_frame(const std::filesystem::path& path, const State& state,
-                  const ExtraColumns& extra = {});
+void append_frame(const std::filesystem::path& path, const State& state, const ExtraColumns& extra = {});
 
 /// Moves every r_i to the reference point of `drag` so that the rods stay where they
 /// are (r_new = r_old + (c_old - c_new) R(theta) (0, 1)), then wraps the positions.
@@ -43,17 +41,15 @@ void convert_drag(State& state, DragModel drag);
 State read_state(const std::filesystem::path& path, std::optional<DragModel> drag = {});
 
 /// Reads every frame of a trajectory.
-std::vector<State> read_trajectory(const std::filesystem::path& path,
-                                   std::optional<DragModel> drag = {});
+std::vector<State> read_trajectory(const std::filesystem::path& path, std::optional<DragModel> drag = {});
 
 /// Reads every frame of a trajectory with its extra columns (omega when the frame has
 /// one; empty otherwise), one ExtraColumns per frame.
 std::vector<State> read_trajectory(const std::filesystem::path& path, std::vector<ExtraColumns>& extras);
 
 /// Parses frames from text (`name` is used in error messages); at most `max_frames`.
-std::vector<State> parse_frames(const std::string& text, const std::string& name,
-                                std::optional<DragModel> drag, std::size_t max_frames,
-                                std::vector<ExtraColumns>* extras = nullptr);
+std::vector<State> parse_frames(const std::string& text, const std::string& name, std::optional<DragModel> drag,
+                                std::size_t max_frames, std::vector<ExtraColumns>* extras = nullptr);
 
 /// Writes text to a temporary file beside `path` (`path`.tmp) and renames it into
 /// place, so a reader never sees half a file; with `durable`, the data is fsync'd before

@@ -43,7 +43,7 @@ struct FireSettings {
     double energy_tolerance = 1e-16;
     /// Stop when |E(n) - E(n - check_every)| / N is below this (energy per particle).
     double energy_change_tolerance = 1e-24;
-    int check_every = 50;      ///< iterations between energy evaluations
+    int check_every = 50;           ///< iterations between energy evaluations
     long max_iterations = 1000000;  ///< stop after this many iterations (reported as such)
 };
 
@@ -55,13 +55,13 @@ std::string to_string(FireStop stop);
 /// What a minimisation did.
 struct FireResult {
     FireStop stop = FireStop::force;
-    long iterations = 0;       ///< FIRE steps taken
-    long evaluations = 0;      ///< force evaluations (one per step, and the first)
-    long energy_checks = 0;    ///< contact passes for the energy
-    long restarts = 0;         ///< uphill steps (P <= 0) after which the velocities were zeroed
-    double energy = 0.0;       ///< total elastic energy at the end
-    double residual = 0.0;     ///< max_i sqrt(|F_i|^2 + (tau_i/l)^2) at the end
-    double dt = 0.0;           ///< the step FIRE had reached
+    long iterations = 0;     ///< FIRE steps taken
+    long evaluations = 0;    ///< force evaluations (one per step, and the first)
+    long energy_checks = 0;  ///< contact passes for the energy
+    long restarts = 0;       ///< uphill steps (P <= 0) after which the velocities were zeroed
+    double energy = 0.0;     ///< total elastic energy at the end
+    double residual = 0.0;   ///< max_i sqrt(|F_i|^2 + (tau_i/l)^2) at the end
+    double dt = 0.0;         ///< the step FIRE had reached
     /// E/N at the end.
     double energy_per_particle(int N) const { return N > 0 ? energy / N : 0.0; }
 };

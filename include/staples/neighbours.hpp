@@ -23,9 +23,9 @@ public:
     /// axis + list_cutoff). Pair k runs from rod a to rod b with a of the staple lower in
     /// `user_rod` (the user's rod numbering): docs/physics.md's i < j. Pairs come in the internal
     /// order of the rod that found them (staples, then body rods), which follows space.
-    /// Each staple's entries are sorted by the user number of the other rod, so that the gathered sums do not depend on the
-    /// internal order, on the traversal or on extra pairs out of contact. The whole team
-    /// calls it; the list is the same for any team size.
+    /// Each staple's entries are sorted by the user number of the other rod, so that the gathered sums do not depend on
+    /// the internal order, on the traversal or on extra pairs out of contact. The whole team calls it; the list is the
+    /// same for any team size.
     void build(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, const Box& box,
                double list_cutoff, double centre_cutoff);
 
@@ -52,7 +52,9 @@ public:
     IndexRange pair_share(const Team& team, std::size_t grain) const {
         const std::size_t t = static_cast<std::size_t>(team.rank());
         if (part_first_.size() != static_cast<std::size_t>(team.size()) + 1) return team.share(size(), grain);
-        auto cut = [&](std::size_t k) { return k == 0 || k == part_first_.size() - 1 ? part_first_[k] : part_first_[k] - part_first_[k] % grain; };
+        auto cut = [&](std::size_t k) {
+            return k == 0 || k == part_first_.size() - 1 ? part_first_[k] : part_first_[k] - part_first_[k] % grain;
+        };
         return {cut(t), cut(t + 1)};
     }
 
@@ -87,12 +89,12 @@ private:
     double cell_width_ = 0.0;
     std::vector<std::uint32_t> cell_of_, cell_start_, pos_of_;
     std::vector<std::uint32_t> hist_cell_, hist_entry_;  // per-member counts, then offsets
-    std::vector<double> wx_, wy_, hx_, hy_;    // wrapped centres, half axes: internal order
-    std::vector<double> sx_, sy_, shx_, shy_;  // the same in cell order (padded by a vector)
-    std::vector<double> sowner_;               // staple of each, cell order (exact as double)
-    std::vector<std::int64_t> sid_;            // internal rod of each cell-order position
+    std::vector<double> wx_, wy_, hx_, hy_;              // wrapped centres, half axes: internal order
+    std::vector<double> sx_, sy_, shx_, shy_;            // the same in cell order (padded by a vector)
+    std::vector<double> sowner_;                         // staple of each, cell order (exact as double)
+    std::vector<std::int64_t> sid_;                      // internal rod of each cell-order position
     std::vector<Part> parts_;
-    std::vector<std::uint64_t> sort_key_;      // scratch for the entry sort
+    std::vector<std::uint64_t> sort_key_;  // scratch for the entry sort
 };
 
 }  // namespace staples

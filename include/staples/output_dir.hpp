@@ -31,9 +31,9 @@ std::vector<std::string> take_noted_outputs(const std::filesystem::path& dir);
 
 /// What makes two runs the same run.
 struct RunIdentity {
-    std::string hash;         ///< FNV-1a-64 of the scene as run (after --set) and its state file
+    std::string hash;  ///< FNV-1a-64 of the scene as run (after --set) and its state file
     std::uint64_t seed = 1;
-    std::string scene;        ///< the scene file, for messages
+    std::string scene;  ///< the scene file, for messages
 };
 
 /// DIR/manifest.json.
@@ -75,7 +75,7 @@ struct ClaimResult {
 /// checkpoint (killed before its first) cannot be resumed: its files are to be removed and
 /// the run starts again.
 ClaimResult claim_output_dir(const std::filesystem::path& dir, const RunIdentity& identity, bool overwrite,
-                       const std::string& key);
+                             const std::string& key);
 
 /// Removes the files of the manifest in `dir` (only regular files inside `dir`), the
 /// numbered files of its patterns, directories left empty by that, and the manifest;

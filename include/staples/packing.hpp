@@ -14,8 +14,8 @@ namespace staples {
 
 /// RSA of N staples at phi = 0.2 (seed), compressed with Heun at dt = 0.02 and rate
 /// epsilon to phi (the last step lands on it), then relaxed for `relax_time`.
-State compressed_packing(const StapleShape& shape, int N, double phi, std::uint64_t seed,
-                         double rate, double relax_time);
+State compressed_packing(const StapleShape& shape, int N, double phi, std::uint64_t seed, double rate,
+                         double relax_time);
 
 /// Bumped whenever compressed_packing's algorithm changes, so that caches of its
 /// packings are not reused across the change.

@@ -39,7 +39,7 @@ struct PairFrame {
     /// several or zero length): every pair through the full contact rule, one at a time,
     /// with contact distance (D_i + D_j)/2.
     bool general = false;
-    bool torque_free = false;   ///< disks: the torques are zero by symmetry, and set so
+    bool torque_free = false;  ///< disks: the torques are zero by symmetry, and set so
     PairFrame(const Box& b, const StapleShape& shape);
 };
 

@@ -10,8 +10,8 @@
 namespace staples {
 
 /// True when some rod of staple i comes within D of a rod of staple j or of any image of j.
-bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri,
-                     double theta_i, const Eigen::Vector2d& rj, double theta_j);
+bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri, double theta_i,
+                     const Eigen::Vector2d& rj, double theta_j);
 /// The same with the contact distance given (disks of two sizes: (D_i + D_j)/2) and the
 /// scale of each body (polydisperse rods: d / D, StapleShape::scale).
 bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri, double theta_i,

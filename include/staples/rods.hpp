@@ -26,15 +26,15 @@ struct RodArrays {
     /// Rod r is axes[4 r .. 4 r + 3] = end 0 (x, y), axis u = end 1 - end 0 (x, y): one
     /// record of 32 bytes, so that a pair reads two cache lines however its rods lie.
     std::vector<double> axes;
-    std::size_t staples = 0;     ///< N
+    std::size_t staples = 0;  ///< N
     /// Rods m N' + k for N' = stride >= N: the blocks are padded so that they do not lie
     /// a multiple of 4 KiB apart (loads and stores at such distances stall on x86, "4K
     /// aliasing"); the padding rods are never listed.
     std::size_t stride = 0;
-    double inv_len2 = 0.0;       ///< 1/|u|^2 of every rod when uniform_length (a staple's three have length A)
+    double inv_len2 = 0.0;  ///< 1/|u|^2 of every rod when uniform_length (a staple's three have length A)
     double alpha[max_body_rods] = {}, beta[max_body_rods] = {};  ///< the arm of body rod m, as above
     std::size_t per_body = rods_per_staple;  ///< rods per particle (1..max_body_rods): blocks 0 .. per_body-1 are used
-    bool uniform_length = true;  ///< every rod has the same length (inv_len2 applies to all)
+    bool uniform_length = true;              ///< every rod has the same length (inv_len2 applies to all)
     /// Per rod slot, its particle's diameter (empty: every rod has the shape's D).
     std::vector<double> diameter;
     /// Polydisperse rods (StapleShape::scale): each particle's body is scaled by its
@@ -68,7 +68,7 @@ struct RodArrays {
 /// theta, and writes sin theta and cos theta. Sines and cosines come from the vector
 /// library when the build has one, the same for every staple whatever the range
 /// (results do not depend on the split).
-void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta,
-                IndexRange range, RodArrays& rods, double* sines, double* cosines);
+void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta, IndexRange range,
+                RodArrays& rods, double* sines, double* cosines);
 
 }  // namespace staples

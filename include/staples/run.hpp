@@ -27,9 +27,9 @@ enum class ProgressMode {
 
 /// How a run is carried out (not part of the physics).
 struct RunOptions {
-    bool progress = false;                          ///< live progress line on stderr (as ProgressMode::terminal)
+    bool progress = false;                            ///< live progress line on stderr (as ProgressMode::terminal)
     ProgressMode progress_mode = ProgressMode::none;  ///< overrides `progress` when not none
-    double progress_every = 30.0;                   ///< seconds between lines (ProgressMode::lines)
+    double progress_every = 30.0;                     ///< seconds between lines (ProgressMode::lines)
     /// A directory holding another run's outputs (output_dir.hpp): true removes that run's
     /// files first (the library's default, and `staples run --overwrite`); false refuses it
     /// with an InputError, and an identical finished run gives status "complete".
@@ -63,8 +63,8 @@ struct RunOptions {
 
 /// What a run did.
 struct RunSummary {
-    std::string status = "ok";   ///< "ok", "interrupted", "failed: ..." or "complete" (the
-                                 ///< directory already held this run, finished: nothing done)
+    std::string status = "ok";  ///< "ok", "interrupted", "failed: ..." or "complete" (the
+                                ///< directory already held this run, finished: nothing done)
     long steps = 0;
     long force_evaluations = 0;
     long neighbour_rebuilds = 0;

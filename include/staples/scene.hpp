@@ -57,14 +57,14 @@ enum class Protocol {
 /// One [[stage]] entry.
 struct Stage {
     Protocol protocol = Protocol::relax;
-    double rate = 0.0;                  ///< epsilon (compress) or gamma-dot (shear)
-    std::optional<double> until_phi;    ///< compress until this packing fraction
-    std::optional<double> strain;       ///< shear for this much strain (magnitude)
-    std::optional<double> duration;     ///< run for this long
-    std::optional<double> phi_step;     ///< quasistatic: the first compression steps' delta phi
+    double rate = 0.0;                    ///< epsilon (compress) or gamma-dot (shear)
+    std::optional<double> until_phi;      ///< compress until this packing fraction
+    std::optional<double> strain;         ///< shear for this much strain (magnitude)
+    std::optional<double> duration;       ///< run for this long
+    std::optional<double> phi_step;       ///< quasistatic: the first compression steps' delta phi
     std::optional<double> phi_tolerance;  ///< quasistatic: precision of phi_J
-    std::optional<int> dof;             ///< minimize, quasistatic: degrees of freedom for rattlers
-    int line = 0;                       ///< where it was written, for messages
+    std::optional<int> dof;               ///< minimize, quasistatic: degrees of freedom for rattlers
+    int line = 0;                         ///< where it was written, for messages
 };
 
 /// The names of the measurement columns a scene may ask for.
@@ -75,16 +75,16 @@ const std::vector<std::string>& optional_measurement_columns();
 
 /// A parsed, validated scene.
 struct Scene {
-    std::string file;                   ///< the scene's path as given ("<built-in demo>" for the demo)
-    std::filesystem::path dir;          ///< directory relative paths are resolved against
+    std::string file;           ///< the scene's path as given ("<built-in demo>" for the demo)
+    std::filesystem::path dir;  ///< directory relative paths are resolved against
 
     int N = 0;
     double A = 4.0;
     DragModel drag = DragModel::thin_rod;
-    ShapeKind shape = ShapeKind::staple;          ///< [system] shape
-    std::vector<double> diameters{1.0};           ///< disks: species' diameters
-    std::vector<double> fractions{1.0};           ///< disks: number fractions
-    std::vector<std::array<double, 4>> rods;      ///< composite: rod axes in the input frame
+    ShapeKind shape = ShapeKind::staple;      ///< [system] shape
+    std::vector<double> diameters{1.0};       ///< disks: species' diameters
+    std::vector<double> fractions{1.0};       ///< disks: number fractions
+    std::vector<std::array<double, 4>> rods;  ///< composite: rod axes in the input frame
     /// The shape of [system] (shape.hpp's make_shape of it).
     ShapeSpec shape_spec() const;
     double phi0 = 0.2;
@@ -95,20 +95,20 @@ struct Scene {
     double dt = 0.02;
     double max_displacement = 1.0;
     double skin = 0.5;
-    double tolerance = 1e-4;            ///< heun_adaptive: local error per step, in D
-    double dt_min = 1e-9;               ///< heun_adaptive: smallest step before giving up
-    double dt_max = 1.0;                ///< heun_adaptive: largest step
+    double tolerance = 1e-4;  ///< heun_adaptive: local error per step, in D
+    double dt_min = 1e-9;     ///< heun_adaptive: smallest step before giving up
+    double dt_max = 1.0;      ///< heun_adaptive: largest step
 
     std::vector<Stage> stages;
-    FireSettings minimizer;             ///< [minimizer]: FIRE, for minimize and quasistatic stages
+    FireSettings minimizer;  ///< [minimizer]: FIRE, for minimize and quasistatic stages
 
     std::filesystem::path out_dir;
-    double every = 0.0;                 ///< time between measurement rows (0: stage ends only)
-    double trajectory_every = 0.0;      ///< 0: no trajectory
-    bool trajectory_omega = false;      ///< trajectory frames carry theta-dot_i (omega column)
-    std::vector<std::string> columns;   ///< measurement columns, in order
-    double checkpoint_every = 600.0;    ///< wall-clock seconds between checkpoints (0: none)
-    double checkpoint_every_time = 0.0; ///< simulation time between checkpoints (0: none)
+    double every = 0.0;                  ///< time between measurement rows (0: stage ends only)
+    double trajectory_every = 0.0;       ///< 0: no trajectory
+    bool trajectory_omega = false;       ///< trajectory frames carry theta-dot_i (omega column)
+    std::vector<std::string> columns;    ///< measurement columns, in order
+    double checkpoint_every = 600.0;     ///< wall-clock seconds between checkpoints (0: none)
+    double checkpoint_every_time = 0.0;  ///< simulation time between checkpoints (0: none)
     /// Trajectory files made from trajectory.xyz when the run ends: "gsd"
     /// (trajectory.gsd), "ovito" (trajectory.ovito.xyz); from [output] trajectory_format.
     std::vector<std::string> trajectory_formats;
@@ -116,10 +116,10 @@ struct Scene {
     std::optional<toml::table> render;       ///< the [render] table, if any
     std::optional<toml::table> observables;  ///< the [observables] table, if any
     /// [view]: how `staples view` first shows the scene (`staples run` ignores it).
-    std::optional<std::string> view_color;   ///< view.color, a colour mode
-    bool view_contacts = false;              ///< view.contacts: draw the contact network
-    toml::table as_run;                      ///< the table after --set overrides
-    std::set<std::string> overridden;        ///< keys set on the command line
+    std::optional<std::string> view_color;  ///< view.color, a colour mode
+    bool view_contacts = false;             ///< view.contacts: draw the contact network
+    toml::table as_run;                     ///< the table after --set overrides
+    std::set<std::string> overridden;       ///< keys set on the command line
 
     /// True when a measurement column needs the contact pass.
     bool needs_contacts() const;

@@ -17,11 +17,11 @@ namespace staples {
 /// What a scene says about the shape ([system] shape, A, drag, diameters, fractions, rods).
 struct ShapeSpec {
     ShapeKind kind = ShapeKind::staple;
-    double A = 4.0;                              ///< staple and rod
+    double A = 4.0;  ///< staple and rod
     DragModel drag = DragModel::thin_rod;
-    std::vector<double> diameters{1.0};          ///< disk species
-    std::vector<double> fractions{1.0};          ///< their number fractions
-    std::vector<std::array<double, 4>> rods;     ///< composite: [x0, y0, x1, y1] in the input frame
+    std::vector<double> diameters{1.0};       ///< disk species
+    std::vector<double> fractions{1.0};       ///< their number fractions
+    std::vector<std::array<double, 4>> rods;  ///< composite: [x0, y0, x1, y1] in the input frame
 };
 
 /// One spherocylinder of axis length A > 0 along the body x axis. Given diameters (and
@@ -33,8 +33,7 @@ StapleShape make_rod_shape(double A, DragModel drag, const std::vector<double>& 
                            const std::vector<double>& fractions = {});
 /// Disks of the given diameters (> 0) and number fractions (> 0, summing to 1 within
 /// 1e-9); the particles get their sizes from assign_particle_sizes().
-StapleShape make_disk_shape(const std::vector<double>& diameters, const std::vector<double>& fractions,
-                            DragModel drag);
+StapleShape make_disk_shape(const std::vector<double>& diameters, const std::vector<double>& fractions, DragModel drag);
 /// A body of 1..max_body_rods rods of diameter 1, given in any frame: centred on its
 /// drag centre and turned onto the principal axes of the drag's second moment.
 StapleShape make_composite_shape(const std::vector<std::array<double, 4>>& rods, DragModel drag);

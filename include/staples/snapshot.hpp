@@ -51,27 +51,27 @@ struct ContactSegment {
 /// Engine state at one instant, in the words of docs/physics.md.
 struct Snapshot {
     int N = 0;
-    double A = 4.0;            ///< rod axis length
-    double D = 1.0;            ///< rod diameter
-    double L = 0.0;            ///< box side; the box is [-L/2, L/2)^2
-    double strain = 0.0;       ///< accumulated Lees-Edwards strain gamma (unreduced)
+    double A = 4.0;       ///< rod axis length
+    double D = 1.0;       ///< rod diameter
+    double L = 0.0;       ///< box side; the box is [-L/2, L/2)^2
+    double strain = 0.0;  ///< accumulated Lees-Edwards strain gamma (unreduced)
     double time = 0.0;
     double packing_fraction = 0.0;
-    double pressure = 0.0;     ///< p = Tr P / 2 (0 when not computed)
+    double pressure = 0.0;             ///< p = Tr P / 2 (0 when not computed)
     double mean_contact_number = 0.0;  ///< <z> (0 when not computed)
-    double shear_rate = 0.0;   ///< current gamma-dot
+    double shear_rate = 0.0;           ///< current gamma-dot
     double compression_rate = 0.0;     ///< current epsilon
-    bool has_contacts = false; ///< contact_number, energy and contacts below are filled
+    bool has_contacts = false;         ///< contact_number, energy and contacts below are filled
 
-    std::vector<Eigen::Vector2d> position;   ///< r_i, wrapped into the box
-    std::vector<double> theta;               ///< unwrapped orientation
-    std::vector<BodyRods> rods;              ///< each particle's rods (a staple's spine, left barb,
-                                             ///< right barb) around r_i, not wrapped
-    std::vector<double> diameter;            ///< per particle (disks); empty: all have D
-    bool oriented = true;                    ///< the shape has an orientation (not disks)
-    std::vector<double> angular_velocity;    ///< theta-dot_i (empty when not known)
-    std::vector<int> contact_number;         ///< z_i
-    std::vector<double> energy;              ///< elastic energy of staple i (half of each of its contacts)
+    std::vector<Eigen::Vector2d> position;  ///< r_i, wrapped into the box
+    std::vector<double> theta;              ///< unwrapped orientation
+    std::vector<BodyRods> rods;             ///< each particle's rods (a staple's spine, left barb,
+                                            ///< right barb) around r_i, not wrapped
+    std::vector<double> diameter;           ///< per particle (disks); empty: all have D
+    bool oriented = true;                   ///< the shape has an orientation (not disks)
+    std::vector<double> angular_velocity;   ///< theta-dot_i (empty when not known)
+    std::vector<int> contact_number;        ///< z_i
+    std::vector<double> energy;             ///< elastic energy of staple i (half of each of its contacts)
     std::vector<ContactSegment> contacts;
 };
 

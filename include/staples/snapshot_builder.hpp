@@ -10,8 +10,8 @@ namespace staples {
 
 /// Snapshot of a state; with a report, also z_i, energies, contacts, p, <z> and
 /// theta-dot_i = tau_i / I - gamma-dot f(theta_i).
-Snapshot make_snapshot(const State& state, const ContactReport* report = nullptr,
-                       double shear_rate = 0.0, double compression_rate = 0.0);
+Snapshot make_snapshot(const State& state, const ContactReport* report = nullptr, double shear_rate = 0.0,
+                       double compression_rate = 0.0);
 
 /// theta-dot_i = tau_i / I - gamma-dot f(theta_i) of every staple (the omega colour, and
 /// the omega column of trajectories).

@@ -39,8 +39,6 @@ inline Eigen::Matrix2d rotation(double theta) {
 }
 
 /// z-component of the 2D cross product u x v.
-inline double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-}
+inline double cross2(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
 
 }  // namespace staples

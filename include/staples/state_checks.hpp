@@ -19,15 +19,15 @@ struct FabricPart {
 };
 
 struct StateChecks {
-    std::array<double, 3> overlap_fraction{};  ///< contacts with overlap > 0.1, 0.3, 0.5 D (fractions)
-    double mean_angle = 0.0;                   ///< (1/N) sum theta_i, unwrapped
-    double moment = 0.0;                       ///< I
-    double elastic_rate = 0.0;                 ///< -<tau_i>/I from the torques
-    double elastic_rate_from_stress = 0.0;     ///< L^2 (P_xy - P_yx) / (N I)
-    double antisymmetric_stress = 0.0;         ///< (P_xy - P_yx) / 2
-    double order2_S = 0.0, order2_angle = 0.0; ///< S_2 and theta_2 (rad) of this configuration
-    FabricPart fabric, shape, rest;            ///< R-hat's traceless part, its shape part and the rest
-    FabricPart body;                           ///< <b>, in the body frame
+    std::array<double, 3> overlap_fraction{};   ///< contacts with overlap > 0.1, 0.3, 0.5 D (fractions)
+    double mean_angle = 0.0;                    ///< (1/N) sum theta_i, unwrapped
+    double moment = 0.0;                        ///< I
+    double elastic_rate = 0.0;                  ///< -<tau_i>/I from the torques
+    double elastic_rate_from_stress = 0.0;      ///< L^2 (P_xy - P_yx) / (N I)
+    double antisymmetric_stress = 0.0;          ///< (P_xy - P_yx) / 2
+    double order2_S = 0.0, order2_angle = 0.0;  ///< S_2 and theta_2 (rad) of this configuration
+    FabricPart fabric, shape, rest;             ///< R-hat's traceless part, its shape part and the rest
+    FabricPart body;                            ///< <b>, in the body frame
 };
 
 /// The checks of one configuration and its contact report.

@@ -56,11 +56,11 @@ std::vector<Leg> scene_legs(const Scene& scene, const std::vector<double>& durat
 
 /// What one step did.
 struct StepInfo {
-    double h = 0.0;          ///< the step taken
-    bool leg_end = false;    ///< it landed on the end of its leg
-    std::size_t leg = 0;     ///< the leg it belongs to
-    long long step = 0;      ///< its number within the leg (1, 2, ...)
-    long rejected = 0;       ///< heun_adaptive attempts rejected before it
+    double h = 0.0;        ///< the step taken
+    bool leg_end = false;  ///< it landed on the end of its leg
+    std::size_t leg = 0;   ///< the leg it belongs to
+    long long step = 0;    ///< its number within the leg (1, 2, ...)
+    long rejected = 0;     ///< heun_adaptive attempts rejected before it
 };
 
 /// Advances a state through a protocol.
@@ -100,7 +100,10 @@ public:
     /// heun_adaptive's controller state, saved in checkpoints.
     double controller_step() const { return h_adaptive_; }
     double controller_error() const { return previous_error_; }
-    void restore_controller(double h, double previous_error) { h_adaptive_ = h; previous_error_ = previous_error; }
+    void restore_controller(double h, double previous_error) {
+        h_adaptive_ = h;
+        previous_error_ = previous_error;
+    }
 
     /// Changes method, dt or the guard between steps: the current leg is re-anchored at
     /// `state` for what remains of it (a changed skin rebuilds the force field).

@@ -57,11 +57,9 @@ struct GsdTypes {
 GsdTypes gsd_types(const State& state);
 
 /// Writes `frames` as `format` to `out` (atomically). Throws InputError for an unknown format.
-void write_trajectory_as(const std::vector<State>& frames, const std::string& format,
-                         const std::filesystem::path& out);
+void write_trajectory_as(const std::vector<State>& frames, const std::string& format, const std::filesystem::path& out);
 
 /// Reads the extended-XYZ trajectory `in` and writes it as `format` to `out`.
-void export_trajectory(const std::filesystem::path& in, const std::string& format,
-                       const std::filesystem::path& out);
+void export_trajectory(const std::filesystem::path& in, const std::string& format, const std::filesystem::path& out);
 
 }  // namespace staples

@@ -37,10 +37,10 @@ struct Moment {
     double time = 0.0;
     double strain = 0.0;
     double phi = 0.0;
-    double wall = 0.0;       ///< wall-clock seconds since the run (or its resumption) began
-    bool start = false;      ///< the run's first instant
-    bool leg_end = false;    ///< the instant lands on the end of a protocol leg
-    bool stop = false;       ///< the run stops here (a signal asked it to)
+    double wall = 0.0;     ///< wall-clock seconds since the run (or its resumption) began
+    bool start = false;    ///< the run's first instant
+    bool leg_end = false;  ///< the instant lands on the end of a protocol leg
+    bool stop = false;     ///< the run stops here (a signal asked it to)
 };
 
 class Trigger {

@@ -2,8 +2,7 @@
 
 namespace staples {
 
-std::string located(const std::string& file, int line, const std::string& key,
-                    const std::string& message) {
+std::string located(const std::string& file, int line, const std::string& key, const std::string& message) {
     std::string out;
     out.reserve(file.size() + key.size() + message.size() + 16);
     out.append(file);

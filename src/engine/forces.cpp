@@ -72,8 +72,7 @@ void ForceField::gather(const Team& team, const std::vector<Eigen::Vector2d>& po
     }
 }
 
-bool ForceField::beyond_skin(const Team& team, const double* x, const double* y, const double* theta,
-                             const Box& box) {
+bool ForceField::beyond_skin(const Team& team, const double* x, const double* y, const double* theta, const Box& box) {
     const IndexRange own = share(team);
     const double L = box.L, inv_L = 1.0 / L, g = box.reduced_strain();
     const double dgamma = box.strain - box_build_.strain, reach = shape_.reach;
@@ -83,10 +82,10 @@ bool ForceField::beyond_skin(const Team& team, const double* x, const double* y,
     using simd::vdouble;
     vdouble most(0.0);
     for (; k + simd::width <= own.end; k += simd::width) {
-        const vdouble m = moved(vdouble::load_unaligned(x + k), vdouble::load_unaligned(y + k),
-                                vdouble::load_unaligned(theta + k), vdouble::load_unaligned(&sx_build_[k]),
-                                vdouble::load_unaligned(&sy_build_[k]), vdouble::load_unaligned(&theta_build_[k]), L,
-                                inv_L, g, dgamma, reach);
+        const vdouble m =
+            moved(vdouble::load_unaligned(x + k), vdouble::load_unaligned(y + k), vdouble::load_unaligned(theta + k),
+                  vdouble::load_unaligned(&sx_build_[k]), vdouble::load_unaligned(&sy_build_[k]),
+                  vdouble::load_unaligned(&theta_build_[k]), L, inv_L, g, dgamma, reach);
         most = simd::select(most < m, m, most);
     }
     alignas(64) double lanes[simd::width];
@@ -94,8 +93,8 @@ bool ForceField::beyond_skin(const Team& team, const double* x, const double* y,
     for (double m : lanes) largest = std::max(largest, m);
 #endif
     for (; k < own.end; ++k)
-        largest = std::max(largest, moved(x[k], y[k], theta[k], sx_build_[k], sy_build_[k], theta_build_[k], L, inv_L, g,
-                                          dgamma, reach));
+        largest = std::max(largest, moved(x[k], y[k], theta[k], sx_build_[k], sy_build_[k], theta_build_[k], L, inv_L,
+                                          g, dgamma, reach));
     drift_[team.rank()] = largest;
     team.barrier();
     largest = 0.0;
@@ -335,8 +334,8 @@ void ForceField::evaluate(const Team& team, const std::vector<Eigen::Vector2d>& 
     team.barrier();
 }
 
-ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position,
-                                 const std::vector<double>& theta, const Box& box) {
+ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
+                                 const Box& box) {
     const int n = static_cast<int>(position.size());
     run_team(team_size(n), [&](const Team& team) { prepare(team, position, theta, box); });
     ++reports_;
@@ -350,7 +349,8 @@ ContactReport ForceField::report(const std::vector<Eigen::Vector2d>& position,
     ImageContact found[9];
     for (std::size_t k = 0; k < list_.size(); ++k) {
         const int count = pair_contacts(rods_, list_, frame, k, found);
-        const std::size_t a = static_cast<std::size_t>(list_.rod_a()[k]), b = static_cast<std::size_t>(list_.rod_b()[k]);
+        const std::size_t a = static_cast<std::size_t>(list_.rod_a()[k]),
+                          b = static_cast<std::size_t>(list_.rod_b()[k]);
         for (int c = 0; c < count; ++c) {
             const RodContact& rc = found[c].contact;
             ContactRecord r;

@@ -23,16 +23,26 @@ std::string to_string(Method method) {
 }
 
 bool parse_method(const std::string& text, Method& out) {
-    if (text == "euler") { out = Method::euler; return true; }
-    if (text == "heun") { out = Method::heun; return true; }
-    if (text == "rk4") { out = Method::rk4; return true; }
-    if (text == "heun_adaptive") { out = Method::heun_adaptive; return true; }
+    if (text == "euler") {
+        out = Method::euler;
+        return true;
+    }
+    if (text == "heun") {
+        out = Method::heun;
+        return true;
+    }
+    if (text == "rk4") {
+        out = Method::rk4;
+        return true;
+    }
+    if (text == "heun_adaptive") {
+        out = Method::heun_adaptive;
+        return true;
+    }
     return false;
 }
 
-int evaluations_per_step(Method method) {
-    return method == Method::euler ? 1 : method == Method::rk4 ? 4 : 2;
-}
+int evaluations_per_step(Method method) { return method == Method::euler ? 1 : method == Method::rk4 ? 4 : 2; }
 
 Integrator::Integrator(Method method, ForceField& forces, StepGuard guard)
     : method_(method), forces_(forces), guard_(guard) {}
@@ -130,7 +140,8 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
                     const double w = h / 6;
                     new_.sx[i] = s0_.sx[i] + w * (k1_.dsx[i] + 2 * k2_.dsx[i] + 2 * k3_.dsx[i] + k4_.dsx[i]);
                     new_.sy[i] = s0_.sy[i] + w * (k1_.dsy[i] + 2 * k2_.dsy[i] + 2 * k3_.dsy[i] + k4_.dsy[i]);
-                    new_.theta[i] = s0_.theta[i] + w * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
+                    new_.theta[i] =
+                        s0_.theta[i] + w * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
                 });
                 break;
         }
@@ -176,7 +187,8 @@ Integrator::Move Integrator::largest_move(const Team& team, const State& state, 
     }
 #endif
     for (; i < own.end; ++i) {
-        const double b = shift(new_.sx[i], new_.sy[i], s0_.sx[i], s0_.sy[i]) + std::abs(new_.theta[i] - s0_.theta[i]) * reach;
+        const double b =
+            shift(new_.sx[i], new_.sy[i], s0_.sx[i], s0_.sy[i]) + std::abs(new_.theta[i] - s0_.theta[i]) * reach;
         bound = std::max(bound, b);
         finite = finite && b < INFINITY;
     }
@@ -285,7 +297,8 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
             new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
             // Heun minus Euler: h/2 (k2 - k1), as a rod-end displacement.
             const double ex = k2_.dsx[i] - k1_.dsx[i], ey = k2_.dsy[i] - k1_.dsy[i];
-            const double e = 0.5 * h * (L * std::sqrt(ex * ex + ey * ey) + reach * std::abs(k2_.dtheta[i] - k1_.dtheta[i]));
+            const double e =
+                0.5 * h * (L * std::sqrt(ex * ex + ey * ey) + reach * std::abs(k2_.dtheta[i] - k1_.dtheta[i]));
             err2_[order[i]] = e * e;  // by user index: the sum below must not depend on the order
         }
         const Move m = largest_move(team, state, flow, h);  // its barrier completes err2_

@@ -59,16 +59,29 @@ FireResult fire_minimize(State& state, ForceField& forces, const FireSettings& f
         }
         res.residual = std::sqrt(most);
         res.iterations = it;
-        if (res.residual < fs.force_tolerance) { res.stop = FireStop::force; stopped = true; }
-        else if (it > 0 && it % fs.check_every == 0) {
+        if (res.residual < fs.force_tolerance) {
+            res.stop = FireStop::force;
+            stopped = true;
+        } else if (it > 0 && it % fs.check_every == 0) {
             const double E = forces.report(state.position, state.theta, box).energy;
             ++res.energy_checks;
-            if (E / n < fs.energy_tolerance) { res.stop = FireStop::zero_energy; stopped = true; }
-            else if (std::abs(E - last_energy) / n < fs.energy_change_tolerance) { res.stop = FireStop::energy_change; stopped = true; }
+            if (E / n < fs.energy_tolerance) {
+                res.stop = FireStop::zero_energy;
+                stopped = true;
+            } else if (std::abs(E - last_energy) / n < fs.energy_change_tolerance) {
+                res.stop = FireStop::energy_change;
+                stopped = true;
+            }
             last_energy = E;
         }
-        if (!stopped && it >= fs.max_iterations) { res.stop = FireStop::max_iterations; stopped = true; }
-        if (!stopped && stop && stop->load()) { res.stop = FireStop::interrupted; stopped = true; }
+        if (!stopped && it >= fs.max_iterations) {
+            res.stop = FireStop::max_iterations;
+            stopped = true;
+        }
+        if (!stopped && stop && stop->load()) {
+            res.stop = FireStop::interrupted;
+            stopped = true;
+        }
         if (stopped) break;
 
         // FIRE: the power P = F . v of the translations decides between speeding up and

@@ -61,8 +61,8 @@ void NeighbourList::bin(const Team& team, const RodArrays& rods, const Box& box)
     const IndexRange share = team.share(rods.staples, simd::width);
     const double top = static_cast<double>(std::max(nc - 1, 0));
     // Rod r's centre wrapped into the box, its half axis and its cell (row, column).
-    auto wrap = [&](const auto& x0, const auto& y0, const auto& ux, const auto& uy, auto& hx, auto& hy, auto& x, auto& y,
-                    auto& row, auto& col) {
+    auto wrap = [&](const auto& x0, const auto& y0, const auto& ux, const auto& uy, auto& hx, auto& hy, auto& x,
+                    auto& y, auto& row, auto& col) {
         using std::floor, std::min, std::max;
         using V = std::decay_t<decltype(x0)>;
         hx = V(0.5) * ux;
@@ -181,14 +181,15 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
         for (; j < end; j += w) {
             // The arrays are padded by a vector, so the lanes past `end` read harmlessly.
             const vdouble dx = vdouble::load_unaligned(&sx_[j]) - vxa, dy = vdouble::load_unaligned(&sy_[j]) - vya;
-            const auto keep = (lanes < vdouble(static_cast<double>(end - j))) & (vown != vdouble::load_unaligned(&sowner_[j])) &
-                              (simd::fma(dx, dx, dy * dy) < vcc2) &
+            const auto keep = (lanes < vdouble(static_cast<double>(end - j))) &
+                              (vown != vdouble::load_unaligned(&sowner_[j])) & (simd::fma(dx, dx, dy * dy) < vcc2) &
                               (simd::abs(dx) < vex + simd::abs(vdouble::load_unaligned(&shx_[j]))) &
                               (simd::abs(dy) < vey + simd::abs(vdouble::load_unaligned(&shy_[j])));
 #if defined(__AVX512F__)
             // Compress the kept positions; the rest of each record is the same for all.
             const __mmask8 m = keep;
-            _mm512_mask_compressstoreu_epi64(out_b + n, m, _mm512_add_epi64(_mm512_set1_epi64(j), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)));
+            _mm512_mask_compressstoreu_epi64(
+                out_b + n, m, _mm512_add_epi64(_mm512_set1_epi64(j), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)));
             _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(a));
             _mm512_storeu_pd(out_ox + n, _mm512_set1_pd(ox));
             _mm512_storeu_pd(out_oy + n, _mm512_set1_pd(oy));
@@ -234,7 +235,8 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             const int wrapped = cx - over * nc;
             const int run = std::min(hi - cx, nc - 1 - wrapped);
             const std::uint32_t first = static_cast<std::uint32_t>(rw * nc + wrapped);
-            out[count] = {cell_start_[first], cell_start_[first + static_cast<std::uint32_t>(run) + 1], ox + over * L, oy};
+            out[count] = {cell_start_[first], cell_start_[first + static_cast<std::uint32_t>(run) + 1], ox + over * L,
+                          oy};
             reach += out[count].end - out[count].begin;
             ++count;
             cx += run + 1;
@@ -259,8 +261,8 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             const bool inner = col + 1 < nc;
             const std::uint32_t same_end = cell_start_[cell + (inner ? 2 : 1)];
             if (!inner) columns(row, col + 1, col + 1, 0.0, 0.0, ranges, count, reach);
-            columns(above, static_cast<int>(std::floor(col - 1 - shifted)), static_cast<int>(std::floor(col + 2 - shifted - 1e-12)),
-                    ux, uy, ranges, count, reach);
+            columns(above, static_cast<int>(std::floor(col - 1 - shifted)),
+                    static_cast<int>(std::floor(col + 2 - shifted - 1e-12)), ux, uy, ranges, count, reach);
             reserve(reach + same_end - a + 8 * static_cast<std::size_t>(count + 1));
             scan(a, a + 1, same_end, 0.0, 0.0);
             for (int q = 0; q < count; ++q) scan(a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy);
@@ -293,11 +295,11 @@ void NeighbourList::exact_test(Part& part) const {
     for (; c + w <= n; c += w) {
         const std::int64_t* ia = part.a.data() + c;
         const std::int64_t* ib = part.b.data() + c;
-        const auto in = within_cutoff(simd::gather(sx_.data(), ia), simd::gather(sy_.data(), ia), simd::gather(shx_.data(), ia),
-                                      simd::gather(shy_.data(), ia),
-                                      simd::gather(sx_.data(), ib) + vdouble::load_unaligned(part.ox.data() + c),
-                                      simd::gather(sy_.data(), ib) + vdouble::load_unaligned(part.oy.data() + c),
-                                      simd::gather(shx_.data(), ib), simd::gather(shy_.data(), ib), list_cutoff_, inv_len2_);
+        const auto in = within_cutoff(
+            simd::gather(sx_.data(), ia), simd::gather(sy_.data(), ia), simd::gather(shx_.data(), ia),
+            simd::gather(shy_.data(), ia), simd::gather(sx_.data(), ib) + vdouble::load_unaligned(part.ox.data() + c),
+            simd::gather(sy_.data(), ib) + vdouble::load_unaligned(part.oy.data() + c), simd::gather(shx_.data(), ib),
+            simd::gather(shy_.data(), ib), list_cutoff_, inv_len2_);
         bool lane[w];
         simd::store_mask(in, lane);
         for (std::size_t q = 0; q < w; ++q) keep(c + q, lane[q]);
@@ -305,8 +307,8 @@ void NeighbourList::exact_test(Part& part) const {
 #endif
     for (; c < n; ++c) {
         const std::size_t a = static_cast<std::size_t>(part.a[c]), b = static_cast<std::size_t>(part.b[c]);
-        keep(c, within_cutoff(sx_[a], sy_[a], shx_[a], shy_[a], sx_[b] + part.ox[c], sy_[b] + part.oy[c], shx_[b], shy_[b],
-                              list_cutoff_, inv_len2_));
+        keep(c, within_cutoff(sx_[a], sy_[a], shx_[a], shy_[a], sx_[b] + part.ox[c], sy_[b] + part.oy[c], shx_[b],
+                              shy_[b], list_cutoff_, inv_len2_));
     }
     part.pair_a.resize(kept);
     part.pair_b.resize(kept);
@@ -361,7 +363,8 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
         pos_of_.resize(nr);
         // Never fewer parts: a team that shrinks and grows again (team.hpp) keeps their buffers.
         if (parts_.size() < members) parts_.resize(members);
-        const std::size_t ncells = static_cast<std::size_t>(std::max(nc_, 0)) * static_cast<std::size_t>(std::max(nc_, 0));
+        const std::size_t ncells =
+            static_cast<std::size_t>(std::max(nc_, 0)) * static_cast<std::size_t>(std::max(nc_, 0));
         hist_cell_.resize(members * ncells);
         hist_entry_.resize(members * n);
     }

@@ -279,10 +279,10 @@ constexpr std::size_t w = simd::width;
     vdouble wx, wy, dx, dy, ox, oy, aax, aay, abx, aby;
     separation(a, b, wx, wy, dx, dy);
     nearest_offset(dx, dy, f, ox, oy);
-    arm(a, vdouble::load_unaligned(list.arm_alpha_a().data() + at), vdouble::load_unaligned(list.arm_beta_a().data() + at),
-        aax, aay);
-    arm(b, vdouble::load_unaligned(list.arm_alpha_b().data() + at), vdouble::load_unaligned(list.arm_beta_b().data() + at),
-        abx, aby);
+    arm(a, vdouble::load_unaligned(list.arm_alpha_a().data() + at),
+        vdouble::load_unaligned(list.arm_beta_a().data() + at), aax, aay);
+    arm(b, vdouble::load_unaligned(list.arm_alpha_b().data() + at),
+        vdouble::load_unaligned(list.arm_beta_b().data() + at), abx, aby);
     return geometry(a, b, wx + ox, wy + oy, dx + ox, dy + oy, aax, aay, abx, aby, rods.inv_len2, f);
 }
 
@@ -320,7 +320,8 @@ void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& 
     std::size_t k = range.begin;
 #if STAPLES_HAVE_XSIMD
     // Small boxes (several images of a rod within reach) take the scalar loop.
-    if (kernel == PairKernel::vector && frame.nearest_only && !frame.general) k = vector_range(rods, list, frame, k, range.end, out);
+    if (kernel == PairKernel::vector && frame.nearest_only && !frame.general)
+        k = vector_range(rods, list, frame, k, range.end, out);
 #else
     (void)kernel;
 #endif

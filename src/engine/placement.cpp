@@ -19,8 +19,8 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 }  // namespace
 
-bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri,
-                     double theta_i, const Eigen::Vector2d& rj, double theta_j) {
+bool staples_overlap(const StapleShape& shape, const Box& box, const Eigen::Vector2d& ri, double theta_i,
+                     const Eigen::Vector2d& rj, double theta_j) {
     return staples_overlap(shape, box, ri, theta_i, rj, theta_j, shape.D);
 }
 
@@ -64,8 +64,8 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
     s.time = 0.0;
     if (s.L < shape.min_box) {
         std::ostringstream msg;
-        msg << "box side L = " << s.L << " for N = " << N << " at phi = " << phi
-            << " is below the smallest allowed " << shape.min_box << " (a staple would reach its own image)";
+        msg << "box side L = " << s.L << " for N = " << N << " at phi = " << phi << " is below the smallest allowed "
+            << shape.min_box << " (a staple would reach its own image)";
         throw InputError(msg.str());
     }
     std::mt19937_64 rng(seed);
@@ -87,14 +87,15 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
     while (s.size() < N) {
         // A signal stops a long placement (N = 1e7 takes minutes) within a fraction of a second.
         if ((attempts & 4095) == 0) {
-            if (stop ? stop->load() : false) throw Interrupted("interrupted during placement (random sequential addition)");
+            if (stop ? stop->load() : false)
+                throw Interrupted("interrupted during placement (random sequential addition)");
             poll_stop("placement (random sequential addition)");
         }
         if (attempts >= max_attempts) {
             std::ostringstream msg;
-            msg << "random sequential addition gave up after " << attempts << " attempts: placed "
-                << s.size() << " of " << N << " staples, phi = " << StapleShape(shape).packing_fraction(s.size(), L)
-                << " of the requested " << phi;
+            msg << "random sequential addition gave up after " << attempts << " attempts: placed " << s.size() << " of "
+                << N << " staples, phi = " << StapleShape(shape).packing_fraction(s.size(), L) << " of the requested "
+                << phi;
             throw SimulationError(msg.str());
         }
         ++attempts;
@@ -112,16 +113,16 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
                 for (int dx = -1; dx <= 1 && !rejected; ++dx) {
                     const int c = ((cy + dy + nc) % nc) * nc + (cx + dx + nc) % nc;
                     for (int j : cells[c])
-                        if (staples_overlap(shape, box, r, theta, s.position[j], s.theta[j], contact(j), s.shape.scale(s.size()),
-                                            s.shape.scale(j))) {
+                        if (staples_overlap(shape, box, r, theta, s.position[j], s.theta[j], contact(j),
+                                            s.shape.scale(s.size()), s.shape.scale(j))) {
                             rejected = true;
                             break;
                         }
                 }
         } else {
             for (int j = 0; j < s.size() && !rejected; ++j)
-                rejected = staples_overlap(shape, box, r, theta, s.position[j], s.theta[j], contact(j), s.shape.scale(s.size()),
-                                            s.shape.scale(j));
+                rejected = staples_overlap(shape, box, r, theta, s.position[j], s.theta[j], contact(j),
+                                           s.shape.scale(s.size()), s.shape.scale(j));
         }
         if (rejected) continue;
         if (use_cells) cells[cell_of(r.y()) * nc + cell_of(r.x())].push_back(s.size());

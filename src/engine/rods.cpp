@@ -102,8 +102,8 @@ void place_body(const Body& body, const double* x, const double* y, const double
 
 }  // namespace
 
-void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta,
-                IndexRange range, RodArrays& rods, double* sines, double* cosines) {
+void place_rods(const StapleShape& shape, const double* x, const double* y, const double* theta, IndexRange range,
+                RodArrays& rods, double* sines, double* cosines) {
     const Body body(shape);
     if (rods.per_body == rods_per_staple)
         place_body<rods_per_staple>(body, x, y, theta, range, rods, sines, cosines);

@@ -25,8 +25,10 @@ namespace cpu_limits {
 namespace {
 
 std::string_view trim(std::string_view t) {
-    while (!t.empty() && (t.front() == ' ' || t.front() == '\t' || t.front() == '\n' || t.front() == '\r')) t.remove_prefix(1);
-    while (!t.empty() && (t.back() == ' ' || t.back() == '\t' || t.back() == '\n' || t.back() == '\r')) t.remove_suffix(1);
+    while (!t.empty() && (t.front() == ' ' || t.front() == '\t' || t.front() == '\n' || t.front() == '\r'))
+        t.remove_prefix(1);
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\t' || t.back() == '\n' || t.back() == '\r'))
+        t.remove_suffix(1);
     return t;
 }
 
@@ -216,7 +218,8 @@ constexpr std::chrono::microseconds spin_time{5};
 constexpr std::chrono::microseconds yield_time{2000};
 
 // Waits until word != seen.
-void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen, std::atomic<int>& sleepers, bool spin) {
+void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen, std::atomic<int>& sleepers,
+                     bool spin) {
     if (spin) {
         const auto start = std::chrono::steady_clock::now();
         for (int k = 0;; ++k) {
@@ -261,7 +264,8 @@ void set_threads(int threads, bool pin) {
 
 bool adaptive_threads() {
     static const bool from_environment = adaptive_from_environment();
-    return from_environment && adaptive_on.load(std::memory_order_relaxed) && !threads_pinned.load(std::memory_order_relaxed);
+    return from_environment && adaptive_on.load(std::memory_order_relaxed) &&
+           !threads_pinned.load(std::memory_order_relaxed);
 }
 
 void set_adaptive_threads(bool on) { adaptive_on.store(on, std::memory_order_relaxed); }
@@ -362,7 +366,8 @@ public:
     }
     ~TeamPool() {
         stop_ = true;
-        for (int rank = 1; rank < capacity_; ++rank) change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
+        for (int rank = 1; rank < capacity_; ++rank)
+            change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
         for (auto& w : workers_) w.join();
     }
     int capacity() const { return capacity_; }
@@ -381,7 +386,8 @@ public:
         measure_ = measure;
         leader_wait_ = clock::duration::zero();
         const clock::time_point start = measure ? clock::now() : clock::time_point();
-        for (int rank = 1; rank < size; ++rank) change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
+        for (int rank = 1; rank < size; ++rank)
+            change(slots_[static_cast<std::size_t>(rank)].start, slots_[static_cast<std::size_t>(rank)].sleepers);
         run_member(Team(0, size, this));
         barrier(0);  // the job's end: every member has finished
         Timing t;
@@ -464,7 +470,10 @@ Teams& my_teams() {
 void log_change(const TeamSizer& sizer, int before) {
     if (!team_log() || sizer.size() == before) return;
     std::fprintf(stderr, "staples: team: %d -> %d threads (%s; the leader waited %.0f %% of the last window)\n", before,
-                 sizer.size(), sizer.probing() ? "probe" : sizer.size() < before ? "contended" : "probe kept",
+                 sizer.size(),
+                 sizer.probing()         ? "probe"
+                 : sizer.size() < before ? "contended"
+                                         : "probe kept",
                  100.0 * sizer.last_wait_fraction());
 }
 }  // namespace

@@ -71,8 +71,7 @@ ClosestPoints endpoint_pair(const Vec& a0, const Vec& a1, const Vec& b0, const V
 
 // Midpoint of the part of segment s (origin s0, unit direction e, length len) that
 // overlaps the projection of x0-x1 onto s's line; false when the projections miss.
-bool overlap_midpoint(const Vec& s0, const Vec& e, double len, const Vec& x0, const Vec& x1,
-                      Vec& mid) {
+bool overlap_midpoint(const Vec& s0, const Vec& e, double len, const Vec& x0, const Vec& x1, Vec& mid) {
     const double t0 = (x0 - s0).dot(e), t1 = (x1 - s0).dot(e);
     const double lo = std::max(0.0, std::min(t0, t1));
     const double hi = std::min(len, std::max(t0, t1));
@@ -149,8 +148,7 @@ void harmonic_contact(const ClosestPoints& cp, double D, RodContact& out) {
 
 }  // namespace
 
-bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double D,
-                 RodContact& out) {
+bool rod_contact(const Vec& a0, const Vec& a1, const Vec& b0, const Vec& b1, double D, RodContact& out) {
     // The common case (axes not parallel, not crossing) through the branch-free kernel
     // that the vector pair loop runs too (contact_kernel.hpp), so both give the same
     // bits; every other case through closest_points.

@@ -47,7 +47,8 @@ template <class V>
     const V denom = simd::fma(ux, vy, zero - uy * vx);  // u x v
     Closest<V> c;
     // Parallel when denom^2 < tol^2 |u|^2 |v|^2, i.e. |a-hat x b-hat| < tol.
-    const auto skew = (zero < uu) & (zero < vv) & (V(parallel_tolerance * parallel_tolerance) * uu * vv <= denom * denom);
+    const auto skew =
+        (zero < uu) & (zero < vv) & (V(parallel_tolerance * parallel_tolerance) * uu * vv <= denom * denom);
     // Do the axes cross? The lines meet at s u = w + t v with s = (w x v) / (u x v) and
     // t = (w x u) / (u x v): they cross when both lie in [0, 1], tested without a
     // division on the numerators signed like the denominator.
@@ -65,7 +66,9 @@ template <class V>
     const V t0 = clamp((zero - wv) * inv_vv);
     V pqx = zero - simd::fma(t0, vx, wx), pqy = zero - simd::fma(t0, vy, wy);
     V d2 = simd::fma(pqx, pqx, pqy * pqy);
-    c.pqx = pqx; c.pqy = pqy; c.d2 = d2;
+    c.pqx = pqx;
+    c.pqy = pqy;
+    c.d2 = d2;
     auto b_side = zero < zero, far_end = zero < zero;  // the winner's candidate: 2,3 and 1,3
     // Candidate 1, a1 against b: p = u, q = w + t1 v.
     const V t1 = clamp((uv - wv) * inv_vv);
@@ -74,7 +77,8 @@ template <class V>
     pqy = simd::fma(zero - t1, vy, uwy);
     d2 = simd::fma(pqx, pqx, pqy * pqy);
     auto better = d2 < c.d2;
-    c.pqx = simd::select(better, pqx, c.pqx); c.pqy = simd::select(better, pqy, c.pqy);
+    c.pqx = simd::select(better, pqx, c.pqx);
+    c.pqy = simd::select(better, pqy, c.pqy);
     c.d2 = simd::select(better, d2, c.d2);
     far_end = better;
     // Candidate 2, b0 against a: p = t2 u, q = w.
@@ -83,7 +87,8 @@ template <class V>
     pqy = simd::fma(t2, uy, zero - wy);
     d2 = simd::fma(pqx, pqx, pqy * pqy);
     better = d2 < c.d2;
-    c.pqx = simd::select(better, pqx, c.pqx); c.pqy = simd::select(better, pqy, c.pqy);
+    c.pqx = simd::select(better, pqx, c.pqx);
+    c.pqy = simd::select(better, pqy, c.pqy);
     c.d2 = simd::select(better, d2, c.d2);
     b_side = better;
     far_end = far_end & !better;
@@ -94,7 +99,8 @@ template <class V>
     pqy = simd::fma(t3, uy, zero - wvy);
     d2 = simd::fma(pqx, pqx, pqy * pqy);
     better = d2 < c.d2;
-    c.pqx = simd::select(better, pqx, c.pqx); c.pqy = simd::select(better, pqy, c.pqy);
+    c.pqx = simd::select(better, pqx, c.pqx);
+    c.pqy = simd::select(better, pqy, c.pqy);
     c.d2 = simd::select(better, d2, c.d2);
     b_side = b_side | better;
     far_end = far_end | better;

@@ -62,7 +62,8 @@ Moments rod_area_moments(const std::vector<Segment>& rods, double R) {
     for (const Segment& s : rods) {
         const double A = s.length();
         const double a = 2 * R * A + pi * R * R;
-        const double m_par = R * A * A * A / 6 + pi * R * R * A * A / 4 + 4 * A * R * R * R / 3 + pi * R * R * R * R / 4;
+        const double m_par =
+            R * A * A * A / 6 + pi * R * R * A * A / 4 + 4 * A * R * R * R / 3 + pi * R * R * R * R / 4;
         const double m_perp = 2 * A * R * R * R / 3 + pi * R * R * R * R / 4;
         const Vector2d c = s.mid(), u = s.unit();
         const Matrix2d uu = u * u.transpose();
@@ -128,43 +129,43 @@ Moments union_area_moments(const std::vector<Segment>& rods, double R, int slice
     std::vector<std::pair<double, double>> spans;
     const double width = x_max - x_min;
     for (std::size_t piece = 0; piece + 1 < cuts.size(); ++piece) {
-    const double a = cuts[piece], b = cuts[piece + 1];
-    if (!(b > a)) continue;
-    const int n_slices = std::max(8, static_cast<int>(std::ceil(slices * (b - a) / width)));
-    const double dx = (b - a) / n_slices;
-    for (int k = 0; k < n_slices; ++k) {
-        const double x = a + (k + 0.5) * dx;
-        spans.clear();
-        for (const Segment& s : rods) {
-            double lo, hi;
-            if (capsule_section(s, R, x, lo, hi)) spans.emplace_back(lo, hi);
-        }
-        std::sort(spans.begin(), spans.end());
-        double w = 0.0, sy = 0.0, syy = 0.0;
-        double run_lo = 0.0, run_hi = 0.0;
-        bool open = false;
-        auto flush = [&] {
-            w += run_hi - run_lo;
-            sy += (run_hi * run_hi - run_lo * run_lo) / 2;
-            syy += (run_hi * run_hi * run_hi - run_lo * run_lo * run_lo) / 3;
-        };
-        for (const auto& [lo, hi] : spans) {
-            if (open && lo <= run_hi) {
-                run_hi = std::max(run_hi, hi);
-                continue;
+        const double a = cuts[piece], b = cuts[piece + 1];
+        if (!(b > a)) continue;
+        const int n_slices = std::max(8, static_cast<int>(std::ceil(slices * (b - a) / width)));
+        const double dx = (b - a) / n_slices;
+        for (int k = 0; k < n_slices; ++k) {
+            const double x = a + (k + 0.5) * dx;
+            spans.clear();
+            for (const Segment& s : rods) {
+                double lo, hi;
+                if (capsule_section(s, R, x, lo, hi)) spans.emplace_back(lo, hi);
+            }
+            std::sort(spans.begin(), spans.end());
+            double w = 0.0, sy = 0.0, syy = 0.0;
+            double run_lo = 0.0, run_hi = 0.0;
+            bool open = false;
+            auto flush = [&] {
+                w += run_hi - run_lo;
+                sy += (run_hi * run_hi - run_lo * run_lo) / 2;
+                syy += (run_hi * run_hi * run_hi - run_lo * run_lo * run_lo) / 3;
+            };
+            for (const auto& [lo, hi] : spans) {
+                if (open && lo <= run_hi) {
+                    run_hi = std::max(run_hi, hi);
+                    continue;
+                }
+                if (open) flush();
+                run_lo = lo;
+                run_hi = hi;
+                open = true;
             }
             if (open) flush();
-            run_lo = lo;
-            run_hi = hi;
-            open = true;
+            m.w += w * dx;
+            m.first += Vector2d(x * w, sy) * dx;
+            m.second(0, 0) += x * x * w * dx;
+            m.second(1, 1) += syy * dx;
+            m.second(0, 1) += x * sy * dx;
         }
-        if (open) flush();
-        m.w += w * dx;
-        m.first += Vector2d(x * w, sy) * dx;
-        m.second(0, 0) += x * x * w * dx;
-        m.second(1, 1) += syy * dx;
-        m.second(0, 1) += x * sy * dx;
-    }
     }
     m.second(1, 0) = m.second(0, 1);
     return m;
@@ -349,12 +350,12 @@ StapleShape make_composite_shape(const std::vector<std::array<double, 4>>& rods,
 
 StapleShape make_shape(const ShapeSpec& spec) {
     switch (spec.kind) {
-    case ShapeKind::staple:
-        if (!(spec.A > 0) || !std::isfinite(spec.A)) throw InputError("a staple needs A > 0");
-        return StapleShape::make(spec.A, spec.drag);
-    case ShapeKind::rod: return make_rod_shape(spec.A, spec.drag, spec.diameters, spec.fractions);
-    case ShapeKind::disk: return make_disk_shape(spec.diameters, spec.fractions, spec.drag);
-    case ShapeKind::composite: return make_composite_shape(spec.rods, spec.drag);
+        case ShapeKind::staple:
+            if (!(spec.A > 0) || !std::isfinite(spec.A)) throw InputError("a staple needs A > 0");
+            return StapleShape::make(spec.A, spec.drag);
+        case ShapeKind::rod: return make_rod_shape(spec.A, spec.drag, spec.diameters, spec.fractions);
+        case ShapeKind::disk: return make_disk_shape(spec.diameters, spec.fractions, spec.drag);
+        case ShapeKind::composite: return make_composite_shape(spec.rods, spec.drag);
     }
     return StapleShape::make(spec.A, spec.drag);
 }
@@ -362,10 +363,10 @@ StapleShape make_shape(const ShapeSpec& spec) {
 StapleShape with_drag(const StapleShape& shape, DragModel drag) {
     StapleShape s;
     switch (shape.kind) {
-    case ShapeKind::staple: s = StapleShape::make(shape.A, drag); break;
-    case ShapeKind::rod: s = make_rod_shape(shape.A, drag, shape.species_D, shape.species_fraction); break;
-    case ShapeKind::disk: s = make_disk_shape(shape.species_D, shape.species_fraction, drag); break;
-    case ShapeKind::composite: s = make_composite_shape(shape.input_rods, drag); break;
+        case ShapeKind::staple: s = StapleShape::make(shape.A, drag); break;
+        case ShapeKind::rod: s = make_rod_shape(shape.A, drag, shape.species_D, shape.species_fraction); break;
+        case ShapeKind::disk: s = make_disk_shape(shape.species_D, shape.species_fraction, drag); break;
+        case ShapeKind::composite: s = make_composite_shape(shape.input_rods, drag); break;
     }
     s.particle_D = shape.particle_D;
     return s;
@@ -378,8 +379,8 @@ void assign_particle_sizes(StapleShape& shape, int N, std::uint64_t seed) {
     std::vector<double> sizes;
     sizes.reserve(static_cast<std::size_t>(N));
     for (std::size_t k = 0; k < species; ++k) {
-        const long long want = k + 1 == species ? N - static_cast<long long>(sizes.size())
-                                                : std::llround(shape.species_fraction[k] * N);
+        const long long want =
+            k + 1 == species ? N - static_cast<long long>(sizes.size()) : std::llround(shape.species_fraction[k] * N);
         for (long long q = 0; q < want && static_cast<int>(sizes.size()) < N; ++q) sizes.push_back(shape.species_D[k]);
     }
     // Fisher-Yates with 64-bit draws (std::shuffle's order differs between libraries).

@@ -6,29 +6,36 @@
 
 namespace staples {
 
-std::string to_string(DragModel model) {
-    return model == DragModel::thin_rod ? "thin_rod" : "area";
-}
+std::string to_string(DragModel model) { return model == DragModel::thin_rod ? "thin_rod" : "area"; }
 
 bool parse_drag_model(const std::string& text, DragModel& out) {
-    if (text == "thin_rod") { out = DragModel::thin_rod; return true; }
-    if (text == "area") { out = DragModel::area; return true; }
+    if (text == "thin_rod") {
+        out = DragModel::thin_rod;
+        return true;
+    }
+    if (text == "area") {
+        out = DragModel::area;
+        return true;
+    }
     return false;
 }
 
 std::string to_string(ShapeKind kind) {
     switch (kind) {
-    case ShapeKind::staple: return "staple";
-    case ShapeKind::rod: return "rod";
-    case ShapeKind::disk: return "disk";
-    case ShapeKind::composite: return "composite";
+        case ShapeKind::staple: return "staple";
+        case ShapeKind::rod: return "rod";
+        case ShapeKind::disk: return "disk";
+        case ShapeKind::composite: return "composite";
     }
     return "staple";
 }
 
 bool parse_shape_kind(const std::string& text, ShapeKind& out) {
     for (ShapeKind k : {ShapeKind::staple, ShapeKind::rod, ShapeKind::disk, ShapeKind::composite})
-        if (text == to_string(k)) { out = k; return true; }
+        if (text == to_string(k)) {
+            out = k;
+            return true;
+        }
     return false;
 }
 
@@ -67,7 +74,8 @@ StapleShape StapleShape::make(double A, DragModel drag) {
     } else {
         // Uniform drag over the three spherocylinders: second moments about the centroid.
         const double R = D / 2;
-        const double m_par = R * A * A * A / 6 + pi * R * R * A * A / 4 + 4 * A * R * R * R / 3 + pi * R * R * R * R / 4;
+        const double m_par =
+            R * A * A * A / 6 + pi * R * R * A * A / 4 + 4 * A * R * R * R / 3 + pi * R * R * R * R / 4;
         const double m_perp = 2 * A * R * R * R / 3 + pi * R * R * R * R / 4;
         const double a = s.rod_area;
         s.offset = A / 3;
@@ -87,8 +95,7 @@ StapleShape StapleShape::make(double A, DragModel drag) {
         s.body_to[k] = s.body_to[2];
     }
     s.reach = 0;
-    for (int k = 0; k < 3; ++k)
-        s.reach = std::max({s.reach, s.body_from[k].norm(), s.body_to[k].norm()});
+    for (int k = 0; k < 3; ++k) s.reach = std::max({s.reach, s.body_from[k].norm(), s.body_to[k].norm()});
     s.min_box = std::sqrt((A + 2 * D) * (A + 2 * D) + A * A) + D;
     s.kind = ShapeKind::staple;
     s.rods = 3;
@@ -98,13 +105,9 @@ StapleShape StapleShape::make(double A, DragModel drag) {
     return s;
 }
 
-double StapleShape::rotation_factor(double theta) const {
-    return 0.5 * (1 - anisotropy * std::cos(2 * theta));
-}
+double StapleShape::rotation_factor(double theta) const { return 0.5 * (1 - anisotropy * std::cos(2 * theta)); }
 
-double StapleShape::isolated_rotation_ratio() const {
-    return 0.5 * std::sqrt(1 - anisotropy * anisotropy);
-}
+double StapleShape::isolated_rotation_ratio() const { return 0.5 * std::sqrt(1 - anisotropy * anisotropy); }
 
 double StapleShape::packing_fraction(int N, double L) const { return total_area(N) / (L * L); }
 

@@ -40,8 +40,10 @@ constexpr long long max_count = 1LL << 40;
 
 void put(std::ostream& out, double x) {
     char buf[48];
-    if (std::isnan(x)) std::snprintf(buf, sizeof buf, "nan");
-    else std::snprintf(buf, sizeof buf, "%a", x);
+    if (std::isnan(x))
+        std::snprintf(buf, sizeof buf, "nan");
+    else
+        std::snprintf(buf, sizeof buf, "%a", x);
     out << ' ' << buf;
 }
 
@@ -154,7 +156,8 @@ void get_configuration(std::istream& in, long long n, std::vector<Eigen::Vector2
     theta.clear();
     for (long long i = 0; i < n; ++i) {
         const double x = ckpt::real(in), y = ckpt::real(in), t = ckpt::real(in);
-        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) throw InputError("checkpoint: non-finite coordinate");
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t))
+            throw InputError("checkpoint: non-finite coordinate");
         position.emplace_back(x, y);
         theta.push_back(t);
     }

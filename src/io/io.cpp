@@ -31,8 +31,7 @@ std::string number(double x) {
 }
 
 // Splits the extended-XYZ comment line into key=value pairs (values may be quoted).
-std::map<std::string, std::string> parse_comment(const std::string& line, const std::string& name,
-                                                 int lineno) {
+std::map<std::string, std::string> parse_comment(const std::string& line, const std::string& name, int lineno) {
     std::map<std::string, std::string> kv;
     std::size_t i = 0;
     const std::size_t n = line.size();
@@ -48,8 +47,7 @@ std::map<std::string, std::string> parse_comment(const std::string& line, const 
         std::string value;
         if (i < n && line[i] == '"') {
             std::size_t close = line.find('"', i + 1);
-            if (close == std::string::npos)
-                throw InputError(located(name, lineno, key, "unterminated quoted value"));
+            if (close == std::string::npos) throw InputError(located(name, lineno, key, "unterminated quoted value"));
             value = line.substr(i + 1, close - i - 1);
             i = close + 1;
         } else {
@@ -62,14 +60,12 @@ std::map<std::string, std::string> parse_comment(const std::string& line, const 
     return kv;
 }
 
-double parse_double(const std::string& text, const std::string& name, int lineno,
-                    const std::string& key) {
+double parse_double(const std::string& text, const std::string& name, int lineno, const std::string& key) {
     double x = 0.0;
     const char* b = text.data();
     const char* e = b + text.size();
     auto [ptr, ec] = std::from_chars(b, e, x);
-    if (ec != std::errc() || ptr != e)
-        throw InputError(located(name, lineno, key, "not a number: '" + text + "'"));
+    if (ec != std::errc() || ptr != e) throw InputError(located(name, lineno, key, "not a number: '" + text + "'"));
     if (!std::isfinite(x)) throw InputError(located(name, lineno, key, "not finite: '" + text + "'"));
     return x;
 }
@@ -86,8 +82,11 @@ std::vector<std::string> split(const std::string& text, char sep) {
     std::vector<std::string> out;
     std::string cur;
     for (char ch : text) {
-        if (ch == sep) { out.push_back(cur); cur.clear(); }
-        else cur += ch;
+        if (ch == sep) {
+            out.push_back(cur);
+            cur.clear();
+        } else
+            cur += ch;
     }
     out.push_back(cur);
     return out;
@@ -108,8 +107,10 @@ double cell_left_edge(const Box& box, double y) {
 double cell_x(const Box& box, const Eigen::Vector2d& r) {
     const double edge = cell_left_edge(box, r.y());
     double x = r.x();
-    if (x < edge) x += box.L;
-    else if (x >= edge + box.L) x -= box.L;
+    if (x < edge)
+        x += box.L;
+    else if (x >= edge + box.L)
+        x -= box.L;
     return x;
 }
 
@@ -132,9 +133,8 @@ std::string format_frame(const State& state, const ExtraColumns& extra) {
     if (with_x_le) out += ":x_le:R:1";
     if (with_omega) out += ":omega:R:1";
     if (with_z) out += ":z:I:1";
-    out += " Time=" + number(state.time) + " Strain=" + number(state.strain) +
-           " A=" + number(state.shape.A) + " D=" + number(state.shape.D) +
-           " Drag=" + to_string(state.shape.drag);
+    out += " Time=" + number(state.time) + " Strain=" + number(state.strain) + " A=" + number(state.shape.A) +
+           " D=" + number(state.shape.D) + " Drag=" + to_string(state.shape.drag);
     // A staple's line stays as it always was; other shapes name themselves.
     const StapleShape& shape = state.shape;
     if (shape.kind != ShapeKind::staple) {
@@ -155,8 +155,8 @@ std::string format_frame(const State& state, const ExtraColumns& extra) {
     out += "\n";
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector2d& r = state.position[i];
-        out += std::string(species) + " " + number(with_x_le ? cell_x(box, r) : r.x()) + " " + number(r.y()) +
-               " 0 " + number(state.theta[i]);
+        out += std::string(species) + " " + number(with_x_le ? cell_x(box, r) : r.x()) + " " + number(r.y()) + " 0 " +
+               number(state.theta[i]);
         if (with_size) out += " " + number(shape.diameter(i));
         if (with_x_le) out += " " + number(r.x());
         if (with_omega) out += " " + number(extra.angular_velocity[i]);
@@ -231,7 +231,9 @@ std::string read_file(const std::filesystem::path& path) {
         throw InputError(located(path.string(), 0, "", "cannot read: it is a directory"));
     errno = 0;
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(located(path.string(), 0, "", "cannot open file: " + (errno ? os_reason() : std::string("unreadable"))));
+    if (!in)
+        throw InputError(
+            located(path.string(), 0, "", "cannot open file: " + (errno ? os_reason() : std::string("unreadable"))));
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -274,9 +276,8 @@ Columns column_layout(const Map& kv, const std::string& name, int comment_line) 
 
 }  // namespace
 
-std::vector<State> parse_frames(const std::string& text, const std::string& name,
-                                std::optional<DragModel> drag, std::size_t max_frames,
-                                std::vector<ExtraColumns>* extras) {
+std::vector<State> parse_frames(const std::string& text, const std::string& name, std::optional<DragModel> drag,
+                                std::size_t max_frames, std::vector<ExtraColumns>* extras) {
     std::vector<State> frames;
     std::istringstream in(text);
     std::string line;
@@ -291,7 +292,10 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         // Frame header: the count (blank lines between frames are skipped).
         bool have = false;
         while (next_line(line)) {
-            if (line.find_first_not_of(" \t") != std::string::npos) { have = true; break; }
+            if (line.find_first_not_of(" \t") != std::string::npos) {
+                have = true;
+                break;
+            }
         }
         if (!have) break;
         const auto count_words = split_ws(line);
@@ -303,8 +307,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         }
         if (count <= 0)
             throw InputError(located(name, lineno, "N", "expected a positive number of staples, got '" + line + "'"));
-        if (count > 100000000)
-            throw InputError(located(name, lineno, "N", "too many staples: " + line));
+        if (count > 100000000) throw InputError(located(name, lineno, "N", "too many staples: " + line));
         const int header_line = lineno;
         if (!next_line(line))
             throw InputError(located(name, header_line + 1, "", "truncated file: missing the comment line"));
@@ -355,34 +358,33 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         const char* shape_key = "Shape";
         try {
             switch (kind) {
-            case ShapeKind::staple: s.shape = StapleShape::make(A, file_drag); break;
-            case ShapeKind::rod:
-                if (kv.count("Diameters")) {  // polydisperse rods
+                case ShapeKind::staple: s.shape = StapleShape::make(A, file_drag); break;
+                case ShapeKind::rod:
+                    if (kv.count("Diameters")) {  // polydisperse rods
+                        shape_key = "Diameters";
+                        const auto d = numbers_of("Diameters");
+                        shape_key = "Fractions";
+                        s.shape = make_rod_shape(A, file_drag, d, numbers_of("Fractions"));
+                    } else {
+                        s.shape = make_rod_shape(A, file_drag);
+                    }
+                    break;
+                case ShapeKind::disk: {
                     shape_key = "Diameters";
                     const auto d = numbers_of("Diameters");
                     shape_key = "Fractions";
-                    s.shape = make_rod_shape(A, file_drag, d, numbers_of("Fractions"));
-                } else {
-                    s.shape = make_rod_shape(A, file_drag);
+                    s.shape = make_disk_shape(d, numbers_of("Fractions"), file_drag);
+                    break;
                 }
-                break;
-            case ShapeKind::disk: {
-                shape_key = "Diameters";
-                const auto d = numbers_of("Diameters");
-                shape_key = "Fractions";
-                s.shape = make_disk_shape(d, numbers_of("Fractions"), file_drag);
-                break;
-            }
-            case ShapeKind::composite: {
-                shape_key = "Rods";
-                const auto v = numbers_of("Rods");
-                if (v.empty() || v.size() % 4 != 0)
-                    throw InputError("expected x0 y0 x1 y1 for each rod");
-                std::vector<std::array<double, 4>> rods;
-                for (std::size_t k = 0; k < v.size(); k += 4) rods.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
-                s.shape = make_composite_shape(rods, file_drag);
-                break;
-            }
+                case ShapeKind::composite: {
+                    shape_key = "Rods";
+                    const auto v = numbers_of("Rods");
+                    if (v.empty() || v.size() % 4 != 0) throw InputError("expected x0 y0 x1 y1 for each rod");
+                    std::vector<std::array<double, 4>> rods;
+                    for (std::size_t k = 0; k < v.size(); k += 4) rods.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
+                    s.shape = make_composite_shape(rods, file_drag);
+                    break;
+                }
             }
         } catch (const InputError& e) {
             const std::string what = e.what();
@@ -412,12 +414,14 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         std::vector<double> omega;
         for (long long i = 0; i < count; ++i) {
             if (!next_line(line))
-                throw InputError(located(name, lineno + 1, "", "truncated file: expected " + std::to_string(count) +
-                                                                   " staples, found " + std::to_string(i)));
+                throw InputError(located(
+                    name, lineno + 1, "",
+                    "truncated file: expected " + std::to_string(count) + " staples, found " + std::to_string(i)));
             const auto words = split_ws(line);
             if (static_cast<int>(words.size()) < ncols)
-                throw InputError(located(name, lineno, "", "expected " + std::to_string(ncols) + " columns, found " +
-                                                               std::to_string(words.size())));
+                throw InputError(
+                    located(name, lineno, "",
+                            "expected " + std::to_string(ncols) + " columns, found " + std::to_string(words.size())));
             double x = parse_double(words[pos_col], name, lineno, "pos");
             const double x_pos = x;
             if (x_le_col >= 0) {
@@ -432,14 +436,17 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             // A point more than a box side outside the box is no typo the wrap should hide
             // (docs/outputs.md, "Inputs checked at the door"); a tilted cell reaches |S|
             // further in x.
-            const int bad_column = !(std::abs(y) <= 1.5 * L)                   ? pos_col + 2
+            const int bad_column = !(std::abs(y) <= 1.5 * L)                     ? pos_col + 2
                                    : !(std::abs(x_pos) <= 1.5 * L + std::abs(S)) ? pos_col + 1
-                                                                                  : 0;
+                                                                                 : 0;
             if (bad_column || (x_le_col >= 0 && !(std::abs(x) <= 1.5 * L))) {
                 const int column = bad_column ? bad_column : x_le_col + 1;
                 char side[32];
                 std::snprintf(side, sizeof side, "%g", L);
-                throw InputError(located(name, lineno, column == pos_col + 2 ? "pos.y" : column == pos_col + 1 ? "pos.x" : "x_le",
+                throw InputError(located(name, lineno,
+                                         column == pos_col + 2   ? "pos.y"
+                                         : column == pos_col + 1 ? "pos.x"
+                                                                 : "x_le",
                                          "column " + std::to_string(column) + ": " + words[column - 1] +
                                              " lies more than one box side (L = " + side + ") outside the box"));
             }
@@ -477,8 +484,7 @@ void convert_drag(State& state, DragModel drag) {
         // Keep the rods in place: the spine axis sits at R(theta) (0, c) from r_i.
         const double dc = state.shape.offset - StapleShape::make(state.shape.A, drag).offset;
         state.shape = StapleShape::make(state.shape.A, drag);
-        for (int i = 0; i < state.size(); ++i)
-            state.position[i] += rotation(state.theta[i]) * Eigen::Vector2d(0.0, dc);
+        for (int i = 0; i < state.size(); ++i) state.position[i] += rotation(state.theta[i]) * Eigen::Vector2d(0.0, dc);
     }
     state.wrap_positions();
 }

@@ -39,8 +39,8 @@ bool inside(const std::string& relative) {
 // The files of a run written by a staples older than the manifest: refused as another
 // run's, removed by --overwrite.
 const std::vector<std::string>& legacy_outputs() {
-    static const std::vector<std::string> names = {"summary.json",  "checkpoint",    "measurements.csv",
-                                                   "trajectory.xyz", "final.xyz",     "last_good.xyz",
+    static const std::vector<std::string> names = {"summary.json",     "checkpoint",  "measurements.csv",
+                                                   "trajectory.xyz",   "final.xyz",   "last_good.xyz",
                                                    "observables.json", "samples.csv", "checkpoint.prev"};
     return names;
 }
@@ -125,7 +125,8 @@ bool matches_pattern(const std::string& pattern, const std::string& name) {
     if (name.compare(0, prefix.size(), prefix) != 0) return false;
     if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
     const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-    if (digits.front() == '-') return digits.size() > 1 && digits.find_first_not_of("0123456789", 1) == std::string::npos;
+    if (digits.front() == '-')
+        return digits.size() > 1 && digits.find_first_not_of("0123456789", 1) == std::string::npos;
     return digits.find_first_not_of("0123456789") == std::string::npos;
 }
 
@@ -256,7 +257,8 @@ std::string holder_of(int fd) {
 }
 
 bool same_file(int fd, const fs::path& path) {
-    struct stat a {}, b {};
+    struct stat a {
+    }, b{};
     if (::fstat(fd, &a) != 0 || ::stat(path.c_str(), &b) != 0) return false;
     return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
@@ -305,17 +307,20 @@ DirLock DirLock::acquire(const fs::path& dir, const std::string& key) {
     for (int attempt = 0;; ++attempt) {
         const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd < 0)
-            throw InputError(located(key, 0, "", dir.string() + ": cannot open its lock file " + path.string() + ": " + os_reason()));
+            throw InputError(located(
+                key, 0, "", dir.string() + ": cannot open its lock file " + path.string() + ": " + os_reason()));
         if (!try_lock(fd)) {
             const int err = errno;
             const std::string who = holder_of(fd);
             ::close(fd);
             if (err == EAGAIN || err == EACCES)
-                throw DirLocked(located(key, 0, "", dir.string() + ": another staples is writing there (" + who +
-                                                        "); wait for it to end or stop it"));
+                throw DirLocked(located(
+                    key, 0, "",
+                    dir.string() + ": another staples is writing there (" + who + "); wait for it to end or stop it"));
             errno = err;
-            throw InputError(located(key, 0, "", dir.string() + ": cannot lock " + path.string() + ": " + os_reason() +
-                                                     " (docs/sweeps.md: file systems without locks)"));
+            throw InputError(located(key, 0, "",
+                                     dir.string() + ": cannot lock " + path.string() + ": " + os_reason() +
+                                         " (docs/sweeps.md: file systems without locks)"));
         }
         // The previous holder may have removed the name between our open and our lock.
         if (!same_file(fd, path)) {
@@ -326,7 +331,8 @@ DirLock DirLock::acquire(const fs::path& dir, const std::string& key) {
         char host[256] = "?";
         if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "?");
         host[sizeof host - 1] = 0;
-        const std::string text = nlohmann::json({{"pid", static_cast<long>(::getpid())}, {"host", std::string(host)}}).dump() + "\n";
+        const std::string text =
+            nlohmann::json({{"pid", static_cast<long>(::getpid())}, {"host", std::string(host)}}).dump() + "\n";
         if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
             // The lock holds all the same; only the message of a refused writer is poorer.
         }

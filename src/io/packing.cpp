@@ -10,8 +10,8 @@
 
 namespace staples {
 
-State compressed_packing(const StapleShape& shape, int N, double phi, std::uint64_t seed,
-                         double rate, double relax_time) {
+State compressed_packing(const StapleShape& shape, int N, double phi, std::uint64_t seed, double rate,
+                         double relax_time) {
     constexpr double dt = 0.02;
     State s = random_sequential_addition(shape, N, 0.2, seed);
     ForceField field(s.shape, 0.5);
@@ -33,8 +33,9 @@ State compressed_packing(const StapleShape& shape, int N, double phi, std::uint6
 
 std::string packing_cache_name(const PackingRecipe& r, int version) {
     char name[256];
-    std::snprintf(name, sizeof name, "packing_v%d_A%.17g_%s_N%d_phi%.17g_seed%llu_rate%.17g_relax%.17g.xyz", version, r.A,
-                  to_string(r.drag).c_str(), r.N, r.phi, static_cast<unsigned long long>(r.seed), r.rate, r.relax_time);
+    std::snprintf(name, sizeof name, "packing_v%d_A%.17g_%s_N%d_phi%.17g_seed%llu_rate%.17g_relax%.17g.xyz", version,
+                  r.A, to_string(r.drag).c_str(), r.N, r.phi, static_cast<unsigned long long>(r.seed), r.rate,
+                  r.relax_time);
     return name;
 }
 

@@ -2,8 +2,7 @@
 
 namespace staples {
 
-Snapshot make_snapshot(const State& state, const ContactReport* report, double shear_rate,
-                       double compression_rate) {
+Snapshot make_snapshot(const State& state, const ContactReport* report, double shear_rate, double compression_rate) {
     Snapshot s;
     const int n = state.size();
     s.N = n;
@@ -44,7 +43,8 @@ Snapshot make_snapshot(const State& state, const ContactReport* report, double s
 std::vector<double> angular_velocities(const State& state, const ContactReport& report, double shear_rate) {
     std::vector<double> omega(state.size());
     for (int i = 0; i < state.size(); ++i)
-        omega[i] = report.forces.torque[i] / state.shape.moment - shear_rate * state.shape.rotation_factor(state.theta[i]);
+        omega[i] =
+            report.forces.torque[i] / state.shape.moment - shear_rate * state.shape.rotation_factor(state.theta[i]);
     return omega;
 }
 

@@ -29,12 +29,30 @@ std::array<double, 3> staple_color(int i) {
     const double c = v * s, x = c * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0)), m = v - c;
     double r = 0, g = 0, b = 0;
     switch (static_cast<int>(h)) {
-        case 0: r = c; g = x; break;
-        case 1: r = x; g = c; break;
-        case 2: g = c; b = x; break;
-        case 3: g = x; b = c; break;
-        case 4: r = x; b = c; break;
-        default: r = c; b = x; break;
+        case 0:
+            r = c;
+            g = x;
+            break;
+        case 1:
+            r = x;
+            g = c;
+            break;
+        case 2:
+            g = c;
+            b = x;
+            break;
+        case 3:
+            g = x;
+            b = c;
+            break;
+        case 4:
+            r = x;
+            b = c;
+            break;
+        default:
+            r = c;
+            b = x;
+            break;
     }
     return {r + m, g + m, b + m};
 }
@@ -121,7 +139,9 @@ private:
         std::uint8_t type = 0;
     };
     template <class T>
-    void put(const T& v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+    void put(const T& v) {
+        bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
+    }
 
     std::vector<std::string> names_;
     std::vector<Entry> entries_;
@@ -133,7 +153,8 @@ std::vector<std::int8_t> padded_strings(const std::vector<std::string>& strings,
     for (const auto& s : strings) w = std::max(w, s.size() + 1);
     width = static_cast<std::uint32_t>(w);
     std::vector<std::int8_t> out(strings.size() * w, 0);
-    for (std::size_t k = 0; k < strings.size(); ++k) std::memcpy(out.data() + k * w, strings[k].data(), strings[k].size());
+    for (std::size_t k = 0; k < strings.size(); ++k)
+        std::memcpy(out.data() + k * w, strings[k].data(), strings[k].size());
     return out;
 }
 
@@ -151,8 +172,8 @@ std::string json_points(const std::vector<Eigen::Vector2d>& v) {
 }
 
 std::string polygon_json(const std::vector<Eigen::Vector2d>& v, double rounding) {
-    return "{\"type\": \"Polygon\", \"rounding_radius\": " + json_number(rounding) + ", \"vertices\": " +
-           json_points(v) + "}";
+    return "{\"type\": \"Polygon\", \"rounding_radius\": " + json_number(rounding) +
+           ", \"vertices\": " + json_points(v) + "}";
 }
 
 // A type name for a size species: "disk_1.4"; the index where two would print alike.
@@ -179,10 +200,12 @@ std::string format_ovito_frame(const State& state) {
     const Snapshot snap = make_snapshot(state, nullptr);
     const double s = std::sqrt(0.5);
     const int rods = state.shape.rods;  // a staple's 3; other shapes' own (docs/physics.md, "Other shapes")
-    std::string out = std::to_string(rods * state.size()) + "\n" + box_fields(state) +
-                      " Properties=species:S:1:pos:R:3:orientation:R:4:aspherical_shape:R:3:molecule:I:1:rod:I:1:color:R:3:axis:R:3"
-                      " Time=" + number(state.time) + " Strain=" + number(state.strain) + " A=" + number(state.shape.A) +
-                      " D=" + number(state.shape.D) + "\n";
+    std::string out =
+        std::to_string(rods * state.size()) + "\n" + box_fields(state) +
+        " Properties=species:S:1:pos:R:3:orientation:R:4:aspherical_shape:R:3:molecule:I:1:rod:I:1:color:R:3:axis:R:3"
+        " Time=" +
+        number(state.time) + " Strain=" + number(state.strain) + " A=" + number(state.shape.A) +
+        " D=" + number(state.shape.D) + "\n";
     for (int i = 0; i < state.size(); ++i) {
         const auto color = staple_color(i);
         const double r = 0.5 * state.shape.diameter(i);
@@ -216,13 +239,13 @@ std::vector<Eigen::Vector2d> staple_outline(const StapleShape& shape, int arc_se
         }
     };
     const double pi = std::numbers::pi;
-    arc(h, c, 0.0, 0.5 * pi);             // top of the right barb, to (h, c + a)
-    arc(-h, c, 0.5 * pi, pi);             // along the top to the left barb's cap
-    arc(-h, c - A, pi, 2.0 * pi);         // the left barb's tip
-    v.emplace_back(-h + a, c - a);        // up its inner side to the spine's underside
+    arc(h, c, 0.0, 0.5 * pi);       // top of the right barb, to (h, c + a)
+    arc(-h, c, 0.5 * pi, pi);       // along the top to the left barb's cap
+    arc(-h, c - A, pi, 2.0 * pi);   // the left barb's tip
+    v.emplace_back(-h + a, c - a);  // up its inner side to the spine's underside
     v.emplace_back(h - a, c - a);
-    arc(h, c - A, pi, 2.0 * pi);          // down the right barb's inner side, round its tip
-    return v;                              // up its outer side back to the start
+    arc(h, c - A, pi, 2.0 * pi);  // down the right barb's inner side, round its tip
+    return v;                     // up its outer side back to the start
 }
 
 GsdTypes gsd_types(const State& state) {
@@ -234,75 +257,89 @@ GsdTypes gsd_types(const State& state) {
         return static_cast<std::uint32_t>(std::find(d.begin(), d.end(), shape.diameter(i)) - d.begin());
     };
     switch (shape.kind) {
-    case ShapeKind::staple:
-        t.names = {"staple"};
-        t.shapes = {polygon_json(staple_outline(shape), 0.0)};
-        break;
-    case ShapeKind::disk:
-        // One type per diameter: readers that draw from the type (a Sphere of one
-        // diameter) and readers that draw from particles/diameter both see the sizes.
-        t.names = species_names("disk", shape.species_D);
-        for (double d : shape.species_D) t.shapes.push_back("{\"type\": \"Sphere\", \"diameter\": " + json_number(d) + "}");
-        for (int i = 0; i < state.size(); ++i) t.typeid_[static_cast<std::size_t>(i)] = species_of(i);
-        t.diameter = true;
-        break;
-    case ShapeKind::rod: {
-        // A spheropolygon: the axis rounded by the radius. HOOMD writes a 2-vertex one;
-        // OVITO refuses a Polygon of fewer than 3 vertices, so the axis' midpoint is the
-        // third (a polygon of no area, whose rounding is exactly the spherocylinder).
-        const std::vector<double> sizes = shape.species_D.empty() ? std::vector<double>{shape.D} : shape.species_D;
-        t.names = shape.species_D.empty() ? std::vector<std::string>{"rod"} : species_names("rod", sizes);
-        for (double d : sizes) {
-            const double h = 0.5 * shape.A * d / shape.D;
-            t.shapes.push_back(
-                polygon_json({Eigen::Vector2d(-h, 0.0), Eigen::Vector2d(h, 0.0), Eigen::Vector2d(0.0, 0.0)}, 0.5 * d));
-        }
-        if (!shape.species_D.empty())
+        case ShapeKind::staple:
+            t.names = {"staple"};
+            t.shapes = {polygon_json(staple_outline(shape), 0.0)};
+            break;
+        case ShapeKind::disk:
+            // One type per diameter: readers that draw from the type (a Sphere of one
+            // diameter) and readers that draw from particles/diameter both see the sizes.
+            t.names = species_names("disk", shape.species_D);
+            for (double d : shape.species_D)
+                t.shapes.push_back("{\"type\": \"Sphere\", \"diameter\": " + json_number(d) + "}");
             for (int i = 0; i < state.size(); ++i) t.typeid_[static_cast<std::size_t>(i)] = species_of(i);
-        break;
-    }
-    case ShapeKind::composite: {
-        t.names = {"composite"};
-        const auto rings = rods_outline(shape);
-        if (rings.size() == 1) {
-            t.shapes = {polygon_json(rings.front(), 0.0)};
-        } else {
-            // Several pieces or a hole: no simple polygon; each rod's outline as a fan of
-            // triangles (z = 0) of a Mesh, which overlap where the rods do.
-            std::string vertices = "[", indices = "[";
-            int base = 0;
-            for (int k = 0; k < shape.rods; ++k) {
-                const auto v = rod_outline(shape.body_from[k], shape.body_to[k], 0.5 * shape.D, 16);
-                const Eigen::Vector2d c = 0.5 * (shape.body_from[k] + shape.body_to[k]);
-                vertices += (k ? ", [" : "[") + json_number(c.x()) + ", " + json_number(c.y()) + ", 0]";
-                for (const auto& q : v) vertices += ", [" + json_number(q.x()) + ", " + json_number(q.y()) + ", 0]";
-                const int n = static_cast<int>(v.size());
-                for (int e = 0; e < n; ++e)
-                    indices += std::string(base + e ? ", " : "") + "[" + std::to_string(base) + ", " +
-                               std::to_string(base + 1 + e) + ", " + std::to_string(base + 1 + (e + 1) % n) + "]";
-                base += n + 1;
+            t.diameter = true;
+            break;
+        case ShapeKind::rod: {
+            // A spheropolygon: the axis rounded by the radius. HOOMD writes a 2-vertex one;
+            // OVITO refuses a Polygon of fewer than 3 vertices, so the axis' midpoint is the
+            // third (a polygon of no area, whose rounding is exactly the spherocylinder).
+            const std::vector<double> sizes = shape.species_D.empty() ? std::vector<double>{shape.D} : shape.species_D;
+            t.names = shape.species_D.empty() ? std::vector<std::string>{"rod"} : species_names("rod", sizes);
+            for (double d : sizes) {
+                const double h = 0.5 * shape.A * d / shape.D;
+                t.shapes.push_back(polygon_json(
+                    {Eigen::Vector2d(-h, 0.0), Eigen::Vector2d(h, 0.0), Eigen::Vector2d(0.0, 0.0)}, 0.5 * d));
             }
-            t.shapes = {"{\"type\": \"Mesh\", \"vertices\": " + vertices + "], \"indices\": " + indices + "]}"};
+            if (!shape.species_D.empty())
+                for (int i = 0; i < state.size(); ++i) t.typeid_[static_cast<std::size_t>(i)] = species_of(i);
+            break;
         }
-        break;
-    }
+        case ShapeKind::composite: {
+            t.names = {"composite"};
+            const auto rings = rods_outline(shape);
+            if (rings.size() == 1) {
+                t.shapes = {polygon_json(rings.front(), 0.0)};
+            } else {
+                // Several pieces or a hole: no simple polygon; each rod's outline as a fan of
+                // triangles (z = 0) of a Mesh, which overlap where the rods do.
+                std::string vertices = "[", indices = "[";
+                int base = 0;
+                for (int k = 0; k < shape.rods; ++k) {
+                    const auto v = rod_outline(shape.body_from[k], shape.body_to[k], 0.5 * shape.D, 16);
+                    const Eigen::Vector2d c = 0.5 * (shape.body_from[k] + shape.body_to[k]);
+                    vertices += (k ? ", [" : "[") + json_number(c.x()) + ", " + json_number(c.y()) + ", 0]";
+                    for (const auto& q : v) vertices += ", [" + json_number(q.x()) + ", " + json_number(q.y()) + ", 0]";
+                    const int n = static_cast<int>(v.size());
+                    for (int e = 0; e < n; ++e)
+                        indices += std::string(base + e ? ", " : "") + "[" + std::to_string(base) + ", " +
+                                   std::to_string(base + 1 + e) + ", " + std::to_string(base + 1 + (e + 1) % n) + "]";
+                    base += n + 1;
+                }
+                t.shapes = {"{\"type\": \"Mesh\", \"vertices\": " + vertices + "], \"indices\": " + indices + "]}"};
+            }
+            break;
+        }
     }
     return t;
 }
 
 std::string gsd_file(const std::vector<State>& frames) {
     if (frames.empty()) throw InputError("gsd: no frames to write");
-    const std::vector<std::string> names{
-        "configuration/step", "configuration/dimensions", "configuration/box", "particles/N", "particles/types",
-        "particles/typeid", "particles/type_shapes", "particles/diameter", "particles/position", "particles/orientation",
-        "log/t", "log/phi", "log/strain", "log/L", "log/p", "log/z"};
+    const std::vector<std::string> names{"configuration/step",
+                                         "configuration/dimensions",
+                                         "configuration/box",
+                                         "particles/N",
+                                         "particles/types",
+                                         "particles/typeid",
+                                         "particles/type_shapes",
+                                         "particles/diameter",
+                                         "particles/position",
+                                         "particles/orientation",
+                                         "log/t",
+                                         "log/phi",
+                                         "log/strain",
+                                         "log/L",
+                                         "log/p",
+                                         "log/z"};
     GsdBuilder g(names);
     const StapleShape& shape = frames.front().shape;
     ForceField field(shape, 0.5);
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const State& s = frames[f];
         if (s.size() != frames.front().size() || s.shape.kind != shape.kind || s.shape.A != shape.A ||
-            s.shape.drag != shape.drag || s.shape.particle_D != shape.particle_D || s.shape.input_rods != shape.input_rods)
+            s.shape.drag != shape.drag || s.shape.particle_D != shape.particle_D ||
+            s.shape.input_rods != shape.input_rods)
             throw InputError("gsd: frame " + std::to_string(f) + " has another N, shape, size or drag than frame 0");
         const std::uint64_t n = static_cast<std::uint64_t>(s.size());
         const Box box = s.box();
@@ -325,7 +362,8 @@ std::string gsd_file(const std::vector<State>& frames) {
             g.chunk(f, "particles/type_shapes", GsdBuilder::i8, types.shapes.size(), w, shapes);
             if (types.diameter) {
                 std::vector<float> diameter(n);
-                for (std::uint64_t i = 0; i < n; ++i) diameter[i] = static_cast<float>(s.shape.diameter(static_cast<int>(i)));
+                for (std::uint64_t i = 0; i < n; ++i)
+                    diameter[i] = static_cast<float>(s.shape.diameter(static_cast<int>(i)));
                 g.chunk(f, "particles/diameter", GsdBuilder::f32, n, 1, diameter);
             }
         }
@@ -342,14 +380,15 @@ std::string gsd_file(const std::vector<State>& frames) {
         g.chunk(f, "particles/orientation", GsdBuilder::f32, n, 4, quat);
         const ContactReport rep = field.report(s.position, s.theta, box);
         const std::vector<std::pair<std::string, double>> log{
-            {"log/t", s.time}, {"log/phi", s.packing_fraction()}, {"log/strain", s.strain}, {"log/L", s.L},
-            {"log/p", rep.pressure()}, {"log/z", rep.mean_contact_number()}};
+            {"log/t", s.time}, {"log/phi", s.packing_fraction()}, {"log/strain", s.strain},
+            {"log/L", s.L},    {"log/p", rep.pressure()},         {"log/z", rep.mean_contact_number()}};
         for (const auto& [name, value] : log) g.chunk(f, name, GsdBuilder::f64, 1, 1, std::vector<double>{value});
     }
     return g.finish(std::string("staples ") + staples_version);
 }
 
-void write_trajectory_as(const std::vector<State>& frames, const std::string& format, const std::filesystem::path& out) {
+void write_trajectory_as(const std::vector<State>& frames, const std::string& format,
+                         const std::filesystem::path& out) {
     if (format == "ovito") {
         std::string text;
         for (const State& s : frames) text += format_ovito_frame(s);

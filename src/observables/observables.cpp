@@ -53,8 +53,8 @@ namespace staples {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-const std::array<const char*, 8> observable_names = {"p_theta", "order", "g_m", "c_y",
-                                                      "omega", "c_omega", "fabric", "stress"};
+const std::array<const char*, 8> observable_names = {"p_theta", "order",   "g_m",    "c_y",
+                                                     "omega",   "c_omega", "fabric", "stress"};
 constexpr std::array<int, 3> orders = {1, 2, 4};
 
 struct Settings {
@@ -115,15 +115,19 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
         const toml::node* n = table.get(key);
         if (!n) return std::nullopt;
         double x;
-        if (auto i = n->as_integer()) x = static_cast<double>(i->get());
-        else if (auto f = n->as_floating_point()) x = f->get();
-        else fail(n, key, "expected a number");
+        if (auto i = n->as_integer())
+            x = static_cast<double>(i->get());
+        else if (auto f = n->as_floating_point())
+            x = f->get();
+        else
+            fail(n, key, "expected a number");
         if (!std::isfinite(x)) fail(n, key, "must be finite");
         return x;
     };
     auto positive = [&](const char* key, bool allow_zero) -> std::optional<double> {
         auto x = number(key);
-        if (x && (allow_zero ? *x < 0 : *x <= 0)) fail(table.get(key), key, allow_zero ? "must be >= 0" : "must be > 0");
+        if (x && (allow_zero ? *x < 0 : *x <= 0))
+            fail(table.get(key), key, allow_zero ? "must be >= 0" : "must be > 0");
         return x;
     };
     auto integer = [&](const char* key, long long lo, long long hi) -> std::optional<long long> {
@@ -167,7 +171,8 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
             if (const toml::node* n = table.get("select")) {
                 for (const auto& e : *n->as_array())
                     if (e.as_string() && e.as_string()->get() == o)
-                        fail(&e, "select", "'" + std::string(o) + "' needs particles with an orientation; disks have none");
+                        fail(&e, "select",
+                             "'" + std::string(o) + "' needs particles with an orientation; disks have none");
             }
             s.select.erase(o);
         }
@@ -184,7 +189,8 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
     if (s.end_time <= s.start_time) fail(table.get("end_time"), "end_time", "must be greater than start_time");
     if (auto x = positive("start_strain", true)) s.start_strain = *x;
     if (auto x = positive("end_strain", false)) s.end_strain = *x;
-    if (s.end_strain <= s.start_strain) fail(table.get("end_strain"), "end_strain", "must be greater than start_strain");
+    if (s.end_strain <= s.start_strain)
+        fail(table.get("end_strain"), "end_strain", "must be greater than start_strain");
     if (const toml::node* n = table.get("during")) {
         auto d = n->as_string();
         if (!d) fail(n, "during", "expected a string");
@@ -315,7 +321,8 @@ struct Curve {
         if (pooled_square.size() != pooled_sum.size() || pooled_pairs.size() != pooled_sum.size())
             throw InputError("checkpoint: observables: pooled pair sums of different lengths");
         for (const auto& l : pooled_linear)
-            if (l.size() != pooled_sum.size()) throw InputError("checkpoint: observables: pooled pair sums of different lengths");
+            if (l.size() != pooled_sum.size())
+                throw InputError("checkpoint: observables: pooled pair sums of different lengths");
     }
 };
 
@@ -356,9 +363,18 @@ struct StrainWindowSums {
 class PaperObservables final : public Writer {
 public:
     PaperObservables(Settings settings, const Scene& scene)
-        : Writer(make_trigger(settings)), s_(std::move(settings)), out_dir_(scene.out_dir), basic_(s_.block),
-          order_(s_.block), p_theta_(s_.block), g_{Curve(s_.block), Curve(s_.block)}, c_y_(s_.block),
-          c_w_(s_.block), rot_(s_.block), fabric_(s_.block), stress_(s_.block) {}
+        : Writer(make_trigger(settings)),
+          s_(std::move(settings)),
+          out_dir_(scene.out_dir),
+          basic_(s_.block),
+          order_(s_.block),
+          p_theta_(s_.block),
+          g_{Curve(s_.block), Curve(s_.block)},
+          c_y_(s_.block),
+          c_w_(s_.block),
+          rot_(s_.block),
+          fabric_(s_.block),
+          stress_(s_.block) {}
 
     std::string name() const override { return "observables"; }
     Needs needs() const override { return Needs{true, false}; }
@@ -407,7 +423,10 @@ public:
             for (int k = 0; k < 2; ++k) {
                 const int m = k == 0 ? 2 : 4;
                 std::vector<std::vector<double>> f(2, std::vector<double>(n));
-                for (int i = 0; i < n; ++i) { f[0][i] = std::cos(m * st.theta[i]); f[1][i] = std::sin(m * st.theta[i]); }
+                for (int i = 0; i < n; ++i) {
+                    f[0][i] = std::cos(m * st.theta[i]);
+                    f[1][i] = std::sin(m * st.theta[i]);
+                }
                 g_[k].add(pair_products(st.position, box, f, PairGeometry::radial, s_.bin_width, r_max, s_.strip,
                                         s_.min_pair_distance),
                           n, st.L);
@@ -444,7 +463,8 @@ public:
             x.push_back(report.mean_contact_number());
             row += "," + fmt(x.back()) + "," + fmt(x[4]);
             const FabricSplit sp = fabric_split(report, st.theta);
-            for (std::complex<double> c : {sp.total, sp.shape, sp.rest, sp.body}) x.insert(x.end(), {c.real(), c.imag()});
+            for (std::complex<double> c : {sp.total, sp.shape, sp.rest, sp.body})
+                x.insert(x.end(), {c.real(), c.imag()});
             fabric_.add(x);
         }
         if (on("stress")) {
@@ -576,7 +596,8 @@ private:
         const double every = by_time ? s.every : s.every_strain;
         Trigger grid = every > 0 ? Trigger::every(by_time ? Clock::time : Clock::abs_strain, every) : Trigger::always();
         // Not at the run's first instant: samples follow steps.
-        return Trigger::all_of({Trigger::none_of(Trigger::at_start()), Trigger::window(Clock::time, s.start_time, s.end_time),
+        return Trigger::all_of({Trigger::none_of(Trigger::at_start()),
+                                Trigger::window(Clock::time, s.start_time, s.end_time),
                                 Trigger::window(Clock::abs_strain, s.start_strain, s.end_strain), std::move(grid)});
     }
     bool on(const char* name) const { return s_.select.count(name) > 0; }
@@ -638,8 +659,8 @@ private:
             mean[k] = w.sum[k] / n;
             err[k] = w.count > 1 ? std::sqrt(w.m2[k] / (n - 1) / n) : nan;
         }
-        append_file(out_dir_ / "stress_windows.csv",
-                    row({lo, hi, 0.5 * (lo + hi), n, mean[0], err[0], mean[1], err[1], mean[2], err[2], mean[1] / mean[0]}));
+        append_file(out_dir_ / "stress_windows.csv", row({lo, hi, 0.5 * (lo + hi), n, mean[0], err[0], mean[1], err[1],
+                                                          mean[2], err[2], mean[1] / mean[0]}));
         window_ = StrainWindowSums{};
     }
 
@@ -734,16 +755,18 @@ private:
         for (bool b : *out_of_range) n += b;
         j[name + "_out_of_range_bins"] = n;
         if (n > 0)
-            j["warnings"].push_back(name + ": " + normalised + " outside [-1, 1] in " + std::to_string(n) + " bin(s) at " +
-                                    axis + " = " + list(*out_of_range));
+            j["warnings"].push_back(name + ": " + normalised + " outside [-1, 1] in " + std::to_string(n) +
+                                    " bin(s) at " + axis + " = " + list(*out_of_range));
     }
 
     // Rows: separation 0 (the i = j term), then the bin centres. Appended to the first
     // four columns: pair_density, sparse (0/1).
-    std::string curve_text(const Curve& c, const std::string& name, double shift, double scale, const BinFlags& f) const {
+    std::string curve_text(const Curve& c, const std::string& name, double shift, double scale,
+                           const BinFlags& f) const {
         std::string text = "r," + name + "," + name + "_err,pairs,pair_density,sparse\n";
         const BlockEstimate s0 = c.series.estimate(0);
-        text += row({0.0, (s0.mean - shift) * scale, s0.error * std::abs(scale), static_cast<double>(samples_), nan, 0.0});
+        text +=
+            row({0.0, (s0.mean - shift) * scale, s0.error * std::abs(scale), static_cast<double>(samples_), nan, 0.0});
         for (std::size_t k = 0; k < c.bins(); ++k) {
             const BlockEstimate e = c.series.estimate(k + 1);
             text += row({(k + 0.5) * c.width, (e.mean - shift) * scale, e.error * std::abs(scale),
@@ -806,7 +829,8 @@ private:
             block_xi.push_back(minimum_position(x, yb, flagged));
         }
         const BlockEstimate xe = plain_average(block_xi);
-        write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}), true);
+        write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}),
+                          true);
         j["xi"] = json_number(xi);
         j["xi_err"] = json_number(xe.error);
     }
@@ -925,7 +949,8 @@ private:
         for (std::size_t k = 0; k < 4; ++k) {
             const std::size_t o = split_offset + 2 * k;
             const BlockEstimate re = fabric_.estimate(o), im = fabric_.estimate(o + 1);
-            const FabricAnisotropy a = re.samples > 0 ? amplitude_anisotropy({re.mean, im.mean}) : FabricAnisotropy{nan, nan, nan, nan};
+            const FabricAnisotropy a =
+                re.samples > 0 ? amplitude_anisotropy({re.mean, im.mean}) : FabricAnisotropy{nan, nan, nan, nan};
             const auto bre = fabric_.block_means(o), bim = fabric_.block_means(o + 1);
             std::vector<double> bd, ba;
             for (std::size_t b = 0; b < bre.size() && b < bim.size(); ++b) {
@@ -973,9 +998,9 @@ private:
     BlockSeries p_theta_;  // the histogram's bins
     std::array<Curve, 2> g_;
     Curve c_y_, c_w_;
-    BlockSeries rot_;      // Rot
-    BlockSeries fabric_;   // two tensors of fabric_stride components, then z
-    BlockSeries stress_;   // Str
+    BlockSeries rot_;     // Rot
+    BlockSeries fabric_;  // two tensors of fabric_stride components, then z
+    BlockSeries stress_;  // Str
     StrainWindowSums window_;
     AngleIncrements increments_;  // omega-bar from the unwrapped angles
 };

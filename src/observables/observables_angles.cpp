@@ -15,7 +15,10 @@ double wrap_angle(double theta) {
 std::complex<double> orientation_moment(const std::vector<double>& theta, int m) {
     if (theta.empty()) return {0.0, 0.0};
     double c = 0, s = 0;
-    for (double t : theta) { c += std::cos(m * t); s += std::sin(m * t); }
+    for (double t : theta) {
+        c += std::cos(m * t);
+        s += std::sin(m * t);
+    }
     const double n = static_cast<double>(theta.size());
     return {c / n, s / n};
 }

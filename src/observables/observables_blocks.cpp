@@ -52,7 +52,10 @@ BlockEstimate block_average(const std::vector<double>& x, long block) {
     const std::vector<double> v = finite_only(x);
     BlockEstimate e;
     e.samples = static_cast<long>(v.size());
-    if (v.empty()) { e.mean = e.error = nan; return e; }
+    if (v.empty()) {
+        e.mean = e.error = nan;
+        return e;
+    }
     double s = 0;
     for (double y : v) s += y;
     e.mean = s / static_cast<double>(v.size());
@@ -66,12 +69,21 @@ BlockEstimate block_average(const std::vector<double>& x, long block) {
 BlockEstimate block_ratio(const std::vector<double>& num, const std::vector<double>& den, long block) {
     std::vector<double> a, b;
     for (std::size_t i = 0; i < num.size() && i < den.size(); ++i)
-        if (std::isfinite(num[i]) && std::isfinite(den[i])) { a.push_back(num[i]); b.push_back(den[i]); }
+        if (std::isfinite(num[i]) && std::isfinite(den[i])) {
+            a.push_back(num[i]);
+            b.push_back(den[i]);
+        }
     BlockEstimate e;
     e.samples = static_cast<long>(a.size());
-    if (a.empty()) { e.mean = e.error = nan; return e; }
+    if (a.empty()) {
+        e.mean = e.error = nan;
+        return e;
+    }
     double sa = 0, sb = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) { sa += a[i]; sb += b[i]; }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        sa += a[i];
+        sb += b[i];
+    }
     e.mean = sa / sb;
     e.block = block > 0 ? block : auto_block(e.samples);
     const std::vector<double> ma = block_means(a, e.block), mb = block_means(b, e.block);
@@ -85,8 +97,10 @@ BlockEstimate block_ratio(const std::vector<double>& num, const std::vector<doub
 BlockEstimate plain_average(const std::vector<double>& x) { return block_average(x, 1); }
 
 BlockSeries::BlockSeries(long block, long max_blocks)
-    : max_blocks_(max_blocks < 2 ? 2 : max_blocks + max_blocks % 2), size_(block > 0 ? block : 1),
-      sum_(static_cast<std::size_t>(max_blocks_ + 1)), count_(static_cast<std::size_t>(max_blocks_ + 1)) {}
+    : max_blocks_(max_blocks < 2 ? 2 : max_blocks + max_blocks % 2),
+      size_(block > 0 ? block : 1),
+      sum_(static_cast<std::size_t>(max_blocks_ + 1)),
+      count_(static_cast<std::size_t>(max_blocks_ + 1)) {}
 
 void BlockSeries::grow(std::size_t n) {
     if (n <= total_sum_.size()) return;
@@ -143,7 +157,10 @@ BlockEstimate BlockSeries::estimate(std::size_t k) const {
     BlockEstimate e;
     e.samples = k < total_sum_.size() ? total_count_[k] : 0;
     e.block = size_;
-    if (e.samples == 0) { e.mean = e.error = nan; return e; }
+    if (e.samples == 0) {
+        e.mean = e.error = nan;
+        return e;
+    }
     e.mean = total_sum_[k] / static_cast<double>(e.samples);
     const std::vector<double> m = finite_only(block_means(k));
     e.blocks = static_cast<long>(m.size());
@@ -156,7 +173,10 @@ BlockEstimate BlockSeries::ratio(std::size_t num, std::size_t den) const {
     e.block = size_;
     const std::size_t n = total_sum_.size();
     e.samples = num < n && den < n ? std::min(total_count_[num], total_count_[den]) : 0;
-    if (e.samples == 0) { e.mean = e.error = nan; return e; }
+    if (e.samples == 0) {
+        e.mean = e.error = nan;
+        return e;
+    }
     e.mean = total_sum_[num] / total_sum_[den];
     std::vector<double> r;
     for (long b = 0; b < blocks_; ++b) {
@@ -197,7 +217,8 @@ void BlockSeries::load(std::istream& in) {
     get(in, sum_);
     count_.assign(sum_.size(), {});
     for (auto& c : count_) get(in, c);
-    bool ok = total_sum_.size() == n && total_count_.size() == n && sum_.size() == static_cast<std::size_t>(max_blocks_ + 1);
+    bool ok =
+        total_sum_.size() == n && total_count_.size() == n && sum_.size() == static_cast<std::size_t>(max_blocks_ + 1);
     for (std::size_t b = 0; ok && b < sum_.size(); ++b) ok = sum_[b].size() == n && count_[b].size() == n;
     if (!ok) throw InputError("checkpoint: observables: malformed block series");
 }

@@ -15,10 +15,10 @@ namespace staples {
 /// Mean and error bar of a series.
 struct BlockEstimate {
     double mean = 0.0;
-    double error = 0.0;   ///< NaN when fewer than 2 blocks
-    long samples = 0;     ///< samples used (finite values)
-    long blocks = 0;      ///< blocks used
-    long block = 0;       ///< samples per block
+    double error = 0.0;  ///< NaN when fewer than 2 blocks
+    long samples = 0;    ///< samples used (finite values)
+    long blocks = 0;     ///< blocks used
+    long block = 0;      ///< samples per block
 };
 
 /// Samples per block when the caller asks for "auto" (block = 0): the series cut into

@@ -19,8 +19,8 @@ double PairBins::self_mean() const {
 }
 
 PairBins pair_products(const std::vector<Eigen::Vector2d>& position, const Box& box,
-                       const std::vector<std::vector<double>>& features, PairGeometry geometry,
-                       double width, double r_max, double strip, double min_distance) {
+                       const std::vector<std::vector<double>>& features, PairGeometry geometry, double width,
+                       double r_max, double strip, double min_distance) {
     PairBins out;
     out.width = width;
     const int bins = std::max(1, static_cast<int>(std::floor(r_max / width + 1e-9)));
@@ -41,7 +41,8 @@ PairBins pair_products(const std::vector<Eigen::Vector2d>& position, const Box& 
         for (std::size_t j = i + 1; j < n; ++j) {
             const Eigen::Vector2d d = box.nearest_image(position[j] - position[i]);
             double r;
-            if (geometry == PairGeometry::radial) r = d.norm();
+            if (geometry == PairGeometry::radial)
+                r = d.norm();
             else {
                 if (std::abs(d.y()) >= strip) continue;
                 r = std::abs(d.x());

@@ -30,12 +30,12 @@ enum class PairGeometry {
 /// Sums of pair products in bins, for one configuration.
 struct PairBins {
     double width = 2.0;
-    std::vector<double> sum;    ///< per bin: sum over pairs i < j of sum_k f_k,i f_k,j
-    std::vector<long> count;    ///< pairs per bin
-    std::vector<double> square; ///< per bin: sum over pairs of sum_k (f_k,i^2 + f_k,j^2) / 2
+    std::vector<double> sum;                  ///< per bin: sum over pairs i < j of sum_k f_k,i f_k,j
+    std::vector<long> count;                  ///< pairs per bin
+    std::vector<double> square;               ///< per bin: sum over pairs of sum_k (f_k,i^2 + f_k,j^2) / 2
     std::vector<std::vector<double>> linear;  ///< [feature][bin]: sum over pairs of (f_k,i + f_k,j) / 2
-    double self_sum = 0.0;      ///< sum over i of sum_k f_k,i^2
-    long self_count = 0;        ///< N
+    double self_sum = 0.0;                    ///< sum over i of sum_k f_k,i^2
+    long self_count = 0;                      ///< N
     /// Per-bin mean product (NaN where a bin has no pairs).
     std::vector<double> means() const;
     /// Mean of the i = j products.
@@ -50,8 +50,8 @@ struct PairBins {
 /// Pairs whose centres are closer than `min_distance` (|r_ij|, in either geometry) are
 /// left out of every bin (0: none are).
 PairBins pair_products(const std::vector<Eigen::Vector2d>& position, const Box& box,
-                       const std::vector<std::vector<double>>& features, PairGeometry geometry,
-                       double width, double r_max, double strip = 1.0, double min_distance = 0.0);
+                       const std::vector<std::vector<double>>& features, PairGeometry geometry, double width,
+                       double r_max, double strip = 1.0, double min_distance = 0.0);
 
 /// Area of the separations bin k collects (radial: the annulus [k w, (k+1) w); along_flow:
 /// |dx| in [k w, (k+1) w) and |dy| < strip, both signs of dx), less the disk |r| <

@@ -125,8 +125,8 @@ RunEstimate estimate_run(const Scene& scene, const StapleShape& shape, int N, do
         e.outputs.push_back({what.str(), "output.trajectory_every", count * frame_bytes});
         for (const std::string& f : scene.trajectory_formats) {
             const double per = f == "gsd" ? 200.0 + n * 40.0 : 400.0 + n * shape.rods * 4.0 * trajectory_number;
-            e.outputs.push_back({"trajectory." + std::string(f == "gsd" ? "gsd" : "ovito.xyz"), "output.trajectory_format",
-                                 count * per});
+            e.outputs.push_back({"trajectory." + std::string(f == "gsd" ? "gsd" : "ovito.xyz"),
+                                 "output.trajectory_format", count * per});
         }
         e.memory.push_back({"output buffers", "output.trajectory_every", frame_bytes});
     }
@@ -214,7 +214,8 @@ void check_budget(const Scene& scene, const RunEstimate& e, const Resources& r) 
                                  [](const BudgetItem& a, const BudgetItem& b) { return a.bytes < b.bytes; });
     };
     auto list = [](std::vector<BudgetItem> items) {
-        std::sort(items.begin(), items.end(), [](const BudgetItem& a, const BudgetItem& b) { return a.bytes > b.bytes; });
+        std::sort(items.begin(), items.end(),
+                  [](const BudgetItem& a, const BudgetItem& b) { return a.bytes > b.bytes; });
         std::string s;
         for (std::size_t k = 0; k < items.size() && k < 4; ++k)
             if (items[k].bytes >= 1e3) s += (s.empty() ? "" : ", ") + items[k].what + " " + human_bytes(items[k].bytes);
@@ -236,8 +237,10 @@ void check_budget(const Scene& scene, const RunEstimate& e, const Resources& r) 
     if (out > r.disk || out > output_cap_bytes) {
         std::ostringstream msg;
         msg << "the run would write about " << human_bytes(out) << " (" << list(e.outputs) << ") but ";
-        if (out > r.disk) msg << human_bytes(r.disk) << " is free (" << r.disk_source << ")";
-        else msg << "runs are limited to " << human_bytes(output_cap_bytes) << " of outputs";
+        if (out > r.disk)
+            msg << human_bytes(r.disk) << " is free (" << r.disk_source << ")";
+        else
+            msg << "runs are limited to " << human_bytes(output_cap_bytes) << " of outputs";
         fail(biggest(e.outputs).key, msg.str());
     }
 }

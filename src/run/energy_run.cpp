@@ -42,11 +42,11 @@ std::string num(double x) {
 std::string row(const QuasistaticTrial& t, double L, const std::string& stop) {
     std::ostringstream r;
     r << t.index << ',' << num(t.phi) << ',' << num(L) << ',' << (t.jammed ? 1 : 0) << ',' << num(t.energy) << ','
-      << num(t.pressure) << ',' << num(t.stress(0, 0)) << ',' << num(t.stress(0, 1)) << ',' << num(t.stress(1, 0)) << ','
-      << num(t.stress(1, 1)) << ',' << num(t.z) << ',' << num(t.rattlers.mean_contact_number()) << ','
+      << num(t.pressure) << ',' << num(t.stress(0, 0)) << ',' << num(t.stress(0, 1)) << ',' << num(t.stress(1, 0))
+      << ',' << num(t.stress(1, 1)) << ',' << num(t.z) << ',' << num(t.rattlers.mean_contact_number()) << ','
       << t.rattlers.rattlers << ',' << t.contacts << ',' << t.crossings << ',' << num(t.max_overlap) << ','
-      << num(t.fire.residual) << ',' << t.fire.iterations << ',' << stop << ',' << num(t.phi_lo) << ','
-      << num(t.phi_hi) << ',' << t.from << '\n';
+      << num(t.fire.residual) << ',' << t.fire.iterations << ',' << stop << ',' << num(t.phi_lo) << ',' << num(t.phi_hi)
+      << ',' << t.from << '\n';
     return r.str();
 }
 
@@ -129,7 +129,8 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
     std::vector<std::string> keep;
     // One writer per directory (output_dir.hpp): locked before the directory is read.
     auto lock = [&] {
-        if (!options.lock.held() || options.lock.dir() != scene.out_dir) options.lock = DirLock::acquire(scene.out_dir, options.out_key);
+        if (!options.lock.held() || options.lock.dir() != scene.out_dir)
+            options.lock = DirLock::acquire(scene.out_dir, options.out_key);
     };
     if (fs::is_directory(scene.out_dir, ec) && ::access(scene.out_dir.c_str(), W_OK | X_OK) == 0) lock();
     if (options.resume) {
@@ -146,11 +147,12 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
         keep.push_back("scene.toml");
     } else {
         if (scene.state_file && fs::equivalent(*scene.state_file, scene.out_dir / "final.xyz", ec))
-            throw InputError(located(options.out_key, 0, "", "the run would overwrite its own state file " +
-                                                                 scene.state_file->string()));
+            throw InputError(located(options.out_key, 0, "",
+                                     "the run would overwrite its own state file " + scene.state_file->string()));
         if (!scene.file.empty() && fs::equivalent(scene.file, scene.out_dir / "scene.toml", ec))
-            throw InputError(located(options.out_key, 0, "", "the run would overwrite its scene file " + scene.file +
-                                                                 " (DIR/scene.toml is the scene as run): give another output directory"));
+            throw InputError(located(options.out_key, 0, "",
+                                     "the run would overwrite its scene file " + scene.file +
+                                         " (DIR/scene.toml is the scene as run): give another output directory"));
         claim = claim_output_dir(scene.out_dir, manifest.identity, options.overwrite, options.out_key);
         if (claim.claim == Claim::same_complete) {
             summary.status = "complete";
@@ -160,9 +162,10 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
     }
     fs::create_directories(scene.out_dir, ec);
     if (ec || !fs::is_directory(scene.out_dir))
-        throw InputError(located(options.out_key == "output.dir" ? scene.origin("output.dir") : options.out_key, 0,
-                                 options.out_key == "output.dir" ? "output.dir" : "",
-                                 "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
+        throw InputError(
+            located(options.out_key == "output.dir" ? scene.origin("output.dir") : options.out_key, 0,
+                    options.out_key == "output.dir" ? "output.dir" : "",
+                    "cannot create directory " + scene.out_dir.string() + (ec ? ": " + ec.message() : "")));
     lock();
     take_noted_outputs(scene.out_dir);
     if (claim.remove) remove_run_files(scene.out_dir, *claim.remove, keep);
@@ -172,8 +175,10 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
         manifest.complete = complete;
         write_manifest(scene.out_dir, manifest);
     };
-    if (!options.resume) write_file_atomic(scene.out_dir / "scene.toml", scene_text, true);
-    else manifest.files.push_back("scene.toml");
+    if (!options.resume)
+        write_file_atomic(scene.out_dir / "scene.toml", scene_text, true);
+    else
+        manifest.files.push_back("scene.toml");
     update_manifest(false);
 
     const fs::path csv = scene.out_dir / "measurements.csv";
@@ -214,7 +219,9 @@ RunSummary run_energy_scene(const Scene& scene, RunOptions& options) {
             auto on_trial = [&](const QuasistaticTrial& t, const State& s) {
                 append(csv, row(t, s.L, to_string(t.fire.stop)));
                 if (progress)
-                    std::fprintf(stderr, "staples: trial %d: phi = %.8f %s, E/N = %.4g, p = %.4g, <z> = %.4g (%.4g without %d rattlers), %ld iterations (%s)\n",
+                    std::fprintf(stderr,
+                                 "staples: trial %d: phi = %.8f %s, E/N = %.4g, p = %.4g, <z> = %.4g (%.4g without %d "
+                                 "rattlers), %ld iterations (%s)\n",
                                  t.index, t.phi, t.jammed ? "jammed  " : "unjammed", t.energy, t.pressure, t.z,
                                  t.rattlers.mean_contact_number(), t.rattlers.rattlers, t.fire.iterations,
                                  to_string(t.fire.stop).c_str());

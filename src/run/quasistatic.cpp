@@ -65,8 +65,13 @@ QuasistaticResult quasistatic_jamming(const State& start, ForceField& forces, co
         }
         t.phi_lo = t.jammed ? (lo_trial ? lo_trial->phi : NAN) : t.phi;
         t.phi_hi = t.jammed ? t.phi : (hi_trial ? hi_trial->phi : NAN);
-        if (t.jammed) { hi = s; hi_trial = t; }
-        else { lo = s; lo_trial = t; }
+        if (t.jammed) {
+            hi = s;
+            hi_trial = t;
+        } else {
+            lo = s;
+            lo_trial = t;
+        }
         res.trials.push_back(t);
         if (on_trial) on_trial(t, s);
         return true;

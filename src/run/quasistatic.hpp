@@ -31,21 +31,21 @@ struct QuasistaticSettings {
 
 /// One minimised state and what it shows.
 struct QuasistaticTrial {
-    int index = 0;             ///< 0: the starting state, minimised
-    int from = -1;             ///< the trial whose minimised state this one was scaled from (-1: the start)
+    int index = 0;  ///< 0: the starting state, minimised
+    int from = -1;  ///< the trial whose minimised state this one was scaled from (-1: the start)
     double phi = 0.0;
-    bool jammed = false;       ///< E/N >= the minimiser's energy_tolerance after minimising
+    bool jammed = false;  ///< E/N >= the minimiser's energy_tolerance after minimising
     FireResult fire;
-    double energy = 0.0;       ///< E/N
-    double pressure = 0.0;     ///< p
+    double energy = 0.0;    ///< E/N
+    double pressure = 0.0;  ///< p
     Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();
     double z = 0.0;            ///< <z> of all particles
     RattlerAnalysis rattlers;  ///< and without rattlers
     long contacts = 0;
     long crossings = 0;
     double max_overlap = 0.0;
-    double phi_lo = 0.0;       ///< the bracket after this trial (phi_hi: NaN until a jammed state is found;
-    double phi_hi = 0.0;       ///< phi_lo: NaN while no unjammed state is known)
+    double phi_lo = 0.0;  ///< the bracket after this trial (phi_hi: NaN until a jammed state is found;
+    double phi_hi = 0.0;  ///< phi_lo: NaN while no unjammed state is known)
 };
 
 /// The measurements of a state from its contact report (no minimisation): phi, E/N,
@@ -62,13 +62,13 @@ void scale_to_packing_fraction(State& state, double phi);
 
 /// What the search found.
 struct QuasistaticResult {
-    bool found = false;          ///< a jammed and an unjammed state within phi_tolerance
+    bool found = false;  ///< a jammed and an unjammed state within phi_tolerance
     bool interrupted = false;
-    std::string message;         ///< why nothing was found
+    std::string message;                    ///< why nothing was found
     std::optional<State> jammed, unjammed;  ///< the bracket's states: φ_hi (= φ_J) and φ_lo
     std::optional<QuasistaticTrial> at_jamming, below_jamming;
     std::vector<QuasistaticTrial> trials;
-    long iterations = 0;         ///< FIRE steps of all trials
+    long iterations = 0;  ///< FIRE steps of all trials
     /// φ_J: the least φ at which a minimised state was found jammed.
     double phi_jamming() const { return at_jamming ? at_jamming->phi : NAN; }
 };

@@ -107,7 +107,8 @@ struct StageStats {
 
 // summary.json: what ran, how it ended, the work it took, stage by stage.
 void write_summary(const Scene& scene, const RunOptions& options, const RunSummary& summary, const State& state,
-                   const std::string& scene_hash, bool resumed, long samples, const std::vector<StageStats>& stage_stats) {
+                   const std::string& scene_hash, bool resumed, long samples,
+                   const std::vector<StageStats>& stage_stats) {
     nlohmann::json j;
     j["version"] = version();
     j["scene_hash"] = scene_hash;
@@ -137,8 +138,12 @@ void write_summary(const Scene& scene, const RunOptions& options, const RunSumma
     j["gl_contexts_created"] = contexts;
     nlohmann::json stages = nlohmann::json::array();
     for (const StageStats& st : stage_stats)
-        stages.push_back({{"steps", st.steps}, {"rejected_steps", st.rejected}, {"force_evaluations", st.force_evaluations},
-                          {"duration", st.duration}, {"dt_min", st.steps ? st.h_min : 0.0}, {"dt_max", st.h_max},
+        stages.push_back({{"steps", st.steps},
+                          {"rejected_steps", st.rejected},
+                          {"force_evaluations", st.force_evaluations},
+                          {"duration", st.duration},
+                          {"dt_min", st.steps ? st.h_min : 0.0},
+                          {"dt_max", st.h_max},
                           {"dt_mean", st.steps ? st.duration / st.steps : 0.0},
                           {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
     j["stages"] = stages;
@@ -177,13 +182,15 @@ StartPoint read_start_point(const Scene& scene, const RunOptions& options) {
         const fs::path path = scene.out_dir / options.resume_from;
         p.ck = parse_checkpoint(read_file(path), path.string());
         if (p.ck->format < 4)
-            throw InputError(located(path.string(), 0, "", "written by an older staples (checkpoint format " +
-                                                               std::to_string(p.ck->format) + "): cannot resume"));
+            throw InputError(located(
+                path.string(), 0, "",
+                "written by an older staples (checkpoint format " + std::to_string(p.ck->format) + "): cannot resume"));
         p.scene_hash = hex64(fnv1a64(read_file(scene.out_dir / "scene.toml")));
         if (p.scene_hash != p.ck->scene_hash)
-            throw InputError(located(path.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
-        if (p.ck->durations.size() != scene.stages.size() || p.ck->stage > static_cast<long long>(scene.stages.size()) ||
-            p.ck->method != to_string(scene.method))
+            throw InputError(
+                located(path.string(), 0, "scene_hash", "scene.toml has changed since the checkpoint was written"));
+        if (p.ck->durations.size() != scene.stages.size() ||
+            p.ck->stage > static_cast<long long>(scene.stages.size()) || p.ck->method != to_string(scene.method))
             throw InputError(located(path.string(), 0, "", "does not match scene.toml (stages or integrator)"));
     } else {
         std::ostringstream text;
@@ -214,8 +221,8 @@ public:
         if (fs::is_directory(scene_.out_dir, ec) && ::access(scene_.out_dir.c_str(), W_OK | X_OK) == 0) lock();
         if (!start.ck) {
             if (scene_.state_file && fs::equivalent(*scene_.state_file, scene_.out_dir / "final.xyz", ec))
-                throw InputError(located(options_.out_key, 0, "", "the run would overwrite its own state file " +
-                                                                      scene_.state_file->string()));
+                throw InputError(located(options_.out_key, 0, "",
+                                         "the run would overwrite its own state file " + scene_.state_file->string()));
             if (!scene_.file.empty() && fs::equivalent(scene_.file, scene_.out_dir / "scene.toml", ec))
                 throw InputError(located(options_.out_key, 0, "",
                                          "the run would overwrite its scene file " + scene_.file +
@@ -233,9 +240,9 @@ public:
         fs::create_directories(scene_.out_dir, ec);
         if (ec || !fs::is_directory(scene_.out_dir)) {
             const bool from_scene = options_.out_key == "output.dir";
-            throw InputError(located(from_scene ? scene_.origin("output.dir") : options_.out_key, 0,
-                                     from_scene ? "output.dir" : "",
-                                     "cannot create directory " + scene_.out_dir.string() + (ec ? ": " + ec.message() : "")));
+            throw InputError(
+                located(from_scene ? scene_.origin("output.dir") : options_.out_key, 0, from_scene ? "output.dir" : "",
+                        "cannot create directory " + scene_.out_dir.string() + (ec ? ": " + ec.message() : "")));
         }
         lock();
         take_noted_outputs(scene_.out_dir);  // only what this run writes from here on (its video included)
@@ -261,7 +268,8 @@ public:
 
 private:
     void lock() {
-        if (!options_.lock.held() || options_.lock.dir() != scene_.out_dir) options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
+        if (!options_.lock.held() || options_.lock.dir() != scene_.out_dir)
+            options_.lock = DirLock::acquire(scene_.out_dir, options_.out_key);
     }
 
     void open_sinks(bool dir_existed) {
@@ -295,13 +303,21 @@ class Run {
 public:
     Run(const Scene& scene, RunOptions& options, StartPoint start, State state, std::vector<Leg> legs,
         OutputDirectory& dir)
-        : scene_(scene), options_(options), start_(std::move(start)), state_(std::move(state)), legs_(std::move(legs)),
-          dir_(dir), stepper_(state_.shape, StepperSettings::of(scene)), wall_start_(std::chrono::steady_clock::now()) {
+        : scene_(scene),
+          options_(options),
+          start_(std::move(start)),
+          state_(std::move(state)),
+          legs_(std::move(legs)),
+          dir_(dir),
+          stepper_(state_.shape, StepperSettings::of(scene)),
+          wall_start_(std::chrono::steady_clock::now()) {
         for (const Leg& leg : legs_) durations_.push_back(leg.duration);
         for (double T : durations_) total_time_ += T;
         make_writers();
-        if (start_.ck) resume(*start_.ck);
-        else stepper_.resume(legs_, 0, 0, Flow{});
+        if (start_.ck)
+            resume(*start_.ck);
+        else
+            stepper_.resume(legs_, 0, 0, Flow{});
     }
 
     RunSummary run() {
@@ -451,7 +467,8 @@ private:
         for (Writer* w : due) {
             const Needs n = w->needs();
             if (!n.snapshot) continue;
-            if (n.contacts && !with_contacts) with_contacts = make_snapshot(state_, &*report, shear_rate_, compression_rate_);
+            if (n.contacts && !with_contacts)
+                with_contacts = make_snapshot(state_, &*report, shear_rate_, compression_rate_);
             if (!n.contacts && !plain) plain = make_snapshot(state_, nullptr, shear_rate_, compression_rate_);
         }
         in.snapshot = plain ? &*plain : nullptr;
@@ -484,7 +501,10 @@ private:
             const ProtocolPosition at = info.leg_end ? ProtocolPosition{k + 1, 0, flow.t0, flow.L0, flow.strain0}
                                                      : ProtocolPosition{k, info.step, flow.t0, flow.L0, flow.strain0};
             write_due(m, at);
-            if (m.stop) { summary_.status = "interrupted"; break; }
+            if (m.stop) {
+                summary_.status = "interrupted";
+                break;
+            }
             if (info.leg_end) break;
         }
         stats.force_evaluations = forces().evaluations() - evals_before;
@@ -559,14 +579,17 @@ private:
 class CheckpointWriter final : public Writer {
 public:
     CheckpointWriter(Run& run, double t0)
-        : Writer(Trigger::any_of({Trigger::at_start(), Trigger::every(Clock::time, run.scene_.checkpoint_every_time, t0),
-                                  Trigger::every(Clock::wall, run.scene_.checkpoint_every), Trigger::at_stop()})),
+        : Writer(
+              Trigger::any_of({Trigger::at_start(), Trigger::every(Clock::time, run.scene_.checkpoint_every_time, t0),
+                               Trigger::every(Clock::wall, run.scene_.checkpoint_every), Trigger::at_stop()})),
           run_(run) {}
     std::string name() const override { return "checkpoint"; }
     void write(const Instant& in) override { run_.save_checkpoint(in.position, false); }
     void finish(const Instant&) override {
-        if (run_.summary_.status == "ok") run_.save_checkpoint(ProtocolPosition{run_.scene_.stages.size()}, true);
-        else run_.dir_.update_manifest(false);
+        if (run_.summary_.status == "ok")
+            run_.save_checkpoint(ProtocolPosition{run_.scene_.stages.size()}, true);
+        else
+            run_.dir_.update_manifest(false);
     }
 
 private:
@@ -638,7 +661,8 @@ private:
 void check_scene_budget(const Scene& scene, const RunOptions& options, const StapleShape& shape, int N, double L) {
     if (options.force || options.resume) return;
     const std::vector<Leg> legs = is_energy_scene(scene) ? std::vector<Leg>{} : scene_legs(scene, shape, N, L);
-    check_budget(scene, estimate_run(scene, shape, N, L, legs, options.frame_budgets), available_resources(scene.out_dir));
+    check_budget(scene, estimate_run(scene, shape, N, L, legs, options.frame_budgets),
+                 available_resources(scene.out_dir));
 }
 
 }  // namespace
@@ -661,7 +685,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         ~ReleaseLock() { lock.release(); }
     } release_lock{options.lock};
     const StopFlagScope stop_scope(options.stop);
-    check_scene_budget(scene, options);  // before placement: N and phi0 are known
+    check_scene_budget(scene, options);                                   // before placement: N and phi0 are known
     if (is_energy_scene(scene)) return run_energy_scene(scene, options);  // minimize, quasistatic
     // Everything is validated before anything is written: the checkpoint, the state, the
     // stage lengths (so that no run fails after hours on bad input), the observables, the

@@ -51,7 +51,8 @@ Trigger with_start(double every, double t0) {
 class MeasurementRows final : public Writer {
 public:
     MeasurementRows(const Scene& scene, double t0)
-        : Writer(Trigger::any_of({with_start(scene.every, t0), Trigger::at_leg_end()})), scene_(scene),
+        : Writer(Trigger::any_of({with_start(scene.every, t0), Trigger::at_leg_end()})),
+          scene_(scene),
           path_(scene.out_dir / "measurements.csv") {}
     std::string name() const override { return "measurements"; }
     Needs needs() const override { return Needs{scene_.needs_contacts(), false}; }
@@ -88,7 +89,8 @@ private:
 class TrajectoryFrames final : public Writer {
 public:
     TrajectoryFrames(const Scene& scene, double t0)
-        : Writer(scene.trajectory_every > 0 ? with_start(scene.trajectory_every, t0) : Trigger::never()), scene_(scene),
+        : Writer(scene.trajectory_every > 0 ? with_start(scene.trajectory_every, t0) : Trigger::never()),
+          scene_(scene),
           path_(scene.out_dir / "trajectory.xyz") {}
     std::string name() const override { return "trajectory"; }
     // With [output] trajectory_omega, theta-dot_i as the renderer's omega colour computes it.
@@ -157,9 +159,12 @@ namespace {
 
 std::string duration_text(double seconds) {
     char buf[64];
-    if (seconds < 120) std::snprintf(buf, sizeof buf, "%.0f s", seconds);
-    else if (seconds < 7200) std::snprintf(buf, sizeof buf, "%.0f min", seconds / 60);
-    else std::snprintf(buf, sizeof buf, "%.1f h", seconds / 3600);
+    if (seconds < 120)
+        std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+    else if (seconds < 7200)
+        std::snprintf(buf, sizeof buf, "%.0f min", seconds / 60);
+    else
+        std::snprintf(buf, sizeof buf, "%.1f h", seconds / 3600);
     return buf;
 }
 
@@ -171,7 +176,8 @@ public:
         : Writer(s.mode == ProgressMode::none       ? Trigger::never()
                  : s.mode == ProgressMode::terminal ? Trigger::every(Clock::wall, 0.5)
                                                     : Trigger::every(Clock::wall, s.every)),
-          settings_(s), out_(out) {}
+          settings_(s),
+          out_(out) {}
     std::string name() const override { return "progress"; }
     void begin(bool) override {
         if (settings_.mode != ProgressMode::lines) return;

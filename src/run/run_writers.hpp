@@ -29,9 +29,9 @@ std::unique_ptr<Writer> make_sink_writer(FrameSink& sink);
 /// What the progress line shows and when (RunOptions' progress settings).
 struct ProgressSettings {
     ProgressMode mode = ProgressMode::none;
-    double every = 30.0;         ///< wall seconds between lines (ProgressMode::lines)
-    std::string description;     ///< "scene.toml -> out: 64 staples, ...", for the first line
-    long first_steps = 0;        ///< steps done before this run began (a resumed run)
+    double every = 30.0;      ///< wall seconds between lines (ProgressMode::lines)
+    std::string description;  ///< "scene.toml -> out: 64 staples, ...", for the first line
+    long first_steps = 0;     ///< steps done before this run began (a resumed run)
 };
 /// The progress line on `out` (stderr) as a writer on a wall-clock trigger: terminal, a
 /// line redrawn in place every 0.5 s and ended at the run's end; lines, a plain line when

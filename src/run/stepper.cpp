@@ -14,18 +14,20 @@ double stage_duration(const Scene& scene, const Stage& stage, int index, double 
                       const StapleShape& shape) {
     const std::string key = "stage." + std::to_string(index);
     auto fail = [&](const std::string& sub, const std::string& msg) {
-        throw InputError(located(scene.origin(key + "." + sub), scene.origin(key + "." + sub) == scene.file ? stage.line : 0,
-                                 key + "." + sub, msg));
+        throw InputError(located(scene.origin(key + "." + sub),
+                                 scene.origin(key + "." + sub) == scene.file ? stage.line : 0, key + "." + sub, msg));
     };
     double T = 0.0;
-    if (stage.duration) T = *stage.duration;
-    else if (stage.strain) T = *stage.strain / std::abs(stage.rate);
+    if (stage.duration)
+        T = *stage.duration;
+    else if (stage.strain)
+        T = *stage.strain / std::abs(stage.rate);
     else if (stage.until_phi) {
         T = std::log(*stage.until_phi / phi_now) / (2.0 * stage.rate);
         if (T < 0) {
             std::ostringstream msg;
-            msg << "rate " << stage.rate << " moves phi away from until_phi = " << *stage.until_phi
-                << " (phi is " << phi_now << " when the stage starts)";
+            msg << "rate " << stage.rate << " moves phi away from until_phi = " << *stage.until_phi << " (phi is "
+                << phi_now << " when the stage starts)";
             fail("until_phi", msg.str());
         }
     }
@@ -44,7 +46,8 @@ double stage_duration(const Scene& scene, const Stage& stage, int index, double 
 }
 
 Leg leg_of(const Stage& st, double duration) {
-    return Leg{st.protocol == Protocol::compress ? st.rate : 0.0, st.protocol == Protocol::shear ? st.rate : 0.0, duration};
+    return Leg{st.protocol == Protocol::compress ? st.rate : 0.0, st.protocol == Protocol::shear ? st.rate : 0.0,
+               duration};
 }
 
 }  // namespace
@@ -93,7 +96,9 @@ StepperSettings StepperSettings::of(const Scene& scene) {
 }
 
 Stepper::Stepper(const StapleShape& shape, const StepperSettings& settings)
-    : shape_(shape), settings_(settings), forces_(std::make_unique<ForceField>(shape, settings.skin)),
+    : shape_(shape),
+      settings_(settings),
+      forces_(std::make_unique<ForceField>(shape, settings.skin)),
       integrator_(std::make_unique<Integrator>(settings.method, *forces_, StepGuard{settings.max_displacement})),
       h_adaptive_(settings.dt) {}
 
@@ -143,8 +148,8 @@ void Stepper::start_leg(const State& state) {
 
 void Stepper::set_settings(const StepperSettings& settings, const State& state) {
     const bool rebuild = settings.skin != settings_.skin;
-    const bool reintegrate = rebuild || settings.method != settings_.method ||
-                             settings.max_displacement != settings_.max_displacement;
+    const bool reintegrate =
+        rebuild || settings.method != settings_.method || settings.max_displacement != settings_.max_displacement;
     if (settings.method != settings_.method || settings.dt != settings_.dt) h_adaptive_ = settings.dt;
     settings_ = settings;
     if (rebuild) forces_ = std::make_unique<ForceField>(shape_, settings_.skin);
@@ -160,7 +165,10 @@ double Stepper::adaptive_step(State& state, double event, long& rejected, bool& 
     const AdaptiveControl control{settings_.tolerance, settings_.dt_min, settings_.dt_max, settings_.skin};
     double h = std::min(h_adaptive_, control.dt_max);
     bool truncated = false;
-    if (state.time + h >= event - 1e-9 * h) { h = event - state.time; truncated = true; }
+    if (state.time + h >= event - 1e-9 * h) {
+        h = event - state.time;
+        truncated = true;
+    }
     for (;;) {
         const double t_next = truncated ? event : state.time + h;
         const AdaptiveAttempt a = integrator_->attempt(state, flow_, h, t_next, control);
@@ -201,7 +209,10 @@ StepInfo Stepper::step(State& state, double event) {
         // The last step is shortened (or a sliver merged) so that the leg ends exactly.
         const double dt = settings_.dt;
         double t_next = flow_.t0 + static_cast<double>(n) * dt;
-        if (t_next >= t_end_ - 1e-9 * dt) { t_next = t_end_; last = true; }
+        if (t_next >= t_end_ - 1e-9 * dt) {
+            t_next = t_end_;
+            last = true;
+        }
         info.h = t_next - state.time;
         integrator_->step(state, flow_, info.h, t_next);
     }

@@ -17,8 +17,8 @@ namespace staples {
 
 const std::vector<std::string>& measurement_columns() {
     static const std::vector<std::string> names = {
-        "t", "phi", "L", "strain", "energy", "p", "Pxx", "Pxy", "Pyx", "Pyy",
-        "z", "contacts", "crossings", "max_overlap", "rebuilds", "evaluations", "dt"};
+        "t",   "phi", "L",        "strain",    "energy",      "p",        "Pxx",         "Pxy", "Pyx",
+        "Pyy", "z",   "contacts", "crossings", "max_overlap", "rebuilds", "evaluations", "dt"};
     return names;
 }
 
@@ -34,9 +34,7 @@ bool Scene::needs_contacts() const {
     return false;
 }
 
-std::string Scene::origin(const std::string& key) const {
-    return overridden.count(key) ? std::string("--set") : file;
-}
+std::string Scene::origin(const std::string& key) const { return overridden.count(key) ? std::string("--set") : file; }
 
 const char* demo_scene_text() { return staples_demo_scene; }
 
@@ -51,8 +49,8 @@ public:
         // A key --set made, or a table it made ("--set foo.bar=1" makes the unknown [foo]).
         bool from_set = scene_.overridden.count(key) > 0;
         for (const std::string& o : scene_.overridden)
-            from_set = from_set || (o.size() > key.size() && o.compare(0, key.size(), key) == 0 && o[key.size()] == '.' &&
-                                    (!node || node->source().begin.line == 0));
+            from_set = from_set || (o.size() > key.size() && o.compare(0, key.size(), key) == 0 &&
+                                    o[key.size()] == '.' && (!node || node->source().begin.line == 0));
         const int line = (!from_set && node) ? static_cast<int>(node->source().begin.line) : 0;
         throw InputError(located(from_set ? "--set" : scene_.file, line, key, msg));
     }
@@ -73,9 +71,12 @@ public:
         const toml::node* n = t.get(key);
         if (!n) return std::nullopt;
         double x;
-        if (auto i = n->as_integer()) x = static_cast<double>(i->get());
-        else if (auto f = n->as_floating_point()) x = f->get();
-        else fail(n, prefix + key, "expected a number");
+        if (auto i = n->as_integer())
+            x = static_cast<double>(i->get());
+        else if (auto f = n->as_floating_point())
+            x = f->get();
+        else
+            fail(n, prefix + key, "expected a number");
         if (!std::isfinite(x)) fail(n, prefix + key, "must be finite");
         return x;
     }
@@ -109,8 +110,11 @@ std::vector<std::string> split_path(const std::string& path) {
     std::vector<std::string> parts;
     std::string cur;
     for (char c : path) {
-        if (c == '.') { parts.push_back(cur); cur.clear(); }
-        else cur += c;
+        if (c == '.') {
+            parts.push_back(cur);
+            cur.clear();
+        } else
+            cur += c;
     }
     parts.push_back(cur);
     return parts;
@@ -121,16 +125,13 @@ bool is_index(const std::string& s) {
 }
 
 // Canonical name of an override's key: "stage.0.rate" stays, "system.N" stays.
-std::string override_key(const std::string& assignment) {
-    return assignment.substr(0, assignment.find('='));
-}
+std::string override_key(const std::string& assignment) { return assignment.substr(0, assignment.find('=')); }
 
 }  // namespace
 
 void apply_override(toml::table& root, const std::string& assignment) {
     const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw InputError(located("--set", 0, assignment, "expected key=value"));
+    if (eq == std::string::npos || eq == 0) throw InputError(located("--set", 0, assignment, "expected key=value"));
     const std::string key = assignment.substr(0, eq);
     const std::string text = assignment.substr(eq + 1);
     const auto parts = split_path(key);
@@ -154,8 +155,10 @@ void apply_override(toml::table& root, const std::string& assignment) {
             toml::node* next = t->get(p);
             if (!next) {
                 const bool next_is_index = is_index(parts[k + 1]);
-                if (next_is_index) t->insert(p, toml::array{});
-                else t->insert(p, toml::table{});
+                if (next_is_index)
+                    t->insert(p, toml::array{});
+                else
+                    t->insert(p, toml::table{});
                 next = t->get(p);
             }
             cursor = next;
@@ -172,8 +175,10 @@ void apply_override(toml::table& root, const std::string& assignment) {
     const std::string& last = parts.back();
     auto* t = cursor->as_table();
     if (!t) throw InputError(located("--set", 0, key, "the parent of '" + last + "' is not a table"));
-    if (as_toml) t->insert_or_assign(last, *parsed.get("v"));
-    else t->insert_or_assign(last, text);
+    if (as_toml)
+        t->insert_or_assign(last, *parsed.get("v"));
+    else
+        t->insert_or_assign(last, text);
 }
 
 ShapeSpec Scene::shape_spec() const {
@@ -196,9 +201,12 @@ std::vector<double> number_list(const Reader& rd, const toml::node* n, const std
     std::vector<double> out;
     for (const auto& e : *a) {
         double x;
-        if (auto i = e.as_integer()) x = static_cast<double>(i->get());
-        else if (auto f = e.as_floating_point()) x = f->get();
-        else rd.fail(&e, key, "expected numbers");
+        if (auto i = e.as_integer())
+            x = static_cast<double>(i->get());
+        else if (auto f = e.as_floating_point())
+            x = f->get();
+        else
+            rd.fail(&e, key, "expected numbers");
         if (!std::isfinite(x)) rd.fail(&e, key, "must be finite");
         out.push_back(x);
     }
@@ -217,14 +225,19 @@ void parse_shape_keys(const Reader& rd, const toml::table& sys, Scene& scene) {
         rd.fail(sys.get("fractions"), "system.fractions", "needs diameters");
     if (sys.get("rods") && !composite) rd.fail(sys.get("rods"), "system.rods", "only for shape = \"composite\"");
     if (sys.get("A") && (disk || composite))
-        rd.fail(sys.get("A"), "system.A", "not for shape = \"" + to_string(scene.shape) + "\" (its rods fix the lengths)");
+        rd.fail(sys.get("A"), "system.A",
+                "not for shape = \"" + to_string(scene.shape) + "\" (its rods fix the lengths)");
     if (disk || (rod && sys.get("diameters"))) {
         if (const toml::node* n = sys.get("diameters")) scene.diameters = number_list(rd, n, "system.diameters");
-        if (const toml::node* n = sys.get("fractions")) scene.fractions = number_list(rd, n, "system.fractions");
-        else scene.fractions.assign(scene.diameters.size(), 1.0 / static_cast<double>(scene.diameters.size()));
+        if (const toml::node* n = sys.get("fractions"))
+            scene.fractions = number_list(rd, n, "system.fractions");
+        else
+            scene.fractions.assign(scene.diameters.size(), 1.0 / static_cast<double>(scene.diameters.size()));
         try {
-            if (disk) make_disk_shape(scene.diameters, scene.fractions, scene.drag);
-            else make_rod_shape(scene.A, scene.drag, scene.diameters, scene.fractions);
+            if (disk)
+                make_disk_shape(scene.diameters, scene.fractions, scene.drag);
+            else
+                make_rod_shape(scene.A, scene.drag, scene.diameters, scene.fractions);
         } catch (const InputError& e) {
             const char* key = sys.get("fractions") ? "fractions" : "diameters";
             rd.fail(sys.get(key), std::string("system.") + key, e.what());
@@ -298,7 +311,6 @@ void parse_system(const Reader& rd, const toml::table& root, Scene& scene) {
         if (*s < 0) rd.fail(sys->get("seed"), "system.seed", "must be >= 0");
         scene.seed = static_cast<std::uint64_t>(*s);
     }
-
 }
 
 // [integrator] and [neighbours].
@@ -307,10 +319,12 @@ void parse_integrator(const Reader& rd, const toml::table& root, Scene& scene) {
     if (const toml::table* in = rd.table(root, "integrator")) {
         rd.only(*in, "integrator.", "integrator");
         if (auto m = rd.string(*in, "integrator.", "method"); m && !parse_method(*m, scene.method))
-            rd.fail(in->get("method"), "integrator.method", "unknown integrator '" + *m + "' (euler, heun, rk4 or heun_adaptive)");
+            rd.fail(in->get("method"), "integrator.method",
+                    "unknown integrator '" + *m + "' (euler, heun, rk4 or heun_adaptive)");
         scene.dt = rd.number(*in, "integrator.", "dt").value_or(key_default("integrator.dt"));
         if (!(scene.dt > 0)) rd.fail(in->get("dt"), "integrator.dt", "must be > 0");
-        scene.max_displacement = rd.number(*in, "integrator.", "max_displacement").value_or(key_default("integrator.max_displacement"));
+        scene.max_displacement =
+            rd.number(*in, "integrator.", "max_displacement").value_or(key_default("integrator.max_displacement"));
         if (!(scene.max_displacement > 0))
             rd.fail(in->get("max_displacement"), "integrator.max_displacement", "must be > 0");
         const bool adaptive = scene.method == Method::heun_adaptive;
@@ -329,7 +343,6 @@ void parse_integrator(const Reader& rd, const toml::table& root, Scene& scene) {
         scene.skin = rd.number(*nb, "neighbours.", "skin").value_or(key_default("neighbours.skin"));
         if (!(scene.skin > 0) || scene.skin > 100) rd.fail(nb->get("skin"), "neighbours.skin", "must be in (0, 100]");
     }
-
 }
 
 // A minimize or quasistatic [[stage]] (the scene's only one): no rate, no time; the
@@ -340,8 +353,9 @@ void parse_energy_stage(const Reader& rd, const toml::table& st, const std::stri
     const std::string name = quasistatic ? "quasistatic" : "minimize";
     if (stages != 1)
         rd.fail(st.get("protocol"), prefix + "protocol",
-                "a " + name + " stage must be the scene's only stage (run the other stages first and start from their "
-                "final.xyz with system.state)");
+                "a " + name +
+                    " stage must be the scene's only stage (run the other stages first and start from their "
+                    "final.xyz with system.state)");
     for (const char* key : {"rate", "strain", "duration"})
         if (st.get(key)) rd.fail(st.get(key), prefix + key, name + " takes no " + key);
     if (!quasistatic)
@@ -381,19 +395,27 @@ void parse_stages(const Reader& rd, const toml::table& root, Scene& scene) {
         stage.line = static_cast<int>(st->source().begin.line);
         auto proto = rd.string(*st, prefix, "protocol");
         if (!proto) rd.fail(st, prefix + "protocol", "missing");
-        if (*proto == "relax") stage.protocol = Protocol::relax;
-        else if (*proto == "compress" || *proto == "decompress") stage.protocol = Protocol::compress;
-        else if (*proto == "shear") stage.protocol = Protocol::shear;
-        else if (*proto == "minimize") stage.protocol = Protocol::minimize;
-        else if (*proto == "quasistatic") stage.protocol = Protocol::quasistatic;
-        else rd.fail(st->get("protocol"), prefix + "protocol", "unknown protocol '" + *proto + "' (relax, compress, decompress, shear, minimize or quasistatic)");
+        if (*proto == "relax")
+            stage.protocol = Protocol::relax;
+        else if (*proto == "compress" || *proto == "decompress")
+            stage.protocol = Protocol::compress;
+        else if (*proto == "shear")
+            stage.protocol = Protocol::shear;
+        else if (*proto == "minimize")
+            stage.protocol = Protocol::minimize;
+        else if (*proto == "quasistatic")
+            stage.protocol = Protocol::quasistatic;
+        else
+            rd.fail(st->get("protocol"), prefix + "protocol",
+                    "unknown protocol '" + *proto + "' (relax, compress, decompress, shear, minimize or quasistatic)");
         if (stage.protocol == Protocol::minimize || stage.protocol == Protocol::quasistatic) {
             parse_energy_stage(rd, *st, prefix, stage, arr->size());
             scene.stages.push_back(stage);
             continue;
         }
         for (const char* key : {"phi_step", "phi_tolerance", "dof"})
-            if (st->get(key)) rd.fail(st->get(key), prefix + key, "only a quasistatic or minimize stage takes this key");
+            if (st->get(key))
+                rd.fail(st->get(key), prefix + key, "only a quasistatic or minimize stage takes this key");
         auto rate = rd.number(*st, prefix, "rate");
         if (stage.protocol == Protocol::relax) {
             if (rate && *rate != 0.0) rd.fail(st->get("rate"), prefix + "rate", "relax takes no rate");
@@ -408,7 +430,8 @@ void parse_stages(const Reader& rd, const toml::table& root, Scene& scene) {
         stage.strain = rd.number(*st, prefix, "strain");
         stage.duration = rd.number(*st, prefix, "duration");
         const int ends = (stage.until_phi ? 1 : 0) + (stage.strain ? 1 : 0) + (stage.duration ? 1 : 0);
-        if (ends == 0) rd.fail(st, prefix + "duration", "the stage has no end condition (until_phi, strain or duration)");
+        if (ends == 0)
+            rd.fail(st, prefix + "duration", "the stage has no end condition (until_phi, strain or duration)");
         if (ends > 1) rd.fail(st, prefix + "duration", "give only one of until_phi, strain, duration");
         if (stage.until_phi && stage.protocol != Protocol::compress)
             rd.fail(st->get("until_phi"), prefix + "until_phi", "only a compress stage ends at a packing fraction");
@@ -420,7 +443,6 @@ void parse_stages(const Reader& rd, const toml::table& root, Scene& scene) {
         if (stage.duration && !(*stage.duration > 0)) rd.fail(st->get("duration"), prefix + "duration", "must be > 0");
         scene.stages.push_back(stage);
     }
-
 }
 
 // [output]: directory, cadences, columns, trajectory formats.
@@ -437,17 +459,21 @@ void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
         }
         scene.every = rd.number(*out, "output.", "every").value_or(key_default("output.every"));
         if (scene.every < 0) rd.fail(out->get("every"), "output.every", "must be >= 0");
-        scene.trajectory_every = rd.number(*out, "output.", "trajectory_every").value_or(key_default("output.trajectory_every"));
-        if (scene.trajectory_every < 0) rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
+        scene.trajectory_every =
+            rd.number(*out, "output.", "trajectory_every").value_or(key_default("output.trajectory_every"));
+        if (scene.trajectory_every < 0)
+            rd.fail(out->get("trajectory_every"), "output.trajectory_every", "must be >= 0");
         if (const toml::node* n = out->get("trajectory_omega")) {
             const auto b = n->as_boolean();
             if (!b) rd.fail(n, "output.trajectory_omega", "must be true or false");
             scene.trajectory_omega = b->get();
         }
-        scene.checkpoint_every = rd.number(*out, "output.", "checkpoint_every").value_or(key_default("output.checkpoint_every"));
+        scene.checkpoint_every =
+            rd.number(*out, "output.", "checkpoint_every").value_or(key_default("output.checkpoint_every"));
         if (scene.checkpoint_every < 0)
             rd.fail(out->get("checkpoint_every"), "output.checkpoint_every", "must be >= 0 (seconds; 0: none)");
-        scene.checkpoint_every_time = rd.number(*out, "output.", "checkpoint_every_time").value_or(key_default("output.checkpoint_every_time"));
+        scene.checkpoint_every_time =
+            rd.number(*out, "output.", "checkpoint_every_time").value_or(key_default("output.checkpoint_every_time"));
         if (scene.checkpoint_every_time < 0)
             rd.fail(out->get("checkpoint_every_time"), "output.checkpoint_every_time", "must be >= 0 (0: none)");
         // trajectory_format: "xyz" (default), "gsd", "ovito", or an array of them.
@@ -462,7 +488,9 @@ void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
             }
             for (const toml::node* e : items) {
                 auto name = e->as_string();
-                if (!name) rd.fail(e, "output.trajectory_format", "expected \"xyz\", \"gsd\" or \"ovito\" (or an array of them)");
+                if (!name)
+                    rd.fail(e, "output.trajectory_format",
+                            "expected \"xyz\", \"gsd\" or \"ovito\" (or an array of them)");
                 const std::string f = name->get();
                 if (f != "xyz" && f != "gsd" && f != "ovito")
                     rd.fail(e, "output.trajectory_format", "unknown format '" + f + "' (xyz, gsd or ovito)");
@@ -484,7 +512,8 @@ void parse_output(const Reader& rd, const toml::table& root, Scene& scene) {
                 std::vector<std::string> names = measurement_columns();
                 names.insert(names.end(), optional_measurement_columns().begin(), optional_measurement_columns().end());
                 for (const auto& name : names) known = known || name == s->get();
-                if (!known) rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'" + did_you_mean(s->get(), names));
+                if (!known)
+                    rd.fail(&c, "output.columns", "unknown column '" + s->get() + "'" + did_you_mean(s->get(), names));
                 scene.columns.push_back(s->get());
             }
         }
@@ -500,13 +529,15 @@ void parse_minimizer(const Reader& rd, const toml::table& root, Scene& scene) {
     if (energy) {
         // What a time integration writes has no meaning here.
         for (const char* key : {"render", "observables"})
-            if (root.get(key)) rd.fail(root.get(key), key, "a minimize or quasistatic scene takes no [" + std::string(key) + "]");
+            if (root.get(key))
+                rd.fail(root.get(key), key, "a minimize or quasistatic scene takes no [" + std::string(key) + "]");
         if (const toml::table* out = root["output"].as_table())
             for (const char* key : {"every", "trajectory_every", "trajectory_omega", "columns", "trajectory_format",
                                     "checkpoint_every", "checkpoint_every_time"})
                 if (out->get(key))
                     rd.fail(out->get(key), std::string("output.") + key,
-                            "not used by a minimize or quasistatic scene (its measurements.csv has one row per minimised state)");
+                            "not used by a minimize or quasistatic scene (its measurements.csv has one row per "
+                            "minimised state)");
     }
     if (!m) return;
     if (!energy) rd.fail(m, "minimizer", "only a minimize or quasistatic stage uses [minimizer]");
@@ -551,11 +582,16 @@ void parse_minimizer(const Reader& rd, const toml::table& root, Scene& scene) {
         f.check_every = static_cast<int>(*x);
     }
     if (auto x = rd.integer(*m, "minimizer.", "max_iterations")) {
-        if (*x < 1 || *x > 1000000000000LL) rd.fail(m->get("max_iterations"), "minimizer.max_iterations", "must be in 1 .. 1e12");
+        if (*x < 1 || *x > 1000000000000LL)
+            rd.fail(m->get("max_iterations"), "minimizer.max_iterations", "must be in 1 .. 1e12");
         f.max_iterations = static_cast<long>(*x);
     }
-    if (f.dt_max < f.dt) rd.fail(m->get("dt_max") ? m->get("dt_max") : m->get("dt"), m->get("dt_max") ? "minimizer.dt_max" : "minimizer.dt", "dt_max must be >= dt");
-    if (f.dt_min > f.dt) rd.fail(m->get("dt_min") ? m->get("dt_min") : m->get("dt"), m->get("dt_min") ? "minimizer.dt_min" : "minimizer.dt", "dt_min must be <= dt");
+    if (f.dt_max < f.dt)
+        rd.fail(m->get("dt_max") ? m->get("dt_max") : m->get("dt"),
+                m->get("dt_max") ? "minimizer.dt_max" : "minimizer.dt", "dt_max must be >= dt");
+    if (f.dt_min > f.dt)
+        rd.fail(m->get("dt_min") ? m->get("dt_min") : m->get("dt"),
+                m->get("dt_min") ? "minimizer.dt_min" : "minimizer.dt", "dt_min must be <= dt");
 }
 
 // [render] and [observables] (handed on as they are) and [view].
@@ -589,8 +625,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::f
     try {
         root = toml::parse(text, std::string_view(file));
     } catch (const toml::parse_error& e) {
-        throw InputError(located(file, static_cast<int>(e.source().begin.line), "",
-                                 std::string(e.description())));
+        throw InputError(located(file, static_cast<int>(e.source().begin.line), "", std::string(e.description())));
     }
     for (const auto& o : overrides) {
         apply_override(root, o);

@@ -58,11 +58,20 @@ struct Rod {
 inline Rod model_rod(double A, double c, const Eigen::Vector2d& r, double theta, int k) {
     const double h = (A + 2.0) / 2.0;
     Eigen::Vector2d f, t;
-    if (k == 0) { f = {-A / 2, c}; t = {A / 2, c}; }
-    else if (k == 1) { f = {-h, c}; t = {-h, c - A}; }
-    else { f = {h, c}; t = {h, c - A}; }
+    if (k == 0) {
+        f = {-A / 2, c};
+        t = {A / 2, c};
+    } else if (k == 1) {
+        f = {-h, c};
+        t = {-h, c - A};
+    } else {
+        f = {h, c};
+        t = {h, c - A};
+    }
     const double co = std::cos(theta), si = std::sin(theta);
-    auto rot = [&](const Eigen::Vector2d& v) { return Eigen::Vector2d(co * v.x() - si * v.y(), si * v.x() + co * v.y()); };
+    auto rot = [&](const Eigen::Vector2d& v) {
+        return Eigen::Vector2d(co * v.x() - si * v.y(), si * v.x() + co * v.y());
+    };
     return {r + rot(f), r + rot(t)};
 }
 

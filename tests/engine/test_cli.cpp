@@ -83,13 +83,15 @@ TEST(Cli, EvalMatchesHandComputation) {
 
 TEST(Cli, EvalBadFile) {
     const auto dir = test::scratch_dir("evalbad");
-    test::write_text(dir / "bad.xyz", "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
+    test::write_text(dir / "bad.xyz",
+                     "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
     const Result r = run(dir, "eval bad.xyz");
     EXPECT_NE(r.code, 0);
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("bad.xyz:4"), std::string::npos) << r.err;
     // A box below 8.2111 is refused.
-    test::write_text(dir / "small.xyz", "1\nLattice=\"8 0 0 0 8 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
+    test::write_text(dir / "small.xyz",
+                     "1\nLattice=\"8 0 0 0 8 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
     const Result s = run(dir, "eval small.xyz");
     EXPECT_NE(s.code, 0);
     EXPECT_EQ(count_lines(s.err), 1) << s.err;
@@ -97,7 +99,9 @@ TEST(Cli, EvalBadFile) {
 
 TEST(Cli, RunWithBadInputExitsWithOneLine) {
     const auto dir = test::scratch_dir("runbad");
-    test::write_text(dir / "scene.toml", "[system]\nN = 4\nphi0 = 0.1\n[integrator]\ndt = -1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n");
+    test::write_text(
+        dir / "scene.toml",
+        "[system]\nN = 4\nphi0 = 0.1\n[integrator]\ndt = -1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n");
     Result r = run(dir, "run scene.toml --quiet");
     EXPECT_EQ(r.code, 1);
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
@@ -163,8 +167,8 @@ TEST(Cli, NormalRunWritesFinalStateAndSummary) {
 // shows in the next build.
 TEST(Cli, VersionIsTheSourceTreesCommit) {
     const auto dir = test::scratch_dir("version");
-    const std::string cmd = "git -C '" STAPLES_SOURCE_DIR "' rev-parse --short=7 HEAD > '" + (dir / "head.txt").string() +
-                            "' 2>/dev/null";
+    const std::string cmd =
+        "git -C '" STAPLES_SOURCE_DIR "' rev-parse --short=7 HEAD > '" + (dir / "head.txt").string() + "' 2>/dev/null";
     if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "not a git checkout";
     std::string head = test::slurp(dir / "head.txt");
     while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
@@ -184,7 +188,8 @@ TEST(Cli, VersionIsTheSourceTreesCommit) {
 // sheared trajectory without it is refused rather than drawn without the shear term.
 TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
     const auto dir = test::scratch_dir("omega");
-    if (run(dir, "--version").out.find("renderer: yes") == std::string::npos) GTEST_SKIP() << "built without the renderer";
+    if (run(dir, "--version").out.find("renderer: yes") == std::string::npos)
+        GTEST_SKIP() << "built without the renderer";
     const std::string scene =
         "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\nrate = 0.2\nduration = 1\n"
         "[output]\ndir = \"out\"\ntrajectory_every = 0.5\ntrajectory_omega = true\n"
@@ -192,8 +197,9 @@ TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
         "png = \"frames/f_%03d.png\"\ngl = \"osmesa\"\n";
     test::write_text(dir / "scene.toml", scene);
     ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0) << test::slurp(dir / "stderr.txt");
-    const Result r = run(dir, "render out/trajectory.xyz --out rendered --png f_%03d.png --size 64x64 --color omega "
-                              "--no-overlay --gl osmesa");
+    const Result r = run(dir,
+                         "render out/trajectory.xyz --out rendered --png f_%03d.png --size 64x64 --color omega "
+                         "--no-overlay --gl osmesa");
     ASSERT_EQ(r.code, 0) << r.err;
     int frames = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir / "out" / "frames")) {
@@ -204,8 +210,9 @@ TEST(Cli, RenderedOmegaEqualsTheInRunFrames) {
     }
     EXPECT_EQ(frames, 3);
     // The same run without the column: omega is refused, other colours are not.
-    test::write_text(dir / "plain.toml", "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\n"
-                                         "rate = 0.2\nduration = 1\n[output]\ndir = \"plain\"\ntrajectory_every = 0.5\n");
+    test::write_text(dir / "plain.toml",
+                     "[system]\nN = 40\nphi0 = 0.3\nseed = 3\n[[stage]]\nprotocol = \"shear\"\n"
+                     "rate = 0.2\nduration = 1\n[output]\ndir = \"plain\"\ntrajectory_every = 0.5\n");
     ASSERT_EQ(run(dir, "run plain.toml --quiet").code, 0);
     const Result refused = run(dir, "render plain/trajectory.xyz --out p --size 64x64 --color omega --gl osmesa");
     EXPECT_NE(refused.code, 0);
@@ -266,7 +273,8 @@ TEST(Cli, ShippedSweepsExpand) {
     const auto dir = test::scratch_dir("cli_sweeps");
     int count = 0;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(root / "assets/scenes")) {
-        if (entry.path().extension() != ".toml" || test::slurp(entry.path()).find("\n[grid]") == std::string::npos) continue;
+        if (entry.path().extension() != ".toml" || test::slurp(entry.path()).find("\n[grid]") == std::string::npos)
+            continue;
         const Result r = run(dir, "sweep '" + entry.path().string() + "' --dry-run");
         EXPECT_EQ(r.code, 0) << entry.path() << ": " << r.err;
         EXPECT_NE(r.err.find("staples sweep: "), std::string::npos) << entry.path() << ": " << r.err;

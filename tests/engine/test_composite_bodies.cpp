@@ -29,8 +29,8 @@ using Rods = std::vector<std::array<double, 4>>;
 // An E of five rods of length 2: a spine of two rods up the y axis, three prongs to +x.
 const Rods e_shape = {{0, -2, 0, 0}, {0, 0, 0, 2}, {0, 2, 2, 2}, {0, 0, 2, 0}, {0, -2, 2, -2}};
 // A comb of six rods of two lengths: a spine of 6 and five teeth of 1.5.
-const Rods comb = {{-3, 0, 3, 0}, {-3, 0, -3, -1.5}, {-1.5, 0, -1.5, -1.5}, {0, 0, 0, -1.5}, {1.5, 0, 1.5, -1.5},
-                   {3, 0, 3, -1.5}};
+const Rods comb = {{-3, 0, 3, 0},   {-3, 0, -3, -1.5},   {-1.5, 0, -1.5, -1.5},
+                   {0, 0, 0, -1.5}, {1.5, 0, 1.5, -1.5}, {3, 0, 3, -1.5}};
 // A zig-zag of six rods of length 2 turned by +-60 degrees, given off its centre and
 // tilted (the body frame is found from it).
 Rods zig_zag() {
@@ -178,8 +178,9 @@ Brute brute_force(const State& s) {
                         for (int b = 0; b < rods; ++b) {
                             const Eigen::Matrix2d Ri = rotation(s.theta[i]), Rj = rotation(s.theta[j]);
                             RodContact rc;
-                            if (!rod_contact(s.position[i] + Ri * s.shape.body_from[a], s.position[i] + Ri * s.shape.body_to[a],
-                                             rj + Rj * s.shape.body_from[b], rj + Rj * s.shape.body_to[b], 1.0, rc))
+                            if (!rod_contact(s.position[i] + Ri * s.shape.body_from[a],
+                                             s.position[i] + Ri * s.shape.body_to[a], rj + Rj * s.shape.body_from[b],
+                                             rj + Rj * s.shape.body_to[b], 1.0, rc))
                                 continue;
                             ++out.contacts;
                             out.energy += rc.energy;
@@ -231,7 +232,8 @@ void check_gradient(const StapleShape& shape, int N, double L, std::uint64_t see
             EXPECT_NEAR(rep.forces.torque[i], bf.torque[i], 1e-11) << i;
             for (int k = 0; k < 2; ++k) {
                 const double fd = -derivative([&](State& t, double h) { t.position[i][k] += h; });
-                EXPECT_NEAR(rep.forces.force[i][k], fd, 1e-8 * std::max(1.0, std::abs(fd))) << "force " << i << "," << k;
+                EXPECT_NEAR(rep.forces.force[i][k], fd, 1e-8 * std::max(1.0, std::abs(fd)))
+                    << "force " << i << "," << k;
             }
             const double fd = -derivative([&](State& t, double h) { t.theta[i] += h; });
             EXPECT_NEAR(rep.forces.torque[i], fd, 1e-8 * std::max(1.0, std::abs(fd))) << "torque " << i;
@@ -252,7 +254,9 @@ void check_gradient(const StapleShape& shape, int N, double L, std::uint64_t see
 // twice the cutoff 2 + 1).
 TEST(CompositeForces, FiveRodEGradient) { check_gradient(make_composite_shape(e_shape, DragModel::area), 3, 7.5, 31); }
 // Rods of two lengths: the general pair path, several images within reach (L < 2 (6 + 1)).
-TEST(CompositeForces, SixRodCombGradient) { check_gradient(make_composite_shape(comb, DragModel::thin_rod), 3, 9.0, 32); }
+TEST(CompositeForces, SixRodCombGradient) {
+    check_gradient(make_composite_shape(comb, DragModel::thin_rod), 3, 9.0, 32);
+}
 TEST(CompositeForces, SixRodZigZagGradient) {
     check_gradient(make_composite_shape(zig_zag(), DragModel::thin_rod), 3, 11.0, 33);
 }

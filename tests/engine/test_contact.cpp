@@ -27,7 +27,11 @@ Brute brute_closest(const V& a0, const V& a1, const V& b0, const V& b1) {
         for (int j = 0; j <= G; ++j) {
             const double s = double(i) / G, t = double(j) / G;
             const double d = (at(a0, a1, s) - at(b0, b1, t)).norm();
-            if (d < bd) { bd = d; bs = s; bt = t; }
+            if (d < bd) {
+                bd = d;
+                bs = s;
+                bt = t;
+            }
         }
     double w = 2.0 / G;
     for (int it = 0; it < 60; ++it) {
@@ -36,7 +40,11 @@ Brute brute_closest(const V& a0, const V& a1, const V& b0, const V& b1) {
             for (int j = -10; j <= 10; ++j) {
                 const double s = std::clamp(cs + w * i / 10, 0.0, 1.0), t = std::clamp(ct + w * j / 10, 0.0, 1.0);
                 const double d = (at(a0, a1, s) - at(b0, b1, t)).norm();
-                if (d < bd) { bd = d; bs = s; bt = t; }
+                if (d < bd) {
+                    bd = d;
+                    bs = s;
+                    bt = t;
+                }
             }
         w *= 0.5;
     }
@@ -65,8 +73,8 @@ void expect_near(const V& got, const V& want, double tol, const char* what) {
 // Checks closest_points and segment_distance against the brute force; when the
 // minimiser is unique (`unique`), also p and q.
 void check_against_brute(const V& a0, const V& a1, const V& b0, const V& b1, bool unique) {
-    SCOPED_TRACE(::testing::Message() << "a " << a0.transpose() << " -> " << a1.transpose() << ", b "
-                                      << b0.transpose() << " -> " << b1.transpose());
+    SCOPED_TRACE(::testing::Message() << "a " << a0.transpose() << " -> " << a1.transpose() << ", b " << b0.transpose()
+                                      << " -> " << b1.transpose());
     const Brute br = brute_closest(a0, a1, b0, b1);
     const ClosestPoints cp = closest_points(a0, a1, b0, b1);
     expect_finite(cp);
@@ -82,7 +90,9 @@ void check_against_brute(const V& a0, const V& a1, const V& b0, const V& b1, boo
     }
 }
 
-V rot(const V& v, double a) { return V(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y()); }
+V rot(const V& v, double a) {
+    return V(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y());
+}
 
 TEST(ClosestPoints, GenericRandomPairsMatchBruteForce) {
     std::mt19937_64 rng(11);
@@ -119,7 +129,9 @@ TEST(ClosestPoints, PerpendicularAndUnequalLengths) {
 }
 
 TEST(ClosestPoints, ParallelOverlappingUsesMidpointRule) {
-    struct Case { V a0, a1, b0, b1, p, q; };
+    struct Case {
+        V a0, a1, b0, b1, p, q;
+    };
     const Case cases[] = {
         // b's projection covers [1, 4] of a; a's projection covers [1, 4] of b.
         {V(0, 0), V(4, 0), V(1, 0.7), V(6, 0.7), V(2.5, 0), V(2.5, 0.7)},

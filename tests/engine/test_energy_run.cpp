@@ -29,10 +29,11 @@ std::string error_of(const std::string& text) {
 const char* base = "[system]\nN = 4\nphi0 = 0.1\n";
 
 TEST(EnergyScene, ParsesTheStageAndTheMinimizer) {
-    const Scene s = parse_scene(std::string(base) +
-                                    "[[stage]]\nprotocol = \"quasistatic\"\nphi_step = 0.02\nphi_tolerance = 1e-4\n"
-                                    "until_phi = 0.7\ndof = 2\n[minimizer]\nforce_tolerance = 1e-10\nmax_iterations = 99\n",
-                                "s.toml", ".");
+    const Scene s =
+        parse_scene(std::string(base) +
+                        "[[stage]]\nprotocol = \"quasistatic\"\nphi_step = 0.02\nphi_tolerance = 1e-4\n"
+                        "until_phi = 0.7\ndof = 2\n[minimizer]\nforce_tolerance = 1e-10\nmax_iterations = 99\n",
+                    "s.toml", ".");
     ASSERT_EQ(s.stages.size(), 1u);
     EXPECT_EQ(s.stages[0].protocol, Protocol::quasistatic);
     EXPECT_EQ(*s.stages[0].phi_step, 0.02);
@@ -50,16 +51,19 @@ TEST(EnergyScene, BadKeysNameFileLineAndKey) {
     EXPECT_EQ(error_of(q + "rate = 1e-3\n"), "s.toml:6: stage.0.rate: quasistatic takes no rate");
     EXPECT_EQ(error_of(std::string(base) + "[[stage]]\nprotocol = \"minimize\"\nphi_step = 0.01\n"),
               "s.toml:6: stage.0.phi_step: only a quasistatic stage takes this key");
-    EXPECT_NE(error_of(q + "[[stage]]\nprotocol = \"relax\"\nduration = 1\n").find("stage.0.protocol: a quasistatic stage must be the scene's only stage"),
+    EXPECT_NE(error_of(q + "[[stage]]\nprotocol = \"relax\"\nduration = 1\n")
+                  .find("stage.0.protocol: a quasistatic stage must be the scene's only stage"),
               std::string::npos);
     EXPECT_EQ(error_of(q + "phi_step = 0.5\n"), "s.toml:6: stage.0.phi_step: must be in (0, 0.1]");
     EXPECT_EQ(error_of(q + "phi_step = 0.01\nphi_tolerance = 0.02\n"),
               "s.toml:7: stage.0.phi_tolerance: must not exceed phi_step");
     EXPECT_EQ(error_of(q + "dof = 4\n"), "s.toml:6: stage.0.dof: must be 2 (disks) or 3 (bodies that turn)");
     EXPECT_EQ(error_of(q + "[minimizer]\nf_dec = 2\n"), "s.toml:7: minimizer.f_dec: must be in (0, 1)");
-    EXPECT_NE(error_of(q + "[minimizer]\nforce_tolerence = 1\n").find("minimizer.force_tolerence: unknown key; did you mean `force_tolerance`?"),
+    EXPECT_NE(error_of(q + "[minimizer]\nforce_tolerence = 1\n")
+                  .find("minimizer.force_tolerence: unknown key; did you mean `force_tolerance`?"),
               std::string::npos);
-    EXPECT_NE(error_of(q + "[output]\nevery = 1.0\n").find("s.toml:7: output.every: not used by a minimize or quasistatic scene"),
+    EXPECT_NE(error_of(q + "[output]\nevery = 1.0\n")
+                  .find("s.toml:7: output.every: not used by a minimize or quasistatic scene"),
               std::string::npos);
     EXPECT_NE(error_of(std::string(base) + "[[stage]]\nprotocol = \"relax\"\nduration = 1\n[minimizer]\ndt = 0.1\n")
                   .find("minimizer: only a minimize or quasistatic stage uses [minimizer]"),
@@ -76,7 +80,8 @@ TEST(EnergyScene, AMinimizeRunSeparatesTwoStaplesAndWritesItsFiles) {
     s.position = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(6.8, 0.0)};
     s.theta = {0.0, 0.5};
     write_state(dir / "pair.xyz", s);
-    test::write_text(dir / "m.toml", "[system]\nstate = \"pair.xyz\"\n[[stage]]\nprotocol = \"minimize\"\n[output]\ndir = \"out\"\n");
+    test::write_text(dir / "m.toml",
+                     "[system]\nstate = \"pair.xyz\"\n[[stage]]\nprotocol = \"minimize\"\n[output]\ndir = \"out\"\n");
     Scene scene = load_scene(dir / "m.toml");
     RunOptions options;
     const RunSummary summary = run_scene(scene, options);
@@ -110,8 +115,9 @@ TEST(EnergyScene, AMinimizeRunSeparatesTwoStaplesAndWritesItsFiles) {
         scene_legs(scene, s);
         ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("stage.0.protocol: a minimize or quasistatic stage is no time integration"),
-                  std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find("stage.0.protocol: a minimize or quasistatic stage is no time integration"),
+            std::string::npos)
             << e.what();
     }
 }

@@ -42,10 +42,10 @@ TEST(RodsOutline, LShapeHasTheClosedFormArea) {
 
 TEST(RodsOutline, AreaEqualsTheSliceIntegralOfTheUnion) {
     const std::vector<std::vector<std::array<double, 4>>> bodies{
-        {{-2, 0, 2, 0}, {0, 0, 0, -3}},                     // a T
-        {{-2, 1, 0, 0}, {0, 0, 2, 0}, {2, 0, 3, -2}},       // a zigzag of three
-        {{-2, 0, 2, 0}, {-2, 0, -2, -4}, {2, 0, 2, -4}},    // the staple's three rods
-        {{0, 0, 4, 0}, {1, -1, 3, 1}},                      // two crossing rods
+        {{-2, 0, 2, 0}, {0, 0, 0, -3}},                   // a T
+        {{-2, 1, 0, 0}, {0, 0, 2, 0}, {2, 0, 3, -2}},     // a zigzag of three
+        {{-2, 0, 2, 0}, {-2, 0, -2, -4}, {2, 0, 2, -4}},  // the staple's three rods
+        {{0, 0, 4, 0}, {1, -1, 3, 1}},                    // two crossing rods
     };
     for (const auto& rods : bodies) {
         const StapleShape s = make_composite_shape(rods, DragModel::thin_rod);

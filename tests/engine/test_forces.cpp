@@ -26,7 +26,8 @@ void check_gradient(const State& s0) {
     for (int i = 0; i < s0.size(); ++i) {
         for (int k = 0; k < 2; ++k) {
             const double fd = -derivative([&](State& s, double h) { s.position[i][k] += h; });
-            EXPECT_NEAR(rep.forces.force[i][k], fd, tol * std::max(1.0, std::abs(fd))) << "force on " << i << " component " << k;
+            EXPECT_NEAR(rep.forces.force[i][k], fd, tol * std::max(1.0, std::abs(fd)))
+                << "force on " << i << " component " << k;
         }
         const double fd = -derivative([&](State& s, double h) { s.theta[i] += h; });
         EXPECT_NEAR(rep.forces.torque[i], fd, tol * std::max(1.0, std::abs(fd))) << "torque on " << i;
@@ -102,7 +103,8 @@ TEST(Forces, GradientInSmallBoxWithSeveralImages) {
         ForceField ff(shape, 0.5);
         const ContactReport rep = ff.report(s.position, s.theta, s.box());
         std::set<std::pair<double, double>> seps;
-        for (const auto& c : rep.contacts) seps.insert({std::round(c.separation.x() * 1e6), std::round(c.separation.y() * 1e6)});
+        for (const auto& c : rep.contacts)
+            seps.insert({std::round(c.separation.x() * 1e6), std::round(c.separation.y() * 1e6)});
         EXPECT_GE(seps.size(), 2u);
     }
 }

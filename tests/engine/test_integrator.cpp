@@ -44,7 +44,8 @@ double smallest_gap(const State& s) {
                     for (int a = 0; a < 3; ++a)
                         for (int b = 0; b < 3; ++b) {
                             const auto ra = test::model_rod(s.shape.A, s.shape.offset, s.position[i], s.theta[i], a);
-                            const auto rb = test::model_rod(s.shape.A, s.shape.offset, s.position[j] + off, s.theta[j], b);
+                            const auto rb =
+                                test::model_rod(s.shape.A, s.shape.offset, s.position[j] + off, s.theta[j], b);
                             const double d = segment_distance(ra.from, ra.to, rb.from, rb.to);
                             if (d >= 1.0) gap = std::min(gap, d);
                         }
@@ -58,7 +59,11 @@ void check_orders(const State& s0, const Flow& flow, double T) {
     EXPECT_EQ(test::brute_force(ref).contacts.size(), test::brute_force(s0).contacts.size());
     EXPECT_GT(smallest_gap(s0), 1.2);
     EXPECT_GT(smallest_gap(ref), 1.2);
-    struct Case { Method m; int n1; double order; };
+    struct Case {
+        Method m;
+        int n1;
+        double order;
+    };
     for (const Case& c : {Case{Method::euler, 20, 1.0}, Case{Method::heun, 10, 2.0}, Case{Method::rk4, 8, 4.0}}) {
         const double e1 = state_error(integrate(s0, c.m, flow, T, c.n1), ref);
         const double e2 = state_error(integrate(s0, c.m, flow, T, 2 * c.n1), ref);

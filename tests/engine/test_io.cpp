@@ -117,15 +117,21 @@ TEST(StateIO, PositionsLieInTheDeclaredCell) {
 TEST(StateIO, OldSpeciesAndExactColumn) {
     // Files written before Origin/pbc/x_le (species St) still load; an x_le that is not
     // pos moved by whole box sides is refused.
-    const State s = parse_frames("1\nLattice=\"10 0 0 3 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 1 2 0 0.5\n",
-                                 "old.xyz", {}, 1).front();
+    const State s =
+        parse_frames("1\nLattice=\"10 0 0 3 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 1 2 0 0.5\n",
+                     "old.xyz", {}, 1)
+            .front();
     EXPECT_EQ(s.position[0], Eigen::Vector2d(1, 2));
-    const std::string h = "1\nLattice=\"10 0 0 3 10 0 0 0 1\" Origin=\"-6.5 -5 -0.5\" pbc=\"T T F\" "
-                          "Properties=species:S:1:pos:R:3:theta:R:1:x_le:R:1\n";
+    const std::string h =
+        "1\nLattice=\"10 0 0 3 10 0 0 0 1\" Origin=\"-6.5 -5 -0.5\" pbc=\"T T F\" "
+        "Properties=species:S:1:pos:R:3:theta:R:1:x_le:R:1\n";
     EXPECT_EQ(parse_frames(h + "X 11.25 2 0 0.5 1.25\n", "a.xyz", {}, 1).front().position[0].x(), 1.25);
     EXPECT_THROW(parse_frames(h + "X 11.5 2 0 0.5 1.25\n", "b.xyz", {}, 1), InputError);
-    EXPECT_THROW(parse_frames("1\nLattice=\"10 0 0 0 10 0 0 0 1\" Origin=\"-5 -5\" Properties=species:S:1:pos:R:3:theta:R:1\nX 0 0 0 0\n",
-                              "c.xyz", {}, 1), InputError);
+    EXPECT_THROW(
+        parse_frames(
+            "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Origin=\"-5 -5\" Properties=species:S:1:pos:R:3:theta:R:1\nX 0 0 0 0\n",
+            "c.xyz", {}, 1),
+        InputError);
 }
 
 TEST(StateIO, TrajectoryAndExtraColumns) {
@@ -183,7 +189,8 @@ TEST(StateIO, ReadingWrapsPositionsWithTheShift) {
 TEST(StateIO, DragConversionKeepsTheRodsInPlace) {
     const auto dir = test::scratch_dir("drag");
     std::mt19937_64 rng(82);
-    for (auto [from, to] : {std::pair{DragModel::thin_rod, DragModel::area}, std::pair{DragModel::area, DragModel::thin_rod}}) {
+    for (auto [from, to] :
+         {std::pair{DragModel::thin_rod, DragModel::area}, std::pair{DragModel::area, DragModel::thin_rod}}) {
         const State s = test::random_state(StapleShape::make(4.0, from), 10, 30.0, 20.0, rng, 0.0);
         write_state(dir / "d.xyz", s);
         const State r = read_state(dir / "d.xyz", to);
@@ -191,7 +198,8 @@ TEST(StateIO, DragConversionKeepsTheRodsInPlace) {
         for (int i = 0; i < s.size(); ++i) {
             // r_i moves by R(theta) (0, c_from - c_to): 8/7 - 4/3 for thin_rod -> area.
             const double dc = (from == DragModel::thin_rod ? 8.0 / 7.0 - 4.0 / 3.0 : 4.0 / 3.0 - 8.0 / 7.0);
-            const Eigen::Vector2d want = s.position[i] + Eigen::Vector2d(-std::sin(s.theta[i]) * dc, std::cos(s.theta[i]) * dc);
+            const Eigen::Vector2d want =
+                s.position[i] + Eigen::Vector2d(-std::sin(s.theta[i]) * dc, std::cos(s.theta[i]) * dc);
             EXPECT_NEAR((r.position[i] - want).norm(), 0.0, 1e-12);
             EXPECT_EQ(r.theta[i], s.theta[i]);
             for (int k = 0; k < 3; ++k) {
@@ -219,7 +227,8 @@ void expect_bad(const std::filesystem::path& dir, const std::string& name, const
         const std::string msg = e.what();
         const std::string where = path.string() + ":" + std::to_string(line) + ":";
         EXPECT_NE(msg.find(where), std::string::npos) << name << ": expected '" << where << "' in: " << msg;
-        if (!also.empty()) EXPECT_NE(msg.find(also), std::string::npos) << name << ": expected '" << also << "' in: " << msg;
+        if (!also.empty())
+            EXPECT_NE(msg.find(also), std::string::npos) << name << ": expected '" << also << "' in: " << msg;
         EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     }
 }
@@ -234,24 +243,27 @@ TEST(StateIO, BadInputNamesFileAndLine) {
     expect_bad(dir, "nocomment.xyz", "3\n", 2, "truncated");
     expect_bad(dir, "nolattice.xyz", "1\nProperties=species:S:1:pos:R:3:theta:R:1 Time=0\nSt 0 0 0 0\n", 2, "Lattice");
     expect_bad(dir, "nonsquare.xyz",
-               "1\nLattice=\"10 0 0 0 11 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2, "Lattice");
+               "1\nLattice=\"10 0 0 0 11 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2,
+               "Lattice");
     expect_bad(dir, "tilted.xyz",
-               "1\nLattice=\"10 1 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2, "Lattice");
+               "1\nLattice=\"10 1 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2,
+               "Lattice");
     expect_bad(dir, "negL.xyz",
-               "1\nLattice=\"-10 0 0 0 -10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2, "Lattice");
+               "1\nLattice=\"-10 0 0 0 -10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2,
+               "Lattice");
     expect_bad(dir, "nan.xyz", "2\n" + h + "\nSt 0 0 0 0\nSt nan 1 0 0\n", 4);
     expect_bad(dir, "inf.xyz", "1\n" + h + "\nSt 0 0 0 inf\n", 3);
     expect_bad(dir, "infL.xyz",
                "1\nLattice=\"inf 0 0 0 inf 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n", 2);
     expect_bad(dir, "nanstrain.xyz",
-               "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Strain=nan\nSt 0 0 0 0\n", 2,
-               "Strain");
+               "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Strain=nan\nSt 0 0 0 0\n",
+               2, "Strain");
     expect_bad(dir, "zero.xyz", "0\n" + h + "\n", 1);
     expect_bad(dir, "negative.xyz", "-3\n" + h + "\nSt 0 0 0 0\n", 1);
     expect_bad(dir, "word.xyz", "three\n" + h + "\nSt 0 0 0 0\n", 1);
     expect_bad(dir, "drag.xyz",
-               "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Drag=sticky\nSt 0 0 0 0\n", 2,
-               "Drag");
+               "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Drag=sticky\nSt 0 0 0 0\n",
+               2, "Drag");
     expect_bad(dir, "noprops.xyz", "1\nLattice=\"10 0 0 0 10 0 0 0 1\" Time=0\nSt 0 0 0 0\n", 2, "Properties");
     // An empty file, and a missing one, name the file.
     test::write_text(dir / "empty.xyz", "");

@@ -24,7 +24,8 @@ Eval eval(const State& s) {
     ForceField ff2(s.shape, 0.5);
     ff2.evaluate(s.position, s.theta, s.box(), fast);
     for (int i = 0; i < s.size(); ++i) {
-        EXPECT_NEAR((fast.force[i] - rep.forces.force[i]).norm(), 0.0, 1e-12 * std::max(1.0, rep.forces.force[i].norm()));
+        EXPECT_NEAR((fast.force[i] - rep.forces.force[i]).norm(), 0.0,
+                    1e-12 * std::max(1.0, rep.forces.force[i].norm()));
         EXPECT_NEAR(fast.torque[i], rep.forces.torque[i], 1e-12 * std::max(1.0, std::abs(rep.forces.torque[i])));
     }
     return {rep.energy, rep.forces};
@@ -89,8 +90,10 @@ INSTANTIATE_TEST_SUITE_P(Strains, LeesEdwards, ::testing::Values(0.0, 0.37, 3.37
                          [](const ::testing::TestParamInfo<double>& info) {
                              std::string name = "strain_" + std::to_string(info.param);
                              for (char& ch : name)
-                                 if (ch == '.') ch = 'p';
-                                 else if (ch == '-') ch = 'm';
+                                 if (ch == '.')
+                                     ch = 'p';
+                                 else if (ch == '-')
+                                     ch = 'm';
                              return name;
                          });
 
@@ -115,8 +118,8 @@ TEST(Box, WrapByHand) {
 TEST(Box, RoundNearestMatchesStdRoundOffTies) {
     // The two-addition rounding agrees with std::round everywhere but at exact halves,
     // where it rounds to even; beyond 2^51 it falls back to std::round.
-    for (double x : {0.0, 0.2, -0.2, 0.49999999999999994, -0.49999999999999994, 0.5000000000000001, 1.7, -1.7,
-                     2.4999, -3.6, 123456.789, -98765.4321, 4.0e15, -4.0e15, 1e300})
+    for (double x : {0.0, 0.2, -0.2, 0.49999999999999994, -0.49999999999999994, 0.5000000000000001, 1.7, -1.7, 2.4999,
+                     -3.6, 123456.789, -98765.4321, 4.0e15, -4.0e15, 1e300})
         EXPECT_EQ(round_nearest(x), std::round(x)) << x;
     EXPECT_EQ(round_nearest(0.5), 0.0);
     EXPECT_EQ(round_nearest(1.5), 2.0);

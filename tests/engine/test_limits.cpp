@@ -31,8 +31,8 @@ struct Result {
 };
 
 Result run(const std::filesystem::path& dir, const std::string& args, const std::string& env = "") {
-    const std::string cmd = "cd '" + dir.string() + "' && " + env + " '" STAPLES_BIN "' " + args +
-                            " > stdout.txt 2> stderr.txt";
+    const std::string cmd =
+        "cd '" + dir.string() + "' && " + env + " '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt";
     const int status = std::system(cmd.c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -107,14 +107,16 @@ TEST(Budget, RefusesWhatDoesNotFitWithTheEstimate) {
         FAIL() << "gigabytes of trajectory should not fit 1 MB";
     } catch (const InputError& ex) {
         const std::string msg = ex.what();
-        EXPECT_NE(msg.find("scene.toml:14: output.trajectory_every: the run would write about"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("scene.toml:14: output.trajectory_every: the run would write about"), std::string::npos)
+            << msg;
         EXPECT_NE(msg.find("trajectory.xyz (22 frames"), std::string::npos) << msg;
         EXPECT_NE(msg.find("1.0 MB is free (/somewhere)"), std::string::npos) << msg;
     }
     // Within both (the trajectory is about 22 GB), and past the 100 GiB cap on outputs.
     machine = Resources{1e15, "test", 1e15, "/somewhere"};
     EXPECT_NO_THROW(check_budget(scene, e, machine));
-    const Scene often = parse_scene(scene_text, "scene.toml", ".", {"system.N=10000000", "output.trajectory_every=0.01"});
+    const Scene often =
+        parse_scene(scene_text, "scene.toml", ".", {"system.N=10000000", "output.trajectory_every=0.01"});
     const RunEstimate big = estimate_run(often, shape, often.N, L, scene_legs(often, shape, often.N, L));
     try {
         check_budget(often, big, machine);
@@ -134,7 +136,8 @@ TEST(Budget, CliRefusesALargeNBeforeWritingAnything) {
     EXPECT_NE(r.err.find("2.0 GB is available (STAPLES_MEMORY_AVAILABLE)"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "out"));
     // Outputs: a trajectory every 1e-3 of 20 time units at N = 64 is 20000 frames, ~100 MB.
-    const Result d = run(dir, "run scene.toml --set output.trajectory_every=1e-3 --quiet", "STAPLES_DISK_AVAILABLE=1e6");
+    const Result d =
+        run(dir, "run scene.toml --set output.trajectory_every=1e-3 --quiet", "STAPLES_DISK_AVAILABLE=1e6");
     EXPECT_EQ(d.code, 1) << d.err;
     EXPECT_NE(d.err.find("--set: output.trajectory_every: the run would write about"), std::string::npos) << d.err;
     EXPECT_NE(d.err.find("is free (STAPLES_DISK_AVAILABLE)"), std::string::npos) << d.err;
@@ -209,7 +212,8 @@ TEST(Door, Phi0BeyondRandomPlacementIsAnInputError) {
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("dense.toml:3: system.phi0: 0.9 is beyond what random sequential addition reaches"),
-              std::string::npos) << r.err;
+              std::string::npos)
+        << r.err;
     EXPECT_NE(r.err.find("at most 0.6"), std::string::npos) << r.err;
     // Below the door but past what RSA reaches for a staple of A = 4: still an input error
     // naming system.phi0 and the phi it reached.
@@ -223,14 +227,16 @@ TEST(Door, Phi0BeyondRandomPlacementIsAnInputError) {
 
 TEST(Door, StateCoordinatesFarOutsideTheBoxAreAnInputError) {
     const auto dir = test::scratch_dir("door_state");
-    const std::string head = "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Time=0 Strain=0 "
-                             "A=4 D=1 Drag=thin_rod\n";
+    const std::string head =
+        "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1 Time=0 Strain=0 "
+        "A=4 D=1 Drag=thin_rod\n";
     test::write_text(dir / "far.xyz", head + "X 0 0 0 0\nX 1e6 3 0 0\n");
     test::write_text(dir / "fary.xyz", head + "X 0 0 0 0\nX 3 -45 0 0\n");
     test::write_text(dir / "near.xyz", head + "X 0 0 0 0\nX 25 -28 0 0\n");  // within a box side: wrapped
     const Result r = run(dir, "eval far.xyz");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_EQ(r.err, "staples: error: far.xyz:4: pos.x: column 2: 1e6 lies more than one box side (L = 20) outside the box\n");
+    EXPECT_EQ(r.err,
+              "staples: error: far.xyz:4: pos.x: column 2: 1e6 lies more than one box side (L = 20) outside the box\n");
     const Result y = run(dir, "eval fary.xyz");
     EXPECT_EQ(y.code, 1) << y.err;
     EXPECT_NE(y.err.find("fary.xyz:4: pos.y: column 3: -45 lies more than one box side"), std::string::npos) << y.err;

@@ -110,7 +110,8 @@ TEST(SceneKeys, EveryDocumentedKeyIsAcceptedAndNoOtherIs) {
     const std::string base = "[system]\nN = 4\nphi0 = 0.1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n";
     for (const char* section : {"system", "integrator", "neighbours", "stage", "output"}) {
         for (const std::string& key : section_keys(section)) {
-            const std::string path = std::string(section) == "stage" ? "stage.0." + key : std::string(section) + "." + key;
+            const std::string path =
+                std::string(section) == "stage" ? "stage.0." + key : std::string(section) + "." + key;
             SCOPED_TRACE(path);
             try {
                 (void)parse_scene(base, "scene.toml", ".", {path + "=[{}]"});  // a value of the wrong type

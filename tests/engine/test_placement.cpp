@@ -44,7 +44,8 @@ TEST(Placement, ZeroEnergyNoOverlapAtTarget) {
 
 TEST(Placement, SameSeedSameState) {
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
-    const State a = random_sequential_addition(shape, 30, 0.25, 99), b = random_sequential_addition(shape, 30, 0.25, 99);
+    const State a = random_sequential_addition(shape, 30, 0.25, 99),
+                b = random_sequential_addition(shape, 30, 0.25, 99);
     const State c = random_sequential_addition(shape, 30, 0.25, 100);
     for (int i = 0; i < 30; ++i) {
         EXPECT_EQ(a.position[i], b.position[i]);

@@ -128,8 +128,10 @@ TEST(Quasistatic, JammedEndIsReachedFromTheUnjammedEnd) {
     EXPECT_TRUE(again.jammed) << "E/N " << again.energy << " at phi " << again.phi;
     // Every trial after the first starts from an earlier minimised state.
     for (const QuasistaticTrial& t : q.trials) {
-        if (t.index == 0) EXPECT_EQ(t.from, -1);
-        else EXPECT_TRUE(t.from >= 0 && t.from < t.index) << t.index;
+        if (t.index == 0)
+            EXPECT_EQ(t.from, -1);
+        else
+            EXPECT_TRUE(t.from >= 0 && t.from < t.index) << t.index;
     }
 }
 

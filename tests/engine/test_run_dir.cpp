@@ -20,7 +20,8 @@ struct Result {
 };
 
 Result run(const fs::path& dir, const std::string& args) {
-    const std::string cmd = "cd '" + dir.string() + "' && '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt < /dev/null";
+    const std::string cmd =
+        "cd '" + dir.string() + "' && '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt < /dev/null";
     const int status = std::system(cmd.c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -39,8 +40,9 @@ int count_lines(const std::string& s) {
 
 // A short run: 4 staples relaxing for t = 1, with a trajectory when asked.
 std::string small_scene(bool trajectory) {
-    return std::string("[system]\nN = 4\nphi0 = 0.1\nseed = 1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n"
-                       "[output]\ndir = \"out\"\nevery = 0.5\n") +
+    return std::string(
+               "[system]\nN = 4\nphi0 = 0.1\nseed = 1\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n"
+               "[output]\ndir = \"out\"\nevery = 0.5\n") +
            (trajectory ? "trajectory_every = 0.25\n" : "");
 }
 
@@ -110,9 +112,10 @@ TEST(RunDir, RerunWithFewerFramesLeavesNoStaleFrames) {
     // The case: PNG frames 5..20 of a 21-frame run after a 5-frame re-run.
     const auto dir = test::scratch_dir("rundir_render");
     if (!contains(run(dir, "--version").out, "renderer: yes")) GTEST_SKIP() << "built without the renderer";
-    test::write_text(dir / "scene.toml", "[system]\nN = 4\nphi0 = 0.1\n[[stage]]\nprotocol = \"relax\"\nduration = 2\n"
-                                         "[output]\ndir = \"out\"\n[render]\nevery = 0.1\nwidth = 32\nheight = 32\n"
-                                         "png = \"frames/f_%05d.png\"\n");
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 4\nphi0 = 0.1\n[[stage]]\nprotocol = \"relax\"\nduration = 2\n"
+                     "[output]\ndir = \"out\"\n[render]\nevery = 0.1\nwidth = 32\nheight = 32\n"
+                     "png = \"frames/f_%05d.png\"\n");
     Result r = run(dir, "run scene.toml --quiet");
     ASSERT_EQ(r.code, 0) << r.err;
     ASSERT_TRUE(fs::exists(dir / "out/frames/f_00020.png"));
@@ -145,8 +148,9 @@ TEST(RunDir, OverwriteKeepsTheEarlierRunWhenTheNewOneFailsItsLastChecks) {
     const std::string summary = test::slurp(dir / "out/summary.json");
     std::vector<std::string> before;
     for (const auto& e : fs::recursive_directory_iterator(dir / "out")) before.push_back(e.path().string());
-    test::write_text(dir / "render.toml", small_scene(false) + "[render]\nevery = 0.5\nwidth = 33\nheight = 32\n"
-                                                               "video = \"m.mp4\"\npng = \"fr/f_%03d.png\"\n");
+    test::write_text(dir / "render.toml", small_scene(false) +
+                                              "[render]\nevery = 0.5\nwidth = 33\nheight = 32\n"
+                                              "video = \"m.mp4\"\npng = \"fr/f_%03d.png\"\n");
     const Result r = run(dir, "run render.toml --quiet --overwrite");
     EXPECT_EQ(r.code, 1);
     EXPECT_TRUE(contains(r.err, "render.width")) << r.err;
@@ -175,8 +179,9 @@ TEST(RunDir, NothingIsWrittenForARunThatFailsValidation) {
     const auto dir = test::scratch_dir("rundir_validate");
     // Compression that would shrink the box below a staple: found when the stage lengths
     // are checked, after the scene parsed.
-    const std::string bad = "[system]\nN = 1\nphi0 = 0.1\n[[stage]]\nprotocol = \"compress\"\nrate = 1e-3\nuntil_phi = 0.3\n"
-                            "[output]\ndir = \"out\"\n";
+    const std::string bad =
+        "[system]\nN = 1\nphi0 = 0.1\n[[stage]]\nprotocol = \"compress\"\nrate = 1e-3\nuntil_phi = 0.3\n"
+        "[output]\ndir = \"out\"\n";
     test::write_text(dir / "bad.toml", bad);
     Result r = run(dir, "run bad.toml --quiet");
     EXPECT_EQ(r.code, 1) << r.err;
@@ -205,9 +210,10 @@ TEST(RunDir, NothingIsWrittenForARunThatFailsValidation) {
 
 TEST(RunDir, DamagedCheckpointIsRefusedAndThePreviousOneResumes) {
     const auto dir = test::scratch_dir("rundir_checkpoint");
-    test::write_text(dir / "scene.toml",
-                     "[system]\nN = 6\nphi0 = 0.2\nseed = 4\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-2\nduration = 4\n"
-                     "[output]\ndir = \"out\"\nevery = 0.5\ncheckpoint_every_time = 1\n");
+    test::write_text(
+        dir / "scene.toml",
+        "[system]\nN = 6\nphi0 = 0.2\nseed = 4\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-2\nduration = 4\n"
+        "[output]\ndir = \"out\"\nevery = 0.5\ncheckpoint_every_time = 1\n");
     ASSERT_EQ(run(dir, "run scene.toml --quiet").code, 0);
     const std::string final_state = test::slurp(dir / "out/final.xyz");
     const std::string measurements = test::slurp(dir / "out/measurements.csv");
@@ -279,7 +285,8 @@ TEST(Cli16, VersionPrintsTheBuildOptions) {
 
 TEST(Cli16, MistypedSceneKeySuggestsTheNearestAndMissingFileSaysWhy) {
     const auto dir = test::scratch_dir("cli16_keys");
-    test::write_text(dir / "scene.toml", "[system]\nN = 4\nphi0 = 0.1\nsed = 3\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n");
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 4\nphi0 = 0.1\nsed = 3\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n");
     Result r = run(dir, "run scene.toml --quiet");
     EXPECT_EQ(r.code, 1);
     EXPECT_TRUE(contains(r.err, "scene.toml:4: system.sed: unknown key; did you mean `seed`?")) << r.err;
@@ -307,7 +314,8 @@ TEST(Cli16, RenderErrorsNameTheOptionThatCarriedTheValue) {
     r = run(dir, "run scene.toml --quiet --set render.colr=1");
     EXPECT_TRUE(contains(r.err, "did you mean `color`?")) << r.err;
     // --size carries width and height: an odd width for H.264 names --size.
-    test::write_text(dir / "one.xyz", "1\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
+    test::write_text(dir / "one.xyz",
+                     "1\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\nSt 0 0 0 0\n");
     r = run(dir, "render one.xyz --size 721x600 --video movie.mp4");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_TRUE(contains(r.err, "--size")) << r.err;
@@ -318,8 +326,9 @@ TEST(Cli16, ProgressLinesOffATerminal) {
     const auto dir = test::scratch_dir("cli16_progress");
     // 7500 steps of 64 staples (about 0.05 s or more): long enough for lines 0.01 s apart,
     // short enough for the sanitizer build.
-    test::write_text(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.3\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\n"
-                                         "duration = 150\n[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 64\nphi0 = 0.3\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\n"
+                     "duration = 150\n[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
     Result r = run(dir, "run scene.toml --progress-every 0.01");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(contains(r.err, "staples: started scene.toml -> out: 64 staples")) << r.err;
@@ -338,9 +347,12 @@ TEST(Cli16, ProgressLinesOffATerminal) {
 
 TEST(Cli16, InterruptSaysHowToResume) {
     const auto dir = test::scratch_dir("cli16_sigint");
-    test::write_text(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.3\n[[stage]]\nprotocol = \"relax\"\nduration = 1e6\n"
-                                         "[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
-    const std::string cmd = "cd '" + dir.string() + "' && ('" STAPLES_BIN "' run scene.toml --progress never 2> stderr.txt & "
+    test::write_text(dir / "scene.toml",
+                     "[system]\nN = 64\nphi0 = 0.3\n[[stage]]\nprotocol = \"relax\"\nduration = 1e6\n"
+                     "[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
+    const std::string cmd = "cd '" + dir.string() +
+                            "' && ('" STAPLES_BIN
+                            "' run scene.toml --progress never 2> stderr.txt & "
                             "pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo $? > code.txt)";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     EXPECT_EQ(test::slurp(dir / "code.txt"), "130\n");
@@ -371,8 +383,9 @@ TEST(Cli16, EvalGivesTheEnergyTotalAndPerStaple) {
     const auto dir = test::scratch_dir("cli16_eval");
     // Two staples, spines parallel at gap 0.6 and barb ends 0.6 apart: three contacts of
     // U = 0.4^2 / 2 each (test_cli's hand computation).
-    test::write_text(dir / "two.xyz", "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\n"
-                                      "St 0 0 0 0\nSt 0 2.8857142857142857 0 3.141592653589793\n");
+    test::write_text(dir / "two.xyz",
+                     "2\nLattice=\"20 0 0 0 20 0 0 0 1\" Properties=species:S:1:pos:R:3:theta:R:1\n"
+                     "St 0 0 0 0\nSt 0 2.8857142857142857 0 3.141592653589793\n");
     const Result r = run(dir, "eval two.xyz");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);

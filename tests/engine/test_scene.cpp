@@ -86,7 +86,8 @@ TEST(Scene, BaseSceneParses) {
 
 // shape = "rod" with diameters: bidisperse rods of one aspect ratio; bad sizes name the key.
 TEST(Scene, BidisperseRodKeys) {
-    const Scene s = parse(with_line(4, "seed = 3\nshape = \"rod\"\nA = 2.0\ndiameters = [1.0, 1.4]\nfractions = [0.5, 0.5]"));
+    const Scene s =
+        parse(with_line(4, "seed = 3\nshape = \"rod\"\nA = 2.0\ndiameters = [1.0, 1.4]\nfractions = [0.5, 0.5]"));
     const StapleShape shape = make_shape(s.shape_spec());
     EXPECT_TRUE(shape.sized());
     EXPECT_EQ(shape.species_D, (std::vector<double>{1.0, 1.4}));
@@ -282,7 +283,8 @@ TEST(Scene, ShippedScenesParse) {
     int count = 0;
     for (const char* dir : {"assets/scenes", "bench/scenes"}) {
         for (const auto& entry : std::filesystem::recursive_directory_iterator(root / dir)) {
-            if (entry.path().extension() != ".toml" || entry.path().string().find("/out/") != std::string::npos) continue;
+            if (entry.path().extension() != ".toml" || entry.path().string().find("/out/") != std::string::npos)
+                continue;
             // Sweep files ([grid] over a base scene) are checked by Cli.ShippedSweepsExpand.
             if (test::slurp(entry.path()).find("\n[grid]") != std::string::npos) continue;
             SCOPED_TRACE(entry.path().string());

@@ -105,8 +105,7 @@ TEST(ShapeConstants, OverlappingLAgainstAGridCount) {
         }
     const Eigen::Vector2d c(mx / area, my / area);
     Eigen::Matrix2d M;
-    M << mxx - area * c.x() * c.x(), mxy - area * c.x() * c.y(), mxy - area * c.x() * c.y(),
-        myy - area * c.y() * c.y();
+    M << mxx - area * c.x() * c.x(), mxy - area * c.x() * c.y(), mxy - area * c.x() * c.y(), myy - area * c.y() * c.y();
     const double rel = 2e-3;
     EXPECT_NEAR(s.area, area, rel * area);
     // Union area: two rods minus the shared disk and the corner square's overlap.
@@ -191,7 +190,8 @@ void check_shape_gradient(const StapleShape& shape, int N, double spread, std::u
                     << to_string(shape.kind) << " force " << i << "," << k;
             }
             const double fd = -derivative([&](State& t, double h) { t.theta[i] += h; });
-            EXPECT_NEAR(rep.forces.torque[i], fd, 1e-8 * std::max(1.0, std::abs(fd))) << to_string(shape.kind) << " torque " << i;
+            EXPECT_NEAR(rep.forces.torque[i], fd, 1e-8 * std::max(1.0, std::abs(fd)))
+                << to_string(shape.kind) << " torque " << i;
             if (shape.kind == ShapeKind::disk) EXPECT_EQ(rep.forces.torque[i], 0.0);
         }
         Forces fast;
@@ -217,8 +217,8 @@ TEST(ShapeForces, LShapeGradient) {
     check_shape_gradient(make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod), 6, 6.0, 13);
 }
 TEST(ShapeForces, ZShapeGradient) {
-    check_shape_gradient(make_composite_shape({{-2, 1, 0, 1}, {0, 1, 0, -1}, {0, -1, 2, -1}}, DragModel::area), 6,
-                         7.0, 14);
+    check_shape_gradient(make_composite_shape({{-2, 1, 0, 1}, {0, 1, 0, -1}, {0, -1, 2, -1}}, DragModel::area), 6, 7.0,
+                         14);
 }
 TEST(ShapeForces, StapleAsCompositeGradient) {
     check_shape_gradient(make_composite_shape(staple_rods(4.0), DragModel::thin_rod), 4, 9.0, 15);
@@ -370,11 +370,11 @@ void expect_same_state(const State& a, const State& b) {
 
 TEST(ShapeStateFiles, RoundTripPerShape) {
     const auto dir = test::scratch_dir("shape_files");
-    const std::vector<StapleShape> shapes = {
-        make_rod_shape(2.5, DragModel::area), make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::thin_rod),
-        make_rod_shape(1.5, DragModel::thin_rod, {1.0, 1.4}, {0.5, 0.5}),
-        make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod),
-        make_composite_shape(staple_rods(4.0), DragModel::area)};
+    const std::vector<StapleShape> shapes = {make_rod_shape(2.5, DragModel::area),
+                                             make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::thin_rod),
+                                             make_rod_shape(1.5, DragModel::thin_rod, {1.0, 1.4}, {0.5, 0.5}),
+                                             make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod),
+                                             make_composite_shape(staple_rods(4.0), DragModel::area)};
     int k = 0;
     for (const StapleShape& shape : shapes) {
         State s = random_sequential_addition(shape, 30, 0.3, 9);
@@ -392,7 +392,8 @@ TEST(ShapeStateFiles, RoundTripPerShape) {
         EXPECT_EQ(back.shape.species_D, s.shape.species_D);
         // The forces are those of the state written.
         ForceField f1(s.shape, 0.5), f2(back.shape, 0.5);
-        EXPECT_EQ(f1.report(s.position, s.theta, s.box()).energy, f2.report(back.position, back.theta, back.box()).energy);
+        EXPECT_EQ(f1.report(s.position, s.theta, s.box()).energy,
+                  f2.report(back.position, back.theta, back.box()).energy);
     }
 }
 
@@ -406,7 +407,8 @@ TEST(ShapeStateFiles, StapleFilesCarryNoShapeKey) {
 
 TEST(ShapeStateFiles, ConvertingTheDragKeepsTheRodsInPlace) {
     const auto dir = test::scratch_dir("shape_drag");
-    State s = random_sequential_addition(make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod), 6, 0.2, 4);
+    State s =
+        random_sequential_addition(make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod), 6, 0.2, 4);
     write_state(dir / "l.xyz", s);
     const State t = read_state(dir / "l.xyz", DragModel::area);
     EXPECT_EQ(t.shape.drag, DragModel::area);
@@ -438,15 +440,17 @@ TEST(ShapeStateFiles, BadShapeKeysNameFileLineAndKey) {
     EXPECT_NE(message(head + ":diameter:R:1 Shape=disk Diameters=\"1 1.4\" Fractions=\"0.5 0.5\"\nX 0 0 0 0 1.2\n")
                   .find("bad.xyz:3: diameter"),
               std::string::npos);
-    EXPECT_NE(message(head + " Shape=composite Rods=\"0 0 1\"\nX 0 0 0 0\n").find("bad.xyz:2: Rods"), std::string::npos);
-    EXPECT_NE(message(head + " Shape=disk Fractions=\"1\"\nX 0 0 0 0\n").find("bad.xyz:2: Diameters"), std::string::npos);
+    EXPECT_NE(message(head + " Shape=composite Rods=\"0 0 1\"\nX 0 0 0 0\n").find("bad.xyz:2: Rods"),
+              std::string::npos);
+    EXPECT_NE(message(head + " Shape=disk Fractions=\"1\"\nX 0 0 0 0\n").find("bad.xyz:2: Diameters"),
+              std::string::npos);
 }
 
 TEST(ShapeStateFiles, CheckpointKeepsTheShape) {
-    for (const StapleShape& shape : {make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::area),
-                                     make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod),
-                                     make_rod_shape(3.0, DragModel::thin_rod),
-                                     make_rod_shape(1.0, DragModel::area, {1.0, 1.4}, {0.5, 0.5})}) {
+    for (const StapleShape& shape :
+         {make_disk_shape({1.0, 1.4}, {0.5, 0.5}, DragModel::area),
+          make_composite_shape({{0, 0, 3, 0}, {0, 0, 0, 2}}, DragModel::thin_rod),
+          make_rod_shape(3.0, DragModel::thin_rod), make_rod_shape(1.0, DragModel::area, {1.0, 1.4}, {0.5, 0.5})}) {
         Checkpoint c;
         c.version = "test";
         c.scene_hash = "0";

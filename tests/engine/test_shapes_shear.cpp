@@ -69,8 +69,8 @@ TEST(IsolatedShapeShear, ManyRodCompositesTurnAtHalfSqrtOneMinusCSquared) {
     const std::vector<std::array<double, 4>> e = {{0, -2, 0, 2}, {0, 2, 2, 2}, {0, 0, 1, 0}, {0, -2, 1.5, -2}};
     std::vector<std::array<double, 4>> zig;
     for (int k = 0; k < 6; ++k) zig.push_back({1.5 * k, k % 2 ? 1.0 : 0.0, 1.5 * (k + 1), k % 2 ? 0.0 : 1.0});
-    for (const auto& [rods, drag] : {std::pair{e, DragModel::thin_rod}, std::pair{e, DragModel::area},
-                                     std::pair{zig, DragModel::thin_rod}}) {
+    for (const auto& [rods, drag] :
+         {std::pair{e, DragModel::thin_rod}, std::pair{e, DragModel::area}, std::pair{zig, DragModel::thin_rod}}) {
         const StapleShape s = make_composite_shape(rods, drag);
         ASSERT_EQ(s.rods, static_cast<int>(rods.size()));
         ASSERT_GT(std::abs(s.anisotropy), 0.1);  // a body that does not turn evenly

@@ -82,9 +82,10 @@ TEST(IsolatedShear, ThroughRunScene) {
     const double ratio = 0.409537;
     const std::string strain_text = std::to_string(2 * pi / ratio);
     const double strain = std::stod(strain_text);
-    const std::string text = "[system]\nstate = \"one.xyz\"\n[integrator]\nmethod = \"rk4\"\ndt = 0.01\n"
-                             "[[stage]]\nprotocol = \"shear\"\nrate = 0.5\nstrain = " + strain_text +
-                             "\n[output]\ndir = \"out\"\n";
+    const std::string text =
+        "[system]\nstate = \"one.xyz\"\n[integrator]\nmethod = \"rk4\"\ndt = 0.01\n"
+        "[[stage]]\nprotocol = \"shear\"\nrate = 0.5\nstrain = " +
+        strain_text + "\n[output]\ndir = \"out\"\n";
     const Scene scene = parse_scene(text, (dir / "scene.toml").string(), dir);
     RunOptions opt;
     const RunSummary sum = run_scene(scene, opt);

@@ -41,9 +41,8 @@ std::vector<fs::path> shipped_scenes() {
 
 TEST(ShippedScenes, TheViewerPresetsAreAmongThem) {
     const auto files = shipped_scenes();
-    const auto presets = std::count_if(files.begin(), files.end(), [](const fs::path& f) {
-        return f.parent_path().filename() == "viewer";
-    });
+    const auto presets = std::count_if(files.begin(), files.end(),
+                                       [](const fs::path& f) { return f.parent_path().filename() == "viewer"; });
     EXPECT_EQ(presets, 4);
     EXPECT_GE(files.size(), 15u);
 }

@@ -51,11 +51,11 @@ TEST(TeamSizer, StartsAtItsMaximumAndSpins) {
 
 TEST(TeamSizer, ThresholdsFollowTheBreakEven) {
     const TeamSizer s(16, quick());
-    EXPECT_DOUBLE_EQ(s.shrink_threshold(2), 0.25);        // (T - 1) / T^2
+    EXPECT_DOUBLE_EQ(s.shrink_threshold(2), 0.25);  // (T - 1) / T^2
     EXPECT_DOUBLE_EQ(s.shrink_threshold(3), 2.0 / 9.0);
-    EXPECT_DOUBLE_EQ(s.shrink_threshold(16), 0.1);        // the floor
+    EXPECT_DOUBLE_EQ(s.shrink_threshold(16), 0.1);  // the floor
     EXPECT_DOUBLE_EQ(s.grow_threshold(2), 0.125);
-    EXPECT_GT(s.shrink_threshold(1), 1.0);               // a team of one never shrinks
+    EXPECT_GT(s.shrink_threshold(1), 1.0);  // a team of one never shrinks
 }
 
 TEST(TeamSizer, PersistentWaitsMuchLargerThanWorkShrinkToOne) {

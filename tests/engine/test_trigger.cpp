@@ -48,7 +48,7 @@ TEST(Trigger, WithoutOriginTheFirstInstantIsTheOrigin) {
 TEST(Trigger, ALongStepFiresOnceAndKeepsTheGrid) {
     Trigger t = Trigger::every(Clock::time, 1.0, 0.0);
     EXPECT_FALSE(t(at_time(0.0)));
-    EXPECT_TRUE(t(at_time(2.5)));   // passes 1 and 2: one fire
+    EXPECT_TRUE(t(at_time(2.5)));          // passes 1 and 2: one fire
     EXPECT_DOUBLE_EQ(t.next_time(), 3.0);  // the grid, not 2.5 + 1
     EXPECT_FALSE(t(at_time(2.9)));
     EXPECT_TRUE(t(at_time(3.0)));

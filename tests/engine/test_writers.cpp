@@ -74,7 +74,8 @@ TEST(Writers, MeasurementRowsAtStartEveryPeriodAndStageEnds) {
     const std::string text =
         "[system]\nN = 16\nA = 4.0\nphi0 = 0.2\nseed = 3\n[integrator]\nmethod = \"heun\"\ndt = 0.02\n"
         "[[stage]]\nprotocol = \"relax\"\nduration = 2.5\n[[stage]]\nprotocol = \"relax\"\nduration = 1.25\n"
-        "[output]\ndir = \"" + (dir / "out").string() + "\"\nevery = 1.0\ncolumns = [\"t\"]\n";
+        "[output]\ndir = \"" +
+        (dir / "out").string() + "\"\nevery = 1.0\ncolumns = [\"t\"]\n";
     RunOptions options;
     ASSERT_EQ(run_scene(parse_scene(text, (dir / "s.toml").string(), dir), options).status, "ok");
     std::ifstream in(dir / "out" / "measurements.csv");
@@ -147,10 +148,11 @@ TEST(Writers, ProgressLinesOnTheWallClock) {
     std::fclose(out);
     char phi[64];
     std::snprintf(phi, sizeof phi, "phi = %.6g", s.packing_fraction());
-    const std::string expected = "staples: started scene.toml -> out: 0 staples\n"
-                                 "staples: 25.0% done, ETA 4 s, t = 3, strain = 0.003, 1000 steps/s, 1 s elapsed\n"
-                                 "staples: 50.0% done, ETA 2 s, t = 3, " + std::string(phi) +
-                                 ", 1000 steps/s, 2 s elapsed\n";
+    const std::string expected =
+        "staples: started scene.toml -> out: 0 staples\n"
+        "staples: 25.0% done, ETA 4 s, t = 3, strain = 0.003, 1000 steps/s, 1 s elapsed\n"
+        "staples: 50.0% done, ETA 2 s, t = 3, " +
+        std::string(phi) + ", 1000 steps/s, 2 s elapsed\n";
     EXPECT_EQ(text, expected);
 }
 

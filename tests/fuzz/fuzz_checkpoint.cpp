@@ -28,8 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string raw(reinterpret_cast<const char*>(data), size);
     try {
         (void)staples::parse_checkpoint(raw, "fuzz-checkpoint");
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     std::string body = raw;
     if (const auto at = body.rfind("\nchecksum "); at != std::string::npos) body.resize(at + 1);
     const std::string fixed = body + "checksum " + staples::hex64(staples::fnv1a64(body)) + "\n";
@@ -41,7 +40,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             std::istringstream in(tokens);
             observables->load(in);
         }
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     return 0;
 }

@@ -14,7 +14,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         const staples::Scene scene = staples::parse_scene(text, "fuzz.toml", "/nonexistent-fuzz-dir");
         if (scene.observables) (void)staples::make_observables(*scene.observables, scene);
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     return 0;
 }

@@ -49,11 +49,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         toml::table root = toml::parse(base_scene);
         for (const auto& s : sets) staples::apply_override(root, s);
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     try {
         (void)staples::parse_scene(base_scene, "base.toml", "/nonexistent-fuzz-dir", sets);
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     return 0;
 }

@@ -19,13 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (mode % 3 == 2) drag = staples::DragModel::area;
     try {
         (void)staples::parse_frames(text, "fuzz.xyz", drag, 4);
-    } catch (const staples::InputError&) {
-    }
+    } catch (const staples::InputError&) {}
     if (mode & 0x80) {
         try {
             (void)staples::parse_checkpoint(text, "fuzz-checkpoint");
-        } catch (const staples::InputError&) {
-        }
+        } catch (const staples::InputError&) {}
     }
     return 0;
 }

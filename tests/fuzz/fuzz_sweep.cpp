@@ -15,9 +15,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size == 0) return 0;
     const std::string text(reinterpret_cast<const char*>(data + 1), size - 1);
     try {
-        if (data[0] & 1) (void)staples::ui::parse_script(text, "fuzz.script");
-        else (void)staples::cli::expand_sweep(text, "fuzz-sweep.toml");
-    } catch (const staples::InputError&) {
-    }
+        if (data[0] & 1)
+            (void)staples::ui::parse_script(text, "fuzz.script");
+        else
+            (void)staples::cli::expand_sweep(text, "fuzz-sweep.toml");
+    } catch (const staples::InputError&) {}
     return 0;
 }

@@ -71,7 +71,8 @@ TEST(ObservablesRun, IsolatedStapleMatchesAnalyticForms) {
     text << "[system]\nN = 1\nphi0 = 0.01\nseed = 3\n"
          << "[[stage]]\nprotocol = \"shear\"\nrate = 0.05\nstrain = " << turns_strain << "\n"
          << "[output]\ndir = \"" << out.string() << "\"\nevery = 0\n"
-         << "[observables]\nevery = 0\nduring = \"shear\"\ntheta_bins = 36\nselect = [\"p_theta\", \"omega\", \"order\"]\n";
+         << "[observables]\nevery = 0\nduring = \"shear\"\ntheta_bins = 36\nselect = [\"p_theta\", \"omega\", "
+            "\"order\"]\n";
     const Scene scene = parse_scene(text.str(), "isolated.toml", ".");
     RunOptions options;
     const RunSummary s = run_scene(scene, options);
@@ -116,7 +117,8 @@ TEST(ObservablesRun, IsolatedStapleMatchesAnalyticForms) {
 }
 
 TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
-    const std::string base = "[system]\nN = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n[observables]\nevery = 1\n";
+    const std::string base =
+        "[system]\nN = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n[observables]\nevery = 1\n";
     const std::string tmp = (fs::path(STAPLES_TEST_TMP) / "obs.toml").string();
     auto message = [&](const std::string& extra, const std::vector<std::string>& sets = {}) {
         const fs::path file = fs::path(STAPLES_TEST_TMP) / "obs.toml";
@@ -131,8 +133,10 @@ TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
         return std::string("no error");
     };
     EXPECT_EQ(message("bogus = 2\n"), tmp + ":8: observables.bogus: unknown key");
-    EXPECT_EQ(message("select = [\"p_theta\", \"nope\"]\n").find(":8: observables.select: unknown observable 'nope'"), tmp.size());
-    EXPECT_EQ(message("every_strain = 1\n"), tmp + ":8: observables.every_strain: give either every or every_strain, not both");
+    EXPECT_EQ(message("select = [\"p_theta\", \"nope\"]\n").find(":8: observables.select: unknown observable 'nope'"),
+              tmp.size());
+    EXPECT_EQ(message("every_strain = 1\n"),
+              tmp + ":8: observables.every_strain: give either every or every_strain, not both");
     EXPECT_EQ(message("theta_bins = 0\n"), tmp + ":8: observables.theta_bins: must be between 1 and 100000");
     EXPECT_EQ(message("during = \"sometimes\"\n").rfind(tmp + ":8: observables.during: must be", 0), 0u);
     EXPECT_EQ(message("", {"observables.bin_width=-1"}), "--set: observables.bin_width: must be > 0");
@@ -140,7 +144,9 @@ TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
     EXPECT_EQ(message("min_pair_distance = -1\n"), tmp + ":8: observables.min_pair_distance: must be >= 0");
     EXPECT_EQ(message("min_pairs = 1.5\n"), tmp + ":8: observables.min_pairs: expected an integer");
     EXPECT_EQ(message("min_pair_density = \"low\"\n"), tmp + ":8: observables.min_pair_density: expected a number");
-    EXPECT_EQ(message("min_pair_distanse = 2\n").rfind(tmp + ":8: observables.min_pair_distanse: unknown key; did you mean", 0), 0u);
+    EXPECT_EQ(message("min_pair_distanse = 2\n")
+                  .rfind(tmp + ":8: observables.min_pair_distanse: unknown key; did you mean", 0),
+              0u);
 }
 
 // ---- pair counts, flags and the checkpoint record of the correlations -------------
@@ -176,7 +182,8 @@ Scene pair_scene(const fs::path& out, const std::string& extra) {
     std::ostringstream text;
     text << "[system]\nN = 8\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n"
          << "[output]\ndir = \"" << out.string() << "\"\n"
-         << "[observables]\nevery = 0\nselect = [\"c_y\", \"c_omega\"]\n" << extra;
+         << "[observables]\nevery = 0\nselect = [\"c_y\", \"c_omega\"]\n"
+         << extra;
     return parse_scene(text.str(), (out.parent_path() / "pair.toml").string(), out.parent_path());
 }
 
@@ -257,7 +264,8 @@ TEST(ObservablesRun, OverlappingPairIsFlaggedAndCutoffRemovesIt) {
     EXPECT_EQ(j["c_y_pair_norm_samples"].get<long>(), 5);
     bool warned = false;
     for (const auto& line : j["warnings"])
-        warned = warned || line.get<std::string>().rfind("c_y: C_y_norm = C_y(x)/C_y(0) outside [-1, 1] in 1 bin(s) at x = 1", 0) == 0;
+        warned = warned || line.get<std::string>().rfind(
+                               "c_y: C_y_norm = C_y(x)/C_y(0) outside [-1, 1] in 1 bin(s) at x = 1", 0) == 0;
     EXPECT_TRUE(warned) << j["warnings"].dump();
 
     // With min_pairs = 1 and min_pair_density = 0 the bin is not sparse and is xi.
@@ -379,7 +387,9 @@ TEST(ObservablesRun, CheckpointOfAnOlderStaplesResumes) {
     fs::create_directories(root);
     const fs::path run = root / "run", fresh = root / "fresh";
     fs::copy(fs::path(STAPLES_TEST_FIXTURES) / "checkpoint_ecb3a93", run, fs::copy_options::recursive);
-    auto shell = [](const std::string& args) { return std::system((std::string("\"") + STAPLES_BIN + "\" " + args).c_str()); };
+    auto shell = [](const std::string& args) {
+        return std::system((std::string("\"") + STAPLES_BIN + "\" " + args).c_str());
+    };
     ASSERT_EQ(shell("run --resume \"" + run.string() + "\" --quiet"), 0);
     ASSERT_EQ(shell("run \"" + (run / "scene.toml").string() + "\" --out \"" + fresh.string() + "\" --quiet"), 0);
     std::ifstream summary(run / "summary.json");
@@ -396,8 +406,10 @@ TEST(ObservablesRun, CheckpointOfAnOlderStaplesResumes) {
         for (std::size_t k = 0; k < a.size(); ++k)
             for (const auto& [column, value] : b[k]) {
                 if (column.find("pair_norm") != std::string::npos) continue;  // fewer samples after the resume
-                if (std::isnan(value)) EXPECT_TRUE(std::isnan(a[k].at(column))) << name << " " << column << " " << k;
-                else EXPECT_EQ(a[k].at(column), value) << name << " " << column << " " << k;
+                if (std::isnan(value))
+                    EXPECT_TRUE(std::isnan(a[k].at(column))) << name << " " << column << " " << k;
+                else
+                    EXPECT_EQ(a[k].at(column), value) << name << " " << column << " " << k;
             }
         for (std::size_t k = 1; k < a.size(); ++k) {
             const double v = a[k].at(std::string(name) == "c_y.csv" ? "C_y_pair_norm" : "C_omega_pair_norm");

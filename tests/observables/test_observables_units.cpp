@@ -27,7 +27,10 @@ TEST(Blocks, Ar1ErrorMatchesKnownVariance) {
     std::normal_distribution<double> normal;
     std::vector<double> x(n);
     double v = normal(rng);
-    for (long t = 0; t < n; ++t) { v = rho * v + std::sqrt(1 - rho * rho) * normal(rng); x[t] = v; }
+    for (long t = 0; t < n; ++t) {
+        v = rho * v + std::sqrt(1 - rho * rho) * normal(rng);
+        x[t] = v;
+    }
     const double exact = std::sqrt((1 + rho) / (1 - rho) / static_cast<double>(n));
     const BlockEstimate e = block_average(x, 4096);  // 256 blocks of ~200 correlation times
     EXPECT_EQ(e.blocks, 256);
@@ -94,8 +97,8 @@ TEST(Angles, KnownNematicDistribution) {
     const std::vector<double> h = angle_density(t, 36);
     for (int k = 0; k < 36; ++k) {
         const double lo = k * 2 * pi / 36, hi = lo + 2 * pi / 36;
-        const double exact = ((hi - lo) + 0.5 * a * (std::sin(2 * (hi - theta0)) - std::sin(2 * (lo - theta0)))) /
-                             (2 * pi) / (hi - lo);
+        const double exact =
+            ((hi - lo) + 0.5 * a * (std::sin(2 * (hi - theta0)) - std::sin(2 * (lo - theta0)))) / (2 * pi) / (hi - lo);
         EXPECT_NEAR(h[k], exact, 2e-3) << k;
     }
 }
@@ -146,7 +149,10 @@ TEST(Correlations, CheckerboardG2WithLeesEdwardsImages) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) theta.push_back(((x + y) % 2) * pi / 2);
     std::vector<std::vector<double>> f(2);
-    for (double t : theta) { f[0].push_back(std::cos(2 * t)); f[1].push_back(std::sin(2 * t)); }
+    for (double t : theta) {
+        f[0].push_back(std::cos(2 * t));
+        f[1].push_back(std::sin(2 * t));
+    }
     EXPECT_NEAR(order_parameter(theta, 2).S, 0.0, 1e-12);
 
     const PairBins plain = pair_products(r, Box{L, 0.0}, f, PairGeometry::radial, 2.0, L / 2);
@@ -200,7 +206,10 @@ TEST(Correlations, TransverseVelocityAlongFlow) {
             EXPECT_EQ(b.count[k], 2L * n * n / 2) << k;  // each site has partners at +-k
         }
         std::vector<double> x, y;
-        for (int k = 0; k < n / 2; ++k) { x.push_back(b.centre(k)); y.push_back(m[k]); }
+        for (int k = 0; k < n / 2; ++k) {
+            x.push_back(b.centre(k));
+            y.push_back(m[k]);
+        }
         EXPECT_NEAR(minimum_position(x, y), b.centre(n / 2 - 1), 1e-12);
     }
     // A parabola's vertex is found between bins.
@@ -217,10 +226,10 @@ TEST(Correlations, PairCountsPerBinByHand) {
     const PairBins b = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0);
     ASSERT_EQ(b.count.size(), 10u);
     EXPECT_EQ(b.count, (std::vector<long>{1, 2, 1, 2, 0, 0, 0, 0, 0, 0}));
-    EXPECT_EQ(b.sum[0], 2.0);    // 1 * 2
-    EXPECT_EQ(b.sum[1], 9.0);    // 1 * 3 + 2 * 3
-    EXPECT_EQ(b.sum[2], 12.0);   // 3 * 4
-    EXPECT_EQ(b.sum[3], 12.0);   // 1 * 4 + 2 * 4
+    EXPECT_EQ(b.sum[0], 2.0);   // 1 * 2
+    EXPECT_EQ(b.sum[1], 9.0);   // 1 * 3 + 2 * 3
+    EXPECT_EQ(b.sum[2], 12.0);  // 3 * 4
+    EXPECT_EQ(b.sum[3], 12.0);  // 1 * 4 + 2 * 4
     EXPECT_EQ(b.square[0], 2.5);
     EXPECT_EQ(b.square[1], 11.5);  // (1 + 9)/2 + (4 + 9)/2
     EXPECT_EQ(b.square[2], 12.5);
@@ -232,7 +241,7 @@ TEST(Correlations, PairCountsPerBinByHand) {
 
     const PairBins cut = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0, 1.0, 3.0);
     EXPECT_EQ(cut.count, (std::vector<long>{0, 1, 1, 2, 0, 0, 0, 0, 0, 0}));
-    EXPECT_EQ(cut.sum[1], 3.0);  // only (0, 2) at exactly 3
+    EXPECT_EQ(cut.sum[1], 3.0);     // only (0, 2) at exactly 3
     EXPECT_EQ(cut.self_sum, 30.0);  // the i = j terms are not pairs
     // Zero cutoff is the default: every pair.
     const PairBins zero = pair_products(r, Box{40, 0.0}, f, PairGeometry::radial, 2.0, 20.0, 1.0, 0.0);
@@ -288,8 +297,9 @@ TEST(Correlations, BinAreaWithAndWithoutCutoff) {
     EXPECT_NEAR(bin_area(PairGeometry::radial, 1, 2.0, 1.0, 3.0), 7 * pi, 1e-12);
     EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 0.0), 8.0, 1e-12);
     EXPECT_NEAR(bin_area(PairGeometry::along_flow, 3, 2.0, 1.0, 0.0), 8.0, 1e-12);
-    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 1.0), 8.0 - pi, 1e-5);  // the unit disk inside the strip
-    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 3.0), 0.0, 1e-12);       // corner at sqrt(5) < 3
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 1.0), 8.0 - pi,
+                1e-5);                                                              // the unit disk inside the strip
+    EXPECT_NEAR(bin_area(PairGeometry::along_flow, 0, 2.0, 1.0, 3.0), 0.0, 1e-12);  // corner at sqrt(5) < 3
 }
 
 // Sparse: too few pairs, or far fewer than uniform centres give; NaN density is not known.
@@ -382,7 +392,10 @@ TEST(Fabric, TraceOfUnitFabricIsMeanContactNumber) {
     std::uniform_real_distribution<double> u(-L / 2, L / 2), ang(0, 2 * pi);
     std::vector<Eigen::Vector2d> r;
     std::vector<double> t;
-    for (int i = 0; i < N; ++i) { r.emplace_back(u(rng), u(rng)); t.push_back(ang(rng)); }
+    for (int i = 0; i < N; ++i) {
+        r.emplace_back(u(rng), u(rng));
+        t.push_back(ang(rng));
+    }
     ForceField field(shape, 0.5);
     const Box box{L, 0.37};
     const ContactReport rep = field.report(r, t, box);
@@ -417,7 +430,10 @@ TEST(Fabric, EigenvectorAngleOfKnownTensor) {
 
 TEST(Stress, StrainWindows) {
     std::vector<double> g, p;
-    for (int i = 0; i < 100; ++i) { g.push_back(0.1 * i + 0.05); p.push_back(i < 50 ? 1.0 : 3.0); }
+    for (int i = 0; i < 100; ++i) {
+        g.push_back(0.1 * i + 0.05);
+        p.push_back(i < 50 ? 1.0 : 3.0);
+    }
     const auto w = strain_windows(g, {p}, 5.0);
     ASSERT_EQ(w.size(), 2u);
     EXPECT_EQ(w[0].count, 50);

@@ -142,8 +142,10 @@ nlohmann::json rigid_rotation(const fs::path& out, double omega, double rate, co
                               std::string* saved = nullptr) {
     fs::remove_all(out);
     fs::create_directories(out);
-    const std::string text = "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nstrain = 1\n"
-                             "[output]\ndir = \"" + out.string() + "\"\n[observables]\nevery = 0\nselect = [\"omega\", \"fabric\"]\n";
+    const std::string text =
+        "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nstrain = 1\n"
+        "[output]\ndir = \"" +
+        out.string() + "\"\n[observables]\nevery = 0\nselect = [\"omega\", \"fabric\"]\n";
     const Scene scene = parse_scene(text, "rigid.toml", ".");
     auto w = make_observables(*scene.observables, scene);
     w->begin(false);
@@ -207,8 +209,10 @@ TEST(ShearChecks, ObservablesCheckpointOfTheOldLayoutLoads) {
     ASSERT_NE(at, std::string::npos);
     const std::string old = saved.substr(0, at);
 
-    const std::string text = "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nstrain = 1\n"
-                             "[output]\ndir = \"" + out.string() + "\"\n[observables]\nevery = 0\nselect = [\"omega\", \"fabric\"]\n";
+    const std::string text =
+        "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"shear\"\nrate = 1e-3\nstrain = 1\n"
+        "[output]\ndir = \"" +
+        out.string() + "\"\n[observables]\nevery = 0\nselect = [\"omega\", \"fabric\"]\n";
     const Scene scene = parse_scene(text, "rigid.toml", ".");
     for (const std::string& record : {saved, old}) {
         auto w = make_observables(*scene.observables, scene);
@@ -273,8 +277,9 @@ TEST(ShearChecks, EvalPrintsOverlapsAndFabricSplit) {
           << "St 25 0 0 0\nSt 25 " << 2 * c + 0.85 << " 0 " << pi << "\n";
     std::ofstream(dir / "two.xyz") << frame.str();
     std::ofstream(dir / "traj.xyz") << frame.str() << frame.str();
-    const std::string cmd = "'" STAPLES_BIN "' eval '" + (dir / "two.xyz").string() + "' > '" + (dir / "one.json").string() +
-                            "' && '" STAPLES_BIN "' eval '" + (dir / "traj.xyz").string() + "' --all-frames --scalars > '" +
+    const std::string cmd = "'" STAPLES_BIN "' eval '" + (dir / "two.xyz").string() + "' > '" +
+                            (dir / "one.json").string() + "' && '" STAPLES_BIN "' eval '" +
+                            (dir / "traj.xyz").string() + "' --all-frames --scalars > '" +
                             (dir / "all.jsonl").string() + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const auto j = nlohmann::json::parse(slurp(dir / "one.json"));
@@ -307,7 +312,8 @@ TEST(ShearChecks, OverlapColumnsAreOptIn) {
     const std::string base = "[system]\nN = 4\nphi0 = 0.01\n[[stage]]\nprotocol = \"relax\"\nduration = 1\n[output]\n";
     const Scene plain = parse_scene(base, "plain.toml", ".");
     for (const std::string& c : plain.columns) EXPECT_EQ(c.find("overlap_gt"), std::string::npos) << c;
-    const Scene asked = parse_scene(base + "columns = [\"t\", \"overlap_gt_0.3\", \"max_overlap\"]\n", "asked.toml", ".");
+    const Scene asked =
+        parse_scene(base + "columns = [\"t\", \"overlap_gt_0.3\", \"max_overlap\"]\n", "asked.toml", ".");
     EXPECT_EQ(asked.columns, (std::vector<std::string>{"t", "overlap_gt_0.3", "max_overlap"}));
     EXPECT_TRUE(asked.needs_contacts());
     try {

@@ -46,7 +46,8 @@ fs::path make_sweep(const std::string& name, int steps) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "base.toml") << "title = \"tiny\"\n[system]\nN = 16\nphi0 = 0.3\nseed = 1\n"
-                                     << "[[stage]]\nprotocol = \"shear\"\nrate = 0.01\nduration = " << steps * 0.02 << "\n"
+                                     << "[[stage]]\nprotocol = \"shear\"\nrate = 0.01\nduration = " << steps * 0.02
+                                     << "\n"
                                      << "[output]\nevery = 1.0\n"
                                      << "[observables]\nevery = 0.2\nselect = [\"order\", \"stress\", \"omega\"]\n";
     std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\njobs = 2\n"
@@ -127,7 +128,8 @@ TEST(Sweep, SignalThenRestart) {
     }
     // Wait until the first run has finished, then interrupt the second.
     const fs::path first = dir / "runs" / "0000_seed-1_stage.0.rate-0.01";
-    for (int i = 0; i < 600 && run_status(first) != "ok"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int i = 0; i < 600 && run_status(first) != "ok"; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     ASSERT_EQ(run_status(first), "ok");
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     kill(pid, SIGINT);
@@ -200,8 +202,9 @@ TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
     // A plain rerun refuses, naming what changed; nothing runs.
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
     EXPECT_EQ(lines_of(err), 1) << err;
-    EXPECT_NE(err.find("point 0 (0000_seed-1) is stale: its scene differs from what the sweep runs now (system.N: 16 -> 8)"),
-              std::string::npos)
+    EXPECT_NE(
+        err.find("point 0 (0000_seed-1) is stale: its scene differs from what the sweep runs now (system.N: 16 -> 8)"),
+        std::string::npos)
         << err;
     EXPECT_NE(err.find("rerun it with --rerun-stale"), std::string::npos) << err;
     EXPECT_NE(err.find("2 points are stale"), std::string::npos) << err;
@@ -218,7 +221,8 @@ TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
     // --dry-run and --collect show them; sweep.csv says stale, with no values.
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "--dry-run", &out, &err), 0) << err;
     EXPECT_NE(err.find("2 runs, 0 already done, 2 stale, 0 to run now"), std::string::npos) << err;
-    EXPECT_NE(out.find("0000_seed-1  # stale, not run without --rerun-stale: its scene differs"), std::string::npos) << out;
+    EXPECT_NE(out.find("0000_seed-1  # stale, not run without --rerun-stale: its scene differs"), std::string::npos)
+        << out;
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "--collect", &out, &err), 3) << err;
     EXPECT_NE(out.find("0 of 2 points finished"), std::string::npos) << out;
     EXPECT_NE(out.find("stale: 0000_seed-1: its scene differs from what the sweep runs now (system.N: 16 -> 8)"),
@@ -236,7 +240,8 @@ TEST(Sweep, EditedBaseSceneMakesPointsStaleUntilRerunStale) {
     // --rerun-stale runs them again, from the start, into clean directories.
     std::ofstream(p0 / "notes.txt") << "mine\n";
     ASSERT_EQ(sweep_out(dir / "sweep.toml", "--rerun-stale", &out, &err), 0) << err;
-    EXPECT_NE(err.find("2 runs, 0 already done, 2 stale (run again from the start), 2 to run now"), std::string::npos) << err;
+    EXPECT_NE(err.find("2 runs, 0 already done, 2 stale (run again from the start), 2 to run now"), std::string::npos)
+        << err;
     EXPECT_NE(slurp(p0 / "scene.toml").find("N = 8"), std::string::npos);
     EXPECT_EQ(nlohmann::json::parse(slurp(p0 / "summary.json"))["N"], 8);
     EXPECT_TRUE(fs::exists(p0 / "notes.txt")) << "--overwrite removed a file the old run did not write";
@@ -265,16 +270,19 @@ TEST(Sweep, MissingBaseSceneAndUnknownKeysAreErrorsBeforeAnythingRuns) {
             << err;
         EXPECT_FALSE(fs::exists(dir / "runs"));
         // In an alias's array, a grid key and `set` too.
-        std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[alias]\nr = [\"stage.0.duration\",\n"
-                                          << "  \"stage.0.rte\"]\n[grid]\nr = [1, 2]\n";
+        std::ofstream(dir / "sweep.toml")
+            << "scene = \"base.toml\"\nout = \"runs\"\n[alias]\nr = [\"stage.0.duration\",\n"
+            << "  \"stage.0.rte\"]\n[grid]\nr = [1, 2]\n";
         EXPECT_EQ(sweep_out(dir / "sweep.toml", "--dry-run", &out, &err), 1) << err;
         EXPECT_NE(err.find("sweep.toml:5: alias.r: stage.0.rte: unknown scene key; did you mean `stage.0.rate`?"),
                   std::string::npos)
             << err;
-        std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\nset = [\"system.N=8\", \"output.evry=1\"]\n"
-                                          << "[grid]\n\"system.seed\" = [1, 2]\n";
+        std::ofstream(dir / "sweep.toml")
+            << "scene = \"base.toml\"\nout = \"runs\"\nset = [\"system.N=8\", \"output.evry=1\"]\n"
+            << "[grid]\n\"system.seed\" = [1, 2]\n";
         EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
-        EXPECT_NE(err.find("sweep.toml:3: set: output.evry: unknown scene key; did you mean `output.every`?"), std::string::npos)
+        EXPECT_NE(err.find("sweep.toml:3: set: output.evry: unknown scene key; did you mean `output.every`?"),
+                  std::string::npos)
             << err;
         std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[grid]\n\"stage.rate\" = [1, 2]\n";
         EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
@@ -317,7 +325,8 @@ TEST(Sweep, InterruptedStalePointIsNotResumed) {
         execl(STAPLES_BIN, STAPLES_BIN, "sweep", file.c_str(), "--point", "0", static_cast<char*>(nullptr));
         _exit(127);
     }
-    for (int i = 0; i < 600 && !fs::exists(p0 / "checkpoint"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 600 && !fs::exists(p0 / "checkpoint"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_TRUE(fs::exists(p0 / "checkpoint"));
     // While it runs, the point's directory is locked: a second --point is refused.
     std::string out, err;
@@ -347,12 +356,14 @@ TEST(Sweep, EditedStateFileMakesPointsStale) {
     fs::create_directories(dir);
     std::ofstream(dir / "gen.toml") << "[system]\nN = 8\nphi0 = 0.2\n[[stage]]\nprotocol = \"relax\"\nduration = 0.2\n";
     for (const char* seed : {"1", "2"}) {
-        const std::string cmd = std::string(STAPLES_BIN) + " run " + (dir / "gen.toml").string() + " --set system.seed=" + seed +
-                                " --out " + (dir / ("gen" + std::string(seed))).string() + " --quiet";
+        const std::string cmd = std::string(STAPLES_BIN) + " run " + (dir / "gen.toml").string() +
+                                " --set system.seed=" + seed + " --out " +
+                                (dir / ("gen" + std::string(seed))).string() + " --quiet";
         ASSERT_EQ(std::system(cmd.c_str()), 0);
     }
     fs::copy_file(dir / "gen1" / "final.xyz", dir / "start.xyz");
-    std::ofstream(dir / "base.toml") << "[system]\nstate = \"start.xyz\"\n[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n";
+    std::ofstream(dir / "base.toml")
+        << "[system]\nstate = \"start.xyz\"\n[[stage]]\nprotocol = \"relax\"\nduration = 0.4\n";
     std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n[grid]\n\"output.every\" = [0.2]\n";
     std::string out, err;
     ASSERT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
@@ -360,7 +371,9 @@ TEST(Sweep, EditedStateFileMakesPointsStale) {
     EXPECT_NE(err.find("1 runs, 1 already done, 0 to run now"), std::string::npos) << err;
     fs::copy_file(dir / "gen2" / "final.xyz", dir / "start.xyz", fs::copy_options::overwrite_existing);
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 1) << err;
-    EXPECT_NE(err.find("is stale: its state file's contents differ from the one the sweep reads now"), std::string::npos) << err;
+    EXPECT_NE(err.find("is stale: its state file's contents differ from the one the sweep reads now"),
+              std::string::npos)
+        << err;
     ASSERT_EQ(sweep_out(dir / "sweep.toml", "--rerun-stale", &out, &err), 0) << err;
     EXPECT_EQ(sweep_out(dir / "sweep.toml", "", &out, &err), 0) << err;
     EXPECT_NE(err.find("1 runs, 1 already done, 0 to run now"), std::string::npos) << err;

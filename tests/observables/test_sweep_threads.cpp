@@ -17,8 +17,8 @@ namespace {
 // `staples sweep FILE EXTRA --dry-run`: the exit status and stderr.
 int dry_run(const fs::path& file, const std::string& extra, std::string& err, const std::string& prefix = "") {
     const fs::path log = file.parent_path() / "sweep.log";
-    const std::string cmd =
-        prefix + std::string(STAPLES_BIN) + " sweep " + file.string() + " " + extra + " --dry-run > /dev/null 2> " + log.string();
+    const std::string cmd = prefix + std::string(STAPLES_BIN) + " sweep " + file.string() + " " + extra +
+                            " --dry-run > /dev/null 2> " + log.string();
     const int rc = std::system(cmd.c_str());
     std::ifstream in(log);
     std::stringstream s;
@@ -33,8 +33,8 @@ fs::path make_sweep(const std::string& name, const std::string& extra_keys) {
     fs::create_directories(dir);
     std::ofstream(dir / "base.toml") << "[system]\nN = 16\nphi0 = 0.3\n[[stage]]\nprotocol = \"shear\"\nrate = 0.01\n"
                                      << "duration = 0.1\n";
-    std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n" << extra_keys
-                                      << "[grid]\n\"system.seed\" = [1, 2, 3, 4]\n";
+    std::ofstream(dir / "sweep.toml") << "scene = \"base.toml\"\nout = \"runs\"\n"
+                                      << extra_keys << "[grid]\n\"system.seed\" = [1, 2, 3, 4]\n";
     return dir / "sweep.toml";
 }
 

@@ -29,7 +29,8 @@ TEST(CyclicColor, WrapsAround) {
 
 TEST(SequentialColor, GetsLighter) {
     auto luminance = [](const Rgba& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; };
-    for (int k = 0; k < 10; ++k) EXPECT_LT(luminance(sequential_color(k / 10.0)), luminance(sequential_color((k + 1) / 10.0)));
+    for (int k = 0; k < 10; ++k)
+        EXPECT_LT(luminance(sequential_color(k / 10.0)), luminance(sequential_color((k + 1) / 10.0)));
 }
 
 TEST(DivergingColor, IsNeutralInTheMiddle) {
@@ -73,7 +74,7 @@ TEST(ColorStaples, ContactScaleSpansTheContactNumbersPresent) {
     // The ends of the range are the ends of the map: blue for the fewest, red for the most.
     EXPECT_EQ(distance(colors.fill[0], contact_number_color(2, 2, 8)), 0.0);  // even z, start of the map
     EXPECT_EQ(distance(colors.fill[5], contact_number_color(7, 1, 7)), 0.0);  // odd z, end of the map
-    EXPECT_EQ(distance(colors.fill[6], contact_number_color(0)), 0.0);  // 0 stays grey
+    EXPECT_EQ(distance(colors.fill[6], contact_number_color(0)), 0.0);        // 0 stays grey
 
     // A fixed range holds across frames: z = 6 keeps its colour when 11 is absent.
     const StapleColors fixed = color_staples(snapshot, ColorMode::contacts, std::array<double, 2>{4.0, 12.0});

@@ -32,7 +32,8 @@ TEST(CompositeDrawing, FiveRodBodyHasOneOutlineAndNoSeams) {
     // A spine of two rods at x = -1 and three prongs to x = 1.
     BodyRods body;
     const double rods[5][4] = {{-1, -2, -1, 0}, {-1, 0, -1, 2}, {-1, 2, 1, 2}, {-1, 0, 1, 0}, {-1, -2, 1, -2}};
-    for (const auto& r : rods) body.axis[static_cast<std::size_t>(body.count++)] = {Vector2d(r[0], r[1]), Vector2d(r[2], r[3])};
+    for (const auto& r : rods)
+        body.axis[static_cast<std::size_t>(body.count++)] = {Vector2d(r[0], r[1]), Vector2d(r[2], r[3])};
     s.rods = {body};
     SceneStyle style;
     style.overlay = false;
@@ -46,7 +47,7 @@ TEST(CompositeDrawing, FiveRodBodyHasOneOutlineAndNoSeams) {
     auto at = [&](double x, double y) {
         return image.at(static_cast<int>(view.pixel_x(x)), static_cast<int>(view.pixel_y(y)));
     };
-    const std::uint8_t* fill = at(0.0, 2.0);          // on the top prong's axis
+    const std::uint8_t* fill = at(0.0, 2.0);  // on the top prong's axis
     const std::uint8_t* background = at(3.5, 3.5);
     ASSERT_GT(difference(fill, background), 30);
     // On the spine's axis, 0.46 from a prong's axis (inside that prong's edge band): fill.

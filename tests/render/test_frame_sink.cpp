@@ -59,17 +59,23 @@ TEST(FrameSinkErrors, CoverEveryCheck) {
         {"[render]\nevery = 1.0\nvideo = 'm.avi'\n", "scene.toml:3: render.video: must end in .mp4"},
         {"[render]\npng = 'f_%03d.png'\n", "scene.toml:1: render: needs a cadence"},
         {"[render]\nevery = 1.0\n", "scene.toml:1: render: nothing to write"},
-        {"[render]\nevery = 1.0\nevery_strain = 0.1\npng = 'f%d.png'\n", "scene.toml:3: render.every_strain: give only one"},
+        {"[render]\nevery = 1.0\nevery_strain = 0.1\npng = 'f%d.png'\n",
+         "scene.toml:3: render.every_strain: give only one"},
         {"[render]\nevery = -1.0\npng = 'f%d.png'\n", "scene.toml:2: render.every: must be positive"},
-        {"[render]\nevery = 1.0\npng = 'frame.png'\n", "scene.toml:3: render.png: pattern 'frame.png' needs exactly one"},
-        {"[render]\nevery = 1.0\npng = 'f%d.png'\ngl = 'vulkan'\n", "scene.toml:4: render.gl: must be auto, osmesa or egl"},
-        {"[render]\nevery = 1.0\npng = 'f%d.png'\nwindow = [0, 0]\n", "scene.toml:4: render.window: must be an array of 3"},
-        {"[render]\nevery = 1.0\npng = 'f%d.png'\ncontacts = 1\n", "scene.toml:4: render.contacts: must be true or false"},
+        {"[render]\nevery = 1.0\npng = 'frame.png'\n",
+         "scene.toml:3: render.png: pattern 'frame.png' needs exactly one"},
+        {"[render]\nevery = 1.0\npng = 'f%d.png'\ngl = 'vulkan'\n",
+         "scene.toml:4: render.gl: must be auto, osmesa or egl"},
+        {"[render]\nevery = 1.0\npng = 'f%d.png'\nwindow = [0, 0]\n",
+         "scene.toml:4: render.window: must be an array of 3"},
+        {"[render]\nevery = 1.0\npng = 'f%d.png'\ncontacts = 1\n",
+         "scene.toml:4: render.contacts: must be true or false"},
         {"[render]\nevery = 1.0\nvideo = 'm.mp4'\ncrf = 60\n", "scene.toml:4: render.crf: must be in 0..51"},
     };
     for (const auto& [scene, expected] : cases)
         EXPECT_NE(creation_error(scene).find(expected), std::string::npos)
-            << "scene:\n" << scene << "gave: " << creation_error(scene);
+            << "scene:\n"
+            << scene << "gave: " << creation_error(scene);
     EXPECT_EQ(gl_contexts_created(), contexts_before) << "a failed creation made a GL context";
 }
 
@@ -138,8 +144,9 @@ TEST(FrameSinkCadence, FollowsStrainAndPackingFraction) {
 TEST(FrameSinkOutput, WritesNumberedPngsAndSummary) {
     const std::filesystem::path out_dir = sink_dir("png");
     std::filesystem::remove_all(out_dir);
-    const toml::table table{{"every", 1.0},   {"png", "frames/frame_%05d.png"}, {"width", 96},
-                            {"height", 64},   {"color", "contacts"},           {"gl", "osmesa"}};
+    const toml::table table{{"every", 1.0},        {"png", "frames/frame_%05d.png"},
+                            {"width", 96},         {"height", 64},
+                            {"color", "contacts"}, {"gl", "osmesa"}};
     auto sink = make_frame_sink(table, "scene.toml", out_dir);
     EXPECT_TRUE(sink->needs_contacts());
     const Snapshot snapshot = testing::golden_scene();
@@ -154,8 +161,7 @@ TEST(FrameSinkOutput, WritesNumberedPngsAndSummary) {
     EXPECT_EQ(summary["frames"], 3);
     EXPECT_EQ(summary["gl_backend"], "osmesa");
     EXPECT_GE(summary["gl_contexts_created"].get<int>(), 1);
-    EXPECT_NE(summary["gl_renderer"].get<std::string>().find("llvmpipe"), std::string::npos)
-        << summary["gl_renderer"];
+    EXPECT_NE(summary["gl_renderer"].get<std::string>().find("llvmpipe"), std::string::npos) << summary["gl_renderer"];
     EXPECT_TRUE(summary["video"].is_null());
 }
 

@@ -63,15 +63,14 @@ TEST(GoldenFailure, KeepsTheActualImageUnderTheScratchDirectory) {
     EXPECT_EQ(kept.parent_path().parent_path(), std::filesystem::path(STAPLES_TEST_TMP));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ColorModes, Golden,
-    ::testing::Values(GoldenCase{"distinct", ColorMode::distinct, false, false},
-                      GoldenCase{"orientation", ColorMode::orientation, false, false},
-                      GoldenCase{"contacts_network", ColorMode::contacts, true, false},
-                      GoldenCase{"omega_overlay", ColorMode::omega, false, true},
-                      GoldenCase{"energy", ColorMode::energy, false, false},
-                      GoldenCase{"contacts_overlay", ColorMode::contacts, false, true}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(ColorModes, Golden,
+                         ::testing::Values(GoldenCase{"distinct", ColorMode::distinct, false, false},
+                                           GoldenCase{"orientation", ColorMode::orientation, false, false},
+                                           GoldenCase{"contacts_network", ColorMode::contacts, true, false},
+                                           GoldenCase{"omega_overlay", ColorMode::omega, false, true},
+                                           GoldenCase{"energy", ColorMode::energy, false, false},
+                                           GoldenCase{"contacts_overlay", ColorMode::contacts, false, true}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace staples::render

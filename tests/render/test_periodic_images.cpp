@@ -16,8 +16,9 @@ namespace staples::render {
 namespace {
 
 bool contains(const std::vector<Eigen::Vector2d>& offsets, double x, double y) {
-    return std::any_of(offsets.begin(), offsets.end(),
-                       [&](const Eigen::Vector2d& o) { return std::abs(o.x() - x) < 1e-9 && std::abs(o.y() - y) < 1e-9; });
+    return std::any_of(offsets.begin(), offsets.end(), [&](const Eigen::Vector2d& o) {
+        return std::abs(o.x() - x) < 1e-9 && std::abs(o.y() - y) < 1e-9;
+    });
 }
 
 TEST(LeesEdwardsShift, IsFloorModOfStrainTimesSide) {

@@ -44,8 +44,9 @@ TEST_P(Video, HoldsEveryFrameAndShowsTheMotion) {
     const VideoCase& video_case = GetParam();
     const std::filesystem::path out_dir = std::filesystem::path("video_out") / video_case.file;
     std::filesystem::remove_all(out_dir);
-    toml::table table{{"every", 1.0},     {"width", 160},   {"height", 128}, {"overlay", false},
-                      {"video", video_case.file}, {"fps", video_case.fps}, {"gl", "osmesa"}};
+    toml::table table{
+        {"every", 1.0},          {"width", 160},  {"height", 128}, {"overlay", false}, {"video", video_case.file},
+        {"fps", video_case.fps}, {"gl", "osmesa"}};
     constexpr int frames = 12;
     {
         auto sink = make_frame_sink(table, "video.toml", out_dir);
@@ -112,8 +113,8 @@ Snapshot ordered_frame(int frame) { return frame_scene(frame % 12); }
 TEST(VideoFile, Mp4HasItsIndexBeforeTheMediaData) {
     const std::filesystem::path out_dir = "video_out/faststart";
     std::filesystem::remove_all(out_dir);
-    toml::table table{{"every", 1.0}, {"width", 96}, {"height", 96}, {"overlay", false},
-                      {"video", "fast.mp4"}, {"gl", "osmesa"}};
+    toml::table table{{"every", 1.0},     {"width", 96},         {"height", 96},
+                      {"overlay", false}, {"video", "fast.mp4"}, {"gl", "osmesa"}};
     {
         auto sink = make_frame_sink(table, "video.toml", out_dir);
         for (int k = 0; k < 20; ++k) {
@@ -136,8 +137,8 @@ TEST(VideoFile, Mp4HasItsIndexBeforeTheMediaData) {
 TEST(VideoFile, SinkDestroyedWithoutFinishLeavesAPlayableVideoOfEveryFrame) {
     const std::filesystem::path out_dir = "video_out/unfinished";
     std::filesystem::remove_all(out_dir);
-    toml::table table{{"every", 1.0}, {"width", 160}, {"height", 128}, {"overlay", false},
-                      {"video", "cut.mp4"}, {"crf", 0}, {"gl", "osmesa"}};
+    toml::table table{{"every", 1.0},       {"width", 160}, {"height", 128}, {"overlay", false},
+                      {"video", "cut.mp4"}, {"crf", 0},     {"gl", "osmesa"}};
     constexpr int frames = 9;
     try {
         auto sink = make_frame_sink(table, "video.toml", out_dir);
@@ -146,8 +147,7 @@ TEST(VideoFile, SinkDestroyedWithoutFinishLeavesAPlayableVideoOfEveryFrame) {
             sink->consume(frame_scene(k));
         }
         throw std::runtime_error("the simulation blew up");
-    } catch (const std::runtime_error&) {
-    }
+    } catch (const std::runtime_error&) {}
     const testing::DecodedVideo video = testing::decode_video(out_dir / "cut.mp4");
     ASSERT_EQ(int(video.luma.size()), frames);
     // Frames in the order drawn: decoded frame k looks most like frame_scene(k) drawn
@@ -199,10 +199,13 @@ TEST(YuvReadBack, IsBt601OfTheRgbaFrameWithChromaOverEach2x2Block) {
     long colored = 0;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
-            const double luma = 16.0 + 65.481 * channel(x, y, 0) + 128.553 * channel(x, y, 1) + 24.966 * channel(x, y, 2);
-            worst_luma = std::max(worst_luma, std::abs(int(yuv.pixels[std::size_t(y) * width + x]) - int(std::lround(luma))));
+            const double luma =
+                16.0 + 65.481 * channel(x, y, 0) + 128.553 * channel(x, y, 1) + 24.966 * channel(x, y, 2);
+            worst_luma =
+                std::max(worst_luma, std::abs(int(yuv.pixels[std::size_t(y) * width + x]) - int(std::lround(luma))));
         }
-    const std::size_t cb_plane = std::size_t(width) * height, cr_plane = cb_plane + std::size_t(width / 2) * (height / 2);
+    const std::size_t cb_plane = std::size_t(width) * height,
+                      cr_plane = cb_plane + std::size_t(width / 2) * (height / 2);
     for (int y = 0; y < height / 2; ++y)
         for (int x = 0; x < width / 2; ++x) {
             double r = 0, g = 0, b = 0;

@@ -12,11 +12,11 @@ namespace staples::render::testing {
 
 /// What a decoded video holds.
 struct DecodedVideo {
-    std::string codec;                              ///< decoder name, e.g. "h264"
+    std::string codec;  ///< decoder name, e.g. "h264"
     int width = 0;
     int height = 0;
-    double fps = 0.0;                               ///< the stream's frame rate (r_frame_rate)
-    std::vector<std::vector<std::uint8_t>> luma;    ///< per frame, width*height bytes
+    double fps = 0.0;                             ///< the stream's frame rate (r_frame_rate)
+    std::vector<std::vector<std::uint8_t>> luma;  ///< per frame, width*height bytes
 };
 
 /// Decodes every frame of `file`; throws std::runtime_error when it cannot.

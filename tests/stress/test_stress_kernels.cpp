@@ -7,7 +7,6 @@
 #include "spatial_order.hpp"
 #include "stress_helpers.hpp"
 
-
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
@@ -58,7 +57,8 @@ Forces forces_with(const State& s, PairKernel kernel, bool spatial_order = true)
 long expect_agree(const Forces& a, const Forces& b, const std::string& what) {
     long identical = 0;
     auto check = [&](double x, double y, int i, const char* part) {
-        EXPECT_LE(std::abs(x - y), 1e-12 * std::max(std::abs(x), std::abs(y))) << what << ", staple " << i << " " << part;
+        EXPECT_LE(std::abs(x - y), 1e-12 * std::max(std::abs(x), std::abs(y)))
+            << what << ", staple " << i << " " << part;
         identical += same_bits(x, y) ? 1 : 0;
     };
     for (std::size_t i = 0; i < a.force.size(); ++i) {
@@ -143,7 +143,8 @@ TEST(Kernels, ParallelCasesReallyAreParallel) {
         bool parallel = false;
         for (const auto& k : bf.contacts) {
             const test::Rod ra = test::model_rod(s.shape.A, s.shape.offset, s.position[k.i], s.theta[k.i], k.a);
-            const test::Rod rb = test::model_rod(s.shape.A, s.shape.offset, s.position[k.j] + k.offset, s.theta[k.j], k.b);
+            const test::Rod rb =
+                test::model_rod(s.shape.A, s.shape.offset, s.position[k.j] + k.offset, s.theta[k.j], k.b);
             parallel = parallel || test::rod_sine(ra, rb) < 1e-12;
         }
         EXPECT_TRUE(parallel) << theta;
@@ -166,7 +167,8 @@ TEST(Kernels, TrajectoriesAgreeBitForBit) {
         for (int n = 1; n <= 60; ++n) heun.step(s, shear, 0.01, shear.t0 + n * 0.01);
         return s;
     };
-    const State a = run(PairKernel::scalar, true), b = run(PairKernel::vector, true), c = run(PairKernel::vector, false);
+    const State a = run(PairKernel::scalar, true), b = run(PairKernel::vector, true),
+                c = run(PairKernel::vector, false);
     for (int i = 0; i < start.size(); ++i) {
         for (int d = 0; d < 2; ++d) {
             EXPECT_TRUE(same_bits(a.position[i][d], b.position[i][d])) << "scalar vs vector, staple " << i;
@@ -215,7 +217,10 @@ TEST(Kernels, OneAndTwoThreadsAtN1024) {
 // nothing.
 TEST(Kernels, StepsAllocateNothing) {
     const long counted = allocations.load();
-    { const std::vector<double> probe(100, 1.0); EXPECT_EQ(probe.size(), 100u); }
+    {
+        const std::vector<double> probe(100, 1.0);
+        EXPECT_EQ(probe.size(), 100u);
+    }
     ASSERT_GT(allocations.load(), counted) << "the counting operator new is not in use";
     State s = stress::compressed(1024, 0.55, 12, 2e-2, 2.0);
     ForceField field(s.shape, 0.5);

@@ -89,9 +89,10 @@ TEST(StressStability, LimitsOfFixedStepIntegratorsAtPhi08) {
 TEST(StressStability, EnginePastTheLimitStopsWithLastGoodState) {
     const auto dir = test::scratch_dir("past_limit");
     write_state(dir / "dense.xyz", dense_packing());
-    const auto r = run_text("[system]\nstate = \"" + (dir / "dense.xyz").string() +
-                                "\"\n[integrator]\nmethod = \"euler\"\ndt = 0.5\n[[stage]]\nprotocol = \"relax\"\nduration = 100\n",
-                            dir);
+    const auto r = run_text(
+        "[system]\nstate = \"" + (dir / "dense.xyz").string() +
+            "\"\n[integrator]\nmethod = \"euler\"\ndt = 0.5\n[[stage]]\nprotocol = \"relax\"\nduration = 100\n",
+        dir);
     ASSERT_EQ(r.summary.status.rfind("failed: ", 0), 0u) << r.summary.status;
     EXPECT_NE(r.summary.status.find("unstable step"), std::string::npos) << r.summary.status;
     const State last = read_state(dir / "last_good.xyz");
@@ -115,7 +116,10 @@ TEST(StressViolent, HeavyOverlapAtPhi09Relaxes) {
         ASSERT_NO_THROW(heun.step(s, rest, 0.02, n * 0.02)) << "step " << n;
         const double e = energy(s);
         ASSERT_TRUE(std::isfinite(e));
-        if (e - e_prev > worst_rise) { worst_rise = e - e_prev; worst_rel = worst_rise / e_prev; }
+        if (e - e_prev > worst_rise) {
+            worst_rise = e - e_prev;
+            worst_rel = worst_rise / e_prev;
+        }
         e_prev = e;
     }
     ASSERT_TRUE(finite(s));
@@ -163,7 +167,8 @@ TEST(StressViolent, IdenticalStaples) {
 }
 
 std::string system_rsa(int N, double phi, int seed) {
-    return "[system]\nN = " + std::to_string(N) + "\nphi0 = " + std::to_string(phi) + "\nseed = " + std::to_string(seed) + "\n";
+    return "[system]\nN = " + std::to_string(N) + "\nphi0 = " + std::to_string(phi) +
+           "\nseed = " + std::to_string(seed) + "\n";
 }
 
 // Compression to phi = 0.95 and decompression back to 0.3 in one scene.
@@ -295,8 +300,10 @@ TEST(StressLarge, N65536FewSteps) {
     const double per_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
     EXPECT_TRUE(finite(s));
     const double bytes = 1024.0 * static_cast<double>(after - before) / s.size();
-    std::printf("N = 65536: %.0f bytes per staple (resident, state + neighbour list + work), %.1f ms per Heun step, "
-                "%zu rod pairs listed\n", bytes, 1e3 * per_step, field.neighbours().size());
+    std::printf(
+        "N = 65536: %.0f bytes per staple (resident, state + neighbour list + work), %.1f ms per Heun step, "
+        "%zu rod pairs listed\n",
+        bytes, 1e3 * per_step, field.neighbours().size());
     RecordProperty("bytes_per_staple", std::to_string(bytes));
     RecordProperty("ms_per_step", std::to_string(1e3 * per_step));
     EXPECT_LT(bytes, 20000.0);

@@ -12,8 +12,8 @@ namespace {
 TEST(StressSkip, NoRenderNoContextNoContactsNoPasses) {
     const auto dir = test::scratch_dir("skip");
     const auto r = stress::run_text(
-        "[system]\nN = 64\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"compress\"\nrate = 1e-2\nuntil_phi = 0.5\n", dir,
-        "every = 1\ncolumns = [\"t\", \"phi\", \"L\", \"strain\"]\n");
+        "[system]\nN = 64\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"compress\"\nrate = 1e-2\nuntil_phi = 0.5\n",
+        dir, "every = 1\ncolumns = [\"t\", \"phi\", \"L\", \"strain\"]\n");
     ASSERT_EQ(r.summary.status, "ok");
     EXPECT_EQ(r.json.at("gl_contexts_created").get<long>(), 0);
     EXPECT_EQ(r.json.at("observable_passes").get<long>(), 0);
@@ -22,9 +22,9 @@ TEST(StressSkip, NoRenderNoContextNoContactsNoPasses) {
 
 TEST(StressSkip, ContactColumnsCostOnePassPerRow) {
     const auto dir = test::scratch_dir("passes");
-    const auto r = stress::run_text(
-        "[system]\nN = 64\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 10\n", dir,
-        "every = 1\ncolumns = [\"t\", \"p\"]\n");
+    const auto r =
+        stress::run_text("[system]\nN = 64\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 10\n",
+                         dir, "every = 1\ncolumns = [\"t\", \"p\"]\n");
     ASSERT_EQ(r.summary.status, "ok");
     EXPECT_EQ(r.json.at("observable_passes").get<long>(), 11);  // t = 0, 1, ..., 10
 }
@@ -33,7 +33,8 @@ TEST(StressSkip, AdaptiveDiluteStageIsCheap) {
     const auto dir = test::scratch_dir("adaptive");
     // RSA at 0.2 (no contacts) relaxes, is compressed to 0.75 and relaxes there.
     const auto r = stress::run_text(
-        "[system]\nN = 64\nphi0 = 0.2\nseed = 8\n[integrator]\nmethod = \"heun_adaptive\"\ndt = 0.02\ntolerance = 1e-3\n"
+        "[system]\nN = 64\nphi0 = 0.2\nseed = 8\n[integrator]\nmethod = \"heun_adaptive\"\ndt = 0.02\ntolerance = "
+        "1e-3\n"
         "[[stage]]\nprotocol = \"relax\"\nduration = 100\n"
         "[[stage]]\nprotocol = \"compress\"\nrate = 1e-2\nuntil_phi = 0.75\n"
         "[[stage]]\nprotocol = \"relax\"\nduration = 10\n",
@@ -68,9 +69,9 @@ TEST(StressSkip, StepAndEvaluationColumnsTrackTheIntegrator) {
     // Heun at dt = 0.02: two evaluations per step, so 100 per unit time, and dt constant;
     // the columns need no contact pass.
     const auto fixed = test::scratch_dir("columns_fixed");
-    const auto f = stress::run_text(
-        "[system]\nN = 32\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 4\n", fixed,
-        "every = 1\ncolumns = [\"t\", \"dt\", \"evaluations\"]\n");
+    const auto f =
+        stress::run_text("[system]\nN = 32\nphi0 = 0.3\nseed = 4\n[[stage]]\nprotocol = \"relax\"\nduration = 4\n",
+                         fixed, "every = 1\ncolumns = [\"t\", \"dt\", \"evaluations\"]\n");
     ASSERT_EQ(f.summary.status, "ok");
     EXPECT_EQ(f.json.at("observable_passes").get<long>(), 0);
     const auto rows = rows_of(fixed / "measurements.csv");
@@ -85,7 +86,8 @@ TEST(StressSkip, StepAndEvaluationColumnsTrackTheIntegrator) {
     // small once compressed; evaluations only grow.
     const auto adaptive = test::scratch_dir("columns_adaptive");
     const auto a = stress::run_text(
-        "[system]\nN = 64\nphi0 = 0.2\nseed = 8\n[integrator]\nmethod = \"heun_adaptive\"\ndt = 0.02\ntolerance = 1e-3\n"
+        "[system]\nN = 64\nphi0 = 0.2\nseed = 8\n[integrator]\nmethod = \"heun_adaptive\"\ndt = 0.02\ntolerance = "
+        "1e-3\n"
         "[[stage]]\nprotocol = \"relax\"\nduration = 50\n"
         "[[stage]]\nprotocol = \"compress\"\nrate = 1e-2\nuntil_phi = 0.75\n",
         adaptive, "every = 5\ncolumns = [\"phi\", \"dt\", \"evaluations\"]\n");

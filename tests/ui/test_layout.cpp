@@ -78,8 +78,12 @@ TEST(Layout, EveryScaleAndSizeKeepsTheShareAndNoDockedPanelOverlaps) {
                 const Layout l = layout_for(width, 800, scale, open & 1, open & 2);
                 EXPECT_GE(l.canvas.width() / width, min_canvas_share) << width << " " << scale;
                 EXPECT_FALSE(l.controls.overlaps(l.plots)) << width << " " << scale;
-                if (l.controls_place == PanelPlace::docked) { EXPECT_FALSE(l.controls.overlaps(l.canvas)); }
-                if (l.plots_place == PanelPlace::docked) { EXPECT_FALSE(l.plots.overlaps(l.canvas)); }
+                if (l.controls_place == PanelPlace::docked) {
+                    EXPECT_FALSE(l.controls.overlaps(l.canvas));
+                }
+                if (l.plots_place == PanelPlace::docked) {
+                    EXPECT_FALSE(l.plots.overlaps(l.canvas));
+                }
                 EXPECT_LE(l.controls.x1, width);
                 EXPECT_GE(l.plots.x0, 0.0f);
             }

@@ -98,7 +98,6 @@ TEST(PhysicsThread, CompressionLandsOnTheTargetAndTheStatisticsRestart) {
     EXPECT_LT(sheared.statistics_steps, sheared.steps - held.steps + 1);
 }
 
-
 // A programme's stages are legs of the protocol, landed exactly in the physics thread:
 // after "compress to phi = 0.31, then shear for strain 0.05, then relax" the strain is
 // 0.05 to rounding (relaxing does not change it), not 0.05 plus whatever a batch of steps

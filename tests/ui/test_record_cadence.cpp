@@ -30,7 +30,7 @@ TEST(RecordCadence, SlowerThanTheIntervalTakesAFrameEachIntervalAndDropsNone) {
 TEST(RecordCadence, DroppedCountsKeepTheGridOfTheFirstFrame) {
     RecordCadence cadence(Clock::time, 1.0);
     EXPECT_TRUE(cadence.take(0.0, 0.0));
-    EXPECT_TRUE(cadence.take(3.5, 0.0));   // slots 1 and 2 passed without a frame
+    EXPECT_TRUE(cadence.take(3.5, 0.0));  // slots 1 and 2 passed without a frame
     EXPECT_EQ(cadence.dropped(), 2);
     EXPECT_FALSE(cadence.take(3.9, 0.0));  // still slot 3
     EXPECT_TRUE(cadence.take(4.0, 0.0));   // slot 4, on the grid from 0, not from 3.5

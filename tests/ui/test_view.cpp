@@ -109,8 +109,9 @@ long dropped_frames(const std::string& output) {
 TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
     const fs::path dir = fs::current_path() / "scripted";
     fs::create_directories(dir);
-    write(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.2\nseed = 3\n\n[[stage]]\nprotocol = \"shear\"\n"
-                              "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
+    write(dir / "scene.toml",
+          "[system]\nN = 64\nphi0 = 0.2\nseed = 3\n\n[[stage]]\nprotocol = \"shear\"\n"
+          "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
     write(dir / "script.txt",
           "# change gamma-dot, then compress to a target phi and hold it\n"
           "at 20 set shear_rate 0.03\n"
@@ -122,8 +123,8 @@ TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
     fs::remove(log);
     fs::remove(shot);
     const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + (dir / "scene.toml").string() + " --script " +
-                          (dir / "script.txt").string() + " --size 1280x800 --frames 160 --screenshot " + shot.string() +
-                          " --exit --log " + log.string());
+                          (dir / "script.txt").string() + " --size 1280x800 --frames 160 --screenshot " +
+                          shot.string() + " --exit --log " + log.string());
     ASSERT_EQ(c.status, 0) << c.output;
 
     const std::vector<Row> rows = read_log(log);
@@ -135,8 +136,12 @@ TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
     EXPECT_GE(fast, 2);
     // Edits apply between steps, never before the frame that made them.
     for (const Row& r : rows) {
-        if (r.frame < 20) { EXPECT_EQ(r.shear_rate, 0.01) << "frame " << r.frame; }
-        if (r.frame < 60) { EXPECT_EQ(r.compression_rate, 0.0) << "frame " << r.frame; }
+        if (r.frame < 20) {
+            EXPECT_EQ(r.shear_rate, 0.01) << "frame " << r.frame;
+        }
+        if (r.frame < 60) {
+            EXPECT_EQ(r.compression_rate, 0.0) << "frame " << r.frame;
+        }
     }
 
     // phi reached the target and held it; the strain stopped with the shear.
@@ -175,8 +180,8 @@ TEST(View, ScriptedRunFollowsTheEditsAndTheScreenshotShowsUiAndStaples) {
 }
 
 TEST(View, WithoutADisplayItFailsAndSuggestsWhatToUse) {
-    const Command c = run("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(STAPLES_EXECUTABLE) +
-                          " view --frames 1 --exit");
+    const Command c =
+        run("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(STAPLES_EXECUTABLE) + " view --frames 1 --exit");
     EXPECT_NE(c.status, 0);
     EXPECT_NE(c.output.find("staples run"), std::string::npos) << c.output;
     EXPECT_NE(c.output.find("xvfb-run -a staples view"), std::string::npos) << c.output;
@@ -208,8 +213,12 @@ TEST(View, SavedSceneIsOneThatStaplesRunAccepts) {
         const staples::Scene scene = staples::ui::save_scene(dir / "saved.toml", snapshot, shape, controls, false);
         EXPECT_EQ(scene.method, staples::Method::rk4);
         ASSERT_EQ(scene.stages.size(), 1u);
-        if (drive == staples::ui::Drive::shear) { EXPECT_EQ(scene.stages[0].rate, -2e-3); }
-        if (drive == staples::ui::Drive::decompress) { EXPECT_LT(scene.stages[0].rate, 0.0); }
+        if (drive == staples::ui::Drive::shear) {
+            EXPECT_EQ(scene.stages[0].rate, -2e-3);
+        }
+        if (drive == staples::ui::Drive::decompress) {
+            EXPECT_LT(scene.stages[0].rate, 0.0);
+        }
         const staples::State reloaded = staples::initial_state(scene);
         EXPECT_EQ(reloaded.size(), 32);
         EXPECT_EQ(reloaded.position[7], state.position[7]);
@@ -222,16 +231,17 @@ namespace {
 // omega colour scale, the contact network.
 fs::path lecture_scene(const fs::path& dir) {
     fs::create_directories(dir);
-    write(dir / "scene.toml", "[system]\nN = 64\nphi0 = 0.3\nseed = 5\n\n[[stage]]\nprotocol = \"shear\"\n"
-                              "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
+    write(dir / "scene.toml",
+          "[system]\nN = 64\nphi0 = 0.3\nseed = 5\n\n[[stage]]\nprotocol = \"shear\"\n"
+          "rate = 0.01\nduration = 1e6\n\n[output]\ndir = \"out\"\n");
     return dir / "scene.toml";
 }
 
 staples::render::RgbaImage screenshot(const fs::path& dir, const std::string& size, const std::string& extra_script,
                                       const std::string& options) {
     fs::create_directories(dir);  // a clean build tree has none yet
-    write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\n" + extra_script +
-                                  "at 200 screenshot " + (dir / "shot.png").string() + "\nat 201 quit\n");
+    write(dir / "script.txt", "at 0 set color omega\nat 0 set contacts on\n" + extra_script + "at 200 screenshot " +
+                                  (dir / "shot.png").string() + "\nat 201 quit\n");
     fs::remove(dir / "shot.png");
     const Command c = run(std::string(STAPLES_EXECUTABLE) + " view " + lecture_scene(dir).string() + " --size " + size +
                           " --script " + (dir / "script.txt").string() + " --exit " + options);
@@ -315,14 +325,20 @@ ReferenceLabels reference_labels(const staples::render::RgbaImage& image, int pa
         if (!in_plot(y)) continue;
         int count = 0;
         for (int x = panel_left; x < image.width; ++x) count += greenish(image.at(x, y));
-        if (count > widest) { widest = count; line_row = y; }
+        if (count > widest) {
+            widest = count;
+            line_row = y;
+        }
     }
     if (widest < (image.width - panel_left) / 5) return result;
     result.found = true;
     x0 = image.width;
     x1 = 0;
     for (int x = panel_left; x < image.width; ++x)
-        if (greenish(image.at(x, line_row))) { x0 = std::min(x0, x); x1 = std::max(x1, x); }
+        if (greenish(image.at(x, line_row))) {
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+        }
     int top = line_row, bottom = line_row;
     while (top > 0 && in_plot(top - 1)) --top;
     while (bottom + 1 < image.height && in_plot(bottom + 1)) ++bottom;
@@ -330,7 +346,10 @@ ReferenceLabels reference_labels(const staples::render::RgbaImage& image, int pa
     for (int y = top; y <= bottom; ++y) {
         int count = 0;
         for (int x = x0; x <= x1; ++x) count += neutral_grey(image.at(x, y));
-        if (count > most_grey) { most_grey = count; grey_row = y; }
+        if (count > most_grey) {
+            most_grey = count;
+            grey_row = y;
+        }
     }
     for (int y = top; y <= bottom; ++y)
         for (int x = x0; x <= x1; ++x) {
@@ -345,8 +364,10 @@ ReferenceLabels reference_labels(const staples::render::RgbaImage& image, int pa
         for (int x = panel_left; x < image.width; ++x)
             if (greenish(image.at(x, y))) {
                 ++result.legend_green;
-                lx0 = std::min(lx0, x); lx1 = std::max(lx1, x);
-                ly0 = std::min(ly0, y); ly1 = std::max(ly1, y);
+                lx0 = std::min(lx0, x);
+                lx1 = std::max(lx1, x);
+                ly0 = std::min(ly0, y);
+                ly1 = std::max(ly1, y);
             }
     for (int y = ly0; y <= ly1; ++y)
         for (int x = lx0; x <= lx1; ++x) result.grey_in_green_label += neutral_grey(image.at(x, y));
@@ -375,9 +396,9 @@ bool light_neutral(const std::uint8_t* p) {
 }
 
 struct PlotAreas {
-    int areas = 0;       // plot frames found in the plots panel
-    int text_pixels = 0; // light neutral pixels inside them
-    std::string where;   // the areas, and the first such pixel
+    int areas = 0;        // plot frames found in the plots panel
+    int text_pixels = 0;  // light neutral pixels inside them
+    std::string where;    // the areas, and the first such pixel
 };
 
 // The plot areas of the plots panel (columns from `panel_left`, rows from `top`, below the
@@ -395,7 +416,10 @@ PlotAreas text_in_plot_areas(const staples::render::RgbaImage& image, int panel_
         return 2 * plain < x1 - x0 + 1;
     };
     for (int y = top; y < image.height;) {
-        if (!in_plot(y)) { ++y; continue; }
+        if (!in_plot(y)) {
+            ++y;
+            continue;
+        }
         int end = y;
         while (end + 1 < image.height && in_plot(end + 1)) ++end;
         const int rows = end - y + 1;
@@ -409,7 +433,10 @@ PlotAreas text_in_plot_areas(const staples::render::RgbaImage& image, int panel_
                 if (x < image.width && 5 * filled >= 4 * rows) {
                     if (run_start < 0) run_start = x;
                 } else if (run_start >= 0) {
-                    if (x - 1 - run_start > right - left) { left = run_start; right = x - 1; }
+                    if (x - 1 - run_start > right - left) {
+                        left = run_start;
+                        right = x - 1;
+                    }
                     run_start = -1;
                 }
             }
@@ -478,11 +505,14 @@ TEST(View, At1280x720NothingReachesThePlotsPanelsRightEdgeAndCtrlScaleWorksByScr
     EXPECT_TRUE(scroll_grab_in_column(image, 340 - 7));
     EXPECT_EQ(foreign_pixels_in_columns(image, 340 - 14 - 7, 340 - 14 - 2, 40), 0);
     // The scale set while running (as the slider and Ctrl +/- do) takes effect.
-    const staples::render::RgbaImage larger = screenshot(dir, "1280x720", "at 0 set plots on\nat 5 set ui_scale 1.5\n", "");
+    const staples::render::RgbaImage larger =
+        screenshot(dir, "1280x720", "at 0 set plots on\nat 5 set ui_scale 1.5\n", "");
     ASSERT_EQ(larger.width, 1280);
     EXPECT_EQ(foreign_pixels_at_right_edge(larger, 2, 9, 50), 0);
-    EXPECT_TRUE(same_color(larger.at(larger.width - 520, larger.height - 3), larger.at(larger.width - 3, larger.height - 3)));
-    EXPECT_FALSE(same_color(image.at(image.width - 520, image.height - 3), image.at(image.width - 3, image.height - 3)));
+    EXPECT_TRUE(
+        same_color(larger.at(larger.width - 520, larger.height - 3), larger.at(larger.width - 3, larger.height - 3)));
+    EXPECT_FALSE(
+        same_color(image.at(image.width - 520, image.height - 3), image.at(image.width - 3, image.height - 3)));
 }
 
 TEST(View, CanvasOnlyShowsTheSceneAcrossTheWholeWindow) {
@@ -523,7 +553,8 @@ TEST(View, RecordWritesFramesAtTheSimulationClocksCadence) {
     std::ifstream in(log);
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line, "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second,ui_scale");
+    EXPECT_EQ(line,
+              "frame,t,strain,phi,shear_rate,compression_rate,steps,holding,wall,ui_fps,steps_per_second,ui_scale");
     double t_start = -1, t_last = -1, last_fps = 0, last_rate = 0;
     const long start = recording_start(read_log(log), 30);
     ASSERT_LT(start, 100) << "the scene was drawn late";
@@ -688,7 +719,8 @@ TEST(View, EveryColourModeHasALegendWithItsColours) {
     // Canvas only (Tab): the legend floats at the bottom left, over the scene.
     const RgbaImage floating = staples::render::read_png(dir / "floating.png");
     ASSERT_EQ(floating.width, 1280);
-    EXPECT_GE(colors_shown(floating, bar_colors(ColorMode::energy), 0, 400, floating.height - 200, floating.height), 40);
+    EXPECT_GE(colors_shown(floating, bar_colors(ColorMode::energy), 0, 400, floating.height - 200, floating.height),
+              40);
 }
 
 namespace {
@@ -739,14 +771,14 @@ TEST(View, CtrlPlusMinusAndZeroKeysScaleTheUi) {
     // The window has the keyboard focus (no window manager runs under Xvfb).
     ASSERT_EQ(run("xdotool search --sync --name 'staples view' windowfocus --sync").status, 0);
     const std::vector<std::pair<std::string, double>> presses = {
-        {"ctrl+equal", 1.25}, {"ctrl+equal", 1.5}, {"ctrl+minus", 1.25}, {"ctrl+KP_Subtract", 1.0},
-        {"ctrl+minus", 0.75}, {"ctrl+0", 1.0}, {"ctrl+KP_Add", 1.25}, {"equal", 1.25}};
+        {"ctrl+equal", 1.25}, {"ctrl+equal", 1.5}, {"ctrl+minus", 1.25},  {"ctrl+KP_Subtract", 1.0},
+        {"ctrl+minus", 0.75}, {"ctrl+0", 1.0},     {"ctrl+KP_Add", 1.25}, {"equal", 1.25}};
     for (const auto& [keys, scale] : presses) {
         EXPECT_EQ(run("xdotool key --delay 50 " + keys).status, 0) << keys;
         // Without Ctrl, = leaves the scale alone: wait a little before reading it.
         if (keys == "equal") std::this_thread::sleep_for(std::chrono::seconds(2));
-        EXPECT_TRUE(reaches_scale(log, scale)) << keys << " did not give scale " << scale << " (log shows "
-                                               << last_ui_scale(log) << ")";
+        EXPECT_TRUE(reaches_scale(log, scale))
+            << keys << " did not give scale " << scale << " (log shows " << last_ui_scale(log) << ")";
     }
     kill(viewer, SIGTERM);
     int status = 0;
@@ -821,7 +853,8 @@ TEST(View, ScreenshotWithoutFramesIsTakenOnceTheSceneIsDrawn) {
     // The scene is in it: its white background in the canvas (right of the controls).
     long white = 0, total = 0;
     for (int y = 100; y < 500; y += 4)
-        for (int x = 400; x < 790; x += 4, ++total) white += *std::min_element(image.at(x, y), image.at(x, y) + 3) > 240;
+        for (int x = 400; x < 790; x += 4, ++total)
+            white += *std::min_element(image.at(x, y), image.at(x, y) + 3) > 240;
     EXPECT_GT(white, total / 5);
 }
 
@@ -868,7 +901,8 @@ void expect_layout_sound(const fs::path& file, float width, float height, const 
     const Box canvas = box_of("canvas", layout["canvas"]);
     for (const auto& w : layout["windows"]) {
         const std::string name = w["name"].get<std::string>();
-        if ((name == "controls" && layout["controls"] == "docked") || (name == "plots" && layout["plots"] == "docked")) {
+        if ((name == "controls" && layout["controls"] == "docked") ||
+            (name == "plots" && layout["plots"] == "docked")) {
             EXPECT_FALSE(box_of(name, w["rect"]).overlaps(canvas)) << name << " covers the canvas";
         }
     }
@@ -887,8 +921,8 @@ void expect_layout_sound(const fs::path& file, float width, float height, const 
 // covers another and no label is cut off, with each collapsed panel shut or opened; a
 // recording holds the canvas at its own size.
 TEST(View, AtScaleTwoTheSceneKeepsItsShareAndNoPanelCoversAnother) {
-    for (const auto& [size, width, height] :
-         {std::tuple{std::string("1280x800"), 1280.0f, 800.0f}, std::tuple{std::string("1920x1080"), 1920.0f, 1080.0f}}) {
+    for (const auto& [size, width, height] : {std::tuple{std::string("1280x800"), 1280.0f, 800.0f},
+                                              std::tuple{std::string("1920x1080"), 1920.0f, 1080.0f}}) {
         const fs::path dir = fs::current_path() / ("lecture_layout_" + size);
         const fs::path scene = lecture_scene(dir), movie = dir / "canvas.mp4";
         fs::remove(movie);

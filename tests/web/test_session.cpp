@@ -73,7 +73,8 @@ TEST(WebSession, HostileValuesChangeNothing) {
     const double rate = session.stepper().flow().compression_rate;
 
     EXPECT_NE(session.reset({"system.N=-1"}).find("system.N: must be > 0"), std::string::npos);
-    EXPECT_NE(session.set_drive("compress", "0.001", "2").find("stage.0.until_phi: must be in (0, 1)"), std::string::npos);
+    EXPECT_NE(session.set_drive("compress", "0.001", "2").find("stage.0.until_phi: must be in (0, 1)"),
+              std::string::npos);
     EXPECT_NE(session.set_drive("compress", "NaN", "0.5").find("stage.0.rate"), std::string::npos);
     EXPECT_NE(session.set_drive("shear", "inf", "0.5").find("must be finite"), std::string::npos);
     EXPECT_NE(session.set_drive("sideways", "0.1", "0.5").find("unknown drive"), std::string::npos);
