@@ -84,9 +84,13 @@ State random_sequential_addition(const StapleShape& shape, int N, double phi, st
     };
     const long long max_attempts = 10000LL * N;
     long long attempts = 0;
+    // A stop requested before placement began (a caller asking for the start and one step)
+    // is the run loop's to honour; one that arrives during a long placement (N = 1e7 takes
+    // minutes) stops it within a fraction of a second.
+    const std::atomic<bool>* run_stop = stop_flag();
+    const bool stop_at_start = (stop && stop->load()) || (run_stop && run_stop->load());
     while (s.size() < N) {
-        // A signal stops a long placement (N = 1e7 takes minutes) within a fraction of a second.
-        if ((attempts & 4095) == 0) {
+        if (!stop_at_start && (attempts & 4095) == 0) {
             if (stop ? stop->load() : false)
                 throw Interrupted("interrupted during placement (random sequential addition)");
             poll_stop("placement (random sequential addition)");

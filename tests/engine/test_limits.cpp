@@ -153,14 +153,27 @@ TEST(Budget, CliRefusesALargeNBeforeWritingAnything) {
 
 TEST(Placement, PollsTheStopFlag) {
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
+    // A stop already requested when placement begins is the run loop's (the start and one
+    // step, then the stop): placement finishes.
     std::atomic<bool> stop{true};
-    EXPECT_THROW(random_sequential_addition(shape, 1000, 0.2, 1, &stop), Interrupted);
-    // The run's flag (set_stop_flag) is polled too.
-    set_stop_flag(&stop);
-    EXPECT_THROW(random_sequential_addition(shape, 1000, 0.2, 1), Interrupted);
-    set_stop_flag(nullptr);
-    stop = false;
     EXPECT_EQ(random_sequential_addition(shape, 100, 0.2, 1, &stop).size(), 100);
+    set_stop_flag(&stop);
+    EXPECT_EQ(random_sequential_addition(shape, 100, 0.2, 1).size(), 100);
+    set_stop_flag(nullptr);
+    // One that arrives during a long placement stops it, through the argument and through
+    // the run's flag (set_stop_flag). 2e5 staples take seconds to place; the flag is set
+    // 50 ms in.
+    for (const bool through_run : {false, true}) {
+        std::atomic<bool> late{false};
+        if (through_run) set_stop_flag(&late);
+        std::thread setter([&late] {
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            late = true;
+        });
+        EXPECT_THROW(random_sequential_addition(shape, 200000, 0.2, 1, through_run ? nullptr : &late), Interrupted);
+        setter.join();
+        set_stop_flag(nullptr);
+    }
 }
 
 TEST(Placement, SigtermDuringALargePlacementStopsAtOnce) {

@@ -222,6 +222,9 @@ TEST(Kernels, StepsAllocateNothing) {
         EXPECT_EQ(probe.size(), 100u);
     }
     ASSERT_GT(allocations.load(), counted) << "the counting operator new is not in use";
+    // At a fixed team size: the size changes of an adaptive team on a busy machine (ctest
+    // -j2) are the next test's subject, where they are made to happen.
+    set_adaptive_threads(false);
     State s = stress::compressed(1024, 0.55, 12, 2e-2, 2.0);
     ForceField field(s.shape, 0.5);
     Integrator heun(Method::heun, field);
@@ -232,6 +235,7 @@ TEST(Kernels, StepsAllocateNothing) {
     for (; n <= 600; ++n) heun.step(s, shear, 0.02, shear.t0 + n * 0.02);
     EXPECT_GT(field.rebuilds(), rebuilds + 2);
     EXPECT_EQ(allocations.load() - before, 0);
+    set_adaptive_threads(true);
 }
 
 // Nor when the team changes its size (issue 28: adaptation on a busy machine): the pool
