@@ -20,6 +20,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The densest box the controls offer sits this fraction above the smallest box the shape
+// allows (no staple may reach its own image), so that a compression to it ends.
+constexpr double densest_box_margin = 1.001;
+// The viewer's bidisperse disks: the diameters of the classic 1 : 1.4 mixture, half each
+// (the shipped disk scenes use the same).
+constexpr double bidisperse_diameters[2] = {1.0, 1.4};
+
 // Publishing more often than the screen refreshes only costs contact passes.
 constexpr auto publish_interval = std::chrono::microseconds(16000);
 // The frame budget: after publishing, the physics waits this long at most for the UI to
@@ -93,7 +100,9 @@ struct PhysicsThread::Simulation {
     }
 
     // The largest phi the box may reach for this N (docs/physics.md: no staple may reach its own image).
-    double densest_phi() const { return state.shape.packing_fraction(state.size(), state.shape.min_box * 1.001); }
+    double densest_phi() const {
+        return state.shape.packing_fraction(state.size(), state.shape.min_box * densest_box_margin);
+    }
 
     // The protocol the controls name, starting at the current state: compress/decompress
     // run to the target phi and then hold; relax and shear are open-ended. In a programme
@@ -273,7 +282,7 @@ void PhysicsThread::run() {
             shape.kind = spec.shape;
             shape.A = spec.A;
             shape.drag = spec.drag;
-            shape.diameters = {1.0, 1.4};
+            shape.diameters = {bidisperse_diameters[0], bidisperse_diameters[1]};
             shape.fractions = {0.5, 0.5};
             shape.rods = {{0.0, 0.0, spec.A, 0.0}, {0.0, 0.0, 0.0, spec.A}};
             sim.adopt(random_sequential_addition(make_shape(shape), spec.N, spec.phi0, spec.seed));

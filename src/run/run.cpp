@@ -212,7 +212,7 @@ public:
     }
 
     // False when the directory already holds this run, finished (nothing to do).
-    bool open(const StartPoint& start, const State& state) {
+    bool open(const StartPoint& start) {
         std::error_code ec;
         const bool existed = fs::exists(scene_.out_dir, ec);
         ClaimResult claim;
@@ -236,7 +236,6 @@ public:
                 if (std::find(manifest_.patterns.begin(), manifest_.patterns.end(), p) == manifest_.patterns.end())
                     manifest_.patterns.push_back(p);
         }
-        (void)state;
         fs::create_directories(scene_.out_dir, ec);
         if (ec || !fs::is_directory(scene_.out_dir)) {
             const bool from_scene = options_.out_key == "output.dir";
@@ -696,7 +695,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
     if (!start.ck && scene.state_file) check_scene_budget(scene, options, state);
     if (scene.observables) (void)make_observables(*scene.observables, scene);
     OutputDirectory dir(scene, options);
-    if (!dir.open(start, state)) {
+    if (!dir.open(start)) {
         RunSummary summary;
         summary.status = "complete";
         summary.final_state = state;
