@@ -114,7 +114,7 @@ Settings read_settings(const toml::table& table, const Scene& scene) {
     auto number = [&](const char* key) -> std::optional<double> {
         const toml::node* n = table.get(key);
         if (!n) return std::nullopt;
-        double x;
+        double x = 0.0;  // fail() throws
         if (auto i = n->as_integer())
             x = static_cast<double>(i->get());
         else if (auto f = n->as_floating_point())
