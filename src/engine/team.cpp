@@ -161,6 +161,9 @@ std::optional<std::string> read_small_file(const std::string& path) {
 }
 
 int affinity_cpus() {
+#if defined(__EMSCRIPTEN__)
+    return 1;  // the browser build runs on the page's one thread
+#else
     for (int cpus = 1024; cpus <= (1 << 16); cpus *= 4) {
         cpu_set_t* set = CPU_ALLOC(cpus);
         if (!set) break;
@@ -174,6 +177,7 @@ int affinity_cpus() {
         if (rc == 0 || error != EINVAL) break;  // EINVAL: the kernel's mask is larger
     }
     return static_cast<int>(std::thread::hardware_concurrency());
+#endif
 }
 
 std::atomic<int> threads_set{0};

@@ -352,8 +352,11 @@ TEST(Cli16, InterruptSaysHowToResume) {
                      "[output]\ndir = \"out\"\ncolumns = [\"t\"]\n");
     const std::string cmd = "cd '" + dir.string() +
                             "' && ('" STAPLES_BIN
-                            "' run scene.toml --progress never 2> stderr.txt & "
-                            "pid=$!; sleep 1.5; kill -INT $pid; wait $pid; echo $? > code.txt)";
+                            "' run scene.toml --progress always --progress-every 1000 2> stderr.txt & "
+                            // SIGINT once the run is stepping (placement, slow under the
+                            // sanitizers, has its own message: test_limits.cpp)
+                            "pid=$!; for i in $(seq 600); do grep -q started stderr.txt && break; sleep 0.1; done; "
+                            "sleep 0.5; kill -INT $pid; wait $pid; echo $? > code.txt)";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     EXPECT_EQ(test::slurp(dir / "code.txt"), "130\n");
     const std::string err = test::slurp(dir / "stderr.txt");
