@@ -89,16 +89,16 @@ inline int combine(int affinity, int quota) {
 /// each job's wall time (the leader's, from handing the job out to the team's last
 /// member finishing it) and the leader's wait in it (the time it spent at hand-offs
 /// waiting for the other members). Over a window of jobs it compares the waits with the
-/// wall time: a team whose leader waits a large part of the time has members off their
-/// cores, and one member fewer is faster; the size drops by one (down to 1, the caller
-/// alone). Below its maximum, after a probe interval (doubling after each failed probe,
+/// wall time: a team whose leader waits a large part of the time in two windows in a row
+/// has members off their cores, and one member fewer is faster; the size drops by one
+/// (down to 1, the caller alone). Below its maximum, after a probe interval (doubling after each failed probe,
 /// up to probe_longest), it tries one member more for one window and keeps it if the
 /// waits were small. Between the two thresholds nothing changes.
 class TeamSizer {
 public:
     struct Params {
-        int window_jobs = 16;          ///< a decision needs at least this many jobs
-        double window_seconds = 0.01;  ///< and at least this much wall time
+        int window_jobs = 32;          ///< a decision needs at least this many jobs
+        double window_seconds = 0.05;  ///< and at least this much wall time
         int settle_jobs = 1;           ///< jobs not counted after a change (sleeping members wake)
         double probe_first = 0.1;      ///< seconds below the maximum before the first probe
         double probe_longest = 10.0;   ///< the longest interval between probes
@@ -138,7 +138,7 @@ private:
     int max_ = 1, size_ = 1;
     bool spin_ = true, probing_ = false;
     double interval_ = 0.0, since_change_ = 0.0;
-    int skip_ = 0, jobs_ = 0;
+    int skip_ = 0, jobs_ = 0, over_ = 0;
     double wall_ = 0.0, wait_ = 0.0, last_fraction_ = 0.0;
 };
 

@@ -321,9 +321,10 @@ void TeamSizer::record(double wall, double wait) {
     jobs_ = 0;
     wall_ = wait_ = 0.0;
     if (probing_) {
-        // One window at one member more: kept when the leader hardly waited.
+        // One window at one member more: kept unless the leader waited as long as makes a
+        // team shrink (a quiet machine's team waits 10-15 % at its hand-offs).
         probing_ = false;
-        if (waited <= grow_threshold(size_)) {
+        if (waited <= shrink_threshold(size_)) {
             interval_ = params_.probe_first;
             spin_ = true;
             since_change_ = 0.0;
@@ -334,14 +335,21 @@ void TeamSizer::record(double wall, double wait) {
         }
         return;
     }
+    // Contention must last two windows in a row: one slow window (a page fault, the
+    // first touch of a buffer, a neighbour's burst) is not a reason to shrink.
     if (size_ > 1 && waited > shrink_threshold(size_)) {
+        if (++over_ < 2) return;
+        over_ = 0;
         change_to(size_ - 1);
         spin_ = false;
         return;
     }
+    over_ = 0;
     if (waited <= grow_threshold(size_)) {
         spin_ = true;
         if (size_ < max_ && since_change_ >= interval_) {
+            // The probe's members spin: waking a sleeping member costs more than a step's
+            // hand-off, and would fail every probe on a machine whose cores are free.
             probing_ = true;
             change_to(size_ + 1);
         }

@@ -62,19 +62,23 @@ TEST(TeamSizer, PersistentWaitsMuchLargerThanWorkShrinkToOne) {
     TeamSizer s(4, quick());
     // The leader waits 80 % of every job: members are off their cores.
     feed(s, 200, 1e-3, 0.8e-3);
-    EXPECT_EQ(s.size(), 1);
+    EXPECT_LE(s.size(), 2);  // one, or a probe at two that fails at its window's end
     // Probes to two keep failing: the size is back at one after each, and they get rarer.
     feed(s, 2000, 1e-3, 0.8e-3);
     EXPECT_LE(s.size(), 2);
     EXPECT_DOUBLE_EQ(s.probe_interval(), quick().probe_longest);
 }
 
-TEST(TeamSizer, ShrinksOneMemberAWindowAndStopsSpinning) {
+TEST(TeamSizer, ShrinksOneMemberAfterTwoWindowsAndStopsSpinning) {
     TeamSizer s(4, quick());
     feed(s, 1, 1e-3, 0.0);  // the settle job
     feed(s, 3, 1e-3, 0.9e-3);
     EXPECT_EQ(s.size(), 4);  // the window is not complete
     s.record(1e-3, 0.9e-3);
+    EXPECT_EQ(s.size(), 4);  // one window of contention is not enough
+    feed(s, 3, 1e-3, 0.9e-3);
+    EXPECT_EQ(s.size(), 4);
+    s.record(1e-3, 0.9e-3);  // the second in a row
     EXPECT_EQ(s.size(), 3);
     EXPECT_FALSE(s.spin());
     EXPECT_FALSE(s.probing());
