@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <sys/wait.h>
 #include <random>
 #include <string>
 #include <unistd.h>
@@ -221,5 +223,32 @@ inline std::string slurp(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
+
+#ifdef STAPLES_BIN
+/// What one `staples` command did: its exit code, stdout and stderr.
+struct CliResult {
+    int code;
+    std::string out, err;
+};
+
+/// Runs `staples ARGS` in dir (with env, e.g. "FOO=1", before it), its outputs in dir.
+inline CliResult run_cli(const std::filesystem::path& dir, const std::string& args, const std::string& env = "") {
+    const std::string cmd =
+        "cd '" + dir.string() + "' && " + env + " '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir / "stdout.txt");
+    r.err = slurp(dir / "stderr.txt");
+    return r;
+}
+
+/// The lines of a text (its newlines).
+inline int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+#endif
 
 }  // namespace staples::test

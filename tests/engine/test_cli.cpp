@@ -11,25 +11,11 @@
 namespace staples {
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = test::CliResult;
+using test::count_lines;
 
-Result run(const std::filesystem::path& dir, const std::string& args) {
-    const std::string cmd = "cd '" + dir.string() + "' && '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::slurp(dir / "stdout.txt");
-    r.err = test::slurp(dir / "stderr.txt");
-    return r;
-}
-
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
+Result run(const std::filesystem::path& dir, const std::string& args, const std::string& env = "") {
+    return test::run_cli(dir, args, env);
 }
 
 // Two staples in L = 20: staple 0 at the origin, barbs down; staple 1 upside down right

@@ -25,26 +25,11 @@
 namespace staples {
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = test::CliResult;
+using test::count_lines;
 
 Result run(const std::filesystem::path& dir, const std::string& args, const std::string& env = "") {
-    const std::string cmd =
-        "cd '" + dir.string() + "' && " + env + " '" STAPLES_BIN "' " + args + " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = test::slurp(dir / "stdout.txt");
-    r.err = test::slurp(dir / "stderr.txt");
-    return r;
-}
-
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
+    return test::run_cli(dir, args, env);
 }
 
 const char* const scene_text = R"([system]
