@@ -294,10 +294,20 @@ def test_hostile_values_leave_the_simulation_as_it_was(browser):
     """N = -1, phi = 2 and eps = NaN get a message naming the field; the simulation runs on
     unchanged."""
     wait_for(browser, "return staples.status.steps > 5", 60)
-    before = status(browser)
 
     def message():
         return browser.find_element(By.ID, "message").text
+
+    # A compression slow enough not to reach its target while the test runs (on a quiet
+    # machine the preset's own would land and turn into relax).
+    browser.find_element(By.CSS_SELECTOR, "#drive option[value=compress]").click()
+    type_into(browser, "target", "0.7")
+    type_into(browser, "epsilon", "1e-6")
+    browser.find_element(By.ID, "apply").click()
+    first = status(browser)["steps"]
+    wait_for(browser, "return staples.status.steps > arguments[0] + 5", 60, first)
+    before = status(browser)
+    assert before["drive"] == "compress", before
 
     type_into(browser, "N", "-1")
     browser.find_element(By.ID, "reset").click()
