@@ -35,6 +35,15 @@ endif()
 option(STAPLES_WERROR "Treat compiler warnings as errors (CI builds with it ON)" OFF)
 option(STAPLES_PYTHON "Build the Python module when pybind11 is found" ON)
 
+# Embeds a text file as a C++ string constant (shaders, the built-in demo scene).
+function(staples_embed_text out_header symbol input)
+  add_custom_command(OUTPUT ${out_header}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${out_header} -DSYMBOL=${symbol}
+            -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${input} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding ${input}")
+endfunction()
+
 # The browser build (tools/web.sh, docs/web.md): configured with emcmake, it builds the
 # engine (scalar kernel, one thread) and the renderer's drawing code for WebGL2 into a
 # folder of static files, and nothing else.
@@ -68,15 +77,6 @@ endif()
 
 # Version string for provenance: git describe, taken at build time (src/CMakeLists.txt).
 find_package(Git QUIET)
-
-# Embeds a text file as a C++ string constant (shaders, the built-in demo scene).
-function(staples_embed_text out_header symbol input)
-  add_custom_command(OUTPUT ${out_header}
-    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${out_header} -DSYMBOL=${symbol}
-            -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-    DEPENDS ${input} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-    COMMENT "Embedding ${input}")
-endfunction()
 
 add_subdirectory(src)
 add_subdirectory(fixtures)

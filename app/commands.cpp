@@ -241,23 +241,11 @@ nlohmann::json eval_state(const State& s, const std::string& path, bool scalars)
     j["z"] = rep.mean_contact_number();
     j["max_overlap"] = rep.max_overlap;
     // The shear cross-checks (state_checks.hpp; docs/outputs.md).
-    const StateChecks c = state_checks(s, rep);
-    const double deg = 180 / std::numbers::pi;
-    j["time"] = s.time;
-    j["overlap_gt_0.1"] = c.overlap_fraction[0];
-    j["overlap_gt_0.3"] = c.overlap_fraction[1];
-    j["overlap_gt_0.5"] = c.overlap_fraction[2];
-    j["mean_theta"] = c.mean_angle;
-    j["moment"] = c.moment;
-    j["elastic_rate"] = c.elastic_rate;
-    j["elastic_rate_from_stress"] = c.elastic_rate_from_stress;
-    j["antisymmetric_stress"] = c.antisymmetric_stress;
-    j["S2"] = c.order2_S;
-    j["theta2_deg"] = c.order2_angle * deg;
-    j["fabric"] = {{"dlambda", c.fabric.dlambda},      {"angle_deg", c.fabric.angle * deg},
-                   {"shape_dlambda", c.shape.dlambda}, {"shape_angle_deg", c.shape.angle * deg},
-                   {"rest_dlambda", c.rest.dlambda},   {"rest_angle_deg", c.rest.angle * deg},
-                   {"body_dlambda", c.body.dlambda},   {"body_angle_deg", c.body.angle * deg}};
+    const NamedChecks checks = named_checks(s, state_checks(s, rep));
+    for (const auto& [key, value] : checks.top) j[key] = value;
+    nlohmann::json fabric = nlohmann::json::object();
+    for (const auto& [key, value] : checks.fabric) fabric[key] = value;
+    j["fabric"] = fabric;
     if (scalars) return j;
     nlohmann::json force = nlohmann::json::array(), torque = nlohmann::json::array();
     for (int i = 0; i < s.size(); ++i) {

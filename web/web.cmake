@@ -46,14 +46,7 @@ target_compile_options(staples_warnings INTERFACE -Wall -Wextra)
 
 find_package(Git QUIET)
 
-# As in the top-level CMakeLists.txt.
-function(staples_embed_text out_header symbol input)
-  add_custom_command(OUTPUT ${out_header}
-    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${out_header} -DSYMBOL=${symbol}
-            -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-    DEPENDS ${input} ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
-    COMMENT "Embedding ${input}")
-endfunction()
+# staples_embed_text: defined by the top-level CMakeLists.txt before it includes this file.
 
 add_subdirectory(src)
 add_subdirectory(web)

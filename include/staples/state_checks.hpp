@@ -10,6 +10,9 @@
 #include "state.hpp"
 
 #include <array>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace staples {
 
@@ -32,5 +35,13 @@ struct StateChecks {
 
 /// The checks of one configuration and its contact report.
 StateChecks state_checks(const State& state, const ContactReport& report);
+
+/// The checks under the names `staples eval` and `staples.evaluate` give them
+/// (docs/outputs.md): top-level keys (with the state's time, angles in degrees) and the
+/// keys of their "fabric" object.
+struct NamedChecks {
+    std::vector<std::pair<std::string, double>> top, fabric;
+};
+NamedChecks named_checks(const State& state, const StateChecks& checks);
 
 }  // namespace staples

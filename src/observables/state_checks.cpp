@@ -5,6 +5,7 @@
 #include "observables_rotation.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace staples {
 
@@ -32,6 +33,29 @@ StateChecks state_checks(const State& state, const ContactReport& report) {
     c.rest = part(s.rest);
     c.body = part(s.body);
     return c;
+}
+
+NamedChecks named_checks(const State& state, const StateChecks& c) {
+    const double deg = 180 / std::numbers::pi;
+    NamedChecks n;
+    n.top = {{"time", state.time},
+             {"overlap_gt_0.1", c.overlap_fraction[0]},
+             {"overlap_gt_0.3", c.overlap_fraction[1]},
+             {"overlap_gt_0.5", c.overlap_fraction[2]},
+             {"mean_theta", c.mean_angle},
+             {"moment", c.moment},
+             {"elastic_rate", c.elastic_rate},
+             {"elastic_rate_from_stress", c.elastic_rate_from_stress},
+             {"antisymmetric_stress", c.antisymmetric_stress},
+             {"S2", c.order2_S},
+             {"theta2_deg", c.order2_angle * deg}};
+    const std::pair<const char*, const FabricPart*> parts[] = {
+        {"", &c.fabric}, {"shape_", &c.shape}, {"rest_", &c.rest}, {"body_", &c.body}};
+    for (const auto& [prefix, part] : parts) {
+        n.fabric.emplace_back(std::string(prefix) + "dlambda", part->dlambda);
+        n.fabric.emplace_back(std::string(prefix) + "angle_deg", part->angle * deg);
+    }
+    return n;
 }
 
 }  // namespace staples
