@@ -33,7 +33,10 @@ set(staples_room_io_sources io/io.cpp io/checkpoint.cpp io/output_dir.cpp io/tra
     io/rods_outline.cpp io/snapshot_builder.cpp io/packing.cpp)
 set(staples_room_scene_sources scene/scene.cpp scene/scene_keys.cpp scene/trigger.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene_text.hpp)
-set(staples_room_observables_sources observables/observables.cpp observables/observables_blocks.cpp
+set(staples_room_observables_sources observables/observables.cpp observables/paper_settings.cpp
+    observables/paper_observable.cpp observables/paper_angles.cpp observables/paper_rotation.cpp
+    observables/paper_fabric.cpp observables/paper_stress.cpp observables/paper_correlations.cpp
+    observables/observables_blocks.cpp
     observables/observables_angles.cpp observables/observables_correlations.cpp observables/observables_rotation.cpp
     observables/observables_fabric.cpp observables/observables_stress.cpp observables/observables_overlaps.cpp
     observables/state_checks.cpp)

@@ -1,0 +1,90 @@
+#pragma once
+// One of the paper's observables as the [observables] writer (observables.cpp) drives it:
+// it owns its accumulators, adds a sample at each of the writer's instants, writes its
+// files and its keys of observables.json at the end, and saves and restores its own
+// share of the checkpoint record.
+
+#include "paper_settings.hpp"
+#include "staple.hpp"
+#include "writer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <istream>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace staples::paper {
+
+/// One sample: the instant and what several observables share.
+struct PaperSample {
+    PaperSample(const Instant& in, Box b, double r)
+        : instant(in), state(in.state), report(*in.report), box(b), r_max(r) {
+        n = state.size();
+    }
+    const Instant& instant;
+    const State& state;
+    const ContactReport& report;
+    Box box;
+    int n = 0;           ///< staples
+    double r_max = 0.0;  ///< largest separation of the correlations
+    /// theta-dot_i (observables_rotation.hpp), computed at its first use.
+    const std::vector<double>& angular_velocities() const;
+
+private:
+    mutable std::optional<std::vector<double>> rates_;
+};
+
+/// What the end of the run hands every observable.
+struct PaperReport {
+    std::filesystem::path dir;
+    nlohmann::json& json;
+    long samples = 0;
+    double rate = 0.0;                   ///< mean |shear rate| over the samples (NaN without)
+    const StapleShape* shape = nullptr;  ///< the staples' shape (none before the first sample)
+};
+
+/// The checkpoint record's parts, in their order in the record. The layout is that of
+/// the single writer of earlier staples (whose checkpoints must resume): by kind (every
+/// file length, then every block series, ...), so each observable writes and reads its own
+/// share of every part, in the writer's order of observables. The tagged parts come after
+/// the others, each behind its tag; a record without one (an older staples') still loads.
+enum class RecordPart { file_lengths, series, curves, window, pooled_pairs, angle_increments };
+
+class PaperObservable {
+public:
+    virtual ~PaperObservable() = default;
+    /// Its columns of samples.csv (each with a leading comma; none by default).
+    virtual std::string columns() const { return ""; }
+    /// Called at the start of a run that is not resumed (its files' headers).
+    virtual void begin(const std::filesystem::path& dir) const { (void)dir; }
+    /// Adds the sample; appends its columns' values to `row`.
+    virtual void sample(const PaperSample& s, std::string& row) = 0;
+    /// Writes its files and keys.
+    virtual void finish(const PaperReport& r) = 0;
+    /// Its share of a part of the checkpoint record, and back.
+    virtual void save(RecordPart part, std::ostream& out) const {
+        (void)part;
+        (void)out;
+    }
+    virtual void load(RecordPart part, std::istream& in) {
+        (void)part;
+        (void)in;
+    }
+    /// After the whole record loaded: cuts its appended files back to the checkpoint's lengths.
+    virtual void restore_files(const std::filesystem::path& dir) const { (void)dir; }
+};
+
+// Helpers of the observables' files.
+std::string fmt(double x);                                ///< %.10g, "nan" for a non-finite value
+std::string csv_row(std::initializer_list<double> v);     ///< fmt of each, comma-separated, with a newline
+double json_number(double x);                             ///< NaN (null in JSON) for a non-finite value
+long long file_bytes(const std::filesystem::path& path);  ///< 0 when missing
+void append_file(const std::filesystem::path& path, const std::string& text);
+/// Cuts the file back to `bytes`; throws InputError when it is shorter.
+void truncate_file(const std::filesystem::path& path, long long bytes);
+
+}  // namespace staples::paper
