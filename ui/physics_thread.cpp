@@ -3,6 +3,8 @@
 #include "staples/shape.hpp"
 
 #include "staples/error.hpp"
+#include "staples/observables_angles.hpp"
+#include "staples/observables_rotation.hpp"
 #include "staples/placement.hpp"
 #include "staples/run.hpp"
 #include "staples/snapshot_builder.hpp"
@@ -33,11 +35,6 @@ constexpr auto publish_interval = std::chrono::microseconds(16000);
 // take the frame, so that a UI thread busy drawing gets the cores (on a 2-core machine
 // the physics would otherwise take them), while the physics keeps >= 80 % of its time.
 constexpr auto ui_frame_budget = std::chrono::microseconds(4000);
-
-double wrapped_angle(double theta) {
-    const double turn = 2.0 * std::numbers::pi;
-    return theta - turn * std::floor(theta / turn);
-}
 
 }  // namespace
 
@@ -215,12 +212,9 @@ struct PhysicsThread::Simulation {
         const double h = info.h;
         ++steps;
         if (h > 0.0) {
-            const double bin_width = 2.0 * std::numbers::pi / orientation_bins;
-            for (int i = 0; i < state.size(); ++i) {
+            for (int i = 0; i < state.size(); ++i)
                 abs_rate_sum += std::abs(state.theta[i] - theta_before[i]) / h / state.size();
-                const int bin = std::min(orientation_bins - 1, int(wrapped_angle(state.theta[i]) / bin_width));
-                orientation_counts[bin] += 1.0;
-            }
+            add_angle_counts(state.theta, orientation_counts);  // p_theta's binning
             ++statistics_steps;
         }
         if (info.leg_end && in_programme() && info.leg == 0) {
@@ -334,14 +328,11 @@ void PhysicsThread::run() {
         sample.packing_fraction = sim.state.packing_fraction();
         sample.pressure = report.pressure();
         sample.mean_contact_number = report.mean_contact_number();
-        std::complex<double> order = 0.0;
-        for (int i = 0; i < sim.state.size(); ++i) order += std::polar(1.0, 2.0 * sim.state.theta[i]);
-        sample.nematic_order = std::abs(order) / std::max(1, sim.state.size());
+        // S_2 and omega-bar / gamma-dot as [observables] computes them (order, omega).
+        sample.nematic_order = order_parameter(sim.state.theta, 2).S;
         if (flow.shear_rate != 0.0 && !next.snapshot.angular_velocity.empty()) {
-            double mean_rate = 0.0;
-            for (double w : next.snapshot.angular_velocity) mean_rate += w;
-            mean_rate /= double(next.snapshot.angular_velocity.size());
-            sample.rotation_ratio = std::abs(mean_rate / flow.shear_rate);
+            const RotationSample r = rotation_sample(sim.state, report.forces, next.snapshot.angular_velocity);
+            sample.rotation_ratio = std::abs(r.mean_rate / flow.shear_rate);
         }
         std::lock_guard lock(frame_mutex_);
         frame_ = std::move(next);

@@ -30,15 +30,22 @@ OrderParameter order_parameter(std::complex<double> moment, int m) {
     return o;
 }
 
-std::vector<double> angle_density(const std::vector<double>& theta, int bins) {
-    std::vector<double> h(bins, 0.0);
-    if (theta.empty() || bins <= 0) return h;
+void add_angle_counts(const std::vector<double>& theta, std::vector<double>& counts) {
+    const int bins = static_cast<int>(counts.size());
+    if (bins == 0) return;
     const double width = 2 * std::numbers::pi / bins;
     for (double t : theta) {
         int k = static_cast<int>(wrap_angle(t) / width);
         if (k >= bins) k = bins - 1;
-        h[k] += 1.0;
+        counts[k] += 1.0;
     }
+}
+
+std::vector<double> angle_density(const std::vector<double>& theta, int bins) {
+    std::vector<double> h(bins, 0.0);
+    if (theta.empty() || bins <= 0) return h;
+    const double width = 2 * std::numbers::pi / bins;
+    add_angle_counts(theta, h);
     for (double& v : h) v /= static_cast<double>(theta.size()) * width;
     return h;
 }

@@ -15,7 +15,7 @@ set(_public_engine forces.hpp integrator.hpp minimize.hpp neighbours.hpp pair_ke
 set(_public_io checkpoint_info.hpp io.hpp output_dir.hpp packing.hpp snapshot.hpp snapshot_builder.hpp
     trajectory_export.hpp)
 set(_public_scene scene.hpp scene_keys.hpp trigger.hpp)
-set(_public_observables state_checks.hpp)
+set(_public_observables observables_angles.hpp observables_rotation.hpp state_checks.hpp)
 set(_public_run budget.hpp frame_sink.hpp run.hpp stepper.hpp)
 # Generated headers: the version in base, the embedded demo scene in scene.
 list(APPEND _public_base version.hpp)

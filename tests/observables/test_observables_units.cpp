@@ -103,6 +103,19 @@ TEST(Angles, KnownNematicDistribution) {
     }
 }
 
+TEST(Angles, CountsWrapAndLandInTheirBins) {
+    // Four bins of width pi/2: an angle just below 2 pi (and -0.1) in the last, 2 pi and
+    // 4 pi + 0.1 in the first; angle_density is the counts over N times the width.
+    const std::vector<double> t = {std::nextafter(2 * pi, 0.0), -0.1, 2 * pi, 4 * pi + 0.1, 0.5 * pi + 0.01};
+    std::vector<double> counts(4, 0.0);
+    add_angle_counts(t, counts);
+    EXPECT_EQ(counts, (std::vector<double>{2, 1, 0, 2}));
+    add_angle_counts(t, counts);  // adds to what is there
+    EXPECT_EQ(counts, (std::vector<double>{4, 2, 0, 4}));
+    const std::vector<double> h = angle_density(t, 4);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(h[k], counts[k] / 2 / (5 * (pi / 2)));
+}
+
 TEST(Angles, IsolatedDensityIsNormalisedAndMatchesClosedForm) {
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
     const int bins = 24;

@@ -4,6 +4,7 @@
 #include "physics_thread.hpp"
 #include "presets.hpp"
 #include "scene.hpp"
+#include "staples/observables_angles.hpp"
 
 #include <gtest/gtest.h>
 
@@ -137,6 +138,39 @@ TEST(PhysicsThread, ProgrammeStagesLandExactlyOnTheirEnds) {
     const ViewFrame timed_done =
         wait_for(physics, [](const ViewFrame& f) { return f.programme_id == 8 && f.programme_done; });
     EXPECT_NEAR(timed_done.snapshot.strain - strain0, 0.03 * 0.5, 1e-12);
+}
+
+// The viewer's statistics are the observables' own: after one step, P(theta)'s counts are
+// the bins add_angle_counts gives the published angles (one count per staple), S_2 is
+// order_parameter(theta, 2) of the same angles, and omega-bar / gamma-dot is |<theta-dot_i>|
+// over the rate, all to the last bit.
+TEST(PhysicsThread, StatisticsAreTheObservablesOwn) {
+    const Scene scene = scene_with("method = \"heun\"\ndt = 0.01");
+    PhysicsThread physics(paused_shear(scene), SystemSpec{});
+    physics.push(LoadScene{scene});
+    physics.push(SetControls{paused_shear(scene)});
+    physics.push(StepOnce{});
+    const ViewFrame f = wait_for(physics, [](const ViewFrame& v) { return v.statistics_steps == 1; });
+    std::vector<Sample> samples;
+    physics.drain_samples(samples);
+    ASSERT_FALSE(samples.empty());
+    const Sample& s = samples.back();
+    ASSERT_EQ(s.time, f.snapshot.time);
+    const std::vector<double>& theta = f.snapshot.theta;
+    ASSERT_EQ(theta.size(), 32u);
+    std::vector<double> counts(orientation_bins, 0.0);
+    add_angle_counts(theta, counts);
+    EXPECT_EQ(f.orientation_counts, counts);
+    double total = 0;
+    for (double c : f.orientation_counts) total += c;
+    EXPECT_EQ(total, 32.0);
+    EXPECT_EQ(s.nematic_order, order_parameter(theta, 2).S);
+    EXPECT_GT(s.nematic_order, 0.0);
+    double mean = 0;
+    for (double w : f.snapshot.angular_velocity) mean += w;
+    mean /= 32;
+    EXPECT_DOUBLE_EQ(s.rotation_ratio, std::abs(mean / 0.01));
+    EXPECT_GT(s.rotation_ratio, 0.0);
 }
 
 }  // namespace

@@ -27,6 +27,10 @@ inline OrderParameter order_parameter(const std::vector<double>& theta, int m) {
     return order_parameter(orientation_moment(theta, m), m);
 }
 
+/// Adds one to the bin of each wrapped angle: counts.size() equal bins on [0, 2 pi). The
+/// binning of angle_density, and of the viewer's P(theta) accumulated over steps.
+void add_angle_counts(const std::vector<double>& theta, std::vector<double>& counts);
+
 /// Normalised histogram of the wrapped angles: `bins` equal bins on [0, 2 pi), values are
 /// densities (they integrate to 1 over [0, 2 pi)).
 std::vector<double> angle_density(const std::vector<double>& theta, int bins);
