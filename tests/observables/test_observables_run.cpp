@@ -377,6 +377,73 @@ TEST(ObservablesRun, CheckpointRecordWithoutPooledSumsResumes) {
     fs::remove_all(out);
 }
 
+// Every observable's share of the record is read back as it was written: a record loaded
+// into a new writer saves to the same text, and a run interrupted after 5 of 8 samples and
+// resumed from its record ends with the record, samples.csv, stress_windows.csv and
+// observables.json of the same 8 samples uninterrupted (every observable selected, the
+// strain crossing windows of stress_windows.csv, the angles and stress changing).
+TEST(ObservablesRun, EveryObservablesRecordResumesToTheUninterruptedRun) {
+    const fs::path root = fs::path(STAPLES_TEST_TMP) / "record_round_trip";
+    fs::remove_all(root);
+    auto scene_in = [&](const fs::path& out) {
+        fs::create_directories(out);
+        const std::string text =
+            "[system]\nN = 8\n[[stage]]\nprotocol = \"shear\"\nrate = 0.01\nstrain = 1\n"
+            "[output]\ndir = \"" +
+            out.string() + "\"\n[observables]\nevery = 0\nstrain_window = 1\nr_max = 30\n";
+        return parse_scene(text, (root / "all.toml").string(), root);
+    };
+    auto step = [](Writer& w, OverlapPair& p, int k) {
+        p.state.time += 1;
+        p.state.strain += 0.3;
+        for (double& t : p.state.theta) t += 0.1 * k;
+        p.report.stress << 0.2 + 0.01 * k, -0.03 * k, 0.02, 0.3 - 0.01 * k;
+        p.report.energy = 0.001 * k;
+        Moment m;
+        m.time = p.state.time;
+        m.strain = p.state.strain;
+        Instant in{p.state, m};
+        in.shear_rate = 0.01;
+        in.report = &p.report;
+        w.write(in);
+    };
+    auto record = [](const Writer& w) {
+        std::ostringstream o;
+        w.save(o);
+        return o.str();
+    };
+    const Scene cut = scene_in(root / "cut"), whole = scene_in(root / "whole");
+    OverlapPair a, b, at_cut;
+    std::string saved;
+    {
+        auto w = make_observables(*cut.observables, cut);
+        w->begin(false);
+        for (int k = 0; k < 5; ++k) step(*w, a, k);
+        saved = record(*w);
+        at_cut = a;
+        for (int k = 5; k < 7; ++k) step(*w, a, k);  // lost: the resume truncates its rows
+    }
+    auto resumed = make_observables(*cut.observables, cut);
+    resumed->begin(true);
+    std::istringstream in(saved);
+    resumed->load(in);
+    EXPECT_EQ(record(*resumed), saved);
+    a = at_cut;
+    for (int k = 5; k < 8; ++k) step(*resumed, a, k);
+    auto fresh = make_observables(*whole.observables, whole);
+    fresh->begin(false);
+    for (int k = 0; k < 8; ++k) step(*fresh, b, k);
+    EXPECT_EQ(record(*resumed), record(*fresh));
+    finish(*resumed, a);
+    finish(*fresh, b);
+    for (const char* name : {"samples.csv", "stress_windows.csv", "observables.json", "p_theta.csv", "order.csv",
+                             "omega.csv", "g2.csv", "c_y.csv", "c_omega.csv", "fabric.csv", "stress.csv"})
+        EXPECT_EQ(test_read(root / "cut" / name), test_read(root / "whole" / name)) << name;
+    EXPECT_EQ(read_json(root / "whole" / "observables.json")["samples"].get<long>(), 8);
+    EXPECT_GT(test_read(root / "whole" / "stress_windows.csv").size(), 100u);
+    fs::remove_all(root);
+}
+
 // A checkpoint written by staples 0.1.0-ecb3a93 (the main branch before the pooled pair
 // sums; fixtures/README.md) resumes: the run finishes, its old columns are those of the
 // same run uninterrupted, and the same-pairs normalisation covers the samples after the
