@@ -2,6 +2,7 @@
 
 #include "staples/error.hpp"
 #include "staples/io.hpp"
+#include "staples/observables_angles.hpp"
 #include "staples/run.hpp"
 #include "staples/snapshot_builder.hpp"
 #include "staples/team.hpp"
@@ -35,11 +36,6 @@ void check_stages(const Scene& scene) {
                              ": stage: the page runs relax, compress and shear stages; `staples run` runs "
                              "minimize and quasistatic");
     if (scene.state_file) throw InputError(scene.file + ": system.state: the page has no files; give N, phi0 and seed");
-}
-
-double wrapped_angle(double theta) {
-    const double turn = 2.0 * std::numbers::pi;
-    return theta - turn * std::floor(theta / turn);
 }
 
 }  // namespace
@@ -167,12 +163,9 @@ long Session::advance_until(double budget_ms, long max_steps, double max_time, b
         if (stepper_->leg() != leg)
             clear_statistics();  // a new stage or the target reached
         else if (info.h > 0.0) {
-            const double bin_width = 2.0 * std::numbers::pi / orientation_bins;
-            for (int i = 0; i < state_.size(); ++i) {
+            for (int i = 0; i < state_.size(); ++i)
                 abs_rate_sum_ += std::abs(state_.theta[i] - theta_before[i]) / info.h / state_.size();
-                const int bin = std::min(orientation_bins - 1, int(wrapped_angle(state_.theta[i]) / bin_width));
-                orientation_counts_[bin] += 1.0;
-            }
+            add_angle_counts(state_.theta, orientation_counts_);  // P(theta)'s binning
             ++statistics_steps_;
         }
         if (Clock::now() - start >= budget) break;
