@@ -2,7 +2,10 @@
 // under callgrind (README, "Speed"): with
 //   valgrind --tool=callgrind --toggle-collect='staples::pair_forces*'
 //     ./build-sse2/bench/kernel_passes bench/scenes/packing_1024_0.55.xyz vector 20
-// (one command line), Ir / (passes x pairs) is the instructions per listed pair. valgrind 3.19 runs
+// (one command line), Ir / (passes x pairs) is the instructions per listed pair. A fourth
+// argument B rebuilds the list B more times first: with --toggle-collect='staples::NeighbourList::build*',
+// the difference of the counts for B and 0 over B is the instructions of one rebuild in the steady
+// state (buffers grown, as in a run). valgrind 3.19 runs
 // neither AVX-512 nor every AVX2 instruction GCC emits, so count on a STAPLES_SIMD=SSE2
 // (or NONE) build.
 #include "staples/io.hpp"
@@ -18,8 +21,8 @@
 using namespace staples;
 
 int main(int argc, char** argv) {
-    if (argc != 4) {
-        std::fprintf(stderr, "usage: kernel_passes STATE.xyz scalar|vector PASSES\n");
+    if (argc != 4 && argc != 5) {
+        std::fprintf(stderr, "usage: kernel_passes STATE.xyz scalar|vector PASSES [REBUILDS]\n");
         return 1;
     }
     const State s = read_state(argv[1]);
@@ -46,6 +49,8 @@ int main(int argc, char** argv) {
     place_rods(s.shape, x.data(), y.data(), theta.data(), IndexRange{0, n}, rods, sines.data(), cosines.data());
     NeighbourList list;
     list.build(Team(), rods, user_rod, s.box(), list_cutoff, centre_cutoff);
+    const int rebuilds = argc == 5 ? std::atoi(argv[4]) : 0;
+    for (int b = 0; b < rebuilds; ++b) list.build(Team(), rods, user_rod, s.box(), list_cutoff, centre_cutoff);
     PairForces out;
     out.resize(list.size());
     const PairFrame frame(s.box(), s.shape);
