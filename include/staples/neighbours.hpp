@@ -10,6 +10,9 @@
 #include "team.hpp"
 
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace staples {
@@ -59,13 +62,36 @@ public:
     }
 
 private:
+    // An allocator whose resize leaves new elements uninitialised: build scratch that is
+    // written before it is read needs no fill at each rebuild.
+    template <class T>
+    struct Uninitialised : std::allocator<T> {
+        template <class U>
+        struct rebind {
+            using other = Uninitialised<U>;
+        };
+        Uninitialised() = default;
+        template <class U>
+        Uninitialised(const Uninitialised<U>&) {}
+        template <class U>
+        void construct(U* p) {
+            ::new (static_cast<void*>(p)) U;
+        }
+        template <class U, class... Args>
+        void construct(U* p, Args&&... args) {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    };
+    template <class T>
+    using Scratch = std::vector<T, Uninitialised<T>>;
     // One member's part of a build: candidates that passed the centre and bounding-box
     // tests (cell positions of a, on the lower staple, and b, and b's image offset), and
     // the pairs that passed the exact one (internal rods).
     struct Part {
-        std::vector<std::int64_t> a, b;
-        std::vector<double> ox, oy;
-        std::vector<std::int64_t> pair_a, pair_b;
+        Scratch<std::int64_t> a, b;  // the first `count` are this build's candidates
+        Scratch<double> ox, oy;
+        std::size_t count = 0;
+        Scratch<std::int64_t> pair_a, pair_b;
         std::size_t first = 0;  // the place of its first pair in the list
     };
     void bin(const Team& team, const RodArrays& rods, const Box& box);
@@ -94,7 +120,8 @@ private:
     std::vector<double> sowner_;                         // staple of each, cell order (exact as double)
     std::vector<std::int64_t> sid_;                      // internal rod of each cell-order position
     std::vector<Part> parts_;
-    std::vector<std::uint64_t> sort_key_;  // scratch for the entry sort
+    Scratch<std::int32_t> sort_key_;     // the entry sort: each entry's key (padded by a vector)
+    Scratch<std::uint32_t> sort_entry_;  // and the entry, pair << 1 | side
 };
 
 }  // namespace staples

@@ -1,9 +1,11 @@
 #include "neighbours.hpp"
 
 #include "contact_kernel.hpp"
+#include "error.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <type_traits>
 
 namespace staples {
@@ -11,8 +13,8 @@ namespace {
 
 // Sets v's size to n, growing its capacity geometrically, so that a list that grows by
 // a few pairs now and then does not allocate at every rebuild.
-template <class T>
-void set_size(std::vector<T>& v, std::size_t n) {
+template <class Vec>
+void set_size(Vec& v, std::size_t n) {
     if (v.capacity() < n) v.reserve(std::max(n, 2 * v.capacity()));
     v.resize(n);
 }
@@ -47,6 +49,110 @@ void member_offsets(std::vector<std::uint32_t>& hist, std::size_t members, std::
         }
     }
     start[buckets] = run;
+}
+
+// The cell-order arrays a search reads, and its cutoffs.
+struct CellRods {
+    const double *x, *y, *hx, *hy, *owner;
+    double cc2, lc;  // centre cutoff squared, list cutoff
+};
+
+// Where candidates go (room made beforehand), and how many there are.
+struct Candidates {
+    std::int64_t *a = nullptr, *b = nullptr;
+    double *ox = nullptr, *oy = nullptr;
+    std::size_t n = 0;
+};
+
+// Cell positions [begin, end), their images offset by (ox, oy).
+struct CellRange {
+    std::uint32_t begin, end;
+    double ox, oy;
+};
+
+// Rod a (cell position) against cell positions [begin, end), images offset by (ox, oy):
+// the candidates of another staple whose centres are within the centre cutoff and whose
+// bounding boxes, grown by the list cutoff, meet.
+[[gnu::always_inline]] inline void scan(const CellRods& c, std::uint32_t a, std::uint32_t begin, std::uint32_t end,
+                                        double ox, double oy, Candidates& out) {
+    const double xa = c.x[a] - ox, ya = c.y[a] - oy, owner = c.owner[a];
+    const double ex = std::abs(c.hx[a]) + c.lc, ey = std::abs(c.hy[a]) + c.lc;
+    std::size_t n = out.n;
+    std::int64_t *const out_a = out.a, *const out_b = out.b;
+    double *const out_ox = out.ox, *const out_oy = out.oy;
+    std::uint32_t j = begin;
+#if STAPLES_HAVE_XSIMD
+    using simd::vdouble;
+    constexpr std::uint32_t w = simd::width;
+    alignas(64) double lane_index[w];
+    for (std::uint32_t q = 0; q < w; ++q) lane_index[q] = q;
+    const vdouble lanes = vdouble::load_aligned(lane_index);
+    const vdouble vxa(xa), vya(ya), vex(ex), vey(ey), vown(owner), vcc2(c.cc2);
+    for (; j < end; j += w) {
+        // The arrays are padded by a vector, so the lanes past `end` read harmlessly.
+        const vdouble dx = vdouble::load_unaligned(c.x + j) - vxa, dy = vdouble::load_unaligned(c.y + j) - vya;
+        const auto keep = (lanes < vdouble(static_cast<double>(end - j))) &
+                          (vown != vdouble::load_unaligned(c.owner + j)) & (simd::fma(dx, dx, dy * dy) < vcc2) &
+                          (simd::abs(dx) < vex + simd::abs(vdouble::load_unaligned(c.hx + j))) &
+                          (simd::abs(dy) < vey + simd::abs(vdouble::load_unaligned(c.hy + j)));
+#if defined(__AVX512F__)
+        // Compress the kept positions; the rest of each record is the same for all.
+        const __mmask8 m = keep;
+        _mm512_mask_compressstoreu_epi64(
+            out_b + n, m, _mm512_add_epi64(_mm512_set1_epi64(j), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)));
+        _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(a));
+        _mm512_storeu_pd(out_ox + n, _mm512_set1_pd(ox));
+        _mm512_storeu_pd(out_oy + n, _mm512_set1_pd(oy));
+        n += static_cast<std::size_t>(__builtin_popcount(m));
+#else
+        if (!simd::any(keep)) continue;
+        bool kept[w];
+        simd::store_mask(keep, kept);
+        for (std::uint32_t q = 0; q < w; ++q) {
+            out_a[n] = a;
+            out_b[n] = j + q;
+            out_ox[n] = ox;
+            out_oy[n] = oy;
+            n += kept[q] ? 1 : 0;
+        }
+#endif
+    }
+#else
+    for (; j < end; ++j) {
+        const double dx = c.x[j] - xa, dy = c.y[j] - ya;
+        const bool keep = owner != c.owner[j] && dx * dx + dy * dy < c.cc2 && std::abs(dx) < ex + std::abs(c.hx[j]) &&
+                          std::abs(dy) < ey + std::abs(c.hy[j]);
+        out_a[n] = a;
+        out_b[n] = j;
+        out_ox[n] = ox;
+        out_oy[n] = oy;
+        n += keep ? 1 : 0;
+    }
+#endif
+    out.n = n;
+}
+
+// The number of keys[begin, end) below `key`, counted without a branch, a vector of
+// 32-bit keys at a time (lanes past `end` masked; the keys are padded by a vector).
+[[gnu::always_inline]] inline std::uint32_t rank_among(const std::int32_t* keys, std::uint32_t begin, std::uint32_t end,
+                                                       std::int32_t key) {
+#if STAPLES_HAVE_XSIMD
+    using vint = xsimd::batch<std::int32_t>;
+    constexpr std::uint32_t w = static_cast<std::uint32_t>(vint::size);
+    alignas(64) std::int32_t lane_index[w];
+    for (std::uint32_t q = 0; q < w; ++q) lane_index[q] = static_cast<std::int32_t>(q);
+    const vint lanes = vint::load_aligned(lane_index), below(key), one(1), zero(0);
+    vint smaller(0);
+    for (std::uint32_t f = begin; f < end; f += w) {
+        const auto in = (lanes < vint(static_cast<std::int32_t>(end - f))) & (vint::load_unaligned(keys + f) < below);
+        smaller += xsimd::select(in, one, zero);
+    }
+    return static_cast<std::uint32_t>(xsimd::hadd(smaller));
+#else
+    std::uint32_t rank = 0;
+    for (std::uint32_t f = begin; f < end; ++f) rank += keys[f] < key ? 1u : 0u;
+    return rank;
+#endif
 }
 
 }  // namespace
@@ -144,89 +250,28 @@ void NeighbourList::bin(const Team& team, const RodArrays& rods, const Box& box)
 void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part) const {
     const int nc = nc_;
     const double L = box_.L, shift = box_.shift();
-    const double cc2 = centre_cutoff_ * centre_cutoff_, lc = list_cutoff_;
-    std::size_t n = 0;
-    // Candidates go through raw pointers into buffers grown once per cell to what the
-    // cell can produce at most, so that no store can be taken for one into the vectors.
-    std::int64_t *out_a = nullptr, *out_b = nullptr;
-    double *out_ox = nullptr, *out_oy = nullptr;
+    const CellRods cells{sx_.data(),  sy_.data(),     shx_.data(),
+                         shy_.data(), sowner_.data(), centre_cutoff_ * centre_cutoff_,
+                         list_cutoff_};
+    Candidates out;
+    // Candidates go through raw pointers into buffers grown once per rod to what it can
+    // produce at most, so that no store can be taken for one into the vectors.
     auto reserve = [&](std::size_t more) {
-        const std::size_t need = n + more + 8;
+        const std::size_t need = out.n + more + 8;
         if (part.a.size() < need) {
-            // Up to the capacity there is (the size was cut to the last build's count).
-            const std::size_t cap = part.a.capacity();
-            const std::size_t size = cap >= need ? cap : std::max(need, 2 * cap);
-            set_size(part.a, size);
-            set_size(part.b, size);
-            set_size(part.ox, size);
-            set_size(part.oy, size);
+            const std::size_t size = std::max(need, 2 * part.a.size());
+            for (auto* v : {&part.a, &part.b}) v->resize(size);
+            for (auto* v : {&part.ox, &part.oy}) v->resize(size);
         }
-        out_a = part.a.data();
-        out_b = part.b.data();
-        out_ox = part.ox.data();
-        out_oy = part.oy.data();
-    };
-    // Rod a (cell position) against cell positions [begin, end), images offset by (ox, oy).
-    auto scan = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end, double ox, double oy) {
-        const double xa = sx_[a] - ox, ya = sy_[a] - oy, owner = sowner_[a];
-        const double ex = std::abs(shx_[a]) + lc, ey = std::abs(shy_[a]) + lc;
-        std::uint32_t j = begin;
-#if STAPLES_HAVE_XSIMD
-        using simd::vdouble;
-        constexpr std::uint32_t w = simd::width;
-        alignas(64) double lane_index[w];
-        for (std::uint32_t q = 0; q < w; ++q) lane_index[q] = q;
-        const vdouble lanes = vdouble::load_aligned(lane_index);
-        const vdouble vxa(xa), vya(ya), vex(ex), vey(ey), vown(owner), vcc2(cc2);
-        for (; j < end; j += w) {
-            // The arrays are padded by a vector, so the lanes past `end` read harmlessly.
-            const vdouble dx = vdouble::load_unaligned(&sx_[j]) - vxa, dy = vdouble::load_unaligned(&sy_[j]) - vya;
-            const auto keep = (lanes < vdouble(static_cast<double>(end - j))) &
-                              (vown != vdouble::load_unaligned(&sowner_[j])) & (simd::fma(dx, dx, dy * dy) < vcc2) &
-                              (simd::abs(dx) < vex + simd::abs(vdouble::load_unaligned(&shx_[j]))) &
-                              (simd::abs(dy) < vey + simd::abs(vdouble::load_unaligned(&shy_[j])));
-#if defined(__AVX512F__)
-            // Compress the kept positions; the rest of each record is the same for all.
-            const __mmask8 m = keep;
-            _mm512_mask_compressstoreu_epi64(
-                out_b + n, m, _mm512_add_epi64(_mm512_set1_epi64(j), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)));
-            _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(a));
-            _mm512_storeu_pd(out_ox + n, _mm512_set1_pd(ox));
-            _mm512_storeu_pd(out_oy + n, _mm512_set1_pd(oy));
-            n += static_cast<std::size_t>(__builtin_popcount(m));
-#else
-            if (!simd::any(keep)) continue;
-            bool kept[w];
-            simd::store_mask(keep, kept);
-            for (std::uint32_t q = 0; q < w; ++q) {
-                out_a[n] = a;
-                out_b[n] = j + q;
-                out_ox[n] = ox;
-                out_oy[n] = oy;
-                n += kept[q] ? 1 : 0;
-            }
-#endif
-        }
-#else
-        for (; j < end; ++j) {
-            const double dx = sx_[j] - xa, dy = sy_[j] - ya;
-            const bool keep = owner != sowner_[j] && dx * dx + dy * dy < cc2 && std::abs(dx) < ex + std::abs(shx_[j]) &&
-                              std::abs(dy) < ey + std::abs(shy_[j]);
-            out_a[n] = a;
-            out_b[n] = j;
-            out_ox[n] = ox;
-            out_oy[n] = oy;
-            n += keep ? 1 : 0;
-        }
-#endif
-    };
-    struct Range {
-        std::uint32_t begin, end;
-        double ox, oy;
+        out.a = part.a.data();
+        out.b = part.b.data();
+        out.ox = part.ox.data();
+        out.oy = part.oy.data();
     };
     // Cells of row rw (an in-range row) from column cx, run more to its right, one range
     // unless they wrap; a column past an edge holds images one box over.
-    auto columns = [&](int rw, int lo, int hi, double ox, double oy, Range* out, int& count, std::size_t& reach) {
+    auto columns = [&](int rw, int lo, int hi, double ox, double oy, CellRange* ranges, int& count,
+                       std::size_t& reach) {
         int cx = lo;
         while (cx <= hi) {
             int over = 0;  // cx is within two boxes of the row: a loop beats a division
@@ -235,9 +280,9 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             const int wrapped = cx - over * nc;
             const int run = std::min(hi - cx, nc - 1 - wrapped);
             const std::uint32_t first = static_cast<std::uint32_t>(rw * nc + wrapped);
-            out[count] = {cell_start_[first], cell_start_[first + static_cast<std::uint32_t>(run) + 1], ox + over * L,
-                          oy};
-            reach += out[count].end - out[count].begin;
+            ranges[count] = {cell_start_[first], cell_start_[first + static_cast<std::uint32_t>(run) + 1],
+                             ox + over * L, oy};
+            reach += ranges[count].end - ranges[count].begin;
             ++count;
             cx += run + 1;
         }
@@ -253,7 +298,7 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             const int above = row + 1 == nc ? 0 : row + 1;
             const double ux = above == 0 ? shift : 0.0, uy = above == 0 ? L : 0.0;
             const double shifted = ux / cell_width_;
-            Range ranges[6];
+            CellRange ranges[6];
             int count = 0;
             std::size_t reach = 0;
             // The later rods of its cell and those of the cell to its right: one range
@@ -264,17 +309,15 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             columns(above, static_cast<int>(std::floor(col - 1 - shifted)),
                     static_cast<int>(std::floor(col + 2 - shifted - 1e-12)), ux, uy, ranges, count, reach);
             reserve(reach + same_end - a + 8 * static_cast<std::size_t>(count + 1));
-            scan(a, a + 1, same_end, 0.0, 0.0);
-            for (int q = 0; q < count; ++q) scan(a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy);
+            scan(cells, a, a + 1, same_end, 0.0, 0.0, out);
+            for (int q = 0; q < count; ++q)
+                scan(cells, a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy, out);
         }
-    part.a.resize(n);
-    part.b.resize(n);
-    part.ox.resize(n);
-    part.oy.resize(n);
+    part.count = out.n;
 }
 
 void NeighbourList::exact_test(Part& part) const {
-    const std::size_t n = part.a.size();
+    const std::size_t n = part.count;
     set_size(part.pair_a, n);
     set_size(part.pair_b, n);
     std::size_t kept = 0;
@@ -344,6 +387,9 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
                           const Box& box, double list_cutoff, double centre_cutoff) {
     const std::size_t nr = rods.size(), n = rods.staples;
     const std::size_t members = static_cast<std::size_t>(team.size());
+    // The entry sort's keys (user rod times rods per body, plus a body rod) are 32-bit.
+    if (n * rods.per_body * rods.per_body >= (std::size_t{1} << 31))
+        throw InputError("too many particles for the neighbour list: " + std::to_string(n));
     if (team.leader()) {
         list_cutoff_ = list_cutoff;
         centre_cutoff_ = centre_cutoff;
@@ -402,7 +448,8 @@ void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const s
         for (auto* v : {&rod_a_, &rod_b_}) set_size(*v, np);
         for (auto* v : {&alpha_a_, &beta_a_, &alpha_b_, &beta_b_}) set_size(*v, np);
         for (auto* v : {&slot_a_, &slot_b_}) set_size(*v, np);
-        set_size(sort_key_, 2 * np);
+        set_size(sort_key_, 2 * np + 16);  // padded by a vector of 32-bit keys
+        set_size(sort_entry_, 2 * np);
         part_first_.resize(members + 1);
         part_first_[members] = np;
     }
@@ -438,12 +485,15 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
     std::uint32_t* fill = hist_entry_.data() + static_cast<std::size_t>(team.rank()) * ns;
     if (team.leader()) member_offsets(hist_entry_, members, ns, entry_start_);
     team.barrier();
-    // Each entry with its key in one word: the key (unique within a staple) above, the
-    // entry (pair << 1 | side, 1 where the staple holds rod b) below.
-    std::uint64_t* words = sort_key_.data();
-    auto add = [&](std::size_t own, std::size_t other, std::size_t pair, std::uint64_t side) {
-        const std::uint64_t key = static_cast<std::uint64_t>(user_rod[other]) * rods.per_body + rods.body_rod_of(own);
-        words[fill[rods.staple_of(own)]++] = (key << 32) | (static_cast<std::uint64_t>(pair) << 1) | side;
+    // Each entry's key (unique within a staple, below 2^31: build() checks) and the entry
+    // (pair << 1 | side, 1 where the staple holds rod b).
+    std::int32_t* keys = sort_key_.data();
+    std::uint32_t* entry_of = sort_entry_.data();
+    auto add = [&](std::size_t own, std::size_t other, std::size_t pair, std::uint32_t side) {
+        const std::size_t key = user_rod[other] * rods.per_body + rods.body_rod_of(own);
+        const std::uint32_t at = fill[rods.staple_of(own)]++;
+        keys[at] = static_cast<std::int32_t>(key);
+        entry_of[at] = (static_cast<std::uint32_t>(pair) << 1) | side;
     };
     for (std::size_t k = part.first; k < part.first + part.pair_a.size(); ++k) {
         const std::size_t a = static_cast<std::size_t>(rod_a_[k]), b = static_cast<std::size_t>(rod_b_[k]);
@@ -451,29 +501,12 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
         add(b, a, k, 1);
     }
     team.barrier();
-    // An entry's place is the number of smaller keys among its staple's (keys are
-    // unique), counted without a branch (a vector of keys at a time; the words are padded
-    // past the last staple's).
     const IndexRange share = team.share(ns);
     for (std::size_t i = share.begin; i < share.end; ++i) {
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
         for (std::uint32_t e = begin; e < end; ++e) {
-            const std::uint64_t word = words[e];
-            std::uint32_t rank = 0;
-            std::uint32_t f = begin;
-#if STAPLES_HAVE_XSIMD
-            using vword = xsimd::batch<std::uint64_t>;
-            constexpr std::uint32_t w = static_cast<std::uint32_t>(vword::size);
-            if (f + w <= end) {
-                vword smaller(0);
-                for (; f + w <= end; f += w)
-                    smaller += xsimd::select(vword::load_unaligned(words + f) < vword(word), vword(1), vword(0));
-                rank = static_cast<std::uint32_t>(xsimd::hadd(smaller));
-            }
-#endif
-            for (; f < end; ++f) rank += words[f] < word ? 1u : 0u;
-            const std::uint32_t entry = static_cast<std::uint32_t>(word);
-            (entry & 1u ? slot_b_ : slot_a_)[entry >> 1] = begin + rank;
+            const std::uint32_t entry = entry_of[e];
+            (entry & 1u ? slot_b_ : slot_a_)[entry >> 1] = begin + rank_among(keys, begin, end, keys[e]);
         }
     }
     team.barrier();

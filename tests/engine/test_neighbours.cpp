@@ -5,6 +5,8 @@
 #include "forces.hpp"
 #include "helpers.hpp"
 #include "integrator.hpp"
+#include "neighbours.hpp"
+#include "rods.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,6 +42,46 @@ TEST(Neighbours, DenseRandomStatesAndStrains) {
                 expect_matches_brute(ff, s, "dense");
             }
         }
+    }
+}
+
+// The list of state s (identity internal order) built by `list`.
+void build_list(NeighbourList& list, const State& s) {
+    const std::size_t n = static_cast<std::size_t>(s.size());
+    std::vector<double> x(n), y(n), sines(n), cosines(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        x[k] = s.position[k].x();
+        y[k] = s.position[k].y();
+    }
+    RodArrays rods;
+    rods.resize(n, s.shape);
+    std::vector<std::uint32_t> user_rod(rods.size());
+    for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t m = 0; m < rods_per_staple; ++m)
+            user_rod[rods.index(k, m)] = static_cast<std::uint32_t>(rods_per_staple * k + m);
+    place_rods(s.shape, x.data(), y.data(), s.theta.data(), IndexRange{0, n}, rods, sines.data(), cosines.data());
+    const double cutoff = s.shape.D + 0.5;
+    list.build(Team(), rods, user_rod, s.box(), cutoff, s.shape.A + cutoff);
+}
+
+// A list rebuilt after larger and smaller ones (its scratch reused, never cleared) is the
+// list a fresh one builds: pairs, slots and entries.
+TEST(Neighbours, RebuildsAfterOtherListsEqualAFreshBuild) {
+    std::mt19937_64 rng(53);
+    const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
+    NeighbourList reused;
+    for (double phi : {0.8, 0.2, 0.55, 0.8, 0.3}) {
+        const double L = shape.box_side(400, phi);
+        const State s = test::random_state(shape, 400, L, L, rng, 0.37);
+        build_list(reused, s);
+        NeighbourList fresh;
+        build_list(fresh, s);
+        ASSERT_GT(fresh.size(), 0u);
+        EXPECT_EQ(reused.rod_a(), fresh.rod_a()) << phi;
+        EXPECT_EQ(reused.rod_b(), fresh.rod_b()) << phi;
+        EXPECT_EQ(reused.slot_a(), fresh.slot_a()) << phi;
+        EXPECT_EQ(reused.slot_b(), fresh.slot_b()) << phi;
+        EXPECT_EQ(reused.entry_start(), fresh.entry_start()) << phi;
     }
 }
 
