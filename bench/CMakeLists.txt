@@ -13,3 +13,9 @@ target_link_libraries(kernel_passes PRIVATE staples_engine staples_warnings)
 add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE staples_engine nlohmann_json::nlohmann_json staples_warnings)
 target_compile_definitions(bench_accuracy PRIVATE STAPLES_BENCH_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+if(STAPLES_TESTS)  # the ensemble mode's options on a tiny scene (seconds)
+  add_test(NAME bench_accuracy_ensemble
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ensemble.sh $<TARGET_FILE:bench_accuracy>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/ensemble)
+  set_tests_properties(bench_accuracy_ensemble PROPERTIES TIMEOUT 300)
+endif()

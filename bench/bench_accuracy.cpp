@@ -33,10 +33,12 @@
 //
 // Ensemble mode (issue 17; "Ensemble mode" below):
 //   ./build/bench/bench_accuracy --ensemble M [--scene compress|shear] [--out DIR] [--first-seed S]
-//                                [--tolerances 0.01,0.03,0.1] [--filter REGEX] [--set key=value]...
+//                                [--dts 0.02,0.03] [--tolerances 0.01,0.03:0.04] [--filter REGEX]
+//                                [--set key=value]...
 //   /usr/bin/python3 tools/plot_ensemble.py DIR
 // runs bench/scenes/ensemble-{compress,shear}.toml from M seeds with Heun at dt = 0.01
-// (the reference), Heun at dt = 0.02 and heun_adaptive at each tolerance, and writes
+// (the reference), Heun at each fixed step of --dts (default 0.02) and heun_adaptive at
+// each tolerance of --tolerances (TOL:CAP: with integrator.dt_max = CAP), and writes
 // DIR/ensemble_SCENE.csv (one row per run), DIR/ensemble_SCENE_summary.csv and
 // DIR/ensemble_SCENE.md (the bias of each setting in standard errors).
 #include "staples/error.hpp"
@@ -84,7 +86,9 @@ struct Config {
     std::vector<double> dt_max;  // heun_adaptive caps to add (--dt-max 0.1,0.2)
     int ensemble = 0;            // --ensemble M: the ensemble mode, M starts per setting
     std::vector<double> tolerances{0.003, 0.01, 0.03, 0.1};  // heun_adaptive's in the ensemble (--tolerances)
-    std::vector<std::string> overrides;                      // --set key=value on the ensemble scenes
+    std::vector<double> tolerance_caps;  // their dt_max (TOL:CAP), 0: the default; as long as tolerances
+    std::vector<double> dts{0.02};       // fixed Heun steps in the ensemble besides the reference (--dts)
+    std::vector<std::string> overrides;  // --set key=value on the ensemble scenes
 };
 
 // One integrator setting.
@@ -504,17 +508,21 @@ struct EnsembleSetting {
     Method method;
     double dt;
     double tolerance = 0.0;
+    double dt_max = 0.0;  // heun_adaptive's cap; 0: the scene's (default 1)
     std::string label() const {
         std::ostringstream s;
         if (method == Method::heun_adaptive)
             s << "heun_adaptive tol=" << tolerance;
         else
             s << to_string(method) << " dt=" << dt;
+        if (dt_max > 0) s << " dt_max=" << dt_max;
         return s.str();
     }
+    // The run's directory name; an uncapped setting keeps the name it had before caps existed.
     std::string tag() const {
         std::ostringstream s;
         s << to_string(method) << "_" << (method == Method::heun_adaptive ? tolerance : dt);
+        if (dt_max > 0) s << "_dtmax" << dt_max;
         return s.str();
     }
 };
@@ -546,6 +554,7 @@ EnsembleRun ensemble_run(const Config& cfg, const fs::path& file, const std::str
     overrides.push_back("integrator.method=" + to_string(set.method));
     overrides.push_back("integrator.dt=" + num(set.dt));
     if (set.method == Method::heun_adaptive) overrides.push_back("integrator.tolerance=" + num(set.tolerance));
+    if (set.dt_max > 0) overrides.push_back("integrator.dt_max=" + num(set.dt_max));
     overrides.push_back("system.seed=" + std::to_string(seed));
     overrides.push_back("output.dir=\"" + dir.string() + "\"");
     Scene scene = load_scene(file, overrides);
@@ -599,8 +608,12 @@ MeanSd mean_sd(const std::vector<double>& v) {
 
 int ensemble_scene(const Config& cfg, const std::string& scene_name) {
     const fs::path file = fs::path(STAPLES_BENCH_SCENES) / ("ensemble-" + scene_name + ".toml");
-    std::vector<EnsembleSetting> sets = {{Method::heun, 0.01}, {Method::heun, 0.02}};
-    for (double tol : cfg.tolerances) sets.push_back({Method::heun_adaptive, 0.02, tol});
+    std::vector<EnsembleSetting> sets = {{Method::heun, 0.01}};
+    for (double dt : cfg.dts)
+        if (dt != 0.01) sets.push_back({Method::heun, dt});
+    for (std::size_t k = 0; k < cfg.tolerances.size(); ++k)
+        sets.push_back({Method::heun_adaptive, 0.02, cfg.tolerances[k],
+                        k < cfg.tolerance_caps.size() ? cfg.tolerance_caps[k] : 0.0});
     if (!cfg.filter.empty()) {
         // The reference always runs; the filter picks among the others.
         const std::regex re(cfg.filter);
@@ -611,7 +624,7 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
     const auto& obs = ensemble_observables();
     const std::string stem = "ensemble_" + scene_name;
     std::ofstream csv(cfg.out / (stem + ".csv"));
-    csv << "scene,seed,method,dt,tolerance,wall_s,force_evaluations,steps,status";
+    csv << "scene,seed,method,dt,tolerance,dt_max,wall_s,force_evaluations,steps,status";
     for (const auto& o : obs) csv << "," << o.first;
     csv << "\n";
     // Seeds outer, settings inner: the settings alternate, so a change of the machine's
@@ -628,8 +641,8 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
             std::replace(status.begin(), status.end(), ',', ';');
             std::replace(status.begin(), status.end(), '"', '\'');
             csv << scene_name << "," << seed << "," << to_string(sets[i].method) << "," << sets[i].dt << ","
-                << sets[i].tolerance << "," << r.wall << "," << r.evaluations << "," << r.steps << ",\"" << status
-                << "\"";
+                << sets[i].tolerance << "," << sets[i].dt_max << "," << r.wall << "," << r.evaluations << "," << r.steps
+                << ",\"" << status << "\"";
             for (double v : r.obs) csv << "," << num(v);
             csv << "\n";
             csv.flush();
@@ -641,7 +654,7 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
     // The comparison with the reference (sets[0]).
     std::ofstream sum(cfg.out / (stem + "_summary.csv"));
     std::ofstream md(cfg.out / (stem + ".md"));
-    sum << "scene,method,dt,tolerance,starts,ok,wall_mean_s,wall_speedup_vs_heun_0.02,evaluations_mean,"
+    sum << "scene,method,dt,tolerance,dt_max,starts,ok,wall_mean_s,wall_speedup_vs_heun_0.02,evaluations_mean,"
            "evaluations_ratio_vs_heun_0.02";
     for (const auto& o : obs)
         sum << "," << o.first << "_mean," << o.first << "_sd," << o.first << "_diff," << o.first << "_se," << o.first
@@ -677,8 +690,8 @@ int ensemble_scene(const Config& cfg, const std::string& scene_name) {
         for (const EnsembleRun& r : runs[i]) ok += r.status == "ok";
         const auto [w, e] = wall_evals(i);
         sum << scene_name << "," << to_string(sets[i].method) << "," << sets[i].dt << "," << sets[i].tolerance << ","
-            << runs[i].size() << "," << ok << "," << num(w) << "," << num(w02 / w) << "," << num(e) << ","
-            << num(e02 / e);
+            << sets[i].dt_max << "," << runs[i].size() << "," << ok << "," << num(w) << "," << num(w02 / w) << ","
+            << num(e) << "," << num(e02 / e);
         char head[256];
         std::snprintf(head, sizeof head, "| %s | %d of %zu | %.1f | %.2fx | %.2fx |", sets[i].label().c_str(), ok,
                       runs[i].size(), w, w02 / w, e02 / e);
@@ -746,19 +759,30 @@ int main(int argc, char** argv) {
             cfg.floor = false;
         else if (a == "--reuse")
             cfg.reuse = true;
-        else if ((a == "--dt-max" || a == "--tolerances") && k + 1 < argc) {
+        else if ((a == "--dt-max" || a == "--tolerances" || a == "--dts") && k + 1 < argc) {
             std::istringstream list(argv[++k]);
             std::string item;
-            std::vector<double>& into = a == "--dt-max" ? cfg.dt_max : cfg.tolerances;
+            std::vector<double>& into = a == "--dt-max" ? cfg.dt_max : a == "--dts" ? cfg.dts : cfg.tolerances;
             into.clear();
+            if (a == "--tolerances") cfg.tolerance_caps.clear();
             while (std::getline(list, item, ',')) {
+                // --tolerances TOL:CAP gives that tolerance the cap integrator.dt_max = CAP.
                 char* end = nullptr;
                 const double v = std::strtod(item.c_str(), &end);
-                if (end == item.c_str() || *end != '\0' || !(v > 0)) {
-                    std::cerr << "bench_accuracy: " << a << ": expected positive numbers, got '" << item << "'\n";
+                double cap = 0.0;
+                bool bad = end == item.c_str() || !(v > 0);
+                if (!bad && *end == ':' && a == "--tolerances") {
+                    const char* c = end + 1;
+                    cap = std::strtod(c, &end);
+                    bad = end == c || !(cap > 0);
+                }
+                if (bad || *end != '\0') {
+                    std::cerr << "bench_accuracy: " << a << ": expected positive numbers"
+                              << (a == "--tolerances" ? " (TOL or TOL:DT_MAX)" : "") << ", got '" << item << "'\n";
                     return 2;
                 }
                 into.push_back(v);
+                if (a == "--tolerances") cfg.tolerance_caps.push_back(cap);
             }
         } else if (a == "--ensemble" && k + 1 < argc) {
             cfg.ensemble = std::atoi(argv[++k]);
@@ -780,7 +804,7 @@ int main(int argc, char** argv) {
             std::cerr << "usage: bench_accuracy [--quick] [--out DIR] [--scene relax|compress|shear] [--filter REGEX] "
                          "[--seeds K] [--first-seed S] [--no-floor] [--reuse] [--dt-max A,B]\n"
                          "       bench_accuracy --ensemble M [--scene compress|shear] [--out DIR] [--first-seed S] "
-                         "[--tolerances A,B] [--filter REGEX] [--set key=value]\n";
+                         "[--dts A,B] [--tolerances A,B:CAP] [--filter REGEX] [--set key=value]\n";
             return 2;
         }
     }

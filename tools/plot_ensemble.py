@@ -6,7 +6,8 @@
 Reads DIR/ensemble_{compress,shear}_summary.csv (those present) and writes
 DIR/ensemble.png: one panel per scene, the difference of each setting's ensemble mean
 from the reference's (Heun at dt = 0.01) in units of its combined standard error, one
-column per observable; the grey band is |z| <= 2, the unbiased range. Filled markers
+column per observable (the legend gives each setting's force evaluations against Heun at
+dt = 0.02); the grey band is |z| <= 2, the unbiased range. Filled markers
 are the combined z (the verdict), hollow ones the paired z (per-seed differences, the
 same seeds for every setting). It also prints a Markdown table per scene: the
 reference's ensemble mean +- its standard error, and each setting's difference from it
@@ -29,8 +30,13 @@ COLORS = ["tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple", "tab:b
 
 def label(r):
     if r["method"] == "heun_adaptive":
-        return "heun_adaptive tol=%g" % float(r["tolerance"])
-    return "%s dt=%g" % (r["method"], float(r["dt"]))
+        s = "heun_adaptive tol=%g" % float(r["tolerance"])
+    else:
+        s = "%s dt=%g" % (r["method"], float(r["dt"]))
+    cap = fnum(r.get("dt_max", "0"))
+    if math.isfinite(cap) and cap > 0:
+        s += " dt_max=%g" % cap
+    return s
 
 
 def fnum(x):
@@ -70,7 +76,8 @@ def main():
             c = COLORS[i % len(COLORS)]
             verdict = "unbiased" if r["unbiased"] == "yes" else "biased"
             ax.plot([j + off for j in x], z, "o", color=c,
-                    label="%s: %s, %.1f× faster" % (label(r), verdict, fnum(r["wall_speedup_vs_heun_0.02"])))
+                    label="%s: %s, %.2f× fewer evaluations" % (label(r), verdict,
+                                                                  fnum(r["evaluations_ratio_vs_heun_0.02"])))
             ax.plot([j + off for j in x], zp, "o", mfc="none", color=c, ms=5)
         ax.set_xticks(list(x))
         ax.set_xticklabels([name for _, name in obs])
