@@ -25,7 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 OBS = [("p", "p"), ("z", "⟨z⟩"), ("S2", "S₂"), ("theta2_deg", "θ₂ (°)"), ("omega_over_rate", "ω̄/γ̇"),
        ("energy", "energy")]
-COLORS = ["tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:olive"]
+COLORS = ["tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:olive", "tab:cyan",
+          "tab:pink", "tab:gray"]
 
 
 def label(r):
@@ -58,7 +59,7 @@ def main():
     scenes = [s for s in ("compress", "shear") if os.path.exists(os.path.join(out, "ensemble_%s_summary.csv" % s))]
     if not scenes:
         sys.exit("plot_ensemble: no ensemble_*_summary.csv in " + out)
-    fig, axes = plt.subplots(1, len(scenes), figsize=(6.5 * len(scenes), 5.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(scenes), figsize=(6.5 * len(scenes), 6.4), squeeze=False)
     for ax, scene in zip(axes[0], scenes):
         with open(os.path.join(out, "ensemble_%s_summary.csv" % scene)) as f:
             rows = list(csv.DictReader(f))
@@ -87,7 +88,7 @@ def main():
         lim = max([2.5] + [abs(fnum(r[k + "_z"])) * 1.15 for r in others for k, _ in obs
                            if math.isfinite(fnum(r[k + "_z"]))])
         ax.set_ylim(-lim, lim)
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=1)
         # The table.
         print("\n**%s** (%d starts per setting; the reference row is its ensemble mean ± standard error, "
               "the others the difference from it ± the combined standard error)\n" % (scene, m))
@@ -112,7 +113,7 @@ def main():
                  "(filled: combined z, the verdict; hollow: paired z; grey: |z| ≤ 2)", fontsize=10)
     fig.tight_layout()
     path = os.path.join(out, "ensemble.png")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     print("\nwrote " + path, file=sys.stderr)
 
 
