@@ -6,7 +6,8 @@
 Reads DIR/ensemble_{compress,shear}_summary.csv (those present) and writes
 DIR/ensemble.png: one panel per scene, the difference of each setting's ensemble mean
 from the reference's (Heun at dt = 0.01) in units of its combined standard error, one
-column per observable; the grey band is |z| <= 2, the unbiased range. Filled markers
+column per observable (the legend gives each setting's force evaluations against Heun at
+dt = 0.02); the grey band is |z| <= 2, the unbiased range. Filled markers
 are the combined z (the verdict), hollow ones the paired z (per-seed differences, the
 same seeds for every setting). It also prints a Markdown table per scene: the
 reference's ensemble mean +- its standard error, and each setting's difference from it
@@ -24,13 +25,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 OBS = [("p", "p"), ("z", "⟨z⟩"), ("S2", "S₂"), ("theta2_deg", "θ₂ (°)"), ("omega_over_rate", "ω̄/γ̇"),
        ("energy", "energy")]
-COLORS = ["tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:olive"]
+COLORS = ["tab:orange", "tab:blue", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:olive", "tab:cyan",
+          "tab:pink", "tab:gray"]
 
 
 def label(r):
     if r["method"] == "heun_adaptive":
-        return "heun_adaptive tol=%g" % float(r["tolerance"])
-    return "%s dt=%g" % (r["method"], float(r["dt"]))
+        s = "heun_adaptive tol=%g" % float(r["tolerance"])
+    else:
+        s = "%s dt=%g" % (r["method"], float(r["dt"]))
+    cap = fnum(r.get("dt_max", "0"))
+    if math.isfinite(cap) and cap > 0:
+        s += " dt_max=%g" % cap
+    return s
 
 
 def fnum(x):
@@ -52,7 +59,7 @@ def main():
     scenes = [s for s in ("compress", "shear") if os.path.exists(os.path.join(out, "ensemble_%s_summary.csv" % s))]
     if not scenes:
         sys.exit("plot_ensemble: no ensemble_*_summary.csv in " + out)
-    fig, axes = plt.subplots(1, len(scenes), figsize=(6.5 * len(scenes), 5.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(scenes), figsize=(6.5 * len(scenes), 6.4), squeeze=False)
     for ax, scene in zip(axes[0], scenes):
         with open(os.path.join(out, "ensemble_%s_summary.csv" % scene)) as f:
             rows = list(csv.DictReader(f))
@@ -70,7 +77,8 @@ def main():
             c = COLORS[i % len(COLORS)]
             verdict = "unbiased" if r["unbiased"] == "yes" else "biased"
             ax.plot([j + off for j in x], z, "o", color=c,
-                    label="%s: %s, %.1f× faster" % (label(r), verdict, fnum(r["wall_speedup_vs_heun_0.02"])))
+                    label="%s: %s, %.2f× fewer evaluations" % (label(r), verdict,
+                                                                  fnum(r["evaluations_ratio_vs_heun_0.02"])))
             ax.plot([j + off for j in x], zp, "o", mfc="none", color=c, ms=5)
         ax.set_xticks(list(x))
         ax.set_xticklabels([name for _, name in obs])
@@ -80,7 +88,7 @@ def main():
         lim = max([2.5] + [abs(fnum(r[k + "_z"])) * 1.15 for r in others for k, _ in obs
                            if math.isfinite(fnum(r[k + "_z"]))])
         ax.set_ylim(-lim, lim)
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=1)
         # The table.
         print("\n**%s** (%d starts per setting; the reference row is its ensemble mean ± standard error, "
               "the others the difference from it ± the combined standard error)\n" % (scene, m))
@@ -105,7 +113,7 @@ def main():
                  "(filled: combined z, the verdict; hollow: paired z; grey: |z| ≤ 2)", fontsize=10)
     fig.tight_layout()
     path = os.path.join(out, "ensemble.png")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     print("\nwrote " + path, file=sys.stderr)
 
 
