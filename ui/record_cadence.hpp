@@ -5,8 +5,8 @@
 /// frame. The decision is the project's Trigger::every (trigger.hpp, the cadence of
 /// `staples run`'s writers); when the clock moved more than one interval between two
 /// drawn frames (the speed is too high for the chosen interval) the frame is written
-/// once and the intervals skipped are counted as dropped, instead of the frame being
-/// repeated once per interval.
+/// once and the intervals skipped (Trigger::skipped) are counted as dropped, instead of
+/// the frame being repeated once per interval.
 
 #include "staples/trigger.hpp"
 
@@ -40,8 +40,8 @@ private:
     Clock clock_;
     double every_;
     Trigger trigger_;
-    std::optional<double> origin_, previous_;
-    long slot_ = 0, taken_ = 0, dropped_ = 0;
+    std::optional<double> previous_;  // the clock at the last frame asked (a reset goes back)
+    long taken_ = 0, dropped_ = 0;
 };
 
 }  // namespace staples::ui

@@ -79,6 +79,10 @@ public:
     double next_time() const;
     /// Whether asking would ever fire (never() and an empty any_of do not).
     bool can_fire() const;
+    /// For every(): the points of its grid that the last ask passed over without a fire
+    /// of their own (the clock moved more than one period between two asks; a late step
+    /// fires once and keeps the grid); 0 for the other kinds.
+    long long skipped() const;
 
     /// The grids' state as whitespace-separated tokens (checkpoint.hpp), and back; the
     /// structure is rebuilt from the scene, only its counters travel.

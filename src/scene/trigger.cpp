@@ -16,6 +16,7 @@ struct Trigger::Node {
     bool has_origin = false;
     double origin = 0.0;
     long long slot = 0;
+    long long skipped = 0;  // grid points the last fire passed over
     bool has_prev = false;
     double prev = 0.0;
     double wall_last = 0.0;  // clock wall: when the trigger last fired
@@ -31,6 +32,7 @@ struct Trigger::Node {
         n->has_origin = has_origin;
         n->origin = origin;
         n->slot = slot;
+        n->skipped = skipped;
         n->has_prev = has_prev;
         n->prev = prev;
         n->wall_last = wall_last;
@@ -82,6 +84,7 @@ struct Trigger::Node {
         if (!(period > 0)) return false;
         const double v = value(clock, m);
         if (clock == Clock::wall) return v - wall_last >= period;
+        skipped = 0;
         if (!has_origin) {
             has_origin = true;
             origin = v;
@@ -96,6 +99,7 @@ struct Trigger::Node {
         prev = v;
         const double k = std::floor((std::abs(v - origin) + slack) / period);
         if (!(k > static_cast<double>(slot))) return false;
+        skipped = static_cast<long long>(k) - slot - 1;
         slot = static_cast<long long>(k);
         return true;
     }
@@ -228,6 +232,7 @@ bool Trigger::operator()(const Moment& m) {
 
 double Trigger::next_time() const { return node_->next_time(); }
 bool Trigger::can_fire() const { return node_->can_fire(); }
+long long Trigger::skipped() const { return node_->kind == Node::Kind::every ? node_->skipped : 0; }
 void Trigger::save(std::ostream& out) const { node_->save(out); }
 void Trigger::load(std::istream& in) { node_->load(in); }
 

@@ -54,6 +54,23 @@ TEST(Trigger, ALongStepFiresOnceAndKeepsTheGrid) {
     EXPECT_TRUE(t(at_time(3.0)));
 }
 
+// The points of the grid a fire passed over (the viewer's recording counts them as
+// dropped frames); the first fire and the other kinds skip none.
+TEST(Trigger, SkippedCountsTheGridPointsALongStepPassedOver) {
+    Trigger t = Trigger::every(Clock::time, 1.0);
+    EXPECT_TRUE(t(at_time(0.0)));  // the origin
+    EXPECT_EQ(t.skipped(), 0);
+    EXPECT_TRUE(t(at_time(3.5)));  // passes 1, 2 and 3: fires once for 3
+    EXPECT_EQ(t.skipped(), 2);
+    EXPECT_TRUE(t(at_time(4.0)));
+    EXPECT_EQ(t.skipped(), 0);
+    EXPECT_FALSE(t(at_time(4.5)));
+    EXPECT_EQ(t.skipped(), 0);
+    Trigger any = Trigger::any_of({Trigger::at_start(), Trigger::every(Clock::time, 1.0, 0.0)});
+    EXPECT_TRUE(any(at_time(5.0)));
+    EXPECT_EQ(any.skipped(), 0);
+}
+
 TEST(Trigger, ZeroPeriodNeverFires) {
     Trigger t = Trigger::every(Clock::time, 0.0, 0.0);
     EXPECT_FALSE(t.can_fire());
