@@ -98,6 +98,11 @@ public:
         png_base_ = frames_;  // this comes before the first frame
     }
 
+    void note_outputs_in(OutputSet& outputs) override {
+        outputs_ = &outputs;
+        if (video_) outputs.note(video_file_);
+    }
+
     std::string summary_json() const override {
         nlohmann::json summary = {{"gl_contexts_created", contexts_created.load()},
                                   {"gl_backend", context_->backend()},
@@ -141,7 +146,6 @@ private:
             if (video_file_.has_parent_path()) check_directory_writable(video_file_.parent_path());
             video_ = std::make_unique<VideoEncoder>(video_file_, settings_.width, settings_.height,
                                                     settings_.video_settings);
-            note_output(video_file_);
         } catch (const std::invalid_argument& error) {
             const std::string message = error.what();
             const bool about_size = message.find("even width") != std::string::npos;
@@ -173,7 +177,11 @@ private:
 
     void open_worker() {
         worker_ = std::make_unique<FrameWorker>(worker_queue, [this](const RgbaImage& image, long index) {
-            if (png_pattern_) write_png(png_directory_ / png_pattern_->format(png_base_ + index), image);
+            if (png_pattern_) {
+                const std::filesystem::path file = png_directory_ / png_pattern_->format(png_base_ + index);
+                write_png(file, image);
+                if (outputs_) outputs_->note(file);
+            }
             if (video_) video_->add_frame(image);
         });
     }
@@ -186,7 +194,8 @@ private:
     std::unique_ptr<GlContext> context_;
     std::unique_ptr<SceneRenderer> renderer_;
     std::unique_ptr<FrameWorker> worker_;
-    long png_base_ = 0;  // the number of the worker's first frame (a resumed run goes on)
+    OutputSet* outputs_ = nullptr;  // the run's files (set before the first frame)
+    long png_base_ = 0;             // the number of the worker's first frame (a resumed run goes on)
     bool finished_ = false;
     long frames_ = 0;
 };

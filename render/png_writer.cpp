@@ -1,7 +1,5 @@
 #include "png_writer.hpp"
 
-#include "staples/output_dir.hpp"
-
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -20,7 +18,6 @@ void write_png(const std::filesystem::path& file, const RgbaImage& image) {
     std::error_code error;
     std::filesystem::rename(tmp, file, error);
     if (error) throw std::runtime_error("cannot rename " + tmp.string() + " into place: " + error.message());
-    note_output(file);
 }
 
 RgbaImage read_png(const std::filesystem::path& file) {

@@ -12,6 +12,8 @@
 
 namespace staples {
 
+class OutputSet;
+
 /// A consumer of snapshots (a PNG writer, a video encoder). Its trigger (trigger.hpp)
 /// says when it takes a frame: the run loop asks it once per instant, as it asks every
 /// writer's, and calls `consume` when it fires.
@@ -42,6 +44,10 @@ public:
     virtual long frames_taken() const { return 0; }
     /// Continues the count from a checkpoint (called before the first frame).
     virtual void resume_frames(long frames) { (void)frames; }
+    /// Where the sink notes the files it writes: the run's own set (output_dir.hpp), given
+    /// once the sink is open and before its first frame; what it has opened already (a
+    /// video file) it notes then.
+    virtual void note_outputs_in(OutputSet& outputs) { (void)outputs; }
     /// State for a checkpoint, as whitespace-separated tokens: the trigger's grid and
     /// frames_taken() (the engine writes the tokens; src/frame_sink.cpp).
     void save(std::ostream& out) const;

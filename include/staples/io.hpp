@@ -25,11 +25,19 @@ double cell_x(const Box& box, const Eigen::Vector2d& r);
 /// One frame as text, numbers with 17 significant digits so that it reloads bit for bit.
 std::string format_frame(const State& state, const ExtraColumns& extra = {});
 
+class OutputSet;
+
 /// Writes one frame to a temporary file beside `path`, fsync'd, and renames it into place.
 void write_state(const std::filesystem::path& path, const State& state, const ExtraColumns& extra = {});
+/// The same, and notes `path` in a run's `outputs` (output_dir.hpp).
+void write_state(OutputSet& outputs, const std::filesystem::path& path, const State& state,
+                 const ExtraColumns& extra = {});
 
 /// Appends one whole frame to a trajectory file.
 void append_frame(const std::filesystem::path& path, const State& state, const ExtraColumns& extra = {});
+/// The same, and notes `path` in a run's `outputs` (output_dir.hpp).
+void append_frame(OutputSet& outputs, const std::filesystem::path& path, const State& state,
+                  const ExtraColumns& extra = {});
 
 /// Moves every r_i to the reference point of `drag` so that the rods stay where they
 /// are (r_new = r_old + (c_old - c_new) R(theta) (0, 1)), then wraps the positions.
@@ -53,9 +61,12 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
 
 /// Writes text to a temporary file beside `path` (`path`.tmp) and renames it into
 /// place, so a reader never sees half a file; with `durable`, the data is fsync'd before
-/// the rename and the directory after it (for files whose loss would lose work). The path
-/// is noted as an output of the run (output_dir.hpp). Errors name the OS reason.
+/// the rename and the directory after it (for files whose loss would lose work). Errors
+/// name the OS reason.
 void write_file_atomic(const std::filesystem::path& path, const std::string& text, bool durable = false);
+/// The same, and notes `path` in a run's `outputs` (output_dir.hpp) once it is in place.
+void write_file_atomic(OutputSet& outputs, const std::filesystem::path& path, const std::string& text,
+                       bool durable = false);
 
 /// fsync of a file written in place (appended rows), so a checkpoint that counts its
 /// bytes never counts bytes a crash could lose. Silently does nothing when it cannot.

@@ -1,7 +1,7 @@
 #pragma once
 /// \file output_dir.hpp
-/// An output directory belongs to one run. Every file the project writes into a run
-/// directory is noted (note_output); the run lists them in DIR/manifest.json together
+/// An output directory belongs to one run. Every file a run writes into its directory is
+/// noted in the run's own OutputSet; the run lists them in DIR/manifest.json together
 /// with the run's identity (a hash of the scene as run and of its state file, and the
 /// seed). A new run into a directory that holds another run's outputs is refused unless
 /// it is given --overwrite, which first removes exactly the files the manifest lists (and
@@ -16,18 +16,28 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace staples {
 
-/// Records that `path` was written (by write_file_atomic, append_frame, the PNG writer,
-/// the video encoder, ...). Thread-safe; each path is kept once.
-void note_output(const std::filesystem::path& path);
+/// The files one run has written (owned by the run, handed to everything that writes
+/// for it: the writers, the frame sinks, write_file_atomic's and append_frame's noting
+/// forms). Thread-safe; each path is kept once.
+class OutputSet {
+public:
+    /// Records that `path` was written.
+    void note(const std::filesystem::path& path);
+    /// The noted paths that lie inside `dir`, relative to it, in order (and forgets them).
+    std::vector<std::string> take(const std::filesystem::path& dir);
 
-/// The noted paths that lie inside `dir`, relative to it (and forgets them).
-std::vector<std::string> take_noted_outputs(const std::filesystem::path& dir);
+private:
+    std::mutex mutex_;
+    std::set<std::string> paths_;
+};
 
 /// What makes two runs the same run.
 struct RunIdentity {

@@ -193,7 +193,11 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
     std::filesystem::rename(tmp, path, ec);
     if (ec) throw InputError(located(path.string(), 0, "", "cannot rename into place: " + ec.message()));
     if (durable) sync_directory_of(path);
-    note_output(path);
+}
+
+void write_file_atomic(OutputSet& outputs, const std::filesystem::path& path, const std::string& text, bool durable) {
+    write_file_atomic(path, text, durable);
+    outputs.note(path);
 }
 
 void sync_file(const std::filesystem::path& path) {
@@ -215,6 +219,10 @@ void write_state(const std::filesystem::path& path, const State& state, const Ex
     write_file_atomic(path, format_frame(state, extra), true);
 }
 
+void write_state(OutputSet& outputs, const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
+    write_file_atomic(outputs, path, format_frame(state, extra), true);
+}
+
 void append_frame(const std::filesystem::path& path, const State& state, const ExtraColumns& extra) {
     const std::string text = format_frame(state, extra);
     std::FILE* f = std::fopen(path.c_str(), "ab");
@@ -222,7 +230,12 @@ void append_frame(const std::filesystem::path& path, const State& state, const E
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     std::fclose(f);
     if (!ok) throw InputError(located(path.string(), 0, "", "write failed"));
-    note_output(path);
+}
+
+void append_frame(OutputSet& outputs, const std::filesystem::path& path, const State& state,
+                  const ExtraColumns& extra) {
+    append_frame(path, state, extra);
+    outputs.note(path);
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -7,12 +7,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <mutex>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
-#include <set>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,12 +18,6 @@ namespace staples {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::mutex noted_mutex;
-std::set<std::string>& noted() {
-    static std::set<std::string> paths;
-    return paths;
-}
 
 // A manifest entry is safe to remove when it is a plain relative path inside DIR.
 bool inside(const std::string& relative) {
@@ -51,20 +43,20 @@ std::string describe(const RunIdentity& id) {
 
 }  // namespace
 
-void note_output(const fs::path& path) {
-    const std::lock_guard<std::mutex> lock(noted_mutex);
-    noted().insert(path.lexically_normal().string());
+void OutputSet::note(const fs::path& path) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    paths_.insert(path.lexically_normal().string());
 }
 
-std::vector<std::string> take_noted_outputs(const fs::path& dir) {
-    const std::lock_guard<std::mutex> lock(noted_mutex);
+std::vector<std::string> OutputSet::take(const fs::path& dir) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     const fs::path base = dir.lexically_normal();
     std::vector<std::string> out;
-    for (auto it = noted().begin(); it != noted().end();) {
+    for (auto it = paths_.begin(); it != paths_.end();) {
         const std::string rel = fs::path(*it).lexically_relative(base).string();
         if (!rel.empty() && rel != "." && inside(rel)) {
             out.push_back(rel);
-            it = noted().erase(it);
+            it = paths_.erase(it);
         } else {
             ++it;
         }

@@ -362,10 +362,12 @@ struct StrainWindowSums {
 // stress_windows.csv are appended to as the run goes (truncated back on resume).
 class PaperObservables final : public Writer {
 public:
-    PaperObservables(Settings settings, const Scene& scene)
+    PaperObservables(Settings settings, const Scene& scene, OutputSet* outputs)
         : Writer(make_trigger(settings)),
           s_(std::move(settings)),
           out_dir_(scene.out_dir),
+          own_outputs_(outputs ? nullptr : std::make_unique<OutputSet>()),
+          outputs_(outputs ? *outputs : *own_outputs_),
           basic_(s_.block),
           order_(s_.block),
           p_theta_(s_.block),
@@ -381,9 +383,9 @@ public:
 
     void begin(bool resumed) override {
         if (resumed) return;  // the files hold what was written so far (load truncates them)
-        write_file_atomic(out_dir_ / "samples.csv", samples_header(), true);
+        write_file_atomic(outputs_, out_dir_ / "samples.csv", samples_header(), true);
         if (on("stress"))
-            write_file_atomic(out_dir_ / "stress_windows.csv",
+            write_file_atomic(outputs_, out_dir_ / "stress_windows.csv",
                               "strain_lo,strain_hi,strain,samples,p,p_err,sigma,sigma_err,z,z_err,mu\n", true);
     }
 
@@ -507,7 +509,7 @@ public:
         if (on("c_omega")) write_c_omega(dir, j, rate);
         if (on("fabric")) write_fabric(dir, j);
         if (on("stress")) write_stress(dir, j, rate);
-        write_file_atomic(dir / "observables.json", j.dump(2) + "\n", true);
+        write_file_atomic(outputs_, dir / "observables.json", j.dump(2) + "\n", true);
     }
 
     long written() const override { return samples_; }
@@ -674,7 +676,7 @@ private:
             const BlockEstimate e = p_theta_.estimate(static_cast<std::size_t>(k));
             text += row({k * width, (k + 1) * width, (k + 0.5) * width, e.mean, e.error, iso[k]});
         }
-        write_file_atomic(dir / "p_theta.csv", text, true);
+        write_file_atomic(outputs_, dir / "p_theta.csv", text, true);
     }
 
     // S_m, theta_m of the complex mean over all samples; errors from per-block values.
@@ -718,7 +720,7 @@ private:
             j["theta" + m + "_deg"] = json_number(r.angle * deg);
             j["theta" + m + "_deg_err"] = json_number(r.angle_err * deg);
         }
-        write_file_atomic(dir / "order.csv", text, true);
+        write_file_atomic(outputs_, dir / "order.csv", text, true);
     }
 
     // What a curve's bins say about themselves (docs/physics.md, "Pair counts and bounds").
@@ -787,7 +789,7 @@ private:
             const double S2 = r.S * r.S;
             const std::string name = k == 0 ? "g2" : "g4";
             const BinFlags f = bin_flags(g_[k], PairGeometry::radial);
-            write_file_atomic(dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0, f), true);
+            write_file_atomic(outputs_, dir / (name + ".csv"), curve_text(g_[k], "G", S2, 1.0, f), true);
             j[name + "_S_squared"] = json_number(S2);
             report_flags(j, name, "r", bin_centres(g_[k]), f, nullptr, "");
         }
@@ -813,7 +815,7 @@ private:
             text += row({x.back(), e.mean, e.error, norm, static_cast<double>(c_y_.pairs_in(k)), f.density[k],
                          f.sparse[k] ? 1.0 : 0.0, out_of_range.back() ? 1.0 : 0.0, c_y_.pair_normalised(k, {})});
         }
-        write_file_atomic(dir / "c_y.csv", text, true);
+        write_file_atomic(outputs_, dir / "c_y.csv", text, true);
         report_flags(j, "c_y", "x", x, f, &out_of_range, "C_y_norm = C_y(x)/C_y(0)");
         j["c_y_pair_norm_samples"] = c_y_.pooled_samples;
         // xi: the minimum of the mean curve over the bins not sparse; its error from the
@@ -829,8 +831,8 @@ private:
             block_xi.push_back(minimum_position(x, yb, flagged));
         }
         const BlockEstimate xe = plain_average(block_xi);
-        write_file_atomic(dir / "xi.csv", "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}),
-                          true);
+        write_file_atomic(outputs_, dir / "xi.csv",
+                          "xi,xi_err,blocks\n" + row({xi, xe.error, static_cast<double>(xe.samples)}), true);
         j["xi"] = json_number(xi);
         j["xi_err"] = json_number(xe.error);
     }
@@ -863,7 +865,7 @@ private:
         const BlockEstimate dt = rot_.estimate(w_dt);
         j["unwrapped_time"] = json_number(dt.samples > 0 ? dt.mean * static_cast<double>(dt.samples) : 0.0);
         j["unwrapped_intervals"] = dt.samples;
-        write_file_atomic(dir / "omega.csv", text, true);
+        write_file_atomic(outputs_, dir / "omega.csv", text, true);
     }
 
     void write_c_omega(const std::filesystem::path& dir, nlohmann::json& j, double rate) const {
@@ -888,7 +890,7 @@ private:
             out += lines[k + 2] + "," + fmt(norm) + "," + (out_of_range.back() ? "1" : "0") + "," +
                    fmt(c_w_.pair_normalised(k, {w.mean})) + "\n";
         }
-        write_file_atomic(dir / "c_omega.csv", out, true);
+        write_file_atomic(outputs_, dir / "c_omega.csv", out, true);
         report_flags(j, "c_omega", "r", bin_centres(c_w_), f, &out_of_range, "C_omega_norm = C~_omega(r)/C~_omega(0)");
         j["c_omega_pair_norm_samples"] = c_w_.pooled_samples;
         j["c_omega_0"] = json_number((s0.mean - w.mean * w.mean) * scale);
@@ -936,7 +938,7 @@ private:
         const BlockEstimate z = fabric_.estimate(2 * fabric_stride);
         line("z", z.mean, z.error);
         write_fabric_split(line, j);
-        write_file_atomic(dir / "fabric.csv", text, true);
+        write_file_atomic(outputs_, dir / "fabric.csv", text, true);
     }
 
     // R-hat's shape part and the rest (observables_fabric.hpp): Delta-lambda and lambda1's
@@ -985,11 +987,13 @@ private:
         line("Pxy", stress_.estimate(s_pxy));
         line("Pyx", stress_.estimate(s_pyx));
         line("Pyy", stress_.estimate(s_pyy));
-        write_file_atomic(dir / "stress.csv", text, true);
+        write_file_atomic(outputs_, dir / "stress.csv", text, true);
     }
 
     Settings s_;
     std::filesystem::path out_dir_;
+    std::unique_ptr<OutputSet> own_outputs_;  // without a run
+    OutputSet& outputs_;                      // the run's files
     StapleShape shape_;
     bool has_shape_ = false;
     long samples_ = 0;
@@ -1007,8 +1011,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Writer> make_observables(const toml::table& table, const Scene& scene) {
-    return std::make_unique<PaperObservables>(read_settings(table, scene), scene);
+std::unique_ptr<Writer> make_observables(const toml::table& table, const Scene& scene, OutputSet* outputs) {
+    return std::make_unique<PaperObservables>(read_settings(table, scene), scene, outputs);
 }
 
 }  // namespace staples

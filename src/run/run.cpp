@@ -105,10 +105,9 @@ struct StageStats {
     }
 };
 
-// summary.json: what ran, how it ended, the work it took, stage by stage.
-void write_summary(const Scene& scene, const RunOptions& options, const RunSummary& summary, const State& state,
-                   const std::string& scene_hash, bool resumed, long samples,
-                   const std::vector<StageStats>& stage_stats) {
+// summary.json's keys of every run: what ran, how it ended, the work it took.
+nlohmann::json summary_json(const Scene& scene, const RunOptions& options, const RunSummary& summary,
+                            const State& state, const std::string& scene_hash, bool resumed) {
     nlohmann::json j;
     j["version"] = version();
     j["scene_hash"] = scene_hash;
@@ -118,15 +117,22 @@ void write_summary(const Scene& scene, const RunOptions& options, const RunSumma
     j["command"] = options.command_line;
     j["seed"] = scene.seed;
     j["N"] = state.size();
-    j["integrator"] = to_string(scene.method);
-    j["dt"] = scene.dt;
     j["wall_seconds"] = summary.wall_seconds;
     j["steps"] = summary.steps;
     j["force_evaluations"] = summary.force_evaluations;
     j["neighbour_rebuilds"] = summary.neighbour_rebuilds;
     j["observable_passes"] = summary.observable_passes;
-    j["observable_samples"] = samples;
     j["final"] = {{"time", state.time}, {"phi", state.packing_fraction()}, {"strain", state.strain}, {"L", state.L}};
+    return j;
+}
+
+// ... and of a time integration: the integrator, the observables' samples, the renderers,
+// the step sizes stage by stage.
+void describe_integration(nlohmann::json& j, const Scene& scene, const RunOptions& options, long samples,
+                          const std::vector<StageStats>& stage_stats) {
+    j["integrator"] = to_string(scene.method);
+    j["dt"] = scene.dt;
+    j["observable_samples"] = samples;
     long contexts = 0;
     nlohmann::json sinks = nlohmann::json::array();
     for (auto& sink : options.sinks) {
@@ -148,7 +154,6 @@ void write_summary(const Scene& scene, const RunOptions& options, const RunSumma
                           {"force_evaluations_per_time", st.duration > 0 ? st.force_evaluations / st.duration : 0.0}});
     j["stages"] = stages;
     j["renderers"] = sinks;
-    write_file_atomic(scene.out_dir / "summary.json", j.dump(2) + "\n", true);
 }
 
 }  // namespace
@@ -170,15 +175,17 @@ namespace fs = std::filesystem;
 
 // What a run starts from. Resumed (issue 7): the checkpoint, and the scene.toml the run
 // was started with (the checkpoint names its hash, so a scene edited since is refused).
-// New: the scene's text as it will be written to DIR/scene.toml.
+// New: the scene's text as it will be written to DIR/scene.toml. An energy scene
+// (energy_run.hpp) keeps no checkpoint: resumed, it starts again (`restart`).
 struct StartPoint {
     std::optional<Checkpoint> ck;
+    bool restart = false;
     std::string scene_hash, scene_text;
 };
 
-StartPoint read_start_point(const Scene& scene, const RunOptions& options) {
+StartPoint read_start_point(const Scene& scene, const RunOptions& options, bool energy) {
     StartPoint p;
-    if (options.resume) {
+    if (options.resume && !energy) {
         const fs::path path = scene.out_dir / options.resume_from;
         p.ck = parse_checkpoint(read_file(path), path.string());
         if (p.ck->format < 4)
@@ -197,6 +204,7 @@ StartPoint read_start_point(const Scene& scene, const RunOptions& options) {
         text << "# scene as run by staples " << version() << " (from " << scene.file << ")\n" << scene.as_run << "\n";
         p.scene_text = text.str();
         p.scene_hash = hex64(fnv1a64(p.scene_text));
+        p.restart = options.resume;
     }
     return p;
 }
@@ -219,7 +227,16 @@ public:
         // One writer per directory: the lock comes before the claim reads the directory
         // (or, for a new directory, right after it is made) and before any write.
         if (fs::is_directory(scene_.out_dir, ec) && ::access(scene_.out_dir.c_str(), W_OK | X_OK) == 0) lock();
-        if (!start.ck) {
+        std::vector<std::string> keep;
+        if (start.restart) {
+            // Starts again, into the directory of the run it continues (its scene.toml kept).
+            if (const auto old = read_manifest(scene_.out_dir)) {
+                if (old->complete) return false;
+                manifest_.identity = old->identity;
+                claim.remove = old;
+            }
+            keep.push_back("scene.toml");
+        } else if (!start.ck) {
             if (scene_.state_file && fs::equivalent(*scene_.state_file, scene_.out_dir / "final.xyz", ec))
                 throw InputError(located(options_.out_key, 0, "",
                                          "the run would overwrite its own state file " + scene_.state_file->string()));
@@ -244,22 +261,26 @@ public:
                         "cannot create directory " + scene_.out_dir.string() + (ec ? ": " + ec.message() : "")));
         }
         lock();
-        take_noted_outputs(scene_.out_dir);  // only what this run writes from here on (its video included)
         open_sinks(existed);
         // Only now, with every check passed (the sinks' GL context and codec included), the
         // earlier run's files go (--overwrite), except those the sinks have just opened.
-        std::vector<std::string> opened = take_noted_outputs(scene_.out_dir);
-        if (claim.remove) remove_run_files(scene_.out_dir, *claim.remove, opened, options_.output_patterns);
+        std::vector<std::string> opened = outputs_.take(scene_.out_dir);
+        keep.insert(keep.end(), opened.begin(), opened.end());
+        if (claim.remove) remove_run_files(scene_.out_dir, *claim.remove, keep, options_.output_patterns);
         manifest_.files.insert(manifest_.files.end(), opened.begin(), opened.end());
-        if (!start.ck) {
-            write_file_atomic(scene_.out_dir / "scene.toml", start.scene_text, true);
-            update_manifest(false);
-        }
+        if (start.restart)
+            manifest_.files.push_back("scene.toml");
+        else if (!start.ck)
+            write_file_atomic(outputs_, scene_.out_dir / "scene.toml", start.scene_text, true);
+        if (!start.ck) update_manifest(false);
         return true;
     }
 
+    // The files this run has written.
+    OutputSet& outputs() { return outputs_; }
+
     void update_manifest(bool complete) {
-        for (auto& f : take_noted_outputs(scene_.out_dir)) manifest_.files.push_back(std::move(f));
+        for (auto& f : outputs_.take(scene_.out_dir)) manifest_.files.push_back(std::move(f));
         manifest_.files.push_back(manifest_name);
         manifest_.complete = complete;
         write_manifest(scene_.out_dir, manifest_);
@@ -281,6 +302,7 @@ private:
         }
         try {
             options_.open_sinks(options_);
+            for (auto& sink : options_.sinks) sink->note_outputs_in(outputs_);
         } catch (...) {
             // The sinks are the last check (a GL context, a codec): leave no directory
             // behind that this run made.
@@ -295,19 +317,22 @@ private:
     const Scene& scene_;
     RunOptions& options_;
     Manifest manifest_;
+    OutputSet outputs_;
 };
 
-// A run in progress: the state, the stepper, the writers, the counters.
+// A run in progress: the state, the stepper (or, for an energy scene, its EnergyStage),
+// the writers, the counters.
 class Run {
 public:
     Run(const Scene& scene, RunOptions& options, StartPoint start, State state, std::vector<Leg> legs,
-        OutputDirectory& dir)
+        OutputDirectory& dir, EnergyStage* energy)
         : scene_(scene),
           options_(options),
           start_(std::move(start)),
           state_(std::move(state)),
           legs_(std::move(legs)),
           dir_(dir),
+          energy_(energy),
           stepper_(state_.shape, StepperSettings::of(scene)),
           wall_start_(std::chrono::steady_clock::now()) {
         for (const Leg& leg : legs_) durations_.push_back(leg.duration);
@@ -315,25 +340,20 @@ public:
         make_writers();
         if (start_.ck)
             resume(*start_.ck);
-        else
+        else if (!energy_)
             stepper_.resume(legs_, 0, 0, Flow{});
     }
 
     RunSummary run() {
         try {
-            if (!start_.ck) {
-                Moment m = moment();
-                m.start = true;
-                write_due(m, ProtocolPosition{});
-            }
-            while (summary_.status == "ok") {
-                stepper_.begin_leg(state_);
-                if (stepper_.finished()) break;
-                run_leg();
-            }
+            if (energy_)
+                run_energy();
+            else
+                run_legs();
         } catch (const SimulationError& e) {
             summary_.status = std::string("failed: ") + e.what();
-            write_state(scene_.out_dir / "last_good.xyz", state_);
+            // An energy run's final.xyz is the state its minimisation reached.
+            if (!energy_) write_state(dir_.outputs(), scene_.out_dir / "last_good.xyz", state_);
         }
         finish();
         summary_.final_state = state_;
@@ -375,6 +395,32 @@ public:
 
 private:
     ForceField& forces() { return stepper_.forces(); }
+
+    void run_legs() {
+        if (!start_.ck) {
+            Moment m = moment(state_);
+            m.start = true;
+            write_due(m, ProtocolPosition{}, state_);
+        }
+        while (summary_.status == "ok") {
+            stepper_.begin_leg(state_);
+            if (stepper_.finished()) break;
+            run_leg();
+        }
+    }
+
+    // The energy stage in place of the legs: every minimised state is an instant at a
+    // leg's end (a minimize scene's state as given, the run's start).
+    void run_energy() {
+        energy_->run(state_, forces(), options_.stop, [&](const QuasistaticTrial& t, const State& s, bool start) {
+            Moment m = moment(s);
+            m.start = start;
+            m.leg_end = !start;
+            write_due(m, ProtocolPosition{}, s, &t);
+        });
+        summary_.steps = energy_->iterations();
+        if (energy_->interrupted()) summary_.status = "interrupted";
+    }
 
     // The writers in the order they write at an instant; the checkpoint comes last, so
     // that it holds what the others wrote at the same instant.
@@ -424,11 +470,11 @@ private:
         return what.str();
     }
 
-    Moment moment() const {
+    Moment moment(const State& s) const {
         Moment m;
-        m.time = state_.time;
-        m.strain = state_.strain;
-        m.phi = state_.packing_fraction();
+        m.time = s.time;
+        m.strain = s.strain;
+        m.phi = s.packing_fraction();
         m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
         return m;
     }
@@ -441,8 +487,10 @@ private:
         return t;
     }
 
-    // Asks every writer's trigger; computes what the due ones need once; writes.
-    void write_due(const Moment& m, const ProtocolPosition& at) {
+    // Asks every writer's trigger; computes what the due ones need once; writes. `s` is
+    // the run's state, or an energy run's minimised state `trial`.
+    void write_due(const Moment& m, const ProtocolPosition& at, const State& s,
+                   const QuasistaticTrial* trial = nullptr) {
         std::vector<Writer*> due;
         Needs needs;
         for (const auto& w : writers_) {
@@ -451,24 +499,25 @@ private:
             needs |= w->needs();
         }
         if (due.empty()) return;
-        Instant in{state_, m};
+        Instant in{s, m};
+        in.trial = trial;
         in.shear_rate = shear_rate_;
         in.compression_rate = compression_rate_;
         // The counters before the contact pass (which may rebuild the neighbour list).
         in.counters = RunCounters{summary_.steps, forces().rebuilds(), forces().evaluations(), forces().reports(),
                                   stepper_.current_dt()};
         std::optional<ContactReport> report;
-        if (needs.contacts) report = forces().report(state_.position, state_.theta, state_.box());
+        if (needs.contacts) report = forces().report(s.position, s.theta, s.box());
         in.position = at;
-        in.done = (done_time_ + (state_.time - leg_t0_)) / std::max(total_time_, 1e-300);
+        in.done = (done_time_ + (s.time - leg_t0_)) / std::max(total_time_, 1e-300);
         in.report = report ? &*report : nullptr;
         std::optional<Snapshot> plain, with_contacts;
         for (Writer* w : due) {
             const Needs n = w->needs();
             if (!n.snapshot) continue;
             if (n.contacts && !with_contacts)
-                with_contacts = make_snapshot(state_, &*report, shear_rate_, compression_rate_);
-            if (!n.contacts && !plain) plain = make_snapshot(state_, nullptr, shear_rate_, compression_rate_);
+                with_contacts = make_snapshot(s, &*report, shear_rate_, compression_rate_);
+            if (!n.contacts && !plain) plain = make_snapshot(s, nullptr, shear_rate_, compression_rate_);
         }
         in.snapshot = plain ? &*plain : nullptr;
         in.snapshot_with_contacts = with_contacts ? &*with_contacts : nullptr;
@@ -493,13 +542,13 @@ private:
             ++summary_.steps;
             stats.rejected += info.rejected;
             stats.add(info.h);
-            Moment m = moment();
+            Moment m = moment(state_);
             m.leg_end = info.leg_end;
             m.stop = options_.stop && options_.stop->load();
             // (leg, step): `step` steps of `leg` done; a finished leg is step 0 of the next.
             const ProtocolPosition at = info.leg_end ? ProtocolPosition{k + 1, 0, flow.t0, flow.L0, flow.strain0}
                                                      : ProtocolPosition{k, info.step, flow.t0, flow.L0, flow.strain0};
-            write_due(m, at);
+            write_due(m, at, state_);
             if (m.stop) {
                 summary_.status = "interrupted";
                 break;
@@ -512,15 +561,15 @@ private:
     }
 
     // Every writer's finish, final.xyz, the counters; the summary and the last
-    // checkpoint are writers too and come last.
+    // checkpoint are writers too and come last (a run without checkpoints: the manifest).
     void finish() {
-        Instant last{state_, moment()};
+        Instant last{state_, moment(state_)};
         last.shear_rate = shear_rate_;
         last.compression_rate = compression_rate_;
         for (auto& w : writers_) {
             if (w.get() == checkpoint_writer_) continue;
             if (w.get() == summary_writer_) {
-                write_state(scene_.out_dir / "final.xyz", state_);
+                write_state(dir_.outputs(), scene_.out_dir / "final.xyz", state_);
                 summary_.force_evaluations = forces().evaluations();
                 summary_.neighbour_rebuilds = forces().rebuilds();
                 summary_.observable_passes = forces().reports();
@@ -529,7 +578,10 @@ private:
             }
             w->finish(last);
         }
-        checkpoint_writer_->finish(last);
+        if (checkpoint_writer_)
+            checkpoint_writer_->finish(last);
+        else
+            dir_.update_manifest(summary_.status == "ok");
     }
 
     void write_checkpoint_file(const std::string& text) {
@@ -543,9 +595,9 @@ private:
             fs::remove(link, e);
             fs::create_hard_link(path, link, e);
             if (!e) fs::rename(link, previous, e);
-            if (!e) note_output(previous);
+            if (!e) dir_.outputs().note(previous);
         }
-        write_file_atomic(path, text, true);
+        write_file_atomic(dir_.outputs(), path, text, true);
     }
 
     friend class CheckpointWriter;
@@ -557,6 +609,7 @@ private:
     State state_;
     std::vector<Leg> legs_;
     OutputDirectory& dir_;
+    EnergyStage* energy_;  // an energy scene's stage, in place of the legs
     Stepper stepper_;
     std::chrono::steady_clock::time_point wall_start_;
     std::vector<double> durations_;
@@ -602,9 +655,15 @@ public:
     std::string name() const override { return "summary"; }
     void write(const Instant&) override {}
     void finish(const Instant&) override {
-        write_summary(run_.scene_, run_.options_, run_.summary_, run_.state_, run_.start_.scene_hash,
-                      run_.start_.ck.has_value(), run_.observables_ ? run_.observables_->written() : 0,
-                      run_.stage_stats_);
+        const StartPoint& start = run_.start_;
+        nlohmann::json j = summary_json(run_.scene_, run_.options_, run_.summary_, run_.state_, start.scene_hash,
+                                        start.ck.has_value() || start.restart);
+        if (run_.energy_)
+            run_.energy_->describe(j);
+        else
+            describe_integration(j, run_.scene_, run_.options_, run_.observables_ ? run_.observables_->written() : 0,
+                                 run_.stage_stats_);
+        write_file_atomic(run_.dir_.outputs(), run_.scene_.out_dir / "summary.json", j.dump(2) + "\n", true);
     }
 
 private:
@@ -614,6 +673,14 @@ private:
 void Run::make_writers() {
     const double t0 = state_.time;  // a resumed run's writers take their grids' origins from the checkpoint
     leg_t0_ = t0;
+    if (energy_) {
+        writers_.push_back(energy_->make_progress(options_.progress_mode != ProgressMode::none || options_.progress));
+        writers_.push_back(energy_->make_rows(dir_.outputs()));
+        writers_.push_back(std::make_unique<SummaryWriter>(*this));
+        summary_writer_ = writers_.back().get();
+        for (auto& w : writers_) w->begin(false);
+        return;
+    }
     ProgressSettings progress;
     progress.mode = options_.progress_mode != ProgressMode::none ? options_.progress_mode
                     : options_.progress                          ? ProgressMode::terminal
@@ -622,11 +689,11 @@ void Run::make_writers() {
     progress.description = description();
     progress.first_steps = start_.ck ? static_cast<long>(start_.ck->steps) : 0;
     writers_.push_back(make_progress_writer(progress));
-    writers_.push_back(make_measurement_writer(scene_, t0));
-    writers_.push_back(make_trajectory_writer(scene_, t0));
+    writers_.push_back(make_measurement_writer(scene_, t0, dir_.outputs()));
+    writers_.push_back(make_trajectory_writer(scene_, t0, dir_.outputs()));
     for (auto& sink : options_.sinks) writers_.push_back(make_sink_writer(*sink));
     if (scene_.observables) {
-        writers_.push_back(make_observables(*scene_.observables, scene_));
+        writers_.push_back(make_observables(*scene_.observables, scene_, &dir_.outputs()));
         observables_ = writers_.back().get();
     }
     writers_.push_back(std::make_unique<SummaryWriter>(*this));
@@ -684,15 +751,19 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         ~ReleaseLock() { lock.release(); }
     } release_lock{options.lock};
     const StopFlagScope stop_scope(options.stop);
-    check_scene_budget(scene, options);                                   // before placement: N and phi0 are known
-    if (is_energy_scene(scene)) return run_energy_scene(scene, options);  // minimize, quasistatic
+    check_scene_budget(scene, options);  // before placement: N and phi0 are known
     // Everything is validated before anything is written: the checkpoint, the state, the
-    // stage lengths (so that no run fails after hours on bad input), the observables, the
-    // output directory (issue 16).
-    StartPoint start = read_start_point(scene, options);
+    // stage lengths (so that no run fails after hours on bad input) or the energy stage,
+    // the observables, the output directory (issue 16).
+    const bool energy = is_energy_scene(scene);  // minimize, quasistatic
+    StartPoint start = read_start_point(scene, options, energy);
     State state = start.ck ? start.ck->state : initial_state(scene);
-    std::vector<Leg> legs = start.ck ? scene_legs(scene, start.ck->durations) : scene_legs(scene, state);
+    std::vector<Leg> legs = energy     ? std::vector<Leg>{}
+                            : start.ck ? scene_legs(scene, start.ck->durations)
+                                       : scene_legs(scene, state);
     if (!start.ck && scene.state_file) check_scene_budget(scene, options, state);
+    std::optional<EnergyStage> stage;
+    if (energy) stage.emplace(scene, state);
     if (scene.observables) (void)make_observables(*scene.observables, scene);
     OutputDirectory dir(scene, options);
     if (!dir.open(start)) {
@@ -701,7 +772,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options) {
         summary.final_state = state;
         return summary;
     }
-    Run run(scene, options, std::move(start), std::move(state), std::move(legs), dir);
+    Run run(scene, options, std::move(start), std::move(state), std::move(legs), dir, stage ? &*stage : nullptr);
     return run.run();
 }
 

@@ -50,9 +50,10 @@ Trigger with_start(double every, double t0) {
 
 class MeasurementRows final : public Writer {
 public:
-    MeasurementRows(const Scene& scene, double t0)
+    MeasurementRows(const Scene& scene, double t0, OutputSet& outputs)
         : Writer(Trigger::any_of({with_start(scene.every, t0), Trigger::at_leg_end()})),
           scene_(scene),
+          outputs_(outputs),
           path_(scene.out_dir / "measurements.csv") {}
     std::string name() const override { return "measurements"; }
     Needs needs() const override { return Needs{scene_.needs_contacts(), false}; }
@@ -61,7 +62,7 @@ public:
         if (resumed) return;  // the file holds the rows written so far
         std::string header;
         for (std::size_t k = 0; k < scene_.columns.size(); ++k) header += (k ? "," : "") + scene_.columns[k];
-        write_file_atomic(path_, header + "\n");
+        write_file_atomic(outputs_, path_, header + "\n");
     }
     void write(const Instant& in) override {
         const MeasurementCounters counters{in.counters.rebuilds, in.counters.evaluations, in.counters.dt};
@@ -83,26 +84,28 @@ public:
 
 private:
     const Scene& scene_;
+    OutputSet& outputs_;
     std::filesystem::path path_;
 };
 
 class TrajectoryFrames final : public Writer {
 public:
-    TrajectoryFrames(const Scene& scene, double t0)
+    TrajectoryFrames(const Scene& scene, double t0, OutputSet& outputs)
         : Writer(scene.trajectory_every > 0 ? with_start(scene.trajectory_every, t0) : Trigger::never()),
           scene_(scene),
+          outputs_(outputs),
           path_(scene.out_dir / "trajectory.xyz") {}
     std::string name() const override { return "trajectory"; }
     // With [output] trajectory_omega, theta-dot_i as the renderer's omega colour computes it.
     Needs needs() const override { return Needs{scene_.trajectory_omega, false}; }
     bool lands() const override { return true; }
     void begin(bool resumed) override {
-        if (on() && !resumed) write_file_atomic(path_, "");
+        if (on() && !resumed) write_file_atomic(outputs_, path_, "");
     }
     void write(const Instant& in) override {
         ExtraColumns extra;
         if (scene_.trajectory_omega) extra.angular_velocity = angular_velocities(in.state, *in.report, in.shear_rate);
-        append_frame(path_, in.state, extra);
+        append_frame(outputs_, path_, in.state, extra);
     }
     void save(std::ostream& out) const override {
         Writer::save(out);
@@ -116,14 +119,18 @@ public:
     }
     void finish(const Instant&) override {
         if (!on()) return;
-        for (const std::string& format : scene_.trajectory_formats)
-            write_trajectory_as(read_trajectory(path_), format,
-                                scene_.out_dir / (format == "gsd" ? "trajectory.gsd" : "trajectory.ovito.xyz"));
+        for (const std::string& format : scene_.trajectory_formats) {
+            const std::filesystem::path out =
+                scene_.out_dir / (format == "gsd" ? "trajectory.gsd" : "trajectory.ovito.xyz");
+            write_trajectory_as(read_trajectory(path_), format, out);
+            outputs_.note(out);
+        }
     }
 
 private:
     bool on() const { return scene_.trajectory_every > 0; }
     const Scene& scene_;
+    OutputSet& outputs_;
     std::filesystem::path path_;
 };
 
@@ -147,11 +154,11 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Writer> make_measurement_writer(const Scene& scene, double t0) {
-    return std::make_unique<MeasurementRows>(scene, t0);
+std::unique_ptr<Writer> make_measurement_writer(const Scene& scene, double t0, OutputSet& outputs) {
+    return std::make_unique<MeasurementRows>(scene, t0, outputs);
 }
-std::unique_ptr<Writer> make_trajectory_writer(const Scene& scene, double t0) {
-    return std::make_unique<TrajectoryFrames>(scene, t0);
+std::unique_ptr<Writer> make_trajectory_writer(const Scene& scene, double t0, OutputSet& outputs) {
+    return std::make_unique<TrajectoryFrames>(scene, t0, outputs);
 }
 std::unique_ptr<Writer> make_sink_writer(FrameSink& sink) { return std::make_unique<SinkFrames>(sink); }
 

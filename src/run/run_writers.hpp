@@ -3,9 +3,10 @@
 /// The writers (writer.hpp) of a run's own files: measurements.csv, trajectory.xyz (and
 /// its converted copies), and the frame sinks (renderers) wrapped as writers.
 /// Checkpoints and summary.json are written by writers in run.cpp, which read the run's
-/// own state.
+/// own state. Each notes the files it writes in the run's `outputs` (output_dir.hpp).
 
 #include "frame_sink.hpp"
+#include "output_dir.hpp"
 #include "run.hpp"
 #include "scene.hpp"
 #include "writer.hpp"
@@ -18,11 +19,11 @@ namespace staples {
 
 /// Rows of measurements.csv: at the run's start, every [output] `every` of time counted
 /// from `t0` (landed on exactly by heun_adaptive) and at the end of every stage.
-std::unique_ptr<Writer> make_measurement_writer(const Scene& scene, double t0);
+std::unique_ptr<Writer> make_measurement_writer(const Scene& scene, double t0, OutputSet& outputs);
 /// Frames of trajectory.xyz: at the start and every [output] trajectory_every from `t0`
 /// (landed on exactly); at the end, the copies in the scene's trajectory_formats.
 /// Without trajectory_every, never.
-std::unique_ptr<Writer> make_trajectory_writer(const Scene& scene, double t0);
+std::unique_ptr<Writer> make_trajectory_writer(const Scene& scene, double t0, OutputSet& outputs);
 /// A frame sink as a writer: its own trigger, a snapshot with contacts when it needs them.
 std::unique_ptr<Writer> make_sink_writer(FrameSink& sink);
 

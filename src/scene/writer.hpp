@@ -51,6 +51,8 @@ struct ProtocolPosition {
     double t0 = 0.0, L0 = 0.0, strain0 = 0.0;
 };
 
+struct QuasistaticTrial;
+
 /// Everything a writer may read at an instant. `report` and `snapshot` are set when
 /// some due writer needs them (and null otherwise).
 struct Instant {
@@ -64,6 +66,7 @@ struct Instant {
     const ContactReport* report = nullptr;
     const Snapshot* snapshot = nullptr;                ///< without contacts
     const Snapshot* snapshot_with_contacts = nullptr;  ///< with contacts, z_i and energies
+    const QuasistaticTrial* trial = nullptr;           ///< an energy run's minimised state (energy_run.hpp)
 };
 
 class Writer {

@@ -3,6 +3,7 @@
 #include "checkpoint.hpp"
 #include "error.hpp"
 #include "helpers.hpp"
+#include "io.hpp"
 #include "output_dir.hpp"
 #include "scene.hpp"
 #include "scene_keys.hpp"
@@ -92,6 +93,27 @@ TEST(OutputDir, ClaimRefusesAnotherRunAndReportsTheSameOne) {
     ASSERT_TRUE(legacy.remove);
     remove_run_files(run, *legacy.remove);
     EXPECT_FALSE(fs::exists(run / "summary.json"));
+}
+
+// The files a run wrote are noted in that run's own set, not in the process: two sets
+// see only their own files, a write without a set notes nothing, and take() gives the
+// paths inside the directory (relative, sorted) once.
+TEST(OutputDir, EachRunNotesItsFilesInItsOwnSet) {
+    const auto dir = test::scratch_dir("outdir_outputs");
+    const fs::path a = dir / "a", b = dir / "b";
+    fs::create_directories(a / "sub");
+    fs::create_directories(b);
+    OutputSet first, second;
+    write_file_atomic(first, a / "summary.json", "{}\n", true);
+    write_file_atomic(first, a / "sub" / "x.csv", "x\n");
+    write_file_atomic(second, b / "summary.json", "{}\n");
+    write_file_atomic(a / "plain.txt", "not noted\n");
+    first.note(dir / "outside.txt");
+    EXPECT_EQ(second.take(a), std::vector<std::string>{});
+    EXPECT_EQ(first.take(a), (std::vector<std::string>{"sub/x.csv", "summary.json"}));
+    EXPECT_EQ(first.take(a), std::vector<std::string>{});  // taken once
+    EXPECT_EQ(first.take(dir), std::vector<std::string>{"outside.txt"});
+    EXPECT_EQ(second.take(b), std::vector<std::string>{"summary.json"});
 }
 
 TEST(OutputDir, PatternMatching) {
