@@ -78,11 +78,14 @@ struct SetPace {
 };
 /// Runs the stages one after another, each a leg of the Stepper's protocol that ends
 /// exactly where its StageEnd says (the physics thread moves on between two steps); then
-/// relaxes. `id` comes back in ViewFrame::programme_id. The stages' speed and paused are
-/// replaced by the current ones.
+/// relaxes. With `scene` (the stages are that scene's), the legs are the scene's own,
+/// scene_legs (stepper.hpp) from the state the programme starts at, as `staples run`
+/// runs them; the stages' controls then show them. `id` comes back in
+/// ViewFrame::programme_id. The stages' speed and paused are replaced by the current ones.
 struct RunProgramme {
     std::vector<ProgrammeStage> stages;
     long id = 0;
+    std::optional<Scene> scene;
 };
 /// One step while paused.
 struct StepOnce {};

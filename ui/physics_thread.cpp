@@ -34,6 +34,18 @@ constexpr auto publish_interval = std::chrono::microseconds(16000);
 // the physics would otherwise take them), while the physics keeps >= 80 % of its time.
 constexpr auto ui_frame_budget = std::chrono::microseconds(4000);
 
+// A system of the viewer's system controls, placed by random sequential addition.
+State placed_system(const SystemSpec& spec) {
+    ShapeSpec shape;  // the viewer's shape chooser (docs/physics.md, "Other shapes")
+    shape.kind = spec.shape;
+    shape.A = spec.A;
+    shape.drag = spec.drag;
+    shape.diameters = {bidisperse_diameters[0], bidisperse_diameters[1]};
+    shape.fractions = {0.5, 0.5};
+    shape.rods = {{0.0, 0.0, spec.A, 0.0}, {0.0, 0.0, 0.0, spec.A}};
+    return random_sequential_addition(make_shape(shape), spec.N, spec.phi0, spec.seed);
+}
+
 double wrapped_angle(double theta) {
     const double turn = 2.0 * std::numbers::pi;
     return theta - turn * std::floor(theta / turn);
@@ -77,6 +89,7 @@ struct PhysicsThread::Simulation {
     std::vector<double> theta_before;
     // A preset's programme: its stages run as legs of the protocol, one at a time.
     std::vector<ProgrammeStage> programme;
+    std::vector<Leg> programme_legs;  // a scene's programme: its legs (scene_legs), one per stage
     std::size_t stage = 0;
     long programme_id = 0;
     bool programme_done = false;
@@ -122,9 +135,11 @@ struct PhysicsThread::Simulation {
             to_target = 0.0;
             if (epsilon != 0.0 && !(epsilon > 0.0 && phi >= target - reached) &&
                 !(epsilon < 0.0 && phi <= target + reached))
-                to_target = std::log(target / phi) / (2.0 * epsilon);
+                to_target = compression_time(phi, target, epsilon);
         }
-        if (in_programme()) {
+        if (in_programme() && stage < programme_legs.size()) {
+            legs = {programme_legs[stage], Leg{}};
+        } else if (in_programme()) {
             const StageEnd& end = programme[stage].end;
             double T = INFINITY;
             if (end.at_target && compressing) T = std::min(T, to_target);
@@ -174,6 +189,14 @@ struct PhysicsThread::Simulation {
         programme = p.stages;
         programme_id = p.id;
         programme_done = false;
+        programme_legs.clear();
+        if (p.scene) {
+            try {
+                programme_legs = scene_legs(*p.scene, state);
+            } catch (const InputError& e) {
+                error = e.what();  // a stage the viewer cannot run (minimize, quasistatic)
+            }
+        }
         start_stage(0);
     }
 
@@ -276,21 +299,11 @@ void PhysicsThread::drain_samples(std::vector<Sample>& out) {
 void PhysicsThread::run() {
     Simulation sim;
     sim.controls = initial_controls_;
-    auto build = [&](const SystemSpec& spec) {
-        try {
-            ShapeSpec shape;  // the viewer's shape chooser (docs/physics.md, "Other shapes")
-            shape.kind = spec.shape;
-            shape.A = spec.A;
-            shape.drag = spec.drag;
-            shape.diameters = {bidisperse_diameters[0], bidisperse_diameters[1]};
-            shape.fractions = {0.5, 0.5};
-            shape.rods = {{0.0, 0.0, spec.A, 0.0}, {0.0, 0.0, 0.0, spec.A}};
-            sim.adopt(random_sequential_addition(make_shape(shape), spec.N, spec.phi0, spec.seed));
-        } catch (const std::exception& e) {
-            sim.error = e.what();
-        }
-    };
-    build(initial_system_);
+    try {
+        sim.adopt(placed_system(initial_system_));
+    } catch (const std::exception& e) {
+        sim.error = e.what();
+    }
     if (!sim.stepper) sim.adopt(random_sequential_addition(StapleShape::make(4.0, DragModel::thin_rod), 1, 0.05, 1));
 
     long serial = 0;
@@ -365,67 +378,79 @@ void PhysicsThread::run() {
             edits.swap(edits_);
         }
         const bool edited = !edits.empty();
-        for (Edit& edit : edits) {
-            if (auto* set = std::get_if<SetControls>(&edit))
-                sim.set_controls(set->controls);
-            else if (auto* run = std::get_if<RunProgramme>(&edit))
-                sim.run_programme(*run);
-            else if (auto* pace = std::get_if<SetPace>(&edit)) {
-                sim.controls.speed = pace->speed;
-                sim.controls.paused = pace->paused;
-                if (!pace->paused) sim.error.clear();
-            } else if (std::holds_alternative<StepOnce>(edit))
-                ++step_requests;
-            else if (auto* reset = std::get_if<ResetSystem>(&edit))
-                build(reset->system);
-            else if (auto* load = std::get_if<LoadScene>(&edit)) {
-                try {
-                    // The scene's integration: its method (heun_adaptive too), skin and guard.
-                    sim.controls.stepping = StepperSettings::of(load->scene);
-                    sim.adopt(initial_state(load->scene));
-                } catch (const std::exception& e) {
-                    sim.error = e.what();
-                }
-            } else if (std::holds_alternative<ClearStatistics>(edit))
-                sim.clear_statistics("cleared by hand");
-        }
-        edits.clear();
-
-        const auto start = Clock::now();
-        if (sim.controls.speed > 0.0) {
-            // Simulated time follows the wall clock; a budget cap keeps a slow step from snowballing.
-            time_budget += sim.controls.speed * std::chrono::duration<double>(start - last_wall).count();
-            time_budget = std::min(time_budget, sim.controls.speed * 0.1 + sim.stepper->current_dt());
-        }
-        last_wall = start;
-        bool stepped = false;
-        try {
-            if (sim.controls.paused) {
-                time_budget = 0.0;
-                for (; step_requests > 0; --step_requests) {
-                    sim.step();
-                    stepped = true;
-                }
-            } else {
-                step_requests = 0;
-                while (Clock::now() - start < publish_interval) {
-                    if (sim.controls.speed > 0.0 && time_budget < sim.stepper->current_dt()) break;
-                    const double h = sim.step();
-                    if (sim.controls.speed > 0.0) time_budget -= h;
-                    stepped = true;
-                }
-            }
-        } catch (const SimulationError& e) {
-            sim.error = e.what();
-            sim.controls.paused = true;
-            step_requests = 0;
-        }
+        apply_edits(sim, edits, step_requests);
+        const bool stepped = advance(sim, step_requests, time_budget, last_wall);
         if (stepped || edited || !sim.error.empty()) publish();
         if (stepped && !sim.controls.paused) {
             std::unique_lock lock(frame_mutex_);
             taken_signal_.wait_for(lock, ui_frame_budget, [&] { return taken_serial_ == serial; });
         }
     }
+}
+
+void PhysicsThread::apply_edits(Simulation& sim, std::deque<Edit>& edits, long& step_requests) {
+    for (Edit& edit : edits) {
+        if (auto* set = std::get_if<SetControls>(&edit))
+            sim.set_controls(set->controls);
+        else if (auto* run = std::get_if<RunProgramme>(&edit))
+            sim.run_programme(*run);
+        else if (auto* pace = std::get_if<SetPace>(&edit)) {
+            sim.controls.speed = pace->speed;
+            sim.controls.paused = pace->paused;
+            if (!pace->paused) sim.error.clear();
+        } else if (std::holds_alternative<StepOnce>(edit))
+            ++step_requests;
+        else if (auto* reset = std::get_if<ResetSystem>(&edit)) {
+            try {
+                sim.adopt(placed_system(reset->system));
+            } catch (const std::exception& e) {
+                sim.error = e.what();
+            }
+        } else if (auto* load = std::get_if<LoadScene>(&edit)) {
+            try {
+                // The scene's integration: its method (heun_adaptive too), skin and guard.
+                sim.controls.stepping = StepperSettings::of(load->scene);
+                sim.adopt(initial_state(load->scene));
+            } catch (const std::exception& e) {
+                sim.error = e.what();
+            }
+        } else if (std::holds_alternative<ClearStatistics>(edit))
+            sim.clear_statistics("cleared by hand");
+    }
+    edits.clear();
+}
+
+bool PhysicsThread::advance(Simulation& sim, long& step_requests, double& time_budget, Clock::time_point& last_wall) {
+    const auto start = Clock::now();
+    if (sim.controls.speed > 0.0) {
+        // Simulated time follows the wall clock; a budget cap keeps a slow step from snowballing.
+        time_budget += sim.controls.speed * std::chrono::duration<double>(start - last_wall).count();
+        time_budget = std::min(time_budget, sim.controls.speed * 0.1 + sim.stepper->current_dt());
+    }
+    last_wall = start;
+    bool stepped = false;
+    try {
+        if (sim.controls.paused) {
+            time_budget = 0.0;
+            for (; step_requests > 0; --step_requests) {
+                sim.step();
+                stepped = true;
+            }
+        } else {
+            step_requests = 0;
+            while (Clock::now() - start < publish_interval) {
+                if (sim.controls.speed > 0.0 && time_budget < sim.stepper->current_dt()) break;
+                const double h = sim.step();
+                if (sim.controls.speed > 0.0) time_budget -= h;
+                stepped = true;
+            }
+        }
+    } catch (const SimulationError& e) {
+        sim.error = e.what();
+        sim.controls.paused = true;
+        step_requests = 0;
+    }
+    return stepped;
 }
 
 }  // namespace staples::ui

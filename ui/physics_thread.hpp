@@ -9,6 +9,7 @@
 #include "staples/staple.hpp"
 
 #include <Eigen/Core>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -75,6 +76,12 @@ public:
 private:
     struct Simulation;
     void run();
+    // The queued edits, applied between two steps; StepOnce adds to `step_requests`.
+    void apply_edits(Simulation& sim, std::deque<Edit>& edits, long& step_requests);
+    // Steps for one publish interval (or the requested single steps while paused) within
+    // the time budget of the speed; true when it stepped.
+    bool advance(Simulation& sim, long& step_requests, double& time_budget,
+                 std::chrono::steady_clock::time_point& last_wall);
 
     std::mutex edit_mutex_;
     std::condition_variable edit_signal_;

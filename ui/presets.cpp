@@ -44,8 +44,9 @@ Preset preset_from_scene(const Scene& scene) {
         } else if (stage.protocol == Protocol::compress) {
             c.drive = stage.rate > 0 ? Drive::compress : Drive::decompress;
             c.compression_rate = std::abs(stage.rate);
-            // A compression of fixed duration runs towards the densest (or sparsest) state.
-            c.target_phi = stage.until_phi ? *stage.until_phi : (stage.rate > 0 ? 0.99 : 1e-3);
+            // The physics thread runs the scene's own legs (RunProgramme::scene): a
+            // compression of fixed duration needs no target.
+            if (stage.until_phi) c.target_phi = *stage.until_phi;
         }
         ps.end.at_target = stage.until_phi.has_value();
         ps.end.strain = stage.strain;

@@ -252,7 +252,7 @@ void Viewer::apply_preset(const Preset& preset, bool rebuild) {
     controls_.speed = speed;
     controls_.paused = paused;
     push_controls();
-    physics_->push(RunProgramme{programme_, ++programme_id_});
+    physics_->push(RunProgramme{programme_, ++programme_id_, preset.scene});
 }
 
 // Shows the stage the physics thread runs: its controls replace the widgets' when the

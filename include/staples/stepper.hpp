@@ -54,6 +54,12 @@ std::vector<Leg> scene_legs(const Scene& scene, const StapleShape& shape, int N,
 /// The same with the lengths known (a checkpoint's).
 std::vector<Leg> scene_legs(const Scene& scene, const std::vector<double>& durations);
 
+/// The time a compression at rate `epsilon` (phi grows as e^{2 epsilon t}) takes from
+/// phi_from to phi_to: ln(phi_to / phi_from) / (2 epsilon), negative when the rate moves
+/// phi away from phi_to. The length of a compress stage with until_phi (scene_legs) and
+/// of the viewer's compression to its target.
+double compression_time(double phi_from, double phi_to, double epsilon);
+
 /// What one step did.
 struct StepInfo {
     double h = 0.0;        ///< the step taken

@@ -23,7 +23,7 @@ double stage_duration(const Scene& scene, const Stage& stage, int index, double 
     else if (stage.strain)
         T = *stage.strain / std::abs(stage.rate);
     else if (stage.until_phi) {
-        T = std::log(*stage.until_phi / phi_now) / (2.0 * stage.rate);
+        T = compression_time(phi_now, *stage.until_phi, stage.rate);
         if (T < 0) {
             std::ostringstream msg;
             msg << "rate " << stage.rate << " moves phi away from until_phi = " << *stage.until_phi << " (phi is "
@@ -51,6 +51,10 @@ Leg leg_of(const Stage& st, double duration) {
 }
 
 }  // namespace
+
+double compression_time(double phi_from, double phi_to, double epsilon) {
+    return std::log(phi_to / phi_from) / (2.0 * epsilon);
+}
 
 std::vector<Leg> scene_legs(const Scene& scene, const State& start) {
     return scene_legs(scene, start.shape, start.size(), start.L);

@@ -118,7 +118,7 @@ TEST(PhysicsThread, ProgrammeStagesLandExactlyOnTheirEnds) {
     shear.controls.shear_rate = 0.03;
     shear.end.strain = 0.05;
     PhysicsThread physics(c, SystemSpec{24, 4.0, DragModel::thin_rod, 0.3, 1});
-    physics.push(RunProgramme{{compress, shear}, 7});
+    physics.push(RunProgramme{{compress, shear}, 7, {}});
     const ViewFrame shearing =
         wait_for(physics, [](const ViewFrame& f) { return f.programme_id == 7 && f.programme_stage == 1; });
     EXPECT_EQ(shearing.controls.drive, Drive::shear);
@@ -133,10 +133,34 @@ TEST(PhysicsThread, ProgrammeStagesLandExactlyOnTheirEnds) {
     timed.end.strain.reset();
     timed.end.duration = 0.5;
     const double strain0 = done.snapshot.strain;
-    physics.push(RunProgramme{{timed}, 8});
+    physics.push(RunProgramme{{timed}, 8, {}});
     const ViewFrame timed_done =
         wait_for(physics, [](const ViewFrame& f) { return f.programme_id == 8 && f.programme_done; });
     EXPECT_NEAR(timed_done.snapshot.strain - strain0, 0.03 * 0.5, 1e-12);
+}
+
+// A scene's programme runs the scene's own legs (scene_legs, as `staples run`): a
+// compression of fixed duration ends where its duration says, phi0 e^{2 epsilon T}, with
+// no target of the viewer's, and the shear after it ends on its strain.
+TEST(PhysicsThread, AScenesProgrammeRunsTheScenesOwnLegs) {
+    const Scene scene = parse_scene(
+        "[system]\nN = 24\nA = 4.0\nphi0 = 0.3\nseed = 1\n[integrator]\ndt = 0.02\n"
+        "[[stage]]\nprotocol = \"compress\"\nrate = 0.05\nduration = 1.0\n"
+        "[[stage]]\nprotocol = \"shear\"\nrate = 0.03\nstrain = 0.05\n",
+        "test.toml", ".");
+    const Preset preset = preset_from_scene(scene);
+    Controls c = preset.programme.front().controls;
+    c.drive = Drive::relax;  // phi stays where the placement put it until the programme runs
+    c.speed = 10.0;
+    PhysicsThread physics(c, SystemSpec{24, 4.0, DragModel::thin_rod, 0.3, 1});
+    const ViewFrame start = wait_for(physics, [](const ViewFrame&) { return true; });
+    const double phi0 = start.snapshot.packing_fraction;
+    physics.push(RunProgramme{preset.programme, 9, scene});
+    const ViewFrame done =
+        wait_for(physics, [](const ViewFrame& f) { return f.programme_id == 9 && f.programme_done; });
+    EXPECT_TRUE(done.error.empty()) << done.error;
+    EXPECT_NEAR(done.snapshot.packing_fraction, phi0 * std::exp(2.0 * 0.05 * 1.0), 1e-9);
+    EXPECT_NEAR(done.snapshot.strain, 0.05, 1e-12);
 }
 
 }  // namespace
