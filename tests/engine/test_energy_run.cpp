@@ -106,6 +106,9 @@ TEST(EnergyScene, AMinimizeRunSeparatesTwoStaplesAndWritesItsFiles) {
     EXPECT_LT(test::brute_force(f).energy / 2, 1e-16);
     const nlohmann::json m = nlohmann::json::parse(test::slurp(dir / "out" / "manifest.json"));
     EXPECT_TRUE(m["complete"].get<bool>());
+    // The manifest lists exactly the files this run noted in its own set (no checkpoint).
+    EXPECT_EQ(m["files"],
+              nlohmann::json::array({"final.xyz", "manifest.json", "measurements.csv", "scene.toml", "summary.json"}));
     // The same run again is complete: nothing to do.
     RunOptions again;
     again.overwrite = false;
