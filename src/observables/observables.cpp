@@ -61,8 +61,13 @@ constexpr std::pair<RecordPart, const char*> tagged_parts[] = {{RecordPart::pool
 // <phi>, <|shear rate|>.
 class PaperObservables final : public Writer {
 public:
-    PaperObservables(Settings settings, const Scene& scene)
-        : Writer(make_trigger(settings)), s_(std::move(settings)), out_dir_(scene.out_dir), basic_(s_.block) {
+    PaperObservables(Settings settings, const Scene& scene, OutputSet* outputs)
+        : Writer(make_trigger(settings)),
+          s_(std::move(settings)),
+          out_dir_(scene.out_dir),
+          basic_(s_.block),
+          own_outputs_(outputs ? nullptr : std::make_unique<OutputSet>()),
+          outputs_(outputs ? *outputs : *own_outputs_) {
         // In the order of the record's shares and of samples.csv's columns.
         auto order = std::make_unique<OrderObservable>(s_);
         auto rotation = std::make_unique<RotationObservable>(s_);
@@ -85,8 +90,8 @@ public:
         if (resumed) return;  // the files hold what was written so far (load truncates them)
         std::string header = "t,strain,phi,rate";
         for (const auto& o : all_) header += o->columns();
-        write_file_atomic(out_dir_ / "samples.csv", header + "\n", true);
-        for (const auto& o : all_) o->begin(out_dir_);
+        write_file_atomic(outputs_, out_dir_ / "samples.csv", header + "\n", true);
+        for (const auto& o : all_) o->begin(out_dir_, outputs_);
     }
 
     void write(const Instant& in) override {
@@ -124,9 +129,9 @@ public:
             j["phi"] = json_number(phi.mean);
             j["phi_err"] = json_number(phi.error);
         }
-        const PaperReport report{out_dir_, j, samples_, rate, has_shape_ ? &shape_ : nullptr};
+        const PaperReport report{out_dir_, j, outputs_, samples_, rate, has_shape_ ? &shape_ : nullptr};
         for (const auto& o : all_) o->finish(report);
-        write_file_atomic(out_dir_ / "observables.json", j.dump(2) + "\n", true);
+        write_file_atomic(outputs_, out_dir_ / "observables.json", j.dump(2) + "\n", true);
     }
 
     long written() const override { return samples_; }
@@ -200,14 +205,16 @@ private:
     StapleShape shape_;
     bool has_shape_ = false;
     long samples_ = 0;
-    BlockSeries basic_;  // phi, |shear rate|
+    BlockSeries basic_;                       // phi, |shear rate|
+    std::unique_ptr<OutputSet> own_outputs_;  // without a run
+    OutputSet& outputs_;                      // the run's files
     std::vector<std::unique_ptr<PaperObservable>> all_;
 };
 
 }  // namespace
 
-std::unique_ptr<Writer> make_observables(const toml::table& table, const Scene& scene) {
-    return std::make_unique<PaperObservables>(read_settings(table, scene), scene);
+std::unique_ptr<Writer> make_observables(const toml::table& table, const Scene& scene, OutputSet* outputs) {
+    return std::make_unique<PaperObservables>(read_settings(table, scene), scene, outputs);
 }
 
 }  // namespace staples

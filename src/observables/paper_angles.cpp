@@ -69,7 +69,7 @@ void OrderObservable::finish(const PaperReport& r) {
         r.json["theta" + m + "_deg"] = json_number(o.angle * deg);
         r.json["theta" + m + "_deg_err"] = json_number(o.angle_err * deg);
     }
-    write_file_atomic(r.dir / "order.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "order.csv", text, true);
 }
 
 void OrderObservable::save(RecordPart part, std::ostream& out) const {
@@ -96,7 +96,7 @@ void PThetaObservable::finish(const PaperReport& r) {
         const BlockEstimate e = series_.estimate(static_cast<std::size_t>(k));
         text += csv_row({k * width, (k + 1) * width, (k + 0.5) * width, e.mean, e.error, iso[k]});
     }
-    write_file_atomic(r.dir / "p_theta.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "p_theta.csv", text, true);
 }
 
 void PThetaObservable::save(RecordPart part, std::ostream& out) const {

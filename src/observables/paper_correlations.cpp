@@ -182,7 +182,7 @@ void GmObservable::finish(const PaperReport& r) {
         const double S2 = o.S * o.S;
         const std::string name = k == 0 ? "g2" : "g4";
         const BinFlags f = bin_flags(curves_[k], PairGeometry::radial, s_);
-        write_file_atomic(r.dir / (name + ".csv"), curve_text(curves_[k], "G", S2, 1.0, f, r.samples), true);
+        write_file_atomic(r.outputs, r.dir / (name + ".csv"), curve_text(curves_[k], "G", S2, 1.0, f, r.samples), true);
         r.json[name + "_S_squared"] = json_number(S2);
         report_flags(r.json, name, "r", curves_[k].centres(), f, nullptr, "");
     }
@@ -227,7 +227,7 @@ void CyObservable::finish(const PaperReport& r) {
         text += csv_row({x.back(), e.mean, e.error, norm, static_cast<double>(curve_.pairs_in(k)), f.density[k],
                          f.sparse[k] ? 1.0 : 0.0, out_of_range.back() ? 1.0 : 0.0, curve_.pair_normalised(k, {})});
     }
-    write_file_atomic(r.dir / "c_y.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "c_y.csv", text, true);
     report_flags(r.json, "c_y", "x", x, f, &out_of_range, "C_y_norm = C_y(x)/C_y(0)");
     r.json["c_y_pair_norm_samples"] = curve_.pooled_samples;
     write_xi(r, x, y, flagged);
@@ -249,8 +249,8 @@ void CyObservable::write_xi(const PaperReport& r, const std::vector<double>& x, 
         block_xi.push_back(minimum_position(x, yb, flagged));
     }
     const BlockEstimate xe = plain_average(block_xi);
-    write_file_atomic(r.dir / "xi.csv", "xi,xi_err,blocks\n" + csv_row({xi, xe.error, static_cast<double>(xe.samples)}),
-                      true);
+    write_file_atomic(r.outputs, r.dir / "xi.csv",
+                      "xi,xi_err,blocks\n" + csv_row({xi, xe.error, static_cast<double>(xe.samples)}), true);
     r.json["xi"] = json_number(xi);
     r.json["xi_err"] = json_number(xe.error);
 }
@@ -285,7 +285,7 @@ void COmegaObservable::finish(const PaperReport& r) {
         out += lines[k + 2] + "," + fmt(norm) + "," + (out_of_range.back() ? "1" : "0") + "," +
                fmt(curve_.pair_normalised(k, {w.mean})) + "\n";
     }
-    write_file_atomic(r.dir / "c_omega.csv", out, true);
+    write_file_atomic(r.outputs, r.dir / "c_omega.csv", out, true);
     report_flags(r.json, "c_omega", "r", curve_.centres(), f, &out_of_range, "C_omega_norm = C~_omega(r)/C~_omega(0)");
     r.json["c_omega_pair_norm_samples"] = curve_.pooled_samples;
     r.json["c_omega_0"] = json_number((s0.mean - w.mean * w.mean) * scale);

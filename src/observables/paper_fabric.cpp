@@ -48,7 +48,7 @@ void FabricObservable::finish(const PaperReport& r) {
     const BlockEstimate z = series_.estimate(2 * stride);
     line("z", z.mean, z.error);
     write_split(line, r.json);
-    write_file_atomic(r.dir / "fabric.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "fabric.csv", text, true);
 }
 
 // Each tensor's components, its anisotropy and direction of the mean tensor, errors from

@@ -4,6 +4,7 @@
 // files and its keys of observables.json at the end, and saves and restores its own
 // share of the checkpoint record.
 
+#include "output_dir.hpp"
 #include "paper_settings.hpp"
 #include "staple.hpp"
 #include "writer.hpp"
@@ -42,6 +43,7 @@ private:
 struct PaperReport {
     std::filesystem::path dir;
     nlohmann::json& json;
+    OutputSet& outputs;  ///< the run's files (output_dir.hpp): every file written is noted here
     long samples = 0;
     double rate = 0.0;                   ///< mean |shear rate| over the samples (NaN without)
     const StapleShape* shape = nullptr;  ///< the staples' shape (none before the first sample)
@@ -60,7 +62,10 @@ public:
     /// Its columns of samples.csv (each with a leading comma; none by default).
     virtual std::string columns() const { return ""; }
     /// Called at the start of a run that is not resumed (its files' headers).
-    virtual void begin(const std::filesystem::path& dir) const { (void)dir; }
+    virtual void begin(const std::filesystem::path& dir, OutputSet& outputs) const {
+        (void)dir;
+        (void)outputs;
+    }
     /// Adds the sample; appends its columns' values to `row`.
     virtual void sample(const PaperSample& s, std::string& row) = 0;
     /// Writes its files and keys.

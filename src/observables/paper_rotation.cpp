@@ -52,7 +52,7 @@ void RotationObservable::finish(const PaperReport& r) {
     const BlockEstimate dt = series_.estimate(w_dt);
     r.json["unwrapped_time"] = json_number(dt.samples > 0 ? dt.mean * static_cast<double>(dt.samples) : 0.0);
     r.json["unwrapped_intervals"] = dt.samples;
-    write_file_atomic(r.dir / "omega.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "omega.csv", text, true);
 }
 
 void RotationObservable::save(RecordPart part, std::ostream& out) const {

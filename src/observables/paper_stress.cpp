@@ -23,10 +23,10 @@ void StressObservable::Window::add(const std::array<double, 3>& x) {
     }
 }
 
-void StressObservable::begin(const std::filesystem::path& dir) const {
+void StressObservable::begin(const std::filesystem::path& dir, OutputSet& outputs) const {
     if (on_)
-        write_file_atomic(dir / windows_file, "strain_lo,strain_hi,strain,samples,p,p_err,sigma,sigma_err,z,z_err,mu\n",
-                          true);
+        write_file_atomic(outputs, dir / windows_file,
+                          "strain_lo,strain_hi,strain,samples,p,p_err,sigma,sigma_err,z,z_err,mu\n", true);
 }
 
 void StressObservable::sample(const PaperSample& s, std::string& row) {
@@ -85,7 +85,7 @@ void StressObservable::finish(const PaperReport& r) {
     line("Pxy", series_.estimate(s_pxy));
     line("Pyx", series_.estimate(s_pyx));
     line("Pyy", series_.estimate(s_pyy));
-    write_file_atomic(r.dir / "stress.csv", text, true);
+    write_file_atomic(r.outputs, r.dir / "stress.csv", text, true);
 }
 
 void StressObservable::save(RecordPart part, std::ostream& out) const {

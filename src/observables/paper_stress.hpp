@@ -15,7 +15,7 @@ public:
     explicit StressObservable(const Settings& s, std::filesystem::path dir)
         : on_(s.on("stress")), strain_window_(s.strain_window), dir_(std::move(dir)), series_(s.block) {}
     std::string columns() const override { return on_ ? ",p,sigma,z,energy" : ""; }
-    void begin(const std::filesystem::path& dir) const override;
+    void begin(const std::filesystem::path& dir, OutputSet& outputs) const override;
     void sample(const PaperSample& s, std::string& row) override;
     void finish(const PaperReport& r) override;
     void save(RecordPart part, std::ostream& out) const override;
