@@ -1,4 +1,5 @@
-add_executable(staples main.cpp commands.cpp sweep.cpp export_command.cpp)
+add_executable(staples main.cpp commands.cpp sweep.cpp sweep_file.cpp sweep_identity.cpp sweep_runners.cpp
+               sweep_collect.cpp export_command.cpp)
 target_link_libraries(staples PRIVATE staples_engine CLI11::CLI11 nlohmann_json::nlohmann_json staples_warnings)
 # Command-line code lives here (app/), never in the libraries: `staples render` and
 # `staples view` are built with the renderer and the viewer they drive.

@@ -28,9 +28,9 @@ for h in $harnesses; do
   # The sweep harness also compiles the sweep reader and the viewer's script reader.
   extra=()
   # (As the engine's CMake target does, they use the toml++ shared library, not its headers.)
-  [ "$h" = sweep ] && extra=(-DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -Iapp -Iui app/sweep.cpp ui/view_script.cpp)
+  [ "$h" = sweep ] && extra=(-DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -Iapp -Iui app/sweep_file.cpp ui/view_script.cpp)
   if [ ! -x "$bin" ] || [ "$src" -nt "$bin" ] || [ "$build/src/libstaples_engine.a" -nt "$bin" ] ||
-     { [ "$h" = sweep ] && { [ app/sweep.cpp -nt "$bin" ] || [ ui/view_script.cpp -nt "$bin" ]; }; }; then
+     { [ "$h" = sweep ] && { [ app/sweep_file.cpp -nt "$bin" ] || [ ui/view_script.cpp -nt "$bin" ]; }; }; then
     echo "fuzz: building $bin"
     clang++ -std=c++20 $san -fsanitize=fuzzer -pthread "${includes[@]}" "$src" "${extra[@]}" \
       "$build/src/libstaples_engine.a" -ltomlplusplus -o "$bin"
