@@ -379,15 +379,8 @@ py::array render_state(const State& state, int width, int height, const std::str
 }
 #endif
 
-}  // namespace
-
-PYBIND11_MODULE(_core, m) {
-    m.doc() = "Staples engine: state files, forces, simulations and the headless renderer";
-    m.attr("__version__") = version();
-    auto input_error = py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
-    py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
-    (void)input_error;
-
+// staples.State: a configuration, its arrays viewed in place.
+void bind_state(py::module_& m) {
     py::class_<State, std::shared_ptr<State>>(
         m, "State",
         "N particles: positions r_i, angles theta_i, box side L, strain, time, and their shape.\n\n"
@@ -458,7 +451,10 @@ PYBIND11_MODULE(_core, m) {
                    " L=" + std::to_string(s.L) + " phi=" + std::to_string(s.packing_fraction()) +
                    " strain=" + std::to_string(s.strain) + " time=" + std::to_string(s.time) + ">";
         });
+}
 
+// The module's functions: state files, evaluation, rod axes, trajectory export.
+void bind_functions(py::module_& m) {
     m.def(
         "read_state",
         [](const std::filesystem::path& path, const std::optional<std::string>& drag) {
@@ -487,7 +483,10 @@ PYBIND11_MODULE(_core, m) {
         },
         py::arg("trajectory"), py::arg("to"), py::arg("out"),
         "Writes an extended-XYZ trajectory as `to` = 'ovito' (rods as spherocylinders) or 'gsd'");
+}
 
+// staples._Simulation: a scene run from Python.
+void bind_simulation(py::module_& m) {
     py::class_<Simulation>(m, "_Simulation")
         .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&>(),
              py::arg("scene"), py::arg("overrides"), py::arg("out"))
@@ -500,7 +499,10 @@ PYBIND11_MODULE(_core, m) {
         .def_property_readonly("ran", &Simulation::ran)
         .def_property_readonly("steps", &Simulation::steps)
         .def_property_readonly("stage", &Simulation::stage);
+}
 
+// staples.render (where the renderer is built) and has_render.
+void bind_render(py::module_& m) {
 #ifdef STAPLES_HAVE_RENDER
     m.def("render", &render_state, py::arg("state"), py::arg("width") = 512, py::arg("height") = 512,
           py::arg("color") = "distinct", py::arg("contacts") = false, py::arg("images") = true,
@@ -510,4 +512,19 @@ PYBIND11_MODULE(_core, m) {
 #else
     m.attr("has_render") = false;
 #endif
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "Staples engine: state files, forces, simulations and the headless renderer";
+    m.attr("__version__") = version();
+    auto input_error = py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+    py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+    (void)input_error;
+
+    bind_state(m);
+    bind_functions(m);
+    bind_simulation(m);
+    bind_render(m);
 }

@@ -272,131 +272,144 @@ void Viewer::follow_programme() {
     controls_.paused = paused;
 }
 
-// Sets one named setting as its widget would; false with a message when the value is bad.
-bool Viewer::apply_setting(const std::string& key, const std::string& value, std::string& message) {
+// A setting's key and value as apply_setting received them, the value as a number
+// where it is one, and the message a bad value leaves.
+struct Viewer::SettingValue {
+    const std::string& key;
+    const std::string& value;
+    std::string& message;
     double number = 0.0;
-    bool flag = false;
-    const bool numeric = [&] {
-        try {
-            std::size_t used = 0;
-            number = std::stod(value, &used);
-            return used == value.size() && std::isfinite(number);
-        } catch (const std::exception&) {
-            return false;
-        }
-    }();
-    auto need_number = [&](double lo, double hi) {
+    bool numeric = false;
+
+    // True when the value is a number in [lo, hi]; else false with the message.
+    bool need_number(double lo, double hi) const {
         if (numeric && number >= lo && number <= hi) return true;
         message =
             key + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], not '" + value + "'";
         return false;
-    };
+    }
+    // True with flag set when the value is on or off; else false with the message.
+    bool need_flag(bool& flag) const {
+        if (parse_bool(value, flag)) return true;
+        message = key + " must be on or off";
+        return false;
+    }
+    // False with the message (a bad value).
+    bool fail(const std::string& why) const {
+        message = why;
+        return false;
+    }
+};
+
+std::optional<bool> Viewer::apply_control_setting(const SettingValue& v) {
+    const std::string& key = v.key;
+    const double number = v.number;
     if (key == "protocol") {
-        if (!parse_drive(value, controls_.drive)) {
-            message = "unknown protocol '" + value + "'";
-            return false;
-        }
-        user_edit();
+        if (!parse_drive(v.value, controls_.drive)) return v.fail("unknown protocol '" + v.value + "'");
     } else if (key == "target_phi") {
-        if (!need_number(1e-4, 0.95)) return false;
+        if (!v.need_number(1e-4, 0.95)) return false;
         controls_.target_phi = number;
-        user_edit();
     } else if (key == "compression_rate") {
-        if (!need_number(-10, 10)) return false;
-        if (number == 0.0) {
-            message = "compression_rate must be non-zero (use protocol relax)";
-            return false;
-        }
+        if (!v.need_number(-10, 10)) return false;
+        if (number == 0.0) return v.fail("compression_rate must be non-zero (use protocol relax)");
         controls_.compression_rate = std::abs(number);
         if (number < 0 && controls_.drive == Drive::compress) controls_.drive = Drive::decompress;
-        user_edit();
     } else if (key == "shear_rate") {
-        if (!need_number(-10, 10)) return false;
+        if (!v.need_number(-10, 10)) return false;
         controls_.shear_rate = number;
-        user_edit();
     } else if (key == "integrator") {
-        if (!parse_method(value, controls_.stepping.method)) {
-            message = "unknown integrator '" + value + "'";
-            return false;
-        }
-        user_edit();
+        if (!parse_method(v.value, controls_.stepping.method)) return v.fail("unknown integrator '" + v.value + "'");
     } else if (key == "dt") {
-        if (!need_number(1e-6, 1.0)) return false;
+        if (!v.need_number(1e-6, 1.0)) return false;
         controls_.stepping.dt = number;
-        user_edit();
     } else if (key == "skin") {
-        if (!need_number(0.01, 10)) return false;
+        if (!v.need_number(0.01, 10)) return false;
         controls_.stepping.skin = number;
-        user_edit();
     } else if (key == "speed") {
-        if (value == "max")
-            number = 0.0;
-        else if (!need_number(0, 1e9))
-            return false;
-        controls_.speed = number;
+        if (v.value != "max" && !v.need_number(0, 1e9)) return false;
+        controls_.speed = v.value == "max" ? 0.0 : number;
         push_controls();
-    } else if (key == "N") {
-        if (!need_number(1, 100000)) return false;
-        system_.N = int(number);
+        return true;
+    } else {
+        return std::nullopt;
+    }
+    user_edit();
+    return true;
+}
+
+std::optional<bool> Viewer::apply_system_setting(const SettingValue& v) {
+    const std::string& key = v.key;
+    if (key == "N") {
+        if (!v.need_number(1, 100000)) return false;
+        system_.N = int(v.number);
     } else if (key == "A") {
-        if (!need_number(0.1, 100)) return false;
-        system_.A = number;
+        if (!v.need_number(0.1, 100)) return false;
+        system_.A = v.number;
     } else if (key == "drag") {
-        if (!parse_drag_model(value, system_.drag)) {
-            message = "unknown drag model '" + value + "'";
-            return false;
-        }
+        if (!parse_drag_model(v.value, system_.drag)) return v.fail("unknown drag model '" + v.value + "'");
     } else if (key == "phi0") {
-        if (!need_number(1e-4, 0.9)) return false;
-        system_.phi0 = number;
+        if (!v.need_number(1e-4, 0.9)) return false;
+        system_.phi0 = v.number;
     } else if (key == "seed") {
-        if (!need_number(0, 1e18)) return false;
-        system_.seed = std::uint64_t(number);
-    } else if (key == "color") {
-        const auto mode = render::parse_color_mode(value);
-        if (!mode) {
-            message = "unknown colour mode '" + value + "' (" + render::color_mode_names() + ")";
-            return false;
-        }
+        if (!v.need_number(0, 1e18)) return false;
+        system_.seed = std::uint64_t(v.number);
+    } else {
+        return std::nullopt;
+    }
+    return true;
+}
+
+std::optional<bool> Viewer::apply_view_setting(const SettingValue& v) {
+    const std::string& key = v.key;
+    bool flag = false;
+    if (key == "color") {
+        const auto mode = render::parse_color_mode(v.value);
+        if (!mode) return v.fail("unknown colour mode '" + v.value + "' (" + render::color_mode_names() + ")");
         style_.color = *mode;
         style_dirty_ = true;
     } else if (key == "contacts" || key == "images" || key == "overlay") {
-        if (!parse_bool(value, flag)) {
-            message = key + " must be on or off";
-            return false;
-        }
+        if (!v.need_flag(flag)) return false;
         (key == "contacts" ? style_.contact_network : key == "images" ? style_.periodic_images : style_.overlay) = flag;
         style_dirty_ = true;
     } else if (key == "ui_scale") {
-        if (!need_number(smallest_ui_scale, largest_ui_scale)) return false;
-        set_ui_scale(float(number));
+        if (!v.need_number(smallest_ui_scale, largest_ui_scale)) return false;
+        set_ui_scale(float(v.number));
     } else if (key == "record_every") {
-        if (!need_number(1e-9, 1e12)) return false;
-        record_every_ = number;
+        if (!v.need_number(1e-9, 1e12)) return false;
+        record_every_ = v.number;
     } else if (key == "record_clock") {
-        if (value != "time" && value != "strain") {
-            message = "record_clock must be time or strain";
-            return false;
-        }
-        record_by_strain_ = value == "strain";
+        if (v.value != "time" && v.value != "strain") return v.fail("record_clock must be time or strain");
+        record_by_strain_ = v.value == "strain";
     } else if (key == "canvas_only") {
-        if (!parse_bool(value, flag)) {
-            message = key + " must be on or off";
-            return false;
-        }
+        if (!v.need_flag(flag)) return false;
         canvas_only_ = flag;
     } else if (key == "controls" || key == "plots") {
-        if (!parse_bool(value, flag)) {
-            message = key + " must be on or off";
-            return false;
-        }
+        if (!v.need_flag(flag)) return false;
         if (flag != (key == "controls" ? controls_open_ : plots_open_)) {
             if (key == "controls")
                 toggle_controls();
             else
                 toggle_plots();
         }
+    } else {
+        return std::nullopt;
     }
+    return true;
+}
+
+// Sets one named setting as its widget would; false with a message when the value is bad.
+bool Viewer::apply_setting(const std::string& key, const std::string& value, std::string& message) {
+    SettingValue v{key, value, message};
+    try {
+        std::size_t used = 0;
+        v.number = std::stod(value, &used);
+        v.numeric = used == value.size() && std::isfinite(v.number);
+    } catch (const std::exception&) {
+        v.numeric = false;
+    }
+    if (const auto done = apply_control_setting(v)) return *done;
+    if (const auto done = apply_system_setting(v)) return *done;
+    if (const auto done = apply_view_setting(v)) return *done;
     return true;
 }
 

@@ -62,6 +62,12 @@ private:
 
     // Sets one named setting as its widget would; false with a message when the value is bad.
     bool apply_setting(const std::string& key, const std::string& value, std::string& message);
+    // apply_setting's keys of the physics controls, of the next system and of the view;
+    // nullopt when the key is none of theirs.
+    struct SettingValue;
+    std::optional<bool> apply_control_setting(const SettingValue& v);
+    std::optional<bool> apply_system_setting(const SettingValue& v);
+    std::optional<bool> apply_view_setting(const SettingValue& v);
     void run_script();
     void step_once();
     void take_samples();

@@ -256,106 +256,134 @@ std::string checkpoint_damage(const std::string& text) {
     return "";
 }
 
-Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
+namespace {
+
+// From the format line through the integrator: where the run stands.
+void get_progress(std::istream& in, Checkpoint& c) {
     using namespace ckpt;
+    expect(in, "staples-checkpoint");
+    const long long format = integer(in, 0, 1000);
+    if (format < 1 || format > 4) throw InputError("checkpoint: unknown format version");
+    c.format = format;
+    expect(in, "version");
+    c.version = word(in);
+    expect(in, "scene_hash");
+    c.scene_hash = word(in);
+    expect(in, "complete");
+    get(in, c.complete);
+    expect(in, "stage");
+    c.stage = integer(in, 0, 1LL << 31);
+    c.step = integer(in, 0, 1LL << 62);
+    expect(in, "flow");
+    c.flow_t0 = real(in);
+    c.flow_L0 = real(in);
+    c.flow_strain0 = real(in);
+    expect(in, "durations");
+    get(in, c.durations);
+    expect(in, "steps");
+    c.steps = integer(in, 0, 1LL << 62);
+    if (format >= 2) {
+        expect(in, "evaluations");
+        c.evaluations = integer(in, 0, 1LL << 62);
+    }
+    if (format < 4) {  // their cadences, measurement and files lines
+        expect(in, "cadences");
+        for (int k = 0; k < 4; ++k) (void)word(in);
+        expect(in, "measurement");
+        for (int k = 0; k < 2; ++k) (void)word(in);
+        expect(in, "files");
+        for (int k = 0; k < 2; ++k) (void)word(in);
+    }
+    expect(in, "integrator");
+    c.method = word(in);
+    get(in, c.integrator);
+}
+
+// The shape line, then body and sizes where it has them; returns the word after them.
+std::string get_shape(std::istream& in, Checkpoint& c) {
+    using namespace ckpt;
+    expect(in, "shape");
+    const double A = real(in);
+    DragModel drag;
+    if (!parse_drag_model(word(in), drag)) throw InputError("checkpoint: unknown drag model");
+    if (!(A >= 0) || !std::isfinite(A) || A > 1e6) throw InputError("checkpoint: bad staple shape");
+    std::string next = word(in);
+    if (next != "body" && !(A > 0)) throw InputError("checkpoint: bad staple shape");
+    if (A > 0) c.state.shape = StapleShape::make(A, drag);
+    if (next == "body") {
+        if (!parse_shape_word(word(in), drag, A, c.state.shape)) throw InputError("checkpoint: bad shape");
+        next = word(in);
+        if (next == "sizes") {
+            get(in, c.state.shape.particle_D);
+            for (double d : c.state.shape.particle_D)
+                if (!(d > 0) || !std::isfinite(d)) throw InputError("checkpoint: bad particle size");
+            next = word(in);
+        }
+    }
+    return next;
+}
+
+// The state (after its word) and the neighbour list's configuration.
+void get_state_and_list(std::istream& in, Checkpoint& c) {
+    using namespace ckpt;
+    const long long n = integer(in, 1, 100000000);
+    c.state.L = real(in);
+    c.state.strain = real(in);
+    c.state.time = real(in);
+    if (!(c.state.L > 0) || !std::isfinite(c.state.L) || !std::isfinite(c.state.strain) || !std::isfinite(c.state.time))
+        throw InputError("checkpoint: bad box or clock");
+    get_configuration(in, n, c.state.position, c.state.theta);
+    if (!c.state.shape.particle_D.empty() && c.state.shape.particle_D.size() != static_cast<std::size_t>(n))
+        throw InputError("checkpoint: the sizes do not match the number of particles");
+    expect(in, "list");
+    get(in, c.list_built);
+    c.list_rebuilds = integer(in, 0, 1LL << 62);
+    c.list_L = real(in);
+    c.list_strain = real(in);
+    const long long m = integer(in, 0, 100000000);
+    if (c.list_built && (m != n || !(c.list_L > 0) || !std::isfinite(c.list_L) || !std::isfinite(c.list_strain)))
+        throw InputError("checkpoint: bad neighbour-list configuration");
+    get_configuration(in, m, c.list_position, c.list_theta);
+}
+
+// The writers' states (format 4); an older format's sampler and sinks, skipped.
+void get_writers(std::istream& in, Checkpoint& c) {
+    using namespace ckpt;
+    if (c.format < 4) {
+        expect(in, "sampler");
+        (void)word(in);
+        (void)tokens_until(in, "end-sampler");
+        expect(in, "sinks");
+        const long long sinks = integer(in, 0, 1000);
+        for (long long k = 0; k < sinks; ++k) {
+            expect(in, "sink");
+            (void)tokens_until(in, "end-sink");
+        }
+    } else {
+        expect(in, "writers");
+        const long long writers = integer(in, 0, 1000);
+        for (long long k = 0; k < writers; ++k) {
+            expect(in, "writer");
+            std::string name = word(in);
+            c.writers.emplace_back(std::move(name), tokens_until(in, "end-writer"));
+        }
+    }
+}
+
+}  // namespace
+
+Checkpoint parse_checkpoint(const std::string& text, const std::string& name) {
+    using ckpt::expect;
     if (const std::string damage = checkpoint_damage(text); !damage.empty())
         throw InputError(located(name, 0, "", damage));
     std::istringstream in(text);
     Checkpoint c;
     try {
-        expect(in, "staples-checkpoint");
-        const long long format = integer(in, 0, 1000);
-        if (format < 1 || format > 4) throw InputError("checkpoint: unknown format version");
-        c.format = format;
-        expect(in, "version");
-        c.version = word(in);
-        expect(in, "scene_hash");
-        c.scene_hash = word(in);
-        expect(in, "complete");
-        get(in, c.complete);
-        expect(in, "stage");
-        c.stage = integer(in, 0, 1LL << 31);
-        c.step = integer(in, 0, 1LL << 62);
-        expect(in, "flow");
-        c.flow_t0 = real(in);
-        c.flow_L0 = real(in);
-        c.flow_strain0 = real(in);
-        expect(in, "durations");
-        get(in, c.durations);
-        expect(in, "steps");
-        c.steps = integer(in, 0, 1LL << 62);
-        if (format >= 2) {
-            expect(in, "evaluations");
-            c.evaluations = integer(in, 0, 1LL << 62);
-        }
-        if (format < 4) {  // their cadences, measurement and files lines
-            expect(in, "cadences");
-            for (int k = 0; k < 4; ++k) (void)word(in);
-            expect(in, "measurement");
-            for (int k = 0; k < 2; ++k) (void)word(in);
-            expect(in, "files");
-            for (int k = 0; k < 2; ++k) (void)word(in);
-        }
-        expect(in, "integrator");
-        c.method = word(in);
-        get(in, c.integrator);
-        expect(in, "shape");
-        const double A = real(in);
-        DragModel drag;
-        if (!parse_drag_model(word(in), drag)) throw InputError("checkpoint: unknown drag model");
-        if (!(A >= 0) || !std::isfinite(A) || A > 1e6) throw InputError("checkpoint: bad staple shape");
-        std::string next = word(in);
-        if (next != "body" && !(A > 0)) throw InputError("checkpoint: bad staple shape");
-        if (A > 0) c.state.shape = StapleShape::make(A, drag);
-        if (next == "body") {
-            if (!parse_shape_word(word(in), drag, A, c.state.shape)) throw InputError("checkpoint: bad shape");
-            next = word(in);
-            if (next == "sizes") {
-                get(in, c.state.shape.particle_D);
-                for (double d : c.state.shape.particle_D)
-                    if (!(d > 0) || !std::isfinite(d)) throw InputError("checkpoint: bad particle size");
-                next = word(in);
-            }
-        }
+        get_progress(in, c);
+        const std::string next = get_shape(in, c);
         if (next != "state") throw InputError("checkpoint: expected 'state', found '" + next.substr(0, 64) + "'");
-        const long long n = integer(in, 1, 100000000);
-        c.state.L = real(in);
-        c.state.strain = real(in);
-        c.state.time = real(in);
-        if (!(c.state.L > 0) || !std::isfinite(c.state.L) || !std::isfinite(c.state.strain) ||
-            !std::isfinite(c.state.time))
-            throw InputError("checkpoint: bad box or clock");
-        get_configuration(in, n, c.state.position, c.state.theta);
-        if (!c.state.shape.particle_D.empty() && c.state.shape.particle_D.size() != static_cast<std::size_t>(n))
-            throw InputError("checkpoint: the sizes do not match the number of particles");
-        expect(in, "list");
-        get(in, c.list_built);
-        c.list_rebuilds = integer(in, 0, 1LL << 62);
-        c.list_L = real(in);
-        c.list_strain = real(in);
-        const long long m = integer(in, 0, 100000000);
-        if (c.list_built && (m != n || !(c.list_L > 0) || !std::isfinite(c.list_L) || !std::isfinite(c.list_strain)))
-            throw InputError("checkpoint: bad neighbour-list configuration");
-        get_configuration(in, m, c.list_position, c.list_theta);
-        if (format < 4) {
-            expect(in, "sampler");
-            (void)word(in);
-            (void)tokens_until(in, "end-sampler");
-            expect(in, "sinks");
-            const long long sinks = integer(in, 0, 1000);
-            for (long long k = 0; k < sinks; ++k) {
-                expect(in, "sink");
-                (void)tokens_until(in, "end-sink");
-            }
-        } else {
-            expect(in, "writers");
-            const long long writers = integer(in, 0, 1000);
-            for (long long k = 0; k < writers; ++k) {
-                expect(in, "writer");
-                std::string name = word(in);
-                c.writers.emplace_back(std::move(name), tokens_until(in, "end-writer"));
-            }
-        }
+        get_state_and_list(in, c);
+        get_writers(in, c);
         expect(in, "end");
     } catch (const InputError& e) {
         throw InputError(located(name, 0, "", e.what()));

@@ -274,123 +274,192 @@ Columns column_layout(const Map& kv, const std::string& name, int comment_line) 
     return c;
 }
 
+using Comment = std::map<std::string, std::string>;
+
+// The text's lines one by one, counted, a trailing CR dropped.
+struct LineReader {
+    std::istringstream in;
+    int lineno = 0;
+    bool next(std::string& out) {
+        if (!std::getline(in, out)) return false;
+        ++lineno;
+        if (!out.empty() && out.back() == '\r') out.pop_back();
+        return true;
+    }
+};
+
+// A frame's first line: its number of staples.
+long long frame_count(const std::string& line, const std::string& name, int lineno) {
+    const auto count_words = split_ws(line);
+    long long count = -1;
+    if (count_words.size() == 1) {
+        const std::string& w = count_words[0];
+        auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), count);
+        if (ec != std::errc() || ptr != w.data() + w.size()) count = -1;
+    }
+    if (count <= 0)
+        throw InputError(located(name, lineno, "N", "expected a positive number of staples, got '" + line + "'"));
+    if (count > 100000000) throw InputError(located(name, lineno, "N", "too many staples: " + line));
+    return count;
+}
+
+// Lattice (and Origin, only checked): the box side L and the cell's tilt S.
+void read_cell(const Comment& kv, const std::string& name, int comment_line, double& L, double& S) {
+    auto lattice = kv.find("Lattice");
+    if (lattice == kv.end()) throw InputError(located(name, comment_line, "Lattice", "missing"));
+    const auto lat = split_ws(lattice->second);
+    if (lat.size() != 9) throw InputError(located(name, comment_line, "Lattice", "expected 9 numbers"));
+    double m[9];
+    for (int k = 0; k < 9; ++k) m[k] = parse_double(lat[k], name, comment_line, "Lattice");
+    L = m[0];
+    if (!(L > 0) || m[1] != 0 || m[2] != 0 || m[4] != L || m[5] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
+        throw InputError(located(name, comment_line, "Lattice", "expected \"L 0 0 S L 0 0 0 1\" with L > 0"));
+    S = m[3];
+    if (auto it = kv.find("Origin"); it != kv.end()) {
+        // Where the cell starts; positions are absolute, so only checked.
+        const auto origin = split_ws(it->second);
+        if (origin.size() != 3) throw InputError(located(name, comment_line, "Origin", "expected 3 numbers"));
+        for (const auto& w : origin) parse_double(w, name, comment_line, "Origin");
+    }
+}
+
+// The frame's shape from Shape, A, D, Drag and the keys its kind needs (Diameters,
+// Fractions, Rods); kind and file_drag say what the header named.
+StapleShape read_frame_shape(const Comment& kv, const std::string& name, int comment_line, ShapeKind& kind,
+                             DragModel& file_drag) {
+    kind = ShapeKind::staple;
+    if (auto it = kv.find("Shape"); it != kv.end() && !parse_shape_kind(it->second, kind))
+        throw InputError(located(name, comment_line, "Shape",
+                                 "unknown shape '" + it->second + "' (staple, rod, disk or composite)"));
+    const bool needs_A = kind == ShapeKind::staple || kind == ShapeKind::rod;
+    double A = 4.0;
+    if (auto it = kv.find("A"); it != kv.end()) A = parse_double(it->second, name, comment_line, "A");
+    if (needs_A && !(A > 0)) throw InputError(located(name, comment_line, "A", "must be > 0"));
+    if (auto it = kv.find("D"); it != kv.end()) {
+        if (parse_double(it->second, name, comment_line, "D") != 1.0)
+            throw InputError(located(name, comment_line, "D", "must be 1 (lengths are in units of D)"));
+    }
+    file_drag = DragModel::thin_rod;
+    if (auto it = kv.find("Drag"); it != kv.end() && !parse_drag_model(it->second, file_drag))
+        throw InputError(located(name, comment_line, "Drag", "unknown drag model '" + it->second + "'"));
+    auto numbers_of = [&](const char* key) {
+        auto it = kv.find(key);
+        if (it == kv.end())
+            throw InputError(located(name, comment_line, key, "missing (Shape=" + to_string(kind) + " needs it)"));
+        std::vector<double> v;
+        for (const auto& w : split_ws(it->second)) v.push_back(parse_double(w, name, comment_line, key));
+        return v;
+    };
+    const char* shape_key = "Shape";
+    try {
+        switch (kind) {
+            case ShapeKind::staple: return StapleShape::make(A, file_drag);
+            case ShapeKind::rod:
+                if (kv.count("Diameters")) {  // polydisperse rods
+                    shape_key = "Diameters";
+                    const auto d = numbers_of("Diameters");
+                    shape_key = "Fractions";
+                    return make_rod_shape(A, file_drag, d, numbers_of("Fractions"));
+                }
+                return make_rod_shape(A, file_drag);
+            case ShapeKind::disk: {
+                shape_key = "Diameters";
+                const auto d = numbers_of("Diameters");
+                shape_key = "Fractions";
+                return make_disk_shape(d, numbers_of("Fractions"), file_drag);
+            }
+            case ShapeKind::composite: {
+                shape_key = "Rods";
+                const auto v = numbers_of("Rods");
+                if (v.empty() || v.size() % 4 != 0) throw InputError("expected x0 y0 x1 y1 for each rod");
+                std::vector<std::array<double, 4>> rods;
+                for (std::size_t k = 0; k < v.size(); k += 4) rods.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
+                return make_composite_shape(rods, file_drag);
+            }
+        }
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        if (what.find(name) == 0) throw;  // already located
+        throw InputError(located(name, comment_line, shape_key, what));
+    }
+    return StapleShape{};
+}
+
+// One staple's line (its words) appended to s: position, angle, diameter when the
+// shape is sized, omega into `omega` when given and the frame has the column. S is the
+// cell's tilt.
+void read_staple(const std::vector<std::string>& words, const Columns& cols, double S, const std::string& name,
+                 int lineno, State& s, std::vector<double>* omega) {
+    const double L = s.L;
+    const int pos_col = cols.pos, x_le_col = cols.x_le;
+    double x = parse_double(words[pos_col], name, lineno, "pos");
+    const double x_pos = x;
+    if (x_le_col >= 0) {
+        // The exact x of r_i; pos.x is the same point moved into the declared cell.
+        const double x_le = parse_double(words[x_le_col], name, lineno, "x_le");
+        const double d = x - x_le;
+        if (!(std::abs(d - std::round(d / L) * L) <= 1e-9 * std::max(1.0, std::abs(x) + L)))
+            throw InputError(located(name, lineno, "x_le", "differs from pos by more than a whole box side"));
+        x = x_le;
+    }
+    const double y = parse_double(words[pos_col + 1], name, lineno, "pos");
+    // A point more than a box side outside the box is no typo the wrap should hide
+    // (docs/outputs.md, "Inputs checked at the door"); a tilted cell reaches |S|
+    // further in x.
+    const int bad_column = !(std::abs(y) <= 1.5 * L)                     ? pos_col + 2
+                           : !(std::abs(x_pos) <= 1.5 * L + std::abs(S)) ? pos_col + 1
+                                                                         : 0;
+    if (bad_column || (x_le_col >= 0 && !(std::abs(x) <= 1.5 * L))) {
+        const int column = bad_column ? bad_column : x_le_col + 1;
+        char side[32];
+        std::snprintf(side, sizeof side, "%g", L);
+        throw InputError(located(name, lineno,
+                                 column == pos_col + 2   ? "pos.y"
+                                 : column == pos_col + 1 ? "pos.x"
+                                                         : "x_le",
+                                 "column " + std::to_string(column) + ": " + words[column - 1] +
+                                     " lies more than one box side (L = " + side + ") outside the box"));
+    }
+    s.position.emplace_back(x, y);
+    s.theta.push_back(parse_double(words[cols.theta], name, lineno, "theta"));
+    if (s.shape.sized()) {
+        const double d = parse_double(words[cols.diameter], name, lineno, "diameter");
+        if (std::find(s.shape.species_D.begin(), s.shape.species_D.end(), d) == s.shape.species_D.end())
+            throw InputError(located(name, lineno, "diameter", "not one of the Diameters of the header"));
+        s.shape.particle_D.push_back(d);
+    }
+    if (omega && cols.omega >= 0) omega->push_back(parse_double(words[cols.omega], name, lineno, "omega"));
+}
+
 }  // namespace
 
 std::vector<State> parse_frames(const std::string& text, const std::string& name, std::optional<DragModel> drag,
                                 std::size_t max_frames, std::vector<ExtraColumns>* extras) {
     std::vector<State> frames;
-    std::istringstream in(text);
+    LineReader in{std::istringstream(text)};
     std::string line;
-    int lineno = 0;
-    auto next_line = [&](std::string& out) {
-        if (!std::getline(in, out)) return false;
-        ++lineno;
-        if (!out.empty() && out.back() == '\r') out.pop_back();
-        return true;
-    };
     while (frames.size() < max_frames) {
         // Frame header: the count (blank lines between frames are skipped).
         bool have = false;
-        while (next_line(line)) {
+        while (in.next(line)) {
             if (line.find_first_not_of(" \t") != std::string::npos) {
                 have = true;
                 break;
             }
         }
         if (!have) break;
-        const auto count_words = split_ws(line);
-        long long count = -1;
-        if (count_words.size() == 1) {
-            const std::string& w = count_words[0];
-            auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), count);
-            if (ec != std::errc() || ptr != w.data() + w.size()) count = -1;
-        }
-        if (count <= 0)
-            throw InputError(located(name, lineno, "N", "expected a positive number of staples, got '" + line + "'"));
-        if (count > 100000000) throw InputError(located(name, lineno, "N", "too many staples: " + line));
-        const int header_line = lineno;
-        if (!next_line(line))
+        const long long count = frame_count(line, name, in.lineno);
+        const int header_line = in.lineno;
+        if (!in.next(line))
             throw InputError(located(name, header_line + 1, "", "truncated file: missing the comment line"));
-        const int comment_line = lineno;
+        const int comment_line = in.lineno;
         const auto kv = parse_comment(line, name, comment_line);
-
-        auto lattice = kv.find("Lattice");
-        if (lattice == kv.end()) throw InputError(located(name, comment_line, "Lattice", "missing"));
-        const auto lat = split_ws(lattice->second);
-        if (lat.size() != 9) throw InputError(located(name, comment_line, "Lattice", "expected 9 numbers"));
-        double m[9];
-        for (int k = 0; k < 9; ++k) m[k] = parse_double(lat[k], name, comment_line, "Lattice");
-        const double L = m[0];
-        if (!(L > 0) || m[1] != 0 || m[2] != 0 || m[4] != L || m[5] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
-            throw InputError(located(name, comment_line, "Lattice", "expected \"L 0 0 S L 0 0 0 1\" with L > 0"));
-        const double S = m[3];
-        if (auto it = kv.find("Origin"); it != kv.end()) {
-            // Where the cell starts; positions are absolute, so only checked.
-            const auto origin = split_ws(it->second);
-            if (origin.size() != 3) throw InputError(located(name, comment_line, "Origin", "expected 3 numbers"));
-            for (const auto& w : origin) parse_double(w, name, comment_line, "Origin");
-        }
-
+        double L = 0, S = 0;
+        read_cell(kv, name, comment_line, L, S);
         ShapeKind kind = ShapeKind::staple;
-        if (auto it = kv.find("Shape"); it != kv.end() && !parse_shape_kind(it->second, kind))
-            throw InputError(located(name, comment_line, "Shape",
-                                     "unknown shape '" + it->second + "' (staple, rod, disk or composite)"));
-        const bool needs_A = kind == ShapeKind::staple || kind == ShapeKind::rod;
-        double A = 4.0;
-        if (auto it = kv.find("A"); it != kv.end()) A = parse_double(it->second, name, comment_line, "A");
-        if (needs_A && !(A > 0)) throw InputError(located(name, comment_line, "A", "must be > 0"));
-        if (auto it = kv.find("D"); it != kv.end()) {
-            if (parse_double(it->second, name, comment_line, "D") != 1.0)
-                throw InputError(located(name, comment_line, "D", "must be 1 (lengths are in units of D)"));
-        }
         DragModel file_drag = DragModel::thin_rod;
-        if (auto it = kv.find("Drag"); it != kv.end() && !parse_drag_model(it->second, file_drag))
-            throw InputError(located(name, comment_line, "Drag", "unknown drag model '" + it->second + "'"));
         State s;
-        auto numbers_of = [&](const char* key) {
-            auto it = kv.find(key);
-            if (it == kv.end())
-                throw InputError(located(name, comment_line, key, "missing (Shape=" + to_string(kind) + " needs it)"));
-            std::vector<double> v;
-            for (const auto& w : split_ws(it->second)) v.push_back(parse_double(w, name, comment_line, key));
-            return v;
-        };
-        const char* shape_key = "Shape";
-        try {
-            switch (kind) {
-                case ShapeKind::staple: s.shape = StapleShape::make(A, file_drag); break;
-                case ShapeKind::rod:
-                    if (kv.count("Diameters")) {  // polydisperse rods
-                        shape_key = "Diameters";
-                        const auto d = numbers_of("Diameters");
-                        shape_key = "Fractions";
-                        s.shape = make_rod_shape(A, file_drag, d, numbers_of("Fractions"));
-                    } else {
-                        s.shape = make_rod_shape(A, file_drag);
-                    }
-                    break;
-                case ShapeKind::disk: {
-                    shape_key = "Diameters";
-                    const auto d = numbers_of("Diameters");
-                    shape_key = "Fractions";
-                    s.shape = make_disk_shape(d, numbers_of("Fractions"), file_drag);
-                    break;
-                }
-                case ShapeKind::composite: {
-                    shape_key = "Rods";
-                    const auto v = numbers_of("Rods");
-                    if (v.empty() || v.size() % 4 != 0) throw InputError("expected x0 y0 x1 y1 for each rod");
-                    std::vector<std::array<double, 4>> rods;
-                    for (std::size_t k = 0; k < v.size(); k += 4) rods.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
-                    s.shape = make_composite_shape(rods, file_drag);
-                    break;
-                }
-            }
-        } catch (const InputError& e) {
-            const std::string what = e.what();
-            if (what.find(name) == 0) throw;  // already located
-            throw InputError(located(name, comment_line, shape_key, what));
-        }
+        s.shape = read_frame_shape(kv, name, comment_line, kind, file_drag);
         s.L = L;
         s.time = 0.0;
         if (auto it = kv.find("Time"); it != kv.end()) s.time = parse_double(it->second, name, comment_line, "Time");
@@ -400,10 +469,7 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
             s.strain = S / L;
 
         const Columns cols = column_layout(kv, name, comment_line);
-        const int pos_col = cols.pos, theta_col = cols.theta, x_le_col = cols.x_le, omega_col = cols.omega,
-                  size_col = cols.diameter, ncols = cols.count;
-        const bool sized = s.shape.sized();
-        if (sized && size_col < 0)
+        if (s.shape.sized() && cols.diameter < 0)
             throw InputError(located(name, comment_line, "Properties",
                                      "Shape=" + to_string(kind) + " with Diameters needs a diameter:R:1 column"));
         // Grown line by line: a count larger than the file holds fails at its end
@@ -413,58 +479,22 @@ std::vector<State> parse_frames(const std::string& text, const std::string& name
         s.theta.reserve(std::min<std::size_t>(static_cast<std::size_t>(count), most));
         std::vector<double> omega;
         for (long long i = 0; i < count; ++i) {
-            if (!next_line(line))
+            if (!in.next(line))
                 throw InputError(located(
-                    name, lineno + 1, "",
+                    name, in.lineno + 1, "",
                     "truncated file: expected " + std::to_string(count) + " staples, found " + std::to_string(i)));
             const auto words = split_ws(line);
-            if (static_cast<int>(words.size()) < ncols)
-                throw InputError(
-                    located(name, lineno, "",
-                            "expected " + std::to_string(ncols) + " columns, found " + std::to_string(words.size())));
-            double x = parse_double(words[pos_col], name, lineno, "pos");
-            const double x_pos = x;
-            if (x_le_col >= 0) {
-                // The exact x of r_i; pos.x is the same point moved into the declared cell.
-                const double x_le = parse_double(words[x_le_col], name, lineno, "x_le");
-                const double d = x - x_le;
-                if (!(std::abs(d - std::round(d / L) * L) <= 1e-9 * std::max(1.0, std::abs(x) + L)))
-                    throw InputError(located(name, lineno, "x_le", "differs from pos by more than a whole box side"));
-                x = x_le;
-            }
-            const double y = parse_double(words[pos_col + 1], name, lineno, "pos");
-            // A point more than a box side outside the box is no typo the wrap should hide
-            // (docs/outputs.md, "Inputs checked at the door"); a tilted cell reaches |S|
-            // further in x.
-            const int bad_column = !(std::abs(y) <= 1.5 * L)                     ? pos_col + 2
-                                   : !(std::abs(x_pos) <= 1.5 * L + std::abs(S)) ? pos_col + 1
-                                                                                 : 0;
-            if (bad_column || (x_le_col >= 0 && !(std::abs(x) <= 1.5 * L))) {
-                const int column = bad_column ? bad_column : x_le_col + 1;
-                char side[32];
-                std::snprintf(side, sizeof side, "%g", L);
-                throw InputError(located(name, lineno,
-                                         column == pos_col + 2   ? "pos.y"
-                                         : column == pos_col + 1 ? "pos.x"
-                                                                 : "x_le",
-                                         "column " + std::to_string(column) + ": " + words[column - 1] +
-                                             " lies more than one box side (L = " + side + ") outside the box"));
-            }
-            s.position.emplace_back(x, y);
-            s.theta.push_back(parse_double(words[theta_col], name, lineno, "theta"));
-            if (sized) {
-                const double d = parse_double(words[size_col], name, lineno, "diameter");
-                if (std::find(s.shape.species_D.begin(), s.shape.species_D.end(), d) == s.shape.species_D.end())
-                    throw InputError(located(name, lineno, "diameter", "not one of the Diameters of the header"));
-                s.shape.particle_D.push_back(d);
-            }
-            if (extras && omega_col >= 0) omega.push_back(parse_double(words[omega_col], name, lineno, "omega"));
+            if (static_cast<int>(words.size()) < cols.count)
+                throw InputError(located(
+                    name, in.lineno, "",
+                    "expected " + std::to_string(cols.count) + " columns, found " + std::to_string(words.size())));
+            read_staple(words, cols, S, name, in.lineno, s, extras ? &omega : nullptr);
         }
         if (extras) extras->push_back(ExtraColumns{std::move(omega), {}});
         convert_drag(s, drag.value_or(file_drag));
         frames.push_back(std::move(s));
     }
-    if (frames.empty()) throw InputError(located(name, lineno, "", "no frame found"));
+    if (frames.empty()) throw InputError(located(name, in.lineno, "", "no frame found"));
     return frames;
 }
 
