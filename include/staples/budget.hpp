@@ -20,25 +20,27 @@ namespace staples {
 /// Frames a sink (the renderer's PNGs or video) takes: one every `interval` of `clock`,
 /// each about `bytes_per_frame` on disk.
 struct FrameBudget {
-    std::string what;  ///< "PNG frames", "video"
-    std::string key;   ///< the scene key that sets its cadence, for messages ("render.every")
-    Clock clock = Clock::time;
-    double interval = 0.0;
-    double bytes_per_frame = 0.0;
+    std::string what;              ///< "PNG frames", "video"
+    std::string key;               ///< the scene key that sets its cadence, for messages ("render.every")
+    Clock clock = Clock::time;     ///< clock of the cadence
+    double interval = 0.0;         ///< one frame per this much of `clock`
+    double bytes_per_frame = 0.0;  ///< bytes each frame takes on disk
 };
 
 /// One item of an estimate.
 struct BudgetItem {
-    std::string what;  ///< "trajectory.xyz (1001 frames)"
-    std::string key;   ///< the scene key that decides its size ("output.trajectory_every")
-    double bytes = 0.0;
+    std::string what;    ///< "trajectory.xyz (1001 frames)"
+    std::string key;     ///< the scene key that decides its size ("output.trajectory_every")
+    double bytes = 0.0;  ///< its size in bytes
 };
 
 /// What a run will take.
 struct RunEstimate {
     std::vector<BudgetItem> memory;   ///< staples, rods, neighbour list, observables, output buffers
     std::vector<BudgetItem> outputs;  ///< every file the run writes
+    /// Sum of the memory items, in bytes.
     double memory_bytes() const;
+    /// Sum of the output items, in bytes.
     double output_bytes() const;
 };
 

@@ -16,11 +16,11 @@ enum class ClosestKind {
 
 /// Closest points p on segment a and q on segment b, d = |p - q|.
 struct ClosestPoints {
-    Eigen::Vector2d p;
-    Eigen::Vector2d q;
-    double distance = 0.0;
-    ClosestKind kind = ClosestKind::endpoint;
-    Eigen::Vector2d crossing_point;  ///< contact point when kind == crossing
+    Eigen::Vector2d p;                         ///< closest point on segment a
+    Eigen::Vector2d q;                         ///< closest point on segment b
+    double distance = 0.0;                     ///< d = |p - q|
+    ClosestKind kind = ClosestKind::endpoint;  ///< how p and q were found
+    Eigen::Vector2d crossing_point;            ///< contact point when kind == crossing
 };
 
 /// Closest points of segments a0-a1 and b0-b1 following docs/physics.md's rule.

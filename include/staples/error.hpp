@@ -13,21 +13,21 @@ namespace staples {
 /// Bad input: a scene, a state file, a command-line value.
 class InputError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    using std::runtime_error::runtime_error;  ///< runtime_error's constructors
 };
 
 /// A run that went numerically bad (non-finite values, an overlap or step past the
 /// safety bound, a box that would become smaller than a staple).
 class SimulationError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    using std::runtime_error::runtime_error;  ///< runtime_error's constructors
 };
 
 /// A run stopped by SIGINT/SIGTERM inside a long pass before its first step (random
 /// sequential addition of a large N): nothing has been written.
 class Interrupted : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    using std::runtime_error::runtime_error;  ///< runtime_error's constructors
 };
 
 /// Formats "file:line: key: message" (line omitted when 0, key omitted when empty).
@@ -52,6 +52,7 @@ std::string os_reason();
 /// passes that poll it between their pieces (placement, packing compression, trajectory
 /// export); null when no run is being stopped by one. Set by run_scene for its run.
 void set_stop_flag(const std::atomic<bool>* flag);
+/// The flag set_stop_flag installed; null when none.
 const std::atomic<bool>* stop_flag();
 /// Throws Interrupted("interrupted during <what>") when the stop flag is set.
 void poll_stop(const char* what);

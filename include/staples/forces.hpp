@@ -25,27 +25,27 @@ struct ContactRecord {
     Eigen::Vector2d separation;         ///< r_j' - r_i, with r_j' the image of j that touches
     Eigen::Vector2d arm_i;              ///< c_ab - r_i
     Eigen::Vector2d arm_j;              ///< c_ab - r_j'
-    double energy = 0.0;
-    double overlap = 0.0;
-    bool crossing = false;
+    double energy = 0.0;                ///< the contact's elastic energy
+    double overlap = 0.0;               ///< D - d, the overlap of the two rods
+    bool crossing = false;              ///< the axes cross (ClosestKind::crossing)
 };
 
 /// Force and torque on each staple.
 struct Forces {
-    std::vector<Eigen::Vector2d> force;
-    std::vector<double> torque;
+    std::vector<Eigen::Vector2d> force;  ///< F_i
+    std::vector<double> torque;          ///< tau_i about r_i
 };
 
 /// Everything the detailed pass finds.
 struct ContactReport {
-    std::vector<ContactRecord> contacts;  ///< ascending (rod a, rod b) in the user numbering
-    Forces forces;
+    std::vector<ContactRecord> contacts;               ///< ascending (rod a, rod b) in the user numbering
+    Forces forces;                                     ///< F_i and tau_i
     double energy = 0.0;                               ///< total elastic energy
     Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();  ///< P_ab (keeps the index order)
-    double max_overlap = 0.0;
-    long crossings = 0;
-    std::vector<int> contact_number;    ///< z_i
-    std::vector<double> staple_energy;  ///< half of each contact's energy to each staple
+    double max_overlap = 0.0;                          ///< largest overlap of any contact
+    long crossings = 0;                                ///< contacts whose axes cross
+    std::vector<int> contact_number;                   ///< z_i
+    std::vector<double> staple_energy;                 ///< half of each contact's energy to each staple
     /// p = Tr P / 2.
     double pressure() const { return 0.5 * stress.trace(); }
     /// <z> = 2 contacts / N.
@@ -54,7 +54,7 @@ struct ContactReport {
 
 /// Per-staple forces and torques in the force field's internal order.
 struct InternalForces {
-    std::vector<double> fx, fy, torque;
+    std::vector<double> fx, fy, torque;  ///< F_i's components and tau_i
 };
 
 /// Computes contact forces for configurations of one staple shape, keeping a
@@ -97,6 +97,7 @@ public:
     /// Internal staple k is the user's staple order()[k], and user staple u is internal
     /// staple rank()[u] (valid after update()).
     const std::vector<std::uint32_t>& order() const { return order_; }
+    /// User staple u's internal index.
     const std::vector<std::uint32_t>& rank() const { return rank_; }
     /// Counts the renewals of the order: values kept in internal order are stale once it
     /// has changed.
@@ -114,10 +115,13 @@ public:
     /// The configuration the last update() gathered from the user's order (internal
     /// order; each member's share is complete for it on return from update()).
     const double* gathered_x() const { return x_.data(); }
+    /// Its y.
     const double* gathered_y() const { return y_.data(); }
+    /// Its theta.
     const double* gathered_theta() const { return theta_.data(); }
     /// cos theta and sin theta of the configuration last evaluated, internal order.
     const std::vector<double>& cosines() const { return cos_; }
+    /// sin theta of the same.
     const std::vector<double>& sines() const { return sin_; }
 
     /// Forgets the neighbour list (after a jump in the configuration).
@@ -127,6 +131,7 @@ public:
 
     /// The pair loop (default: the vector one where the build has SIMD).
     void set_pair_kernel(PairKernel kernel) { kernel_ = kernel; }
+    /// The pair loop in use.
     PairKernel pair_kernel() const { return kernel_; }
     /// Whether rebuilds renew the internal spatial order (on by default; off keeps the
     /// user's order, for benchmarks of its effect).
@@ -135,68 +140,77 @@ public:
         built_ = false;
     }
 
+    /// The staples' shape.
     const StapleShape& shape() const { return shape_; }
+    /// Force evaluations so far.
     long evaluations() const { return evaluations_; }
+    /// Detailed passes (report()) so far.
     long reports() const { return reports_; }
+    /// Neighbour-list builds so far.
     long rebuilds() const { return rebuilds_; }
+    /// The neighbour list's skin.
     double skin() const { return skin_; }
+    /// The neighbour list.
     const NeighbourList& neighbours() const { return list_; }
 
     /// The configuration the neighbour list was last built from (empty when it was not
     /// built): a checkpoint keeps it so that a resumed run rebuilds the identical list
     /// and so rebuilds again at the same steps as the run it continues.
     struct ListOrigin {
-        bool built = false;
-        std::vector<Eigen::Vector2d> position;
-        std::vector<double> theta;
-        Box box;
+        bool built = false;                     ///< the list was built
+        std::vector<Eigen::Vector2d> position;  ///< r_i then, user order
+        std::vector<double> theta;              ///< theta_i then
+        Box box;                                ///< the box then
     };
+    /// Where the list was last built from.
     const ListOrigin& list_origin() const { return origin_; }
     /// Rebuilds the list from `origin` and sets the rebuild and evaluation counters.
     void restore_list(const ListOrigin& origin, long rebuilds, long evaluations);
 
 private:
-    // The configuration in the user's order into x_, y_, theta_ (this member's share).
+    /// The configuration in the user's order into x_, y_, theta_ (this member's share).
     void gather(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta);
-    // Whether the largest rod-end move of (x, y, theta) since the build, with the affine
-    // terms, may exceed the skin (the same answer on every member).
+    /// Whether the largest rod-end move of (x, y, theta) since the build, with the affine
+    /// terms, may exceed the skin (the same answer on every member).
     bool beyond_skin(const Team& team, const double* x, const double* y, const double* theta, const Box& box);
-    // A new internal order from the user's configuration, then build().
+    /// A new internal order from the user's configuration, then build().
     void resort(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                 const Box& box);
-    // The list at (x, y, theta), internal order, which stays; places the rods.
+    /// The list at (x, y, theta), internal order, which stays; places the rods.
     void build(const Team& team, const double* x, const double* y, const double* theta, const Box& box);
+    /// Places this member's staples' rods at (x, y, theta), internal order.
     void place(const Team& team, const double* x, const double* y, const double* theta);
-    // Cuts the staples into the members' shares at even shares of the pairs.
+    /// Cuts the staples into the members' shares at even shares of the pairs.
     void balance(const Team& team);
-    // The pair loop over this member's pairs, then its staples' sums.
+    /// The pair loop over this member's pairs, then its staples' sums.
     void pair_pass(const Team& team, const Box& box, InternalForces& out);
-    // Brings the list and the rods to a configuration in the user's order.
+    /// Brings the list and the rods to a configuration in the user's order.
     void prepare(const Team& team, const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,
                  const Box& box);
 
-    StapleShape shape_;
-    double skin_;
-    PairKernel kernel_;
-    bool spatial_order_ = true;
-    bool built_ = false;
+    StapleShape shape_;          ///< the staples' shape
+    double skin_;                ///< the list's skin
+    PairKernel kernel_;          ///< the pair loop
+    bool spatial_order_ = true;  ///< rebuilds renew the internal order
+    bool built_ = false;         ///< the list is valid
+    /// evaluations(), reports(), rebuilds(), order_version().
     long evaluations_ = 0, reports_ = 0, rebuilds_ = 0, order_version_ = 0;
 
-    // Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
+    /// Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
     std::vector<std::uint32_t> order_, rank_, user_rod_;
-    std::vector<std::size_t> bounds_;    // the members' shares of the staples (balance())
-    std::vector<double> x_, y_, theta_;  // a configuration gathered from the user's order
-    std::vector<double> cos_, sin_;      // of the configuration last placed
-    RodArrays rods_;
-    NeighbourList list_;
-    PairForces pair_forces_;
-    InternalForces internal_;  // evaluate()'s forces before the scatter
-    PerThread<double> drift_;
-    // At the last build: scaled positions and angles (internal order), box.
+    std::vector<std::size_t> bounds_;    ///< the members' shares of the staples (balance())
+    std::vector<double> x_, y_, theta_;  ///< a configuration gathered from the user's order
+    std::vector<double> cos_, sin_;      ///< of the configuration last placed
+    RodArrays rods_;                     ///< the rods, internal order
+    NeighbourList list_;                 ///< the pairs
+    PairForces pair_forces_;             ///< the pair loop's results
+    InternalForces internal_;            ///< evaluate()'s forces before the scatter
+    PerThread<double> drift_;            ///< each member's largest move since the build
+    /// At the last build: scaled positions and angles (internal order), box.
     std::vector<double> sx_build_, sy_build_, theta_build_;
-    Box box_build_;
-    ListOrigin origin_;
-    SpatialOrder sorter_;
+    Box box_build_;        ///< the box at the last build
+    ListOrigin origin_;    ///< list_origin()
+    SpatialOrder sorter_;  ///< makes the internal order
 };
 
 }  // namespace staples

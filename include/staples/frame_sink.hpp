@@ -17,9 +17,11 @@ namespace staples {
 /// writer's, and calls `consume` when it fires.
 class FrameSink {
 public:
+    /// Closes nothing: finish() does.
     virtual ~FrameSink() = default;
     /// When frames are taken.
     Trigger& trigger() { return trigger_; }
+    /// When frames are taken (read-only).
     const Trigger& trigger() const { return trigger_; }
     /// Asks the trigger about an instant with these clocks (no leg end, not the start).
     bool due(double time, double strain, double packing_fraction) {
@@ -50,7 +52,7 @@ public:
     void load(std::istream& in);
 
 protected:
-    Trigger trigger_ = Trigger::always();
+    Trigger trigger_ = Trigger::always();  ///< fires at every instant unless the maker sets another
 };
 
 }  // namespace staples

@@ -23,8 +23,8 @@
 
 namespace staples {
 
-class ForceField;
-struct ContactReport;
+class ForceField;      ///< forces.hpp
+struct ContactReport;  ///< forces.hpp
 
 /// FIRE's parameters and stopping rules (the [minimizer] table of a scene).
 struct FireSettings {
@@ -48,20 +48,26 @@ struct FireSettings {
 };
 
 /// Why a minimisation stopped.
-enum class FireStop { force, zero_energy, energy_change, max_iterations, interrupted };
+enum class FireStop {
+    force,           ///< the largest generalised force fell below force_tolerance
+    zero_energy,     ///< E/N fell below energy_tolerance (unjammed)
+    energy_change,   ///< the energy per particle stopped changing (energy_change_tolerance)
+    max_iterations,  ///< max_iterations reached
+    interrupted,     ///< the stop flag was set
+};
 /// "force", "zero_energy", "energy_change", "max_iterations" or "interrupted".
 std::string to_string(FireStop stop);
 
 /// What a minimisation did.
 struct FireResult {
-    FireStop stop = FireStop::force;
-    long iterations = 0;     ///< FIRE steps taken
-    long evaluations = 0;    ///< force evaluations (one per step, and the first)
-    long energy_checks = 0;  ///< contact passes for the energy
-    long restarts = 0;       ///< uphill steps (P <= 0) after which the velocities were zeroed
-    double energy = 0.0;     ///< total elastic energy at the end
-    double residual = 0.0;   ///< max_i sqrt(|F_i|^2 + (tau_i/l)^2) at the end
-    double dt = 0.0;         ///< the step FIRE had reached
+    FireStop stop = FireStop::force;  ///< why it stopped
+    long iterations = 0;              ///< FIRE steps taken
+    long evaluations = 0;             ///< force evaluations (one per step, and the first)
+    long energy_checks = 0;           ///< contact passes for the energy
+    long restarts = 0;                ///< uphill steps (P <= 0) after which the velocities were zeroed
+    double energy = 0.0;              ///< total elastic energy at the end
+    double residual = 0.0;            ///< max_i sqrt(|F_i|^2 + (tau_i/l)^2) at the end
+    double dt = 0.0;                  ///< the step FIRE had reached
     /// E/N at the end.
     double energy_per_particle(int N) const { return N > 0 ? energy / N : 0.0; }
 };

@@ -33,18 +33,23 @@ public:
     std::size_t size() const { return rod_a_.size(); }
     /// Pair k: rods a and b (internal numbering; 64-bit for vector gathers).
     const std::vector<std::int64_t>& rod_a() const { return rod_a_; }
+    /// Pair k's rod b.
     const std::vector<std::int64_t>& rod_b() const { return rod_b_; }
     /// Per pair, the arm coefficients (RodArrays::alpha, beta) of rods a and b.
     const std::vector<double>& arm_alpha_a() const { return alpha_a_; }
+    /// Rod a's beta.
     const std::vector<double>& arm_beta_a() const { return beta_a_; }
-    /// Rod b's.
+    /// Rod b's alpha.
     const std::vector<double>& arm_alpha_b() const { return alpha_b_; }
+    /// Rod b's beta.
     const std::vector<double>& arm_beta_b() const { return beta_b_; }
     /// Staple i's slots in the pair output: [entry_start()[i], entry_start()[i+1]), one
     /// per pair it takes part in, sorted by the user number of the other rod (then the
     /// staple's own rod); pair k's slots for its rods a and b.
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
+    /// Pair k's slot for its rod a.
     const std::vector<std::uint32_t>& slot_a() const { return slot_a_; }
+    /// Pair k's slot for its rod b.
     const std::vector<std::uint32_t>& slot_b() const { return slot_b_; }
     /// Member t's pairs when the team has as many members as built the list: the pairs
     /// found from its staples (most of them touch its own rods), whole vectors but the
@@ -59,42 +64,49 @@ public:
     }
 
 private:
-    // One member's part of a build: candidates that passed the centre and bounding-box
-    // tests (cell positions of a, on the lower staple, and b, and b's image offset), and
-    // the pairs that passed the exact one (internal rods).
+    /// One member's part of a build: candidates that passed the centre and bounding-box
+    /// tests (cell positions of a, on the lower staple, and b, and b's image offset), and
+    /// the pairs that passed the exact one (internal rods).
     struct Part {
-        std::vector<std::int64_t> a, b;
-        std::vector<double> ox, oy;
-        std::vector<std::int64_t> pair_a, pair_b;
-        std::size_t first = 0;  // the place of its first pair in the list
+        std::vector<std::int64_t> a, b;            ///< candidates' cell-order positions
+        std::vector<double> ox, oy;                ///< b's image offset
+        std::vector<std::int64_t> pair_a, pair_b;  ///< the pairs kept (internal rods)
+        std::size_t first = 0;                     ///< the place of its first pair in the list
     };
+    /// Wrapped rod centres and their cells, then the rods in cell order (a counting sort).
     void bin(const Team& team, const RodArrays& rods, const Box& box);
+    /// The candidates of these staples' rods in their own and the neighbouring cells.
     void search(const RodArrays& rods, IndexRange staples, Part& part) const;
+    /// Keeps the candidates whose axes come within list_cutoff_ (pair_a, pair_b).
     void exact_test(Part& part) const;
+    /// A box only a few cells wide: every pair of rods of different staples, every image.
     void all_pairs(const RodArrays& rods, const Box& box, Part& part) const;
+    /// The members' parts into the list, oriented (a on the lower staple), with their arms.
     void concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, Part& part);
+    /// Each staple's entries, sorted by the user number of the other rod, and the pairs' slots.
     void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                        const Part& part);
 
-    std::vector<std::int64_t> rod_a_, rod_b_;
-    std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;
-    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;
-    std::vector<std::size_t> part_first_;
+    std::vector<std::int64_t> rod_a_, rod_b_;                   ///< rod_a(), rod_b()
+    std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;   ///< the pairs' arm coefficients
+    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;  ///< entry_start(), slot_a(), slot_b()
+    std::vector<std::size_t> part_first_;                       ///< each member's first pair, then the size
 
     // Build scratch, kept so that rebuilds do not allocate.
-    double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;
-    bool exact_ = true;  // the exact segment test applies (rods of one length)
-    Box box_;
-    int nc_ = 0;
-    double cell_width_ = 0.0;
+    double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;  ///< the build's cutoffs; 1/|u|^2
+    bool exact_ = true;        ///< the exact segment test applies (rods of one length)
+    Box box_;                  ///< the box of the build
+    int nc_ = 0;               ///< cells per side
+    double cell_width_ = 0.0;  ///< side of a cell
+    /// Each rod's cell, each cell's first cell-order position, each rod's cell-order position.
     std::vector<std::uint32_t> cell_of_, cell_start_, pos_of_;
-    std::vector<std::uint32_t> hist_cell_, hist_entry_;  // per-member counts, then offsets
-    std::vector<double> wx_, wy_, hx_, hy_;              // wrapped centres, half axes: internal order
-    std::vector<double> sx_, sy_, shx_, shy_;            // the same in cell order (padded by a vector)
-    std::vector<double> sowner_;                         // staple of each, cell order (exact as double)
-    std::vector<std::int64_t> sid_;                      // internal rod of each cell-order position
-    std::vector<Part> parts_;
-    std::vector<std::uint64_t> sort_key_;  // scratch for the entry sort
+    std::vector<std::uint32_t> hist_cell_, hist_entry_;  ///< per-member counts, then offsets
+    std::vector<double> wx_, wy_, hx_, hy_;              ///< wrapped centres, half axes: internal order
+    std::vector<double> sx_, sy_, shx_, shy_;            ///< the same in cell order (padded by a vector)
+    std::vector<double> sowner_;                         ///< staple of each, cell order (exact as double)
+    std::vector<std::int64_t> sid_;                      ///< internal rod of each cell-order position
+    std::vector<Part> parts_;                            ///< one per member
+    std::vector<std::uint64_t> sort_key_;                ///< scratch for the entry sort
 };
 
 }  // namespace staples

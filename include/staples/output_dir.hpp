@@ -31,20 +31,21 @@ std::vector<std::string> take_noted_outputs(const std::filesystem::path& dir);
 
 /// What makes two runs the same run.
 struct RunIdentity {
-    std::string hash;  ///< FNV-1a-64 of the scene as run (after --set) and its state file
-    std::uint64_t seed = 1;
-    std::string scene;  ///< the scene file, for messages
+    std::string hash;        ///< FNV-1a-64 of the scene as run (after --set) and its state file
+    std::uint64_t seed = 1;  ///< the scene's seed
+    std::string scene;       ///< the scene file, for messages
 };
 
 /// DIR/manifest.json.
 struct Manifest {
-    std::string version;
-    RunIdentity identity;
-    bool complete = false;
+    std::string version;                ///< staples version that wrote it
+    RunIdentity identity;               ///< the run it holds
+    bool complete = false;              ///< the run finished
     std::vector<std::string> files;     ///< relative to DIR
     std::vector<std::string> patterns;  ///< numbered files ("frames/f_%05d.png"), relative to DIR
 };
 
+/// The manifest's file name in a run directory.
 inline constexpr const char* manifest_name = "manifest.json";
 
 /// Reads DIR/manifest.json; nullopt when there is none. Throws InputError when it is
@@ -63,8 +64,8 @@ enum class Claim {
 /// claim_output_dir's answer: what it found, and the earlier run's files to remove
 /// (with remove_run_files) before the run writes its first file.
 struct ClaimResult {
-    Claim claim = Claim::fresh;
-    std::optional<Manifest> remove;
+    Claim claim = Claim::fresh;      ///< what the directory holds
+    std::optional<Manifest> remove;  ///< the earlier run's files to remove; nullopt: none
 };
 
 /// Decides whether a run with `identity` may write into `dir`; writes and removes nothing
@@ -95,7 +96,7 @@ inline constexpr const char* lock_fd_env = "STAPLES_LOCK_FD";
 /// Refusal because another live process holds a directory's lock (an InputError: exit 1).
 class DirLocked : public InputError {
 public:
-    using InputError::InputError;
+    using InputError::InputError;  ///< InputError's constructors
 };
 
 /// An exclusive advisory lock on DIR/.lock: an open-file-description lock (fcntl
@@ -105,11 +106,17 @@ public:
 /// behind, harmless: nobody holds its lock).
 class DirLock {
 public:
+    /// A lock that holds nothing.
     DirLock() = default;
+    /// Not copyable: one owner per lock.
     DirLock(const DirLock&) = delete;
+    /// Not copyable.
     DirLock& operator=(const DirLock&) = delete;
+    /// Takes o's lock over (o holds nothing after).
     DirLock(DirLock&& o) noexcept;
+    /// Releases this lock, then takes o's over.
     DirLock& operator=(DirLock&& o) noexcept;
+    /// Releases the lock (release()).
     ~DirLock();
 
     /// Takes the lock of `dir` (an existing directory). When the environment's
@@ -120,16 +127,19 @@ public:
     /// the directory in messages.
     static DirLock acquire(const std::filesystem::path& dir, const std::string& key);
 
+    /// Whether it holds a lock.
     bool held() const { return fd_ >= 0; }
+    /// The lock file's descriptor; -1 when none is held.
     int fd() const { return fd_; }
+    /// The locked directory.
     const std::filesystem::path& dir() const { return dir_; }
     /// Drops the lock (and removes the lock file unless it was inherited).
     void release();
 
 private:
-    int fd_ = -1;
-    bool inherited_ = false;
-    std::filesystem::path dir_;
+    int fd_ = -1;                ///< DIR/.lock's descriptor; -1: none held
+    bool inherited_ = false;     ///< taken over from a parent (STAPLES_LOCK_FD): its file is left in place
+    std::filesystem::path dir_;  ///< the locked directory
 };
 
 /// Whether `name` is a file name of `pattern`'s numbering ("f_%05d.png" matches

@@ -23,13 +23,13 @@ inline constexpr int compressed_packing_version = 1;
 
 /// Everything a packing of compressed_packing depends on.
 struct PackingRecipe {
-    double A = 4.0;
-    DragModel drag = DragModel::thin_rod;
-    int N = 256;
-    double phi = 0.5;
-    std::uint64_t seed = 7;
-    double rate = 2e-3;
-    double relax_time = 4.0;
+    double A = 4.0;                        ///< rod axis length of the staple
+    DragModel drag = DragModel::thin_rod;  ///< drag model of the shape
+    int N = 256;                           ///< number of staples
+    double phi = 0.5;                      ///< target packing fraction
+    std::uint64_t seed = 7;                ///< seed of the RSA placement
+    double rate = 2e-3;                    ///< compression rate epsilon
+    double relax_time = 4.0;               ///< relaxation time after the compression
 };
 
 /// The file name a cache of the recipe's packing has: every parameter and the builder's

@@ -31,7 +31,8 @@ std::string describe(PairKernel kernel);
 
 /// What a pass over the pairs needs of the box and the shape, once per pass.
 struct PairFrame {
-    Box box;
+    Box box;  ///< the box of the pass
+    /// box side, its inverse, Lees-Edwards shift, rod diameter and its inverse
     double L = 0.0, inv_L = 0.0, shift = 0.0, D = 1.0, inv_D = 1.0;
     double cutoff = 0.0;        ///< centres of touching rods are closer than A + D (longest rod + largest D)
     bool nearest_only = false;  ///< L > 2 cutoff: only the nearest image of a rod can touch
@@ -40,6 +41,7 @@ struct PairFrame {
     /// with contact distance (D_i + D_j)/2.
     bool general = false;
     bool torque_free = false;  ///< disks: the torques are zero by symmetry, and set so
+    /// The frame of box `b` for a pass over particles of `shape`.
     PairFrame(const Box& b, const StapleShape& shape);
 };
 
@@ -49,8 +51,10 @@ struct PairFrame {
 /// a (F_ab) at the list's slot_a()[k], for rod b (-F_ab) at slot_b()[k]. Pairs out of
 /// contact leave zeros.
 struct PairForces {
-    std::vector<double> slots;
+    std::vector<double> slots;  ///< four doubles per slot of the list
+    /// Room for `pairs` pairs' records (two slots each).
     void resize(std::size_t pairs);
+    /// Slot e's four doubles.
     const double* slot(std::size_t e) const { return slots.data() + 4 * e; }
 };
 
@@ -61,7 +65,7 @@ void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& 
 /// One contact of a listed pair through one image of rod b.
 struct ImageContact {
     Eigen::Vector2d offset;  ///< image offset of b's staple
-    RodContact contact;
+    RodContact contact;      ///< the contact through that image
 };
 
 /// Every contact of pair k (more than one only in a box a few staples wide), for the

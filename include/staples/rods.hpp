@@ -45,9 +45,13 @@ struct RodArrays {
     void resize(std::size_t n, const StapleShape& shape);
     /// Number of rod slots (padding included).
     std::size_t size() const { return axes.size() / 4; }
+    /// Rod r's start, x.
     double x0(std::size_t r) const { return axes[4 * r]; }
+    /// Rod r's start, y.
     double y0(std::size_t r) const { return axes[4 * r + 1]; }
+    /// Rod r's axis vector, x.
     double ux(std::size_t r) const { return axes[4 * r + 2]; }
+    /// Rod r's axis vector, y.
     double uy(std::size_t r) const { return axes[4 * r + 3]; }
     /// Rod m of staple k.
     std::size_t index(std::size_t k, std::size_t m) const { return m * stride + k; }
@@ -59,6 +63,7 @@ struct RodArrays {
             return static_cast<std::size_t>(r >= stride) + static_cast<std::size_t>(r >= 2 * stride);
         return r / stride;
     }
+    /// The staple of rod r.
     std::size_t staple_of(std::size_t r) const { return r - body_rod_of(r) * stride; }
     /// False for a padding slot.
     bool is_rod(std::size_t r) const { return staple_of(r) < staples; }

@@ -63,14 +63,14 @@ struct RunOptions {
 
 /// What a run did.
 struct RunSummary {
-    std::string status = "ok";  ///< "ok", "interrupted", "failed: ..." or "complete" (the
-                                ///< directory already held this run, finished: nothing done)
-    long steps = 0;
-    long force_evaluations = 0;
-    long neighbour_rebuilds = 0;
-    long observable_passes = 0;
-    double wall_seconds = 0.0;
-    State final_state;
+    std::string status = "ok";    ///< "ok", "interrupted", "failed: ..." or "complete" (the
+                                  ///< directory already held this run, finished: nothing done)
+    long steps = 0;               ///< integrator steps taken
+    long force_evaluations = 0;   ///< force evaluations
+    long neighbour_rebuilds = 0;  ///< neighbour-list rebuilds
+    long observable_passes = 0;   ///< observable sampling passes
+    double wall_seconds = 0.0;    ///< wall-clock time of the run
+    State final_state;            ///< the state at the end
 };
 
 /// The identity of a run (output_dir.hpp): the scene as run, its state file, the seed.
@@ -83,13 +83,13 @@ int scene_line(const Scene& scene, const std::string& key);
 /// placement that gives up is an InputError naming system.phi0 and the phi reached).
 State initial_state(const Scene& scene);
 
-struct ContactReport;
+struct ContactReport;  ///< forces.hpp
 /// Counters of a run at a measurement row: rebuilds and force evaluations so far, and the
 /// step the integrator takes now (heun_adaptive: its controller's step, not a step
 /// shortened to land on this row).
 struct MeasurementCounters {
-    long rebuilds = 0, evaluations = 0;
-    double dt = 0.0;
+    long rebuilds = 0, evaluations = 0;  ///< neighbour-list rebuilds and force evaluations so far
+    double dt = 0.0;                     ///< the integrator's step now
 };
 /// The value of one measurements.csv column (docs/outputs.md) for state s; `rep` (its
 /// contact report) is needed only by the contact columns (energy, p, P.., z, contacts,
@@ -109,6 +109,7 @@ RunSummary run_scene(const Scene& scene, RunOptions& options);
 /// options.force or options.resume. The first form estimates a scene placed by random
 /// sequential addition (nothing for a state file), the second a run from `state`.
 void check_scene_budget(const Scene& scene, const RunOptions& options);
+/// Refuses a run from `state` as the first form refuses one placed by RSA.
 void check_scene_budget(const Scene& scene, const RunOptions& options, const State& state);
 
 /// Version string (git describe at build time).

@@ -47,16 +47,16 @@ namespace staples {
 
 /// The protocols a stage can run.
 enum class Protocol {
-    relax,
-    compress,
-    shear,
+    relax,        ///< overdamped dynamics in a fixed box
+    compress,     ///< box shrunk at rate epsilon
+    shear,        ///< Lees-Edwards shear at rate gamma-dot
     minimize,     ///< FIRE to an energy minimum (energy_run.hpp)
     quasistatic,  ///< compression by steps with FIRE after each, bisection for phi_J
 };
 
 /// One [[stage]] entry.
 struct Stage {
-    Protocol protocol = Protocol::relax;
+    Protocol protocol = Protocol::relax;  ///< what the stage runs
     double rate = 0.0;                    ///< epsilon (compress) or gamma-dot (shear)
     std::optional<double> until_phi;      ///< compress until this packing fraction
     std::optional<double> strain;         ///< shear for this much strain (magnitude)
@@ -78,31 +78,31 @@ struct Scene {
     std::string file;           ///< the scene's path as given ("<built-in demo>" for the demo)
     std::filesystem::path dir;  ///< directory relative paths are resolved against
 
-    int N = 0;
-    double A = 4.0;
-    DragModel drag = DragModel::thin_rod;
+    int N = 0;                                ///< number of particles
+    double A = 4.0;                           ///< rod axis length
+    DragModel drag = DragModel::thin_rod;     ///< drag model (defines r_i)
     ShapeKind shape = ShapeKind::staple;      ///< [system] shape
     std::vector<double> diameters{1.0};       ///< disks: species' diameters
     std::vector<double> fractions{1.0};       ///< disks: number fractions
     std::vector<std::array<double, 4>> rods;  ///< composite: rod axes in the input frame
     /// The shape of [system] (shape.hpp's make_shape of it).
     ShapeSpec shape_spec() const;
-    double phi0 = 0.2;
-    std::uint64_t seed = 1;
-    std::optional<std::filesystem::path> state_file;
+    double phi0 = 0.2;                                ///< packing fraction of the random placement
+    std::uint64_t seed = 1;                           ///< seed of the placement and the sizes
+    std::optional<std::filesystem::path> state_file;  ///< [system] state: the state file to start from
 
-    Method method = Method::heun;
-    double dt = 0.02;
-    double max_displacement = 1.0;
-    double skin = 0.5;
-    double tolerance = 1e-4;  ///< heun_adaptive: local error per step, in D
-    double dt_min = 1e-9;     ///< heun_adaptive: smallest step before giving up
-    double dt_max = 1.0;      ///< heun_adaptive: largest step
+    Method method = Method::heun;   ///< integrator method
+    double dt = 0.02;               ///< time step (heun_adaptive: the first)
+    double max_displacement = 1.0;  ///< largest non-affine rod-end move in one step before the run stops
+    double skin = 0.5;              ///< Verlet skin of the neighbour list, in D
+    double tolerance = 1e-4;        ///< heun_adaptive: local error per step, in D
+    double dt_min = 1e-9;           ///< heun_adaptive: smallest step before giving up
+    double dt_max = 1.0;            ///< heun_adaptive: largest step
 
-    std::vector<Stage> stages;
-    FireSettings minimizer;  ///< [minimizer]: FIRE, for minimize and quasistatic stages
+    std::vector<Stage> stages;  ///< the protocol, in order
+    FireSettings minimizer;     ///< [minimizer]: FIRE, for minimize and quasistatic stages
 
-    std::filesystem::path out_dir;
+    std::filesystem::path out_dir;       ///< [output] dir: where the run writes
     double every = 0.0;                  ///< time between measurement rows (0: stage ends only)
     double trajectory_every = 0.0;       ///< 0: no trajectory
     bool trajectory_omega = false;       ///< trajectory frames carry theta-dot_i (omega column)

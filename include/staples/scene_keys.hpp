@@ -13,12 +13,12 @@ namespace staples {
 /// One scene key. `section` is "" (top level), "system", "integrator", "neighbours",
 /// "stage" (each [[stage]] table), "output", "render" or "observables".
 struct SceneKey {
-    const char* section;
-    const char* name;
-    const char* type;
-    const char* default_value;
-    const char* unit;
-    const char* meaning;
+    const char* section;        ///< "" or the table it is in
+    const char* name;           ///< key name within its section
+    const char* type;           ///< TOML type, as docs/scenes.md says it
+    const char* default_value;  ///< default, as text ("required", "0.02")
+    const char* unit;           ///< unit ("D", "1", "time"); "" when none
+    const char* meaning;        ///< what it sets
 };
 
 /// Every key, in the order of docs/scenes.md.

@@ -16,9 +16,9 @@ namespace staples {
 
 /// What a scene says about the shape ([system] shape, A, drag, diameters, fractions, rods).
 struct ShapeSpec {
-    ShapeKind kind = ShapeKind::staple;
-    double A = 4.0;  ///< staple and rod
-    DragModel drag = DragModel::thin_rod;
+    ShapeKind kind = ShapeKind::staple;       ///< staple, rod, disk or composite
+    double A = 4.0;                           ///< staple and rod
+    DragModel drag = DragModel::thin_rod;     ///< drag model
     std::vector<double> diameters{1.0};       ///< disk species
     std::vector<double> fractions{1.0};       ///< their number fractions
     std::vector<std::array<double, 4>> rods;  ///< composite: [x0, y0, x1, y1] in the input frame
@@ -50,16 +50,18 @@ void assign_particle_sizes(StapleShape& shape, int N, std::uint64_t seed);
 /// The shape in one word, for checkpoints: "disk:1,1.4:0.5,0.5", "rod:1,1.4:0.5,0.5" or "composite:x0,y0,x1,y1;..."
 /// (17 significant digits), and its inverse (false on a malformed word).
 std::string shape_word(const StapleShape& shape);
+/// The inverse of shape_word; false on a malformed word.
 bool parse_shape_word(const std::string& word, DragModel drag, double A, StapleShape& out);
 
 /// Area, first and second moments (about the input origin) of rods of diameter 1: the
 /// sum of the closed forms of each spherocylinder, or (numeric) the union of the rods
 /// integrated in 400000 vertical slices, as a body with overlapping rods gets them.
 struct AreaMoments {
-    double area = 0.0;
-    Eigen::Vector2d first = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    double area = 0.0;                                 ///< total area
+    Eigen::Vector2d first = Eigen::Vector2d::Zero();   ///< first moment (area times centroid)
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();  ///< second moment tensor
 };
+/// The moments of `rods` (numeric: of their union).
 AreaMoments area_moments(const std::vector<std::array<double, 4>>& rods, bool numeric);
 
 }  // namespace staples

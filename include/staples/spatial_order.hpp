@@ -25,10 +25,10 @@ public:
               std::vector<std::uint32_t>& order);
 
 private:
-    int nc_ = 0;
-    std::vector<std::uint32_t> rank_;   // cell -> its place along the curve
-    std::vector<std::uint32_t> count_;  // counting sort
-    std::vector<std::uint32_t> cell_;   // per staple
+    int nc_ = 0;                        ///< cells per side
+    std::vector<std::uint32_t> rank_;   ///< cell -> its place along the curve
+    std::vector<std::uint32_t> count_;  ///< per cell, for the counting sort
+    std::vector<std::uint32_t> cell_;   ///< each staple's cell
 };
 
 }  // namespace staples

@@ -12,7 +12,10 @@
 namespace staples {
 
 /// How the drag is spread over a staple (docs/physics.md's table).
-enum class DragModel { thin_rod, area };
+enum class DragModel {
+    thin_rod,  ///< uniformly along the backbone (the default)
+    area,      ///< uniformly over the area of the rods
+};
 
 /// "thin_rod" or "area".
 std::string to_string(DragModel model);
@@ -20,7 +23,12 @@ std::string to_string(DragModel model);
 bool parse_drag_model(const std::string& text, DragModel& out);
 
 /// The particle shapes (docs/physics.md, "Other shapes"): every one is a union of rods.
-enum class ShapeKind { staple, rod, disk, composite };
+enum class ShapeKind {
+    staple,     ///< a spine and two barbs of axis A
+    rod,        ///< one spherocylinder of axis A
+    disk,       ///< a rod of zero length
+    composite,  ///< 1 to 8 rods of diameter 1 in any body frame
+};
 
 /// "staple", "rod", "disk" or "composite".
 std::string to_string(ShapeKind kind);
@@ -34,33 +42,34 @@ inline constexpr int max_body_rods = 8;
 /// staple, the default; shape.hpp makes the others). Body frame: theta = 0, spine
 /// along +x, barbs towards -y, origin at the reference point r_i.
 struct StapleShape {
-    double A = 4.0;  ///< rod axis length
-    double D = 1.0;  ///< rod diameter (the unit of length)
-    DragModel drag = DragModel::thin_rod;
-    double offset = 0.0;      ///< c: r_i lies this far below the spine axis
-    double moment = 0.0;      ///< I = int drag r'^2 / int drag
-    double anisotropy = 0.0;  ///< C in f(theta) = (1 - C cos 2 theta) / 2
-    double rod_area = 0.0;    ///< a = A D + pi D^2 / 4
-    double area = 0.0;        ///< staple area = 3 a
-    double reach = 0.0;       ///< largest distance of an axis point from r_i
-    double min_box = 0.0;     ///< smallest allowed box side: longest chord + D
+    double A = 4.0;                        ///< rod axis length
+    double D = 1.0;                        ///< rod diameter (the unit of length)
+    DragModel drag = DragModel::thin_rod;  ///< drag model (defines r_i)
+    double offset = 0.0;                   ///< c: r_i lies this far below the spine axis
+    double moment = 0.0;                   ///< I = int drag r'^2 / int drag
+    double anisotropy = 0.0;               ///< C in f(theta) = (1 - C cos 2 theta) / 2
+    double rod_area = 0.0;                 ///< a = A D + pi D^2 / 4
+    double area = 0.0;                     ///< staple area = 3 a
+    double reach = 0.0;                    ///< largest distance of an axis point from r_i
+    double min_box = 0.0;                  ///< smallest allowed box side: longest chord + D
     /// Rod axes in the body frame, [0, rods) (a staple's spine, left barb, right barb);
     /// slots past the last rod repeat it.
     std::array<Eigen::Vector2d, max_body_rods> body_from{};
+    /// rod ends in the body frame (body_from[k] -> body_to[k])
     std::array<Eigen::Vector2d, max_body_rods> body_to{};
 
     // The general body (shape.hpp): a staple has kind staple, 3 rods of length A, D = 1.
-    ShapeKind kind = ShapeKind::staple;
-    int rods = 3;                ///< rods per particle, 1..max_body_rods (body_from[0 .. rods))
-    double max_len = 4.0;        ///< longest rod axis (A for a staple)
-    double max_D = 1.0;          ///< largest particle diameter (D but for polydisperse disks)
-    bool uniform_length = true;  ///< all rods have length max_len
+    ShapeKind kind = ShapeKind::staple;  ///< staple, rod, disk or composite
+    int rods = 3;                        ///< rods per particle, 1..max_body_rods (body_from[0 .. rods))
+    double max_len = 4.0;                ///< longest rod axis (A for a staple)
+    double max_D = 1.0;                  ///< largest particle diameter (D but for polydisperse disks)
+    bool uniform_length = true;          ///< all rods have length max_len
     /// Composite: the rods as given ([x0, y0, x1, y1] in the input frame), the body
     /// centre r_i in that frame and the angle delta from the input frame to the body
     /// frame (the principal axes of the drag's second moment): body = R(-delta)(p - centre).
     std::vector<std::array<double, 4>> input_rods;
-    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-    double delta = 0.0;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< composite: r_i in the input frame
+    double delta = 0.0;                                ///< composite: angle from the input frame to the body frame
     /// Disks and size-polydisperse rods: the species' diameters and number fractions.
     std::vector<double> species_D, species_fraction;
     /// Per particle, in the state's order: the diameter (disks, polydisperse rods; empty:

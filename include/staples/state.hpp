@@ -13,12 +13,12 @@ namespace staples {
 
 /// Positions and angles of all staples, with their box and clock.
 struct State {
-    StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
-    double L = 0.0;       ///< box side
-    double strain = 0.0;  ///< accumulated Lees-Edwards strain
-    double time = 0.0;
-    std::vector<Eigen::Vector2d> position;  ///< r_i, wrapped into [-L/2, L/2)^2
-    std::vector<double> theta;              ///< radians, unwrapped
+    StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);  ///< the particles' shape
+    double L = 0.0;                                                   ///< box side
+    double strain = 0.0;                                              ///< accumulated Lees-Edwards strain
+    double time = 0.0;                                                ///< simulation time
+    std::vector<Eigen::Vector2d> position;                            ///< r_i, wrapped into [-L/2, L/2)^2
+    std::vector<double> theta;                                        ///< radians, unwrapped
 
     /// Number of staples.
     int size() const { return static_cast<int>(position.size()); }

@@ -18,9 +18,10 @@ namespace staples {
 
 /// Anisotropy of a traceless fabric amplitude: Delta-lambda and lambda1's angle (rad).
 struct FabricPart {
-    double dlambda = 0.0, angle = 0.0;
+    double dlambda = 0.0, angle = 0.0;  ///< Delta-lambda, and lambda1's angle (rad)
 };
 
+/// What `staples eval` checks of one configuration (docs/outputs.md).
 struct StateChecks {
     std::array<double, 3> overlap_fraction{};   ///< contacts with overlap > 0.1, 0.3, 0.5 D (fractions)
     double mean_angle = 0.0;                    ///< (1/N) sum theta_i, unwrapped
@@ -40,8 +41,9 @@ StateChecks state_checks(const State& state, const ContactReport& report);
 /// (docs/outputs.md): top-level keys (with the state's time, angles in degrees) and the
 /// keys of their "fabric" object.
 struct NamedChecks {
-    std::vector<std::pair<std::string, double>> top, fabric;
+    std::vector<std::pair<std::string, double>> top, fabric;  ///< top-level keys, then the "fabric" object's
 };
+/// The checks of one configuration under those names.
 NamedChecks named_checks(const State& state, const StateChecks& checks);
 
 }  // namespace staples

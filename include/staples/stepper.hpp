@@ -25,7 +25,7 @@ namespace staples {
 
 /// How a protocol is integrated (the [integrator] and [neighbours] tables of a scene).
 struct StepperSettings {
-    Method method = Method::heun;
+    Method method = Method::heun;   ///< euler, heun, rk4 or heun_adaptive
     double dt = 0.02;               ///< the fixed step, or heun_adaptive's first step
     double skin = 0.5;              ///< neighbour-list skin
     double max_displacement = 1.0;  ///< the step guard
@@ -66,6 +66,7 @@ struct StepInfo {
 /// Advances a state through a protocol.
 class Stepper {
 public:
+    /// A stepper for particles of `shape`, with no protocol yet.
     Stepper(const StapleShape& shape, const StepperSettings& settings);
 
     /// Replaces the protocol; leg `first` starts at `state` (legs before it count as done).
@@ -87,7 +88,9 @@ public:
     bool finished() const { return leg_ >= legs_.size(); }
     /// The leg the next step belongs to (legs().size() when finished); steps of it done.
     std::size_t leg() const { return leg_; }
+    /// Steps done of the current leg.
     long long leg_steps() const { return leg_steps_; }
+    /// The protocol's legs.
     const std::vector<Leg>& legs() const { return legs_; }
     /// The flow of the current leg, anchored where it began.
     const Flow& flow() const { return flow_; }
@@ -96,10 +99,13 @@ public:
 
     /// The step the integrator takes now: dt, or heun_adaptive's controller step.
     double current_dt() const { return adaptive() ? h_adaptive_ : settings_.dt; }
+    /// Whether the method is heun_adaptive.
     bool adaptive() const { return settings_.method == Method::heun_adaptive; }
     /// heun_adaptive's controller state, saved in checkpoints.
     double controller_step() const { return h_adaptive_; }
+    /// heun_adaptive's previous error ratio, saved in checkpoints.
     double controller_error() const { return previous_error_; }
+    /// Restores the controller's step and previous error (a resumed run).
     void restore_controller(double h, double previous_error) {
         h_adaptive_ = h;
         previous_error_ = previous_error;
@@ -108,28 +114,34 @@ public:
     /// Changes method, dt or the guard between steps: the current leg is re-anchored at
     /// `state` for what remains of it (a changed skin rebuilds the force field).
     void set_settings(const StepperSettings& settings, const State& state);
+    /// The settings now.
     const StepperSettings& settings() const { return settings_; }
 
+    /// The force field it evaluates.
     ForceField& forces() { return *forces_; }
+    /// The force field it evaluates.
     const ForceField& forces() const { return *forces_; }
 
 private:
+    /// Anchors the next leg of non-zero length at `state` unless one is under way.
     void start_leg(const State& state);
+    /// Anchors the current leg's flow at `state` for `duration` more time.
     void anchor(const State& state, double duration);
+    /// One accepted heun_adaptive step landing on min(leg end, event); `last`: it ended the leg.
     double adaptive_step(State& state, double event, long& rejected, bool& last);
 
-    StapleShape shape_;
-    StepperSettings settings_;
-    std::unique_ptr<ForceField> forces_;
-    std::unique_ptr<Integrator> integrator_;
-    std::vector<Leg> legs_;
-    std::size_t leg_ = 0;
-    bool leg_started_ = false;
-    long long leg_steps_ = 0;
-    Flow flow_;
-    double t_end_ = INFINITY;
-    double h_adaptive_ = 0.0;
-    double previous_error_ = 1.0;
+    StapleShape shape_;                       ///< the particles' shape
+    StepperSettings settings_;                ///< the settings now
+    std::unique_ptr<ForceField> forces_;      ///< the force field
+    std::unique_ptr<Integrator> integrator_;  ///< the integrator of settings_.method
+    std::vector<Leg> legs_;                   ///< the protocol
+    std::size_t leg_ = 0;                     ///< the current leg
+    bool leg_started_ = false;                ///< the current leg is anchored
+    long long leg_steps_ = 0;                 ///< steps done of it
+    Flow flow_;                               ///< its flow
+    double t_end_ = INFINITY;                 ///< the time it ends
+    double h_adaptive_ = 0.0;                 ///< heun_adaptive's next trial step
+    double previous_error_ = 1.0;             ///< heun_adaptive's previous error ratio (PI controller)
 };
 
 }  // namespace staples

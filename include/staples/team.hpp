@@ -73,6 +73,7 @@ int from_cfs(std::string_view quota, std::string_view period);
 /// The process's cgroup from /proc/self/cgroup's text: the v2 path (the "0::" line),
 /// or the v1 path of the cpu controller; empty when there is none.
 std::string v2_path(std::string_view proc_self_cgroup);
+/// The v1 path of the cpu controller from the same text; empty when there is none.
 std::string v1_cpu_path(std::string_view proc_self_cgroup);
 /// The CPU quota of the process's cgroup, the smallest along its ancestors, read through
 /// `read` (a file's text, or nothing when it cannot be read) from /proc/self/cgroup and
@@ -96,6 +97,7 @@ inline int combine(int affinity, int quota) {
 /// waits were small. Between the two thresholds nothing changes.
 class TeamSizer {
 public:
+    /// The policy's constants.
     struct Params {
         int window_jobs = 32;          ///< a decision needs at least this many jobs
         double window_seconds = 0.05;  ///< and at least this much wall time
@@ -104,15 +106,19 @@ public:
         double probe_longest = 10.0;   ///< the longest interval between probes
         double floor = 0.1;            ///< the shrink threshold never goes below this
     };
+    /// A sizer for teams of at most max_size members, starting at max_size.
     explicit TeamSizer(int max_size, Params params);
+    /// The same with the default Params.
     explicit TeamSizer(int max_size = 1) : TeamSizer(max_size, Params{}) {}
 
     /// The size for the next job.
     int size() const { return size_; }
+    /// The largest size it may choose.
     int max_size() const { return max_; }
     /// Whether waiting members may spin: no contention seen at this size (else they sleep
     /// at once, leaving the core to whoever needs it).
     bool spin() const { return spin_; }
+    /// Whether the current window tries one member more.
     bool probing() const { return probing_; }
     /// The current interval between probes (seconds).
     double probe_interval() const { return interval_; }
@@ -122,6 +128,7 @@ public:
     void record(double wall, double wait);
     /// A new maximum (and size).
     void reset(int max_size);
+    /// Its constants.
     const Params& params() const { return params_; }
 
     /// The leader's wait, as a fraction of the wall time, above which one member fewer is
@@ -132,14 +139,15 @@ public:
     double grow_threshold(int members) const { return 0.5 * shrink_threshold(members); }
 
 private:
+    /// Sets the size and starts a new window after settle_jobs jobs.
     void change_to(int size);
 
-    Params params_;
-    int max_ = 1, size_ = 1;
-    bool spin_ = true, probing_ = false;
-    double interval_ = 0.0, since_change_ = 0.0;
-    int skip_ = 0, jobs_ = 0, over_ = 0;
-    double wall_ = 0.0, wait_ = 0.0, last_fraction_ = 0.0;
+    Params params_;                                         ///< the constants
+    int max_ = 1, size_ = 1;                                ///< the largest size, the size now
+    bool spin_ = true, probing_ = false;                    ///< spin(), probing()
+    double interval_ = 0.0, since_change_ = 0.0;            ///< probe interval; wall time since the last change
+    int skip_ = 0, jobs_ = 0, over_ = 0;                    ///< jobs still to skip, jobs in the window, windows over
+    double wall_ = 0.0, wait_ = 0.0, last_fraction_ = 0.0;  ///< the window's wall and wait; last_wait_fraction()
 };
 
 /// The calling thread's team sizer (tests, diagnostics): set_team_sizer_params() replaces
@@ -150,9 +158,10 @@ int active_team_size(int threads);
 
 /// A half-open index range.
 struct IndexRange {
-    std::size_t begin = 0, end = 0;
+    std::size_t begin = 0, end = 0;  ///< first index, one past the last
 };
 
+/// The threads that run team jobs (team.cpp).
 class TeamPool;
 
 /// The calling thread's place in the team running the current job.
@@ -161,8 +170,11 @@ public:
     /// A team of one (no job).
     Team() = default;
 
+    /// This thread's member number, 0 .. size() - 1.
     int rank() const { return rank_; }
+    /// Number of members.
     int size() const { return size_; }
+    /// Whether this thread is member 0 (the caller of run_job).
     bool leader() const { return rank_ == 0; }
 
     /// This thread's contiguous share of 0..n: equal blocks, each a multiple of `grain`
@@ -180,10 +192,11 @@ public:
     void barrier() const;
 
 private:
-    friend class TeamPool;
+    friend class TeamPool;  ///< makes the members of its jobs
+    /// Member `rank` of a team of `size` run by `pool`.
     Team(int rank, int size, TeamPool* pool) : rank_(rank), size_(size), pool_(pool) {}
-    int rank_ = 0, size_ = 1;
-    TeamPool* pool_ = nullptr;
+    int rank_ = 0, size_ = 1;   ///< rank(), size()
+    TeamPool* pool_ = nullptr;  ///< the pool whose barrier it waits at; null: a team of one
 };
 
 /// Runs job(team) on a team of at most `threads` threads of this thread's pool (this
@@ -204,16 +217,21 @@ void run_team(int threads, Body&& body) {
 template <class T>
 class PerThread {
 public:
+    /// One slot per thread, for `threads` threads.
     void resize(int threads) { slots_.resize(static_cast<std::size_t>(threads)); }
+    /// Thread `rank`'s value.
     T& operator[](int rank) { return slots_[static_cast<std::size_t>(rank)].value; }
+    /// Thread `rank`'s value.
     const T& operator[](int rank) const { return slots_[static_cast<std::size_t>(rank)].value; }
+    /// Number of slots.
     int size() const { return static_cast<int>(slots_.size()); }
 
 private:
+    /// A value alone on its cache line.
     struct alignas(64) Slot {
-        T value{};
+        T value{};  ///< the thread's value
     };
-    std::vector<Slot> slots_;
+    std::vector<Slot> slots_;  ///< one per thread, in rank order
 };
 
 }  // namespace staples

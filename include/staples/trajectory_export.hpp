@@ -49,11 +49,12 @@ std::vector<std::vector<Eigen::Vector2d>> rods_outline(const StapleShape& shape,
 /// The GSD particle types of a state (docs/physics.md, "Other formats"): names, their
 /// type_shapes JSON, the type of each particle, and whether particles/diameter is written.
 struct GsdTypes {
-    std::vector<std::string> names;
-    std::vector<std::string> shapes;
-    std::vector<std::uint32_t> typeid_;
-    bool diameter = false;
+    std::vector<std::string> names;      ///< type names
+    std::vector<std::string> shapes;     ///< type_shapes JSON of each type
+    std::vector<std::uint32_t> typeid_;  ///< type of each particle
+    bool diameter = false;               ///< particles/diameter is written
 };
+/// The GSD types of `state`.
 GsdTypes gsd_types(const State& state);
 
 /// Writes `frames` as `format` to `out` (atomically). Throws InputError for an unknown format.

@@ -30,32 +30,48 @@
 namespace staples {
 
 /// What a trigger may count in.
-enum class Clock { time, strain, abs_strain, phi, wall };
+enum class Clock {
+    time,        ///< simulation time
+    strain,      ///< Lees-Edwards strain
+    abs_strain,  ///< its magnitude
+    phi,         ///< packing fraction
+    wall,        ///< wall-clock seconds since the run (or its resumption) began
+};
 
 /// The clocks of one instant of a run.
 struct Moment {
-    double time = 0.0;
-    double strain = 0.0;
-    double phi = 0.0;
+    double time = 0.0;     ///< simulation time
+    double strain = 0.0;   ///< Lees-Edwards strain
+    double phi = 0.0;      ///< packing fraction
     double wall = 0.0;     ///< wall-clock seconds since the run (or its resumption) began
     bool start = false;    ///< the run's first instant
     bool leg_end = false;  ///< the instant lands on the end of a protocol leg
     bool stop = false;     ///< the run stops here (a signal asked it to)
 };
 
+/// When something happens in a run: a tree of events and grids of clocks, asked once per instant.
 class Trigger {
 public:
     /// A trigger that never fires.
     Trigger();
+    /// A copy with its own grids' state.
     Trigger(const Trigger& other);
+    /// Copies other's tree and grids' state.
     Trigger& operator=(const Trigger& other);
+    /// Takes other's tree.
     Trigger(Trigger&&) noexcept;
+    /// Takes other's tree.
     Trigger& operator=(Trigger&&) noexcept;
+    /// Frees the tree.
     ~Trigger();
 
+    /// Never fires.
     static Trigger never();
+    /// Fires at every instant asked.
     static Trigger always();
+    /// The run's first instant.
     static Trigger at_start();
+    /// The instants that end a protocol leg.
     static Trigger at_leg_end();
     /// The instant a run stops early (a signal).
     static Trigger at_stop();
@@ -66,8 +82,11 @@ public:
     static Trigger every(Clock clock, double period, double origin);
     /// Every step (true at each instant asked).
     static Trigger every_step() { return always(); }
+    /// While `clock` lies in [lo, hi].
     static Trigger window(Clock clock, double lo, double hi);
+    /// Where any part fires (every part asked, so each advances its grid).
     static Trigger any_of(std::vector<Trigger> parts);
+    /// Where every part fires (never for none).
     static Trigger all_of(std::vector<Trigger> parts);
     /// True where `event` is false; for the events (at_start, at_leg_end, window) only,
     /// as a grid asked through it would still advance.
@@ -83,13 +102,16 @@ public:
     /// The grids' state as whitespace-separated tokens (checkpoint.hpp), and back; the
     /// structure is rebuilt from the scene, only its counters travel.
     void save(std::ostream& out) const;
+    /// Restores what save wrote.
     void load(std::istream& in);
 
+    /// A node of the tree (trigger.cpp).
     struct Node;
 
 private:
+    /// A trigger of this tree.
     explicit Trigger(std::unique_ptr<Node> node);
-    std::unique_ptr<Node> node_;
+    std::unique_ptr<Node> node_;  ///< the tree's root
 };
 
 }  // namespace staples
