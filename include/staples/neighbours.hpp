@@ -36,18 +36,23 @@ public:
     std::size_t size() const { return rod_a_.size(); }
     /// Pair k: rods a and b (internal numbering; 64-bit for vector gathers).
     const std::vector<std::int64_t>& rod_a() const { return rod_a_; }
+    /// Pair k's rod b.
     const std::vector<std::int64_t>& rod_b() const { return rod_b_; }
     /// Per pair, the arm coefficients (RodArrays::alpha, beta) of rods a and b.
     const std::vector<double>& arm_alpha_a() const { return alpha_a_; }
+    /// Rod a's beta.
     const std::vector<double>& arm_beta_a() const { return beta_a_; }
-    /// Rod b's.
+    /// Rod b's alpha.
     const std::vector<double>& arm_alpha_b() const { return alpha_b_; }
+    /// Rod b's beta.
     const std::vector<double>& arm_beta_b() const { return beta_b_; }
     /// Staple i's slots in the pair output: [entry_start()[i], entry_start()[i+1]), one
     /// per pair it takes part in, sorted by the user number of the other rod (then the
     /// staple's own rod); pair k's slots for its rods a and b.
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
+    /// Pair k's slot for its rod a.
     const std::vector<std::uint32_t>& slot_a() const { return slot_a_; }
+    /// Pair k's slot for its rod b.
     const std::vector<std::uint32_t>& slot_b() const { return slot_b_; }
     /// Member t's pairs when the team has as many members as built the list: the pairs
     /// found from its staples (most of them touch its own rods), whole vectors but the
@@ -62,66 +67,78 @@ public:
     }
 
 private:
-    // An allocator whose resize leaves new elements uninitialised: build scratch that is
-    // written before it is read needs no fill at each rebuild.
+    /// An allocator whose resize leaves new elements uninitialised: build scratch that is
+    /// written before it is read needs no fill at each rebuild.
     template <class T>
     struct Uninitialised : std::allocator<T> {
+        /// The same allocator for another element type.
         template <class U>
         struct rebind {
-            using other = Uninitialised<U>;
+            using other = Uninitialised<U>;  ///< the rebound allocator
         };
-        Uninitialised() = default;
+        Uninitialised() = default;  ///< stateless
+        /// From another element type's (stateless).
         template <class U>
         Uninitialised(const Uninitialised<U>&) {}
+        /// Default-initialises: leaves a trivial element's bytes as they were.
         template <class U>
         void construct(U* p) {
             ::new (static_cast<void*>(p)) U;
         }
+        /// Constructs from the arguments.
         template <class U, class... Args>
         void construct(U* p, Args&&... args) {
             ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
         }
     };
+    /// A vector of build scratch whose growth does not fill.
     template <class T>
     using Scratch = std::vector<T, Uninitialised<T>>;
-    // One member's part of a build: candidates that passed the centre and bounding-box
-    // tests (cell positions of a, on the lower staple, and b, and b's image offset), and
-    // the pairs that passed the exact one (internal rods).
+    /// One member's part of a build: candidates that passed the centre and bounding-box
+    /// tests (cell positions of a, on the lower staple, and b, and b's image offset), and
+    /// the pairs that passed the exact one (internal rods).
     struct Part {
-        Scratch<std::int64_t> a, b;  // the first `count` are this build's candidates
-        Scratch<double> ox, oy;
-        std::size_t count = 0;
-        Scratch<std::int64_t> pair_a, pair_b;
-        std::size_t first = 0;  // the place of its first pair in the list
+        Scratch<std::int64_t> a, b;            ///< candidates' cell-order positions (the first `count`)
+        Scratch<double> ox, oy;                ///< b's image offset
+        std::size_t count = 0;                 ///< this build's candidates
+        Scratch<std::int64_t> pair_a, pair_b;  ///< the pairs kept (internal rods)
+        std::size_t first = 0;                 ///< the place of its first pair in the list
     };
+    /// Wrapped rod centres and their cells, then the rods in cell order (a counting sort).
     void bin(const Team& team, const RodArrays& rods, const Box& box);
+    /// The candidates of these staples' rods in their own and the neighbouring cells.
     void search(const RodArrays& rods, IndexRange staples, Part& part) const;
+    /// Keeps the candidates whose axes come within list_cutoff_ (pair_a, pair_b).
     void exact_test(Part& part) const;
+    /// A box only a few cells wide: every pair of rods of different staples, every image.
     void all_pairs(const RodArrays& rods, const Box& box, Part& part) const;
+    /// The members' parts into the list, oriented (a on the lower staple), with their arms.
     void concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, Part& part);
+    /// Each staple's entries, sorted by the user number of the other rod, and the pairs' slots.
     void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                        const Part& part);
 
-    std::vector<std::int64_t> rod_a_, rod_b_;
-    std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;
-    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;
-    std::vector<std::size_t> part_first_;
+    std::vector<std::int64_t> rod_a_, rod_b_;                   ///< rod_a(), rod_b()
+    std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;   ///< the pairs' arm coefficients
+    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;  ///< entry_start(), slot_a(), slot_b()
+    std::vector<std::size_t> part_first_;                       ///< each member's first pair, then the size
 
     // Build scratch, kept so that rebuilds do not allocate.
-    double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;
-    bool exact_ = true;  // the exact segment test applies (rods of one length)
-    Box box_;
-    int nc_ = 0;
-    double cell_width_ = 0.0;
+    double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;  ///< the build's cutoffs; 1/|u|^2
+    bool exact_ = true;        ///< the exact segment test applies (rods of one length)
+    Box box_;                  ///< the box of the build
+    int nc_ = 0;               ///< cells per side
+    double cell_width_ = 0.0;  ///< side of a cell
+    /// Each rod's cell, each cell's first cell-order position, each rod's cell-order position.
     std::vector<std::uint32_t> cell_of_, cell_start_, pos_of_;
-    std::vector<std::uint32_t> hist_cell_, hist_entry_;  // per-member counts, then offsets
-    std::vector<double> wx_, wy_, hx_, hy_;              // wrapped centres, half axes: internal order
-    std::vector<double> sx_, sy_, shx_, shy_;            // the same in cell order (padded by a vector)
-    std::vector<double> sowner_;                         // staple of each, cell order (exact as double)
-    std::vector<std::int64_t> sid_;                      // internal rod of each cell-order position
-    std::vector<Part> parts_;
-    Scratch<std::int32_t> sort_key_;     // the entry sort: each entry's key (padded by a vector)
-    Scratch<std::uint32_t> sort_entry_;  // and the entry, pair << 1 | side
+    std::vector<std::uint32_t> hist_cell_, hist_entry_;  ///< per-member counts, then offsets
+    std::vector<double> wx_, wy_, hx_, hy_;              ///< wrapped centres, half axes: internal order
+    std::vector<double> sx_, sy_, shx_, shy_;            ///< the same in cell order (padded by a vector)
+    std::vector<double> sowner_;                         ///< staple of each, cell order (exact as double)
+    std::vector<std::int64_t> sid_;                      ///< internal rod of each cell-order position
+    std::vector<Part> parts_;                            ///< one per member
+    Scratch<std::int32_t> sort_key_;                     ///< the entry sort: each entry's key (padded by a vector)
+    Scratch<std::uint32_t> sort_entry_;                  ///< and the entry, pair << 1 | side
 };
 
 }  // namespace staples
