@@ -1,5 +1,6 @@
 #include "io.hpp"
 
+#include "appended_files.hpp"
 #include "shape.hpp"
 
 #include "error.hpp"
@@ -543,6 +544,27 @@ std::vector<State> read_trajectory(const std::filesystem::path& path, std::optio
 std::vector<State> read_trajectory(const std::filesystem::path& path, std::vector<ExtraColumns>& extras) {
     extras.clear();
     return parse_frames(read_file(path), path.string(), std::nullopt, static_cast<std::size_t>(-1), &extras);
+}
+
+long long file_bytes(const std::filesystem::path& path) {
+    std::error_code ec;
+    const auto n = std::filesystem::file_size(path, ec);
+    return ec ? 0 : static_cast<long long>(n);
+}
+
+void truncate_file(const std::filesystem::path& path, long long bytes) {
+    std::error_code e;
+    const auto size = std::filesystem::file_size(path, e);
+    if (e || static_cast<long long>(size) < bytes)
+        throw InputError(located(path.string(), 0, "", "shorter than the checkpoint says: cannot resume"));
+    std::filesystem::resize_file(path, static_cast<std::uintmax_t>(bytes));
+}
+
+void append_file(const std::filesystem::path& path, const std::string& text) {
+    std::FILE* f = std::fopen(path.c_str(), "ab");
+    if (!f) throw InputError(located(path.string(), 0, "", "cannot append"));
+    std::fwrite(text.data(), 1, text.size(), f);  // one whole row per write
+    std::fclose(f);
 }
 
 }  // namespace staples

@@ -4,6 +4,7 @@
 // files and its keys of observables.json at the end, and saves and restores its own
 // share of the checkpoint record.
 
+#include "appended_files.hpp"
 #include "output_dir.hpp"
 #include "paper_settings.hpp"
 #include "staple.hpp"
@@ -84,12 +85,8 @@ public:
 };
 
 // Helpers of the observables' files.
-std::string fmt(double x);                                ///< %.10g, "nan" for a non-finite value
-std::string csv_row(std::initializer_list<double> v);     ///< fmt of each, comma-separated, with a newline
-double json_number(double x);                             ///< NaN (null in JSON) for a non-finite value
-long long file_bytes(const std::filesystem::path& path);  ///< 0 when missing
-void append_file(const std::filesystem::path& path, const std::string& text);
-/// Cuts the file back to `bytes`; throws InputError when it is shorter.
-void truncate_file(const std::filesystem::path& path, long long bytes);
+std::string fmt(double x);                             ///< %.10g, "nan" for a non-finite value
+std::string csv_row(std::initializer_list<double> v);  ///< fmt of each, comma-separated, with a newline
+double json_number(double x);                          ///< NaN (null in JSON) for a non-finite value
 
 }  // namespace staples::paper

@@ -5,6 +5,7 @@
 /// Checkpoints and summary.json are written by writers in run.cpp, which read the run's
 /// own state. Each notes the files it writes in the run's `outputs` (output_dir.hpp).
 
+#include "appended_files.hpp"
 #include "frame_sink.hpp"
 #include "output_dir.hpp"
 #include "run.hpp"
@@ -40,13 +41,5 @@ struct ProgressSettings {
 /// Each shows the fraction done (Instant::done), the ETA, t, the strain (shear) or phi,
 /// and the steps per wall second since this run began.
 std::unique_ptr<Writer> make_progress_writer(const ProgressSettings& settings, std::FILE* out = stderr);
-
-/// The length of a file (0 when it does not exist).
-long long file_bytes(const std::filesystem::path& path);
-/// Cuts a file back to `bytes` (a resumed run: what was appended after the checkpoint);
-/// throws InputError when it is shorter.
-void truncate_file(const std::filesystem::path& path, long long bytes);
-/// Appends text to a file in one write; throws InputError when it cannot.
-void append_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace staples
