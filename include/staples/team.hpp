@@ -11,11 +11,12 @@
 /// leader measures what it loses waiting for the other members at the hand-offs, and
 /// when they are off their cores (more threads than cores, a busy neighbour, a CPU
 /// quota) the team shrinks, down to the caller alone, and probes growing back now and
-/// then. Since no result depends on the team's size, it may change at any job. A
+/// then while a CPU it may use is idle. Since no result depends on the team's size, it may change at any job. A
 /// waiting member spins for a few microseconds, then yields, then sleeps (a futex);
 /// once the team has seen contention it sleeps at once.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -84,6 +85,13 @@ inline int combine(int affinity, int quota) {
     const int a = std::max(1, affinity);
     return quota > 0 ? std::min(a, quota) : a;
 }
+/// Idle seconds of the listed CPUs from the text of /proc/stat: the idle and iowait
+/// columns of their "cpuN" lines, counted in ticks of `ticks_per_second`; NaN when none
+/// of them is listed.
+double idle_seconds(std::string_view proc_stat, const std::function<bool(int)>& listed, long ticks_per_second);
+/// Idle seconds so far of the CPUs this process may use (/proc/stat); NaN when that
+/// cannot be read.
+double idle_cpu_seconds();
 }  // namespace cpu_limits
 
 /// The adaptation policy of one team, a pure function of the jobs it is told about:
@@ -94,7 +102,10 @@ inline int combine(int affinity, int quota) {
 /// has members off their cores, and one member fewer is faster; the size drops by one
 /// (down to 1, the caller alone). Below its maximum, after a probe interval (doubling after each failed probe,
 /// up to probe_longest), it tries one member more for one window and keeps it if the
-/// waits were small. Between the two thresholds nothing changes.
+/// waits were small. Between the two thresholds nothing changes. Given a CPU clock
+/// (set_cpu_clock), a probe also needs free CPUs: at least Params::probe_free of the
+/// CPUs the process may use idle, measured while the team ran below its maximum (a team
+/// beside busy neighbours then never pays for a probe that must fail).
 class TeamSizer {
 public:
     /// The policy's constants.
@@ -105,7 +116,17 @@ public:
         double probe_first = 0.1;      ///< seconds below the maximum before the first probe
         double probe_longest = 10.0;   ///< the longest interval between probes
         double floor = 0.1;            ///< the shrink threshold never goes below this
+        double probe_free = 0.5;       ///< with a CPU clock: idle CPUs a probe needs
+        double free_span = 0.1;        ///< seconds of CPU clock over which idle CPUs are measured
     };
+    /// One reading of a CPU clock: idle seconds so far of the CPUs the process may use
+    /// (NaN: unknown) and the time of the reading (seconds from any fixed origin).
+    struct CpuSample {
+        double idle = NAN;  ///< idle CPU seconds so far
+        double at = NAN;    ///< when read
+    };
+    /// A source of CpuSample readings (the machine's: /proc/stat and the steady clock).
+    using CpuClock = std::function<CpuSample()>;
     /// A sizer for teams of at most max_size members, starting at max_size.
     explicit TeamSizer(int max_size, Params params);
     /// The same with the default Params.
@@ -130,6 +151,10 @@ public:
     void reset(int max_size);
     /// Its constants.
     const Params& params() const { return params_; }
+    /// Reads idle CPUs from `clock` when below the maximum (none: probes need no free CPUs).
+    void set_cpu_clock(CpuClock clock) { clock_ = std::move(clock); }
+    /// Idle CPUs in the last measured span below the maximum; NaN when none is measured.
+    double free_cpus() const { return free_; }
 
     /// The leader's wait, as a fraction of the wall time, above which one member fewer is
     /// faster: with T members, stalls that cost a team of T what T - 1 gain leave the
@@ -141,6 +166,10 @@ public:
 private:
     /// Sets the size and starts a new window after settle_jobs jobs.
     void change_to(int size);
+    /// Reads the CPU clock at a window's end and updates free_cpus().
+    void read_clock();
+    /// Whether the CPUs leave room for one member more (always, without a working clock).
+    bool room_to_grow() const;
 
     Params params_;                                         ///< the constants
     int max_ = 1, size_ = 1;                                ///< the largest size, the size now
@@ -148,6 +177,10 @@ private:
     double interval_ = 0.0, since_change_ = 0.0;            ///< probe interval; wall time since the last change
     int skip_ = 0, jobs_ = 0, over_ = 0;                    ///< jobs still to skip, jobs in the window, windows over
     double wall_ = 0.0, wait_ = 0.0, last_fraction_ = 0.0;  ///< the window's wall and wait; last_wait_fraction()
+    CpuClock clock_;                                        ///< set_cpu_clock()
+    CpuSample mark_;                                        ///< the reading that starts the span
+    double free_ = NAN;                                     ///< free_cpus()
+    bool clock_works_ = false;                              ///< its last reading was known
 };
 
 /// The calling thread's team sizer (tests, diagnostics): set_team_sizer_params() replaces

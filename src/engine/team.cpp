@@ -13,7 +13,9 @@
 #include <sstream>
 #include <thread>
 
+#include <fcntl.h>
 #include <sched.h>
+#include <unistd.h>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -147,6 +149,31 @@ int cgroup_quota(const std::function<std::optional<std::string>(const std::strin
     return best;
 }
 
+double idle_seconds(std::string_view proc_stat, const std::function<bool(int)>& listed, long ticks_per_second) {
+    if (ticks_per_second <= 0) return NAN;
+    long long ticks = 0;
+    int found = 0;
+    for_each_line(proc_stat, [&](std::string_view line) {
+        // "cpuN user nice system idle iowait irq ..." (the total line "cpu " has no N)
+        if (line.substr(0, 3) != "cpu" || line.size() < 4 || line[3] < '0' || line[3] > '9') return;
+        const std::size_t space = line.find(' ');
+        long long cpu = -1;
+        if (space == std::string_view::npos || !parse_integer(line.substr(3, space - 3), cpu)) return;
+        if (cpu > (1 << 20) || !listed(static_cast<int>(cpu))) return;
+        std::string_view rest = line.substr(space);
+        long long column[5] = {};
+        for (long long& c : column) {
+            rest = trim(rest);
+            const std::size_t end = rest.find(' ');
+            if (!parse_integer(rest.substr(0, end), c)) return;
+            rest = end == std::string_view::npos ? std::string_view() : rest.substr(end);
+        }
+        ticks += column[3] + column[4];
+        ++found;
+    });
+    return found ? static_cast<double>(ticks) / static_cast<double>(ticks_per_second) : NAN;
+}
+
 }  // namespace cpu_limits
 
 namespace {
@@ -254,6 +281,34 @@ int available_cpus() {
     return cpus;
 }
 
+double cpu_limits::idle_cpu_seconds() {
+#if defined(__EMSCRIPTEN__)
+    return NAN;
+#else
+    // Read into one buffer per thread, kept between calls: the team's leader reads this at
+    // the end of a window, inside steps that allocate nothing.
+    thread_local std::string text;
+    if (text.capacity() < (1u << 16)) text.reserve(1u << 16);
+    const int fd = ::open("/proc/stat", O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return NAN;
+    text.resize(text.capacity());
+    std::size_t used = 0;
+    for (;;) {
+        if (used == text.size()) text.resize(2 * text.size());
+        const ssize_t got = ::read(fd, text.data() + used, text.size() - used);
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) break;
+        used += static_cast<std::size_t>(got);
+    }
+    ::close(fd);
+    cpu_set_t mask;
+    CPU_ZERO(&mask);
+    const bool masked = sched_getaffinity(0, sizeof mask, &mask) == 0;
+    const auto listed = [&](int cpu) { return !masked || cpu >= CPU_SETSIZE || CPU_ISSET(cpu, &mask); };
+    return idle_seconds(std::string_view(text.data(), used), listed, sysconf(_SC_CLK_TCK));
+#endif
+}
+
 int max_threads() {
     const int set = threads_set.load(std::memory_order_relaxed);
     static const int from_environment = threads_from_environment();
@@ -288,6 +343,9 @@ void TeamSizer::reset(int max_size) {
     skip_ = params_.settle_jobs;
     jobs_ = 0;
     wall_ = wait_ = last_fraction_ = 0.0;
+    mark_ = CpuSample{};
+    free_ = NAN;
+    clock_works_ = false;
 }
 
 double TeamSizer::shrink_threshold(int members) const {
@@ -302,6 +360,29 @@ void TeamSizer::change_to(int size) {
     jobs_ = 0;
     wall_ = wait_ = 0.0;
     since_change_ = 0.0;
+    // The idle CPUs are measured anew at each size: those seen before the change are the
+    // old size's.
+    mark_ = CpuSample{};
+    free_ = NAN;
+}
+
+void TeamSizer::read_clock() {
+    if (!clock_ || size_ >= max_) return;
+    const CpuSample now = clock_();
+    clock_works_ = std::isfinite(now.idle) && std::isfinite(now.at);
+    if (!clock_works_) return;
+    if (!std::isfinite(mark_.at) || now.at < mark_.at) {
+        mark_ = now;
+        return;
+    }
+    if (now.at - mark_.at < params_.free_span) return;
+    free_ = std::max(0.0, now.idle - mark_.idle) / (now.at - mark_.at);
+    mark_ = now;
+}
+
+bool TeamSizer::room_to_grow() const {
+    if (!clock_ || !clock_works_) return true;
+    return std::isfinite(free_) && free_ >= params_.probe_free;
 }
 
 void TeamSizer::record(double wall, double wait) {
@@ -320,6 +401,7 @@ void TeamSizer::record(double wall, double wait) {
     last_fraction_ = waited;
     jobs_ = 0;
     wall_ = wait_ = 0.0;
+    read_clock();
     if (probing_) {
         // One window at one member more: kept unless the leader waited as long as makes a
         // team shrink (a quiet machine's team waits 10-15 % at its hand-offs).
@@ -347,7 +429,7 @@ void TeamSizer::record(double wall, double wait) {
     over_ = 0;
     if (waited <= grow_threshold(size_)) {
         spin_ = true;
-        if (size_ < max_ && since_change_ >= interval_) {
+        if (size_ < max_ && since_change_ >= interval_ && room_to_grow()) {
             // The probe's members spin: waking a sleeping member costs more than a step's
             // hand-off, and would fail every probe on a machine whose cores are free.
             probing_ = true;
@@ -469,7 +551,14 @@ namespace {
 thread_local const Team* current_team = nullptr;
 
 // A calling thread's pool and the sizer that adapts its teams.
+// The machine's CPU clock: the idle time of the CPUs the process may use.
+TeamSizer::CpuSample machine_cpus() {
+    const double at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return {cpu_limits::idle_cpu_seconds(), at};
+}
+
 struct Teams {
+    Teams() { sizer.set_cpu_clock(machine_cpus); }
     std::unique_ptr<TeamPool> pool;
     TeamSizer sizer;
 };
@@ -504,6 +593,7 @@ void Team::barrier() const {
 void set_team_sizer_params(const TeamSizer::Params& params) {
     Teams& t = my_teams();
     t.sizer = TeamSizer(t.sizer.max_size(), params);
+    t.sizer.set_cpu_clock(machine_cpus);
 }
 
 int active_team_size(int threads) {

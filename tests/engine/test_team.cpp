@@ -6,11 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace staples {
 namespace {
@@ -120,6 +124,98 @@ TEST(TeamSizer, AFailedProbeGoesBackAndDoublesTheInterval) {
     feed(s, 5, 1e-3, 0.5e-3);  // the settle job and a window of large waits
     EXPECT_EQ(s.size(), 1);
     EXPECT_DOUBLE_EQ(s.probe_interval(), 2 * first);
+}
+
+// A fake CPU clock: the time is the sum of the jobs' wall times fed so far, and the idle
+// CPUs are whatever the test says now.
+struct FakeCpus {
+    double now = 0.0, idle = 0.0, idle_cpus = 0.0;
+    void advance(double wall) {
+        now += wall;
+        idle += idle_cpus * wall;
+    }
+};
+
+// Jobs as feed(), advancing the fake clock with each.
+int feed_timed(TeamSizer& s, FakeCpus& cpus, int jobs, double wall, double wait) {
+    int largest = s.size();
+    for (int k = 0; k < jobs; ++k) {
+        cpus.advance(wall);
+        s.record(wall, wait);
+        largest = std::max(largest, s.size());
+    }
+    return largest;
+}
+
+TEST(TeamSizer, NoProbeWhileNoCpuIsIdle) {
+    FakeCpus cpus;
+    TeamSizer s(2, quick());
+    s.set_cpu_clock([&] { return TeamSizer::CpuSample{cpus.idle, cpus.now}; });
+    for (int k = 0; k < 10000 && s.size() > 1; ++k) feed_timed(s, cpus, 1, 1e-3, 0.9e-3);
+    ASSERT_EQ(s.size(), 1);
+    // Busy neighbours keep every CPU busy: ten seconds alone, never a probe.
+    EXPECT_EQ(feed_timed(s, cpus, 10000, 1e-3, 0.0), 1);
+    EXPECT_FALSE(s.probing());
+    EXPECT_NEAR(s.free_cpus(), 0.0, 1e-12);
+    // A tenth of a CPU idle is still no room.
+    cpus.idle_cpus = 0.1;
+    EXPECT_EQ(feed_timed(s, cpus, 2000, 1e-3, 0.0), 1);
+    EXPECT_NEAR(s.free_cpus(), 0.1, 1e-9);
+    // The neighbours leave: a CPU is idle, and the team grows back within a few spans.
+    cpus.idle_cpus = 1.0;
+    feed_timed(s, cpus, 400, 1e-3, 0.0);
+    EXPECT_EQ(s.size(), 2);
+    EXPECT_DOUBLE_EQ(s.probe_interval(), quick().probe_first);
+}
+
+TEST(TeamSizer, IdleCpusAreMeasuredAnewAfterEachChange) {
+    FakeCpus cpus;
+    cpus.idle_cpus = 1.0;
+    TeamSizer::Params p = quick();
+    p.free_span = 0.05;
+    TeamSizer s(2, p);
+    s.set_cpu_clock([&] { return TeamSizer::CpuSample{cpus.idle, cpus.now}; });
+    for (int k = 0; k < 10000 && s.size() > 1; ++k) feed_timed(s, cpus, 1, 1e-3, 0.9e-3);
+    ASSERT_EQ(s.size(), 1);
+    EXPECT_TRUE(std::isnan(s.free_cpus()));  // nothing measured at the new size yet
+    // The first span of the new size must pass before the first probe.
+    for (int k = 0; k < 45; ++k) {
+        feed_timed(s, cpus, 1, 1e-3, 0.0);
+        ASSERT_EQ(s.size(), 1) << "probed after " << k + 1 << " ms, before a span was measured";
+    }
+    feed_timed(s, cpus, 200, 1e-3, 0.0);
+    EXPECT_EQ(s.size(), 2);
+}
+
+TEST(TeamSizer, AnUnreadableCpuClockProbesAsWithout) {
+    TeamSizer s(2, quick());
+    s.set_cpu_clock([] { return TeamSizer::CpuSample{}; });  // NaN: /proc/stat unreadable
+    shrink_to(s, 1);
+    feed(s, 2000, 1e-3, 0.0);
+    EXPECT_EQ(s.size(), 2);
+}
+
+TEST(CpuLimits, IdleSecondsOfTheListedCpus) {
+    const std::string stat =
+        "cpu  100 0 50 9000 20 0 3 0 0 0\n"
+        "cpu0 50 0 25 4000 10 0 1 0 0 0\n"
+        "cpu1 50 0 25 5000 10 0 2 0 0 0\n"
+        "cpu12 1 0 1 700 3 0 0 0 0 0\n"
+        "intr 12345 0 0\n"
+        "ctxt 999\n";
+    const auto only = [](std::vector<int> cpus) {
+        return [cpus](int c) { return std::find(cpus.begin(), cpus.end(), c) != cpus.end(); };
+    };
+    // idle + iowait of each listed CPU, in ticks of 100 per second
+    EXPECT_DOUBLE_EQ(cpu_limits::idle_seconds(stat, only({0}), 100), 40.10);
+    EXPECT_DOUBLE_EQ(cpu_limits::idle_seconds(stat, only({1, 12}), 100), 50.10 + 7.03);
+    EXPECT_DOUBLE_EQ(cpu_limits::idle_seconds(stat, only({0, 1, 12}), 1000), (4010 + 5010 + 703) / 1000.0);
+    EXPECT_TRUE(std::isnan(cpu_limits::idle_seconds(stat, only({2}), 100)));          // not listed
+    EXPECT_TRUE(std::isnan(cpu_limits::idle_seconds("cpu0 1 2\n", only({0}), 100)));  // too few columns
+    EXPECT_TRUE(std::isnan(cpu_limits::idle_seconds(stat, only({0}), 0)));
+    // This machine's: finite and growing, or NaN where /proc/stat cannot be read.
+    const double a = cpu_limits::idle_cpu_seconds();
+    if (!std::isnan(a)) EXPECT_GE(cpu_limits::idle_cpu_seconds(), a);
 }
 
 TEST(TeamSizer, NoiseBelowTheThresholdChangesNothing) {
