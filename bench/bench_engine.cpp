@@ -127,7 +127,7 @@ void BM_PairKernel(benchmark::State& st) {
     const PairFrame frame(s.box(), s.shape);
     for (auto _ : st) {
         pair_forces(kernel, rods, list, frame, IndexRange{0, list.size()}, out);
-        benchmark::DoNotOptimize(out.slots.data());
+        benchmark::DoNotOptimize(out.records.data());
     }
     // Seconds of CPU time per pair (printed with an SI prefix: "7.1n" is 7.1 ns).
     st.counters["s/pair"] = benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(list.size()),

@@ -38,22 +38,11 @@ public:
     const std::vector<std::int64_t>& rod_a() const { return rod_a_; }
     /// Pair k's rod b.
     const std::vector<std::int64_t>& rod_b() const { return rod_b_; }
-    /// Per pair, the arm coefficients (RodArrays::alpha, beta) of rods a and b.
-    const std::vector<double>& arm_alpha_a() const { return alpha_a_; }
-    /// Rod a's beta.
-    const std::vector<double>& arm_beta_a() const { return beta_a_; }
-    /// Rod b's alpha.
-    const std::vector<double>& arm_alpha_b() const { return alpha_b_; }
-    /// Rod b's beta.
-    const std::vector<double>& arm_beta_b() const { return beta_b_; }
-    /// Staple i's slots in the pair output: [entry_start()[i], entry_start()[i+1]), one
-    /// per pair it takes part in, sorted by the user number of the other rod (then the
-    /// staple's own rod); pair k's slots for its rods a and b.
+    /// Staple i's entries: [entry_start()[i], entry_start()[i+1]), one per pair it takes
+    /// part in, sorted by the user number of the other rod (then the staple's own rod).
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
-    /// Pair k's slot for its rod a.
-    const std::vector<std::uint32_t>& slot_a() const { return slot_a_; }
-    /// Pair k's slot for its rod b.
-    const std::vector<std::uint32_t>& slot_b() const { return slot_b_; }
+    /// Entry e's pair and side, pair << 1 | side (side 1 where the staple holds the pair's rod b).
+    const std::vector<std::uint32_t>& entries() const { return entries_; }
     /// Member t's pairs when the team has as many members as built the list: the pairs
     /// found from its staples (most of them touch its own rods), whole vectors but the
     /// last; otherwise an equal share.
@@ -112,16 +101,15 @@ private:
     void exact_test(Part& part) const;
     /// A box only a few cells wide: every pair of rods of different staples, every image.
     void all_pairs(const RodArrays& rods, const Box& box, Part& part) const;
-    /// The members' parts into the list, oriented (a on the lower staple), with their arms.
+    /// The members' parts into the list, oriented (a on the lower staple).
     void concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod, Part& part);
-    /// Each staple's entries, sorted by the user number of the other rod, and the pairs' slots.
+    /// Each staple's entries, sorted by the user number of the other rod.
     void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                        const Part& part);
 
-    std::vector<std::int64_t> rod_a_, rod_b_;                   ///< rod_a(), rod_b()
-    std::vector<double> alpha_a_, beta_a_, alpha_b_, beta_b_;   ///< the pairs' arm coefficients
-    std::vector<std::uint32_t> entry_start_, slot_a_, slot_b_;  ///< entry_start(), slot_a(), slot_b()
-    std::vector<std::size_t> part_first_;                       ///< each member's first pair, then the size
+    std::vector<std::int64_t> rod_a_, rod_b_;           ///< rod_a(), rod_b()
+    std::vector<std::uint32_t> entry_start_, entries_;  ///< entry_start(), entries()
+    std::vector<std::size_t> part_first_;               ///< each member's first pair, then the size
 
     // Build scratch, kept so that rebuilds do not allocate.
     double list_cutoff_ = 0.0, centre_cutoff_ = 0.0, inv_len2_ = 0.0;  ///< the build's cutoffs; 1/|u|^2

@@ -45,20 +45,19 @@ struct PairFrame {
     PairFrame(const Box& b, const StapleShape& shape);
 };
 
-/// Pair results in the order in which the staples sum them: staple i's records are
-/// slots [entry_start()[i], entry_start()[i+1]) of the list, each four doubles (force x,
-/// force y, torque about the staple's reference point, 0): pair k's record for its rod
-/// a (F_ab) at the list's slot_a()[k], for rod b (-F_ab) at slot_b()[k]. Pairs out of
-/// contact leave zeros.
+/// Pair results, one record of four doubles per pair k of the list: the force on rod a
+/// (F_ab; rod b feels -F_ab) and the torques about the reference points of a's staple and
+/// of b's. Staple i sums the records of its entries (NeighbourList::entries()) in their
+/// order. Pairs out of contact leave zeros.
 struct PairForces {
-    std::vector<double> slots;  ///< four doubles per slot of the list
-    /// Room for `pairs` pairs' records (two slots each).
+    std::vector<double> records;  ///< pair k's (fx, fy, torque on a, torque on b) at 4 k
+    /// Room for `pairs` pairs' records.
     void resize(std::size_t pairs);
-    /// Slot e's four doubles.
-    const double* slot(std::size_t e) const { return slots.data() + 4 * e; }
+    /// Pair k's four doubles.
+    const double* record(std::size_t k) const { return records.data() + 4 * k; }
 };
 
-/// Fills the slots of pairs [range.begin, range.end) of `list`.
+/// Fills the records of pairs [range.begin, range.end) of `list`.
 void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& list, const PairFrame& frame,
                  IndexRange range, PairForces& out);
 

@@ -47,7 +47,7 @@ IndexRange ForceField::share(const Team& team) const {
 
 void ForceField::balance(const Team& team) {
     // Staples [bounds_[t], bounds_[t+1]) for member t, cut where the staples' entries
-    // (the slots their gather sums) split evenly, at whole vectors of staples.
+    // (the records their gather sums) split evenly, at whole vectors of staples.
     if (!team.leader()) return;
     const std::size_t n = order_.size(), members = static_cast<std::size_t>(team.size());
     const auto& start = list_.entry_start();
@@ -249,18 +249,19 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
     const IndexRange own = share(team);
     pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), list_.pair_share(team, simd::width), pair_forces_);
     team.barrier();
-    // Each staple sums its slots, which the kernel wrote in the list's fixed order, with
-    // F and the torque about the staple's own reference point. Two staples at a time,
-    // for two independent chains of additions.
+    // Each staple sums the records of its entries in the list's fixed order, with F (-F on
+    // the pair's rod b) and the torque about the staple's own reference point. Two
+    // staples at a time, for two independent chains of additions.
     const auto& start = list_.entry_start();
-    const double* slots = pair_forces_.slots.data();
-    auto sum = [&](std::size_t k, double& Fx, double& Fy, double& T) {
-        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) {
-            const double* r = slots + 4 * e;
-            Fx += r[0];
-            Fy += r[1];
-            T += r[2];
-        }
+    const std::uint32_t* entries = list_.entries().data();
+    const double* records = pair_forces_.records.data();
+    static constexpr double sign[2] = {1.0, -1.0};  // side a, side b: exact, as -x
+    auto add = [&](std::uint32_t e, double& Fx, double& Fy, double& T) {
+        const std::uint32_t entry = entries[e], side = entry & 1u;
+        const double* r = records + 4 * static_cast<std::size_t>(entry >> 1);
+        Fx += sign[side] * r[0];
+        Fy += sign[side] * r[1];
+        T += r[2 + side];
     };
     std::size_t k = own.begin;
     for (; k + 1 < own.end; k += 2) {
@@ -268,27 +269,11 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
         const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
         const std::uint32_t both = std::min(n0, n1);
         for (std::uint32_t e = 0; e < both; ++e) {
-            const double* r0 = slots + 4 * (b0 + e);
-            const double* r1 = slots + 4 * (b1 + e);
-            Fx0 += r0[0];
-            Fy0 += r0[1];
-            T0 += r0[2];
-            Fx1 += r1[0];
-            Fy1 += r1[1];
-            T1 += r1[2];
+            add(b0 + e, Fx0, Fy0, T0);
+            add(b1 + e, Fx1, Fy1, T1);
         }
-        for (std::uint32_t e = both; e < n0; ++e) {
-            const double* r = slots + 4 * (b0 + e);
-            Fx0 += r[0];
-            Fy0 += r[1];
-            T0 += r[2];
-        }
-        for (std::uint32_t e = both; e < n1; ++e) {
-            const double* r = slots + 4 * (b1 + e);
-            Fx1 += r[0];
-            Fy1 += r[1];
-            T1 += r[2];
-        }
+        for (std::uint32_t e = both; e < n0; ++e) add(b0 + e, Fx0, Fy0, T0);
+        for (std::uint32_t e = both; e < n1; ++e) add(b1 + e, Fx1, Fy1, T1);
         out.fx[k] = Fx0;
         out.fy[k] = Fy0;
         out.torque[k] = T0;
@@ -298,7 +283,7 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
     }
     if (k < own.end) {
         double Fx = 0.0, Fy = 0.0, T = 0.0;
-        sum(k, Fx, Fy, T);
+        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(e, Fx, Fy, T);
         out.fx[k] = Fx;
         out.fy[k] = Fy;
         out.torque[k] = T;

@@ -433,8 +433,8 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
 
 // The members' parts one after the other, in rank order, which is the internal order of
 // the rods that found them, so the list does not depend on the team size. On the way each pair gets docs/physics.md's
-// orientation (a on the staple with the lower user index) and its rods' arm
-// coefficients, and each member counts the per-staple entries of its pairs.
+// orientation (a on the staple with the lower user index), and each member counts the
+// per-staple entries of its pairs.
 void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                                 Part& part) {
     const std::size_t n = rods.staples, rank = static_cast<std::size_t>(team.rank());
@@ -446,8 +446,7 @@ void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const s
         const std::size_t members = static_cast<std::size_t>(team.size());
         for (std::size_t t = 0; t < members; ++t) np += parts_[t].pair_a.size();
         for (auto* v : {&rod_a_, &rod_b_}) set_size(*v, np);
-        for (auto* v : {&alpha_a_, &beta_a_, &alpha_b_, &beta_b_}) set_size(*v, np);
-        for (auto* v : {&slot_a_, &slot_b_}) set_size(*v, np);
+        set_size(entries_, 2 * np);
         set_size(sort_key_, 2 * np + 16);  // padded by a vector of 32-bit keys
         set_size(sort_entry_, 2 * np);
         part_first_.resize(members + 1);
@@ -466,19 +465,14 @@ void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const s
         const std::size_t at = first + q;
         rod_a_[at] = static_cast<std::int64_t>(a);
         rod_b_[at] = static_cast<std::int64_t>(b);
-        const std::size_t ma = rods.body_rod_of(a), mb = rods.body_rod_of(b);
-        alpha_a_[at] = rods.alpha[ma];
-        beta_a_[at] = rods.beta[ma];
-        alpha_b_[at] = rods.alpha[mb];
-        beta_b_[at] = rods.beta[mb];
     }
     team.barrier();
 }
 
 // Each staple's entries sorted by key (the other rod's user number, then the staple's
 // own rod): the entries placed by a counting sort over the staples, each member placing
-// those of its part, then each staple's few entries ranked; an entry's rank becomes the
-// pair's slot for its side.
+// those of its part, then each staple's few entries ranked; an entry's rank is its place
+// among the staple's entries.
 void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                                   const Part& part) {
     const std::size_t ns = rods.staples, members = static_cast<std::size_t>(team.size());
@@ -506,7 +500,7 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
         for (std::uint32_t e = begin; e < end; ++e) {
             const std::uint32_t entry = entry_of[e];
-            (entry & 1u ? slot_b_ : slot_a_)[entry >> 1] = begin + rank_among(keys, begin, end, keys[e]);
+            entries_[begin + rank_among(keys, begin, end, keys[e])] = entry;
         }
     }
     team.barrier();

@@ -39,8 +39,8 @@ PairFrame::PairFrame(const Box& b, const StapleShape& shape)
 
 void PairForces::resize(std::size_t pairs) {
     // Geometric growth: a list a few pairs longer than the last does not allocate.
-    if (slots.capacity() < 8 * pairs) slots.reserve(std::max(8 * pairs, 2 * slots.capacity()));
-    slots.resize(8 * pairs);
+    if (records.capacity() < 4 * pairs) records.reserve(std::max(4 * pairs, 2 * records.capacity()));
+    records.resize(4 * pairs);
 }
 
 namespace {
@@ -146,6 +146,12 @@ bool full_rule(const Axis<double>& a, const Axis<double>& b, double ox, double o
 
 Axis<double> axis(const RodArrays& rods, std::size_t r) { return {rods.x0(r), rods.y0(r), rods.ux(r), rods.uy(r)}; }
 
+// Rod r's arm, from its body rod's coefficients.
+void rod_arm(const RodArrays& rods, const Axis<double>& a, std::size_t r, double& x, double& y) {
+    const std::size_t m = rods.body_rod_of(r);
+    arm(a, rods.alpha[m], rods.beta[m], x, y);
+}
+
 // Calls visit(ox, oy, wx, wy, dx, dy) for each image of rod b that may touch rod a: the
 // nearest, or every one within reach in a small box.
 template <class Visit>
@@ -165,11 +171,11 @@ void for_images(const Axis<double>& a, const Axis<double>& b, const PairFrame& f
 
 // Pair k, one pair at a time; the sum over images in a small box.
 Slot<double> scalar_pair(const RodArrays& rods, const NeighbourList& list, std::size_t k, const PairFrame& f) {
-    const Axis<double> a = axis(rods, static_cast<std::size_t>(list.rod_a()[k]));
-    const Axis<double> b = axis(rods, static_cast<std::size_t>(list.rod_b()[k]));
+    const std::size_t ra = static_cast<std::size_t>(list.rod_a()[k]), rb = static_cast<std::size_t>(list.rod_b()[k]);
+    const Axis<double> a = axis(rods, ra), b = axis(rods, rb);
     double aax, aay, abx, aby;
-    arm(a, list.arm_alpha_a()[k], list.arm_beta_a()[k], aax, aay);
-    arm(b, list.arm_alpha_b()[k], list.arm_beta_b()[k], abx, aby);
+    rod_arm(rods, a, ra, aax, aay);
+    rod_arm(rods, b, rb, abx, aby);
     Slot<double> sum{0.0, 0.0, 0.0, 0.0, false, false};
     bool first = true;
     for_images(a, b, f, [&](double ox, double oy, double wx, double wy, double dx, double dy) {
@@ -213,8 +219,8 @@ Slot<double> general_pair(const RodArrays& rods, const NeighbourList& list, std:
     const Axis<double> a = axis(rods, ra), b = axis(rods, rb);
     const double D = pair_diameter(rods, ra, rb, f);
     double aax, aay, abx, aby;
-    arm(a, list.arm_alpha_a()[k], list.arm_beta_a()[k], aax, aay);
-    arm(b, list.arm_alpha_b()[k], list.arm_beta_b()[k], abx, aby);
+    rod_arm(rods, a, ra, aax, aay);
+    rod_arm(rods, b, rb, abx, aby);
     Slot<double> sum{0.0, 0.0, 0.0, 0.0, false, false};
     for_images(a, b, f, [&](double ox, double oy, double wx, double wy, double dx, double dy) {
         RodContact rc;
@@ -230,26 +236,21 @@ Slot<double> general_pair(const RodArrays& rods, const NeighbourList& list, std:
     return sum;
 }
 
-void store_slot(const Slot<double>& s, const NeighbourList& list, std::size_t k, PairForces& out) {
-    double* a = out.slots.data() + 4 * list.slot_a()[k];
-    double* b = out.slots.data() + 4 * list.slot_b()[k];
-    a[0] = s.fx;
-    a[1] = s.fy;
-    a[2] = s.ta;
-    a[3] = 0.0;
-    b[0] = -s.fx;
-    b[1] = -s.fy;
-    b[2] = s.tb;
-    b[3] = 0.0;
+void store_pair(const Slot<double>& s, std::size_t k, PairForces& out) {
+    double* r = out.records.data() + 4 * k;
+    r[0] = s.fx;
+    r[1] = s.fy;
+    r[2] = s.ta;
+    r[3] = s.tb;
 }
 
 void scalar_range(const RodArrays& rods, const NeighbourList& list, const PairFrame& f, std::size_t begin,
                   std::size_t end, PairForces& out) {
     if (f.general) {
-        for (std::size_t k = begin; k < end; ++k) store_slot(general_pair(rods, list, k, f), list, k, out);
+        for (std::size_t k = begin; k < end; ++k) store_pair(general_pair(rods, list, k, f), k, out);
         return;
     }
-    for (std::size_t k = begin; k < end; ++k) store_slot(scalar_pair(rods, list, k, f), list, k, out);
+    for (std::size_t k = begin; k < end; ++k) store_pair(scalar_pair(rods, list, k, f), k, out);
 }
 
 #if STAPLES_HAVE_XSIMD
@@ -262,49 +263,83 @@ constexpr std::size_t w = simd::width;
     return a;
 }
 
+// The arm coefficients of the body rods as vectors. Rod r is of block m when r lies at or
+// past m strides: for a staple two nested masks, (r >= stride) and (r >= 2 stride), and
+// two selects per coefficient; for more rods a mask and a select per further block.
+struct Arms {
+    vdouble alpha[max_body_rods], beta[max_body_rods];            // body rod m's coefficients
+    vdouble alpha_flip[max_body_rods], beta_flip[max_body_rods];  // m - 1's ^ m's (bitwise)
+    std::int64_t first[max_body_rods] = {};                       // block m's first rod, m stride
+    std::size_t blocks = 0;                                       // per_body
+    explicit Arms(const RodArrays& rods) : blocks(rods.per_body) {
+        for (std::size_t m = 0; m < static_cast<std::size_t>(max_body_rods); ++m) {
+            alpha[m] = vdouble(rods.alpha[m]);
+            beta[m] = vdouble(rods.beta[m]);
+            alpha_flip[m] = m == 0 ? alpha[m] : alpha[m - 1] ^ alpha[m];
+            beta_flip[m] = m == 0 ? beta[m] : beta[m - 1] ^ beta[m];
+            first[m] = static_cast<std::int64_t>(m * rods.stride);
+        }
+    }
+};
+
+// The arms of the rods at index[0 .. width): Many for bodies of more than three rods.
+template <bool Many>
+[[gnu::always_inline]] inline void vector_arm(const Axis<vdouble>& r, const Arms& c, const std::int64_t* index,
+                                              vdouble& x, vdouble& y) {
+    vdouble alpha = c.alpha[0], beta = c.beta[0];
+    const std::size_t blocks = Many ? c.blocks : rods_per_staple;
+    for (std::size_t m = 1; m < blocks; ++m) {
+        const simd::vmask past = simd::at_least(index, c.first[m]);
+        alpha = simd::select_nested(past, c.alpha[m], c.alpha_flip[m], alpha);
+        beta = simd::select_nested(past, c.beta[m], c.beta_flip[m], beta);
+    }
+    arm(r, alpha, beta, x, y);
+}
+
 // Lanes where the generic rule does not apply, through the scalar full rule.
 [[gnu::noinline]] void fallback_lanes(const Slot<vdouble>& s, const RodArrays& rods, const NeighbourList& list,
                                       std::size_t at, const PairFrame& f, PairForces& out) {
     bool lane[w];
     simd::store_mask(s.fallback, lane);
     for (std::size_t j = 0; j < w; ++j)
-        if (lane[j]) store_slot(scalar_pair(rods, list, at + j, f), list, at + j, out);
+        if (lane[j]) store_pair(scalar_pair(rods, list, at + j, f), at + j, out);
 }
 
 // The geometry of pairs [at, at + width), nearest images.
-[[gnu::always_inline]] inline Geometry<vdouble> vector_geometry(const RodArrays& rods, const NeighbourList& list,
-                                                                std::size_t at, const PairFrame& f) {
-    const Axis<vdouble> a = gather_axes(rods, list.rod_a().data() + at);
-    const Axis<vdouble> b = gather_axes(rods, list.rod_b().data() + at);
+template <bool Many>
+[[gnu::always_inline]] inline Geometry<vdouble> vector_geometry(const RodArrays& rods, const Arms& arms,
+                                                                const NeighbourList& list, std::size_t at,
+                                                                const PairFrame& f) {
+    const std::int64_t* ia = list.rod_a().data() + at;
+    const std::int64_t* ib = list.rod_b().data() + at;
+    const Axis<vdouble> a = gather_axes(rods, ia), b = gather_axes(rods, ib);
     vdouble wx, wy, dx, dy, ox, oy, aax, aay, abx, aby;
     separation(a, b, wx, wy, dx, dy);
     nearest_offset(dx, dy, f, ox, oy);
-    arm(a, vdouble::load_unaligned(list.arm_alpha_a().data() + at),
-        vdouble::load_unaligned(list.arm_beta_a().data() + at), aax, aay);
-    arm(b, vdouble::load_unaligned(list.arm_alpha_b().data() + at),
-        vdouble::load_unaligned(list.arm_beta_b().data() + at), abx, aby);
+    vector_arm<Many>(a, arms, ia, aax, aay);
+    vector_arm<Many>(b, arms, ib, abx, aby);
     return geometry(a, b, wx + ox, wy + oy, dx + ox, dy + oy, aax, aay, abx, aby, rods.inv_len2, f);
 }
 
 [[gnu::always_inline]] inline void vector_forces(Geometry<vdouble>& g, std::size_t at, const RodArrays& rods,
                                                  const NeighbourList& list, const PairFrame& f, PairForces& out) {
     const Slot<vdouble> s = contact(g, f);
-    const vdouble zero(0.0);
-    simd::scatter_records(out.slots.data(), list.slot_a().data() + at, s.fx, s.fy, s.ta, zero);
-    simd::scatter_records(out.slots.data(), list.slot_b().data() + at, zero - s.fx, zero - s.fy, s.tb, zero);
+    simd::store_records(out.records.data() + 4 * at, s.fx, s.fy, s.ta, s.tb);
     if (simd::any(s.fallback)) fallback_lanes(s, rods, list, at, f, out);
 }
 
 // Whole vectors of pairs from `begin` (nearest images only); returns where the scalar
 // loop takes over. Software-pipelined: the geometry of the next vector is computed while
 // the square root and the division of this one are under way.
+template <bool Many>
 std::size_t vector_range(const RodArrays& rods, const NeighbourList& list, const PairFrame& f, std::size_t begin,
                          std::size_t end, PairForces& out) {
     if (begin + w > end) return begin;
     std::size_t k = begin;
-    Geometry<vdouble> now = vector_geometry(rods, list, k, f);
+    const Arms arms(rods);
+    Geometry<vdouble> now = vector_geometry<Many>(rods, arms, list, k, f);
     for (; k + 2 * w <= end; k += w) {
-        Geometry<vdouble> next = vector_geometry(rods, list, k + w, f);
+        Geometry<vdouble> next = vector_geometry<Many>(rods, arms, list, k + w, f);
         vector_forces(now, k, rods, list, f, out);
         now = next;
     }
@@ -321,7 +356,8 @@ void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& 
 #if STAPLES_HAVE_XSIMD
     // Small boxes (several images of a rod within reach) take the scalar loop.
     if (kernel == PairKernel::vector && frame.nearest_only && !frame.general)
-        k = vector_range(rods, list, frame, k, range.end, out);
+        k = rods.per_body <= rods_per_staple ? vector_range<false>(rods, list, frame, k, range.end, out)
+                                             : vector_range<true>(rods, list, frame, k, range.end, out);
 #else
     (void)kernel;
 #endif

@@ -88,6 +88,39 @@ inline vdouble gather(const double* base, const std::int64_t* index) {
 #endif
 }
 
+/// The lanes where index[j] >= bound, for indices and a bound in [1, 2^31) (rod
+/// numbers: NeighbourList keeps them below 2^31).
+inline vmask at_least(const std::int64_t* index, std::int64_t bound) {
+#if defined(__AVX512F__)
+    return vmask(_mm512_cmpge_epi64_mask(_mm512_loadu_si512(index), _mm512_set1_epi64(bound)));
+#elif defined(__AVX2__)
+    const __m256i at = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index));
+    return vmask(_mm256_castsi256_pd(_mm256_cmpgt_epi64(at, _mm256_set1_epi64x(bound - 1))));
+#elif defined(__SSE2__) && !defined(__AVX__)
+    // The low halves decide (the high ones are zero); each low half's result fills its lane.
+    const __m128i at = _mm_loadu_si128(reinterpret_cast<const __m128i*>(index));
+    const __m128i low = _mm_cmpgt_epi32(at, _mm_set1_epi64x(bound - 1));
+    return vmask(_mm_castsi128_pd(_mm_shuffle_epi32(low, _MM_SHUFFLE(2, 2, 0, 0))));
+#else
+    alignas(64) double lanes[width];
+    for (int j = 0; j < width; ++j) lanes[j] = static_cast<double>(index[j]);  // exact below 2^53
+    return vdouble::load_aligned(lanes) >= vdouble(static_cast<double>(bound));
+#endif
+}
+
+/// select(m, c, v) where every lane of m holds v == c_prev (masks nested: each a subset of
+/// the one before) and flip = c_prev ^ c (bitwise): on SSE2 an and and a xor instead of
+/// the three instructions of a select.
+inline vdouble select_nested(const vmask& m, const vdouble& c, const vdouble& flip, const vdouble& v) {
+#if defined(__SSE2__) && !defined(__AVX__)
+    (void)c;
+    return vdouble(_mm_xor_pd(v, _mm_and_pd(m, flip)));
+#else
+    (void)flip;
+    return xsimd::select(m, c, v);
+#endif
+}
+
 /// The records of four doubles at base + 4 index[j], as four vectors (a, b, c, d).
 inline void gather_records(const double* base, const std::int64_t* index, vdouble& a, vdouble& b, vdouble& c,
                            vdouble& d) {
@@ -119,48 +152,6 @@ inline void gather_records(const double* base, const std::int64_t* index, vdoubl
 #endif
 }
 
-/// Writes lane j of (a, b, c, d) to base[4 slot[j] .. 4 slot[j] + 3]: width records of
-/// four doubles from four vectors, each to its own place (a transpose and a scatter).
-inline void scatter_records(double* base, const std::uint32_t* slot, const vdouble& a, const vdouble& b,
-                            const vdouble& c, const vdouble& d) {
-#if defined(__AVX512F__)
-    const __m512d ab_lo = _mm512_unpacklo_pd(a, b), ab_hi = _mm512_unpackhi_pd(a, b);
-    const __m512d cd_lo = _mm512_unpacklo_pd(c, d), cd_hi = _mm512_unpackhi_pd(c, d);
-    const __m512d p01 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0x44), p23 = _mm512_shuffle_f64x2(ab_lo, cd_lo, 0xee);
-    const __m512d q01 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0x44), q23 = _mm512_shuffle_f64x2(ab_hi, cd_hi, 0xee);
-    const __m512d r01 = _mm512_shuffle_f64x2(p01, q01, 0x88), r23 = _mm512_shuffle_f64x2(p01, q01, 0xdd);
-    const __m512d r45 = _mm512_shuffle_f64x2(p23, q23, 0x88), r67 = _mm512_shuffle_f64x2(p23, q23, 0xdd);
-    _mm256_storeu_pd(base + 4 * slot[0], _mm512_castpd512_pd256(r01));
-    _mm256_storeu_pd(base + 4 * slot[1], _mm512_extractf64x4_pd(r01, 1));
-    _mm256_storeu_pd(base + 4 * slot[2], _mm512_castpd512_pd256(r23));
-    _mm256_storeu_pd(base + 4 * slot[3], _mm512_extractf64x4_pd(r23, 1));
-    _mm256_storeu_pd(base + 4 * slot[4], _mm512_castpd512_pd256(r45));
-    _mm256_storeu_pd(base + 4 * slot[5], _mm512_extractf64x4_pd(r45, 1));
-    _mm256_storeu_pd(base + 4 * slot[6], _mm512_castpd512_pd256(r67));
-    _mm256_storeu_pd(base + 4 * slot[7], _mm512_extractf64x4_pd(r67, 1));
-#elif defined(__AVX2__)
-    const __m256d ab_lo = _mm256_unpacklo_pd(a, b), ab_hi = _mm256_unpackhi_pd(a, b);
-    const __m256d cd_lo = _mm256_unpacklo_pd(c, d), cd_hi = _mm256_unpackhi_pd(c, d);
-    _mm256_storeu_pd(base + 4 * slot[0], _mm256_permute2f128_pd(ab_lo, cd_lo, 0x20));
-    _mm256_storeu_pd(base + 4 * slot[1], _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20));
-    _mm256_storeu_pd(base + 4 * slot[2], _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31));
-    _mm256_storeu_pd(base + 4 * slot[3], _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31));
-#else
-    alignas(64) double la[width], lb[width], lc[width], ld[width];
-    a.store_aligned(la);
-    b.store_aligned(lb);
-    c.store_aligned(lc);
-    d.store_aligned(ld);
-    for (int j = 0; j < width; ++j) {
-        double* out = base + 4 * slot[j];
-        out[0] = la[j];
-        out[1] = lb[j];
-        out[2] = lc[j];
-        out[3] = ld[j];
-    }
-#endif
-}
-
 /// Writes lane j of (a, b, c, d) to out[4 j .. 4 j + 3]: width records of four doubles
 /// from four vectors (a transpose).
 inline void store_records(double* out, const vdouble& a, const vdouble& b, const vdouble& c, const vdouble& d) {
@@ -182,6 +173,12 @@ inline void store_records(double* out, const vdouble& a, const vdouble& b, const
     _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(ab_hi, cd_hi, 0x20));
     _mm256_storeu_pd(out + 8, _mm256_permute2f128_pd(ab_lo, cd_lo, 0x31));
     _mm256_storeu_pd(out + 12, _mm256_permute2f128_pd(ab_hi, cd_hi, 0x31));
+#elif defined(__SSE2__) && !defined(__AVX__)
+    static_assert(width == 2);
+    _mm_storeu_pd(out, _mm_unpacklo_pd(a, b));
+    _mm_storeu_pd(out + 2, _mm_unpacklo_pd(c, d));
+    _mm_storeu_pd(out + 4, _mm_unpackhi_pd(a, b));
+    _mm_storeu_pd(out + 6, _mm_unpackhi_pd(c, d));
 #else
     alignas(64) double la[width], lb[width], lc[width], ld[width];
     a.store_aligned(la);

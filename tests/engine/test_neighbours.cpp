@@ -65,7 +65,7 @@ void build_list(NeighbourList& list, const State& s) {
 }
 
 // A list rebuilt after larger and smaller ones (its scratch reused, never cleared) is the
-// list a fresh one builds: pairs, slots and entries.
+// list a fresh one builds: pairs and entries.
 TEST(Neighbours, RebuildsAfterOtherListsEqualAFreshBuild) {
     std::mt19937_64 rng(53);
     const StapleShape shape = StapleShape::make(4.0, DragModel::thin_rod);
@@ -79,8 +79,7 @@ TEST(Neighbours, RebuildsAfterOtherListsEqualAFreshBuild) {
         ASSERT_GT(fresh.size(), 0u);
         EXPECT_EQ(reused.rod_a(), fresh.rod_a()) << phi;
         EXPECT_EQ(reused.rod_b(), fresh.rod_b()) << phi;
-        EXPECT_EQ(reused.slot_a(), fresh.slot_a()) << phi;
-        EXPECT_EQ(reused.slot_b(), fresh.slot_b()) << phi;
+        EXPECT_EQ(reused.entries(), fresh.entries()) << phi;
         EXPECT_EQ(reused.entry_start(), fresh.entry_start()) << phi;
     }
 }
