@@ -34,10 +34,10 @@ public:
 
     /// Number of pairs P.
     std::size_t size() const { return rod_a_.size(); }
-    /// Pair k: rods a and b (internal numbering; 64-bit for vector gathers).
-    const std::vector<std::int64_t>& rod_a() const { return rod_a_; }
+    /// Pair k: rods a and b (internal numbering; 32-bit, as the vector gathers read them).
+    const std::vector<std::int32_t>& rod_a() const { return rod_a_; }
     /// Pair k's rod b.
-    const std::vector<std::int64_t>& rod_b() const { return rod_b_; }
+    const std::vector<std::int32_t>& rod_b() const { return rod_b_; }
     /// Staple i's entries: [entry_start()[i], entry_start()[i+1]), one per pair it takes
     /// part in, sorted by the user number of the other rod (then the staple's own rod).
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
@@ -107,7 +107,7 @@ private:
     void index_entries(const Team& team, const RodArrays& rods, const std::vector<std::uint32_t>& user_rod,
                        const Part& part);
 
-    std::vector<std::int64_t> rod_a_, rod_b_;           ///< rod_a(), rod_b()
+    std::vector<std::int32_t> rod_a_, rod_b_;           ///< rod_a(), rod_b()
     std::vector<std::uint32_t> entry_start_, entries_;  ///< entry_start(), entries()
     std::vector<std::size_t> part_first_;               ///< each member's first pair, then the size
 

@@ -387,8 +387,9 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
                           const Box& box, double list_cutoff, double centre_cutoff) {
     const std::size_t nr = rods.size(), n = rods.staples;
     const std::size_t members = static_cast<std::size_t>(team.size());
-    // The entry sort's keys (user rod times rods per body, plus a body rod) are 32-bit.
-    if (n * rods.per_body * rods.per_body >= (std::size_t{1} << 31))
+    // The keys (user rod times rods per body, plus a body rod) are 32-bit, and so are the
+    // rods' record offsets (4 r) in the pair kernel's gathers.
+    if (n * rods.per_body * rods.per_body >= (std::size_t{1} << 31) || 4 * nr >= (std::size_t{1} << 31))
         throw InputError("too many particles for the neighbour list: " + std::to_string(n));
     if (team.leader()) {
         list_cutoff_ = list_cutoff;
@@ -463,8 +464,8 @@ void NeighbourList::concatenate(const Team& team, const RodArrays& rods, const s
         ++entries[rods.staple_of(b)];
         if (user_rod[a] > user_rod[b]) std::swap(a, b);
         const std::size_t at = first + q;
-        rod_a_[at] = static_cast<std::int64_t>(a);
-        rod_b_[at] = static_cast<std::int64_t>(b);
+        rod_a_[at] = static_cast<std::int32_t>(a);
+        rod_b_[at] = static_cast<std::int32_t>(b);
     }
     team.barrier();
 }

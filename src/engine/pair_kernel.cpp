@@ -257,7 +257,7 @@ void scalar_range(const RodArrays& rods, const NeighbourList& list, const PairFr
 using simd::vdouble;
 constexpr std::size_t w = simd::width;
 
-[[gnu::always_inline]] inline Axis<vdouble> gather_axes(const RodArrays& rods, const std::int64_t* index) {
+[[gnu::always_inline]] inline Axis<vdouble> gather_axes(const RodArrays& rods, const std::int32_t* index) {
     Axis<vdouble> a;
     simd::gather_records(rods.axes.data(), index, a.x0, a.y0, a.ux, a.uy);
     return a;
@@ -269,7 +269,7 @@ constexpr std::size_t w = simd::width;
 struct Arms {
     vdouble alpha[max_body_rods], beta[max_body_rods];            // body rod m's coefficients
     vdouble alpha_flip[max_body_rods], beta_flip[max_body_rods];  // m - 1's ^ m's (bitwise)
-    std::int64_t first[max_body_rods] = {};                       // block m's first rod, m stride
+    std::int32_t first[max_body_rods] = {};                       // block m's first rod, m stride
     std::size_t blocks = 0;                                       // per_body
     explicit Arms(const RodArrays& rods) : blocks(rods.per_body) {
         for (std::size_t m = 0; m < static_cast<std::size_t>(max_body_rods); ++m) {
@@ -277,14 +277,14 @@ struct Arms {
             beta[m] = vdouble(rods.beta[m]);
             alpha_flip[m] = m == 0 ? alpha[m] : alpha[m - 1] ^ alpha[m];
             beta_flip[m] = m == 0 ? beta[m] : beta[m - 1] ^ beta[m];
-            first[m] = static_cast<std::int64_t>(m * rods.stride);
+            first[m] = static_cast<std::int32_t>(m * rods.stride);
         }
     }
 };
 
 // The arms of the rods at index[0 .. width): Many for bodies of more than three rods.
 template <bool Many>
-[[gnu::always_inline]] inline void vector_arm(const Axis<vdouble>& r, const Arms& c, const std::int64_t* index,
+[[gnu::always_inline]] inline void vector_arm(const Axis<vdouble>& r, const Arms& c, const std::int32_t* index,
                                               vdouble& x, vdouble& y) {
     vdouble alpha = c.alpha[0], beta = c.beta[0];
     const std::size_t blocks = Many ? c.blocks : rods_per_staple;
@@ -310,8 +310,8 @@ template <bool Many>
 [[gnu::always_inline]] inline Geometry<vdouble> vector_geometry(const RodArrays& rods, const Arms& arms,
                                                                 const NeighbourList& list, std::size_t at,
                                                                 const PairFrame& f) {
-    const std::int64_t* ia = list.rod_a().data() + at;
-    const std::int64_t* ib = list.rod_b().data() + at;
+    const std::int32_t* ia = list.rod_a().data() + at;
+    const std::int32_t* ib = list.rod_b().data() + at;
     const Axis<vdouble> a = gather_axes(rods, ia), b = gather_axes(rods, ib);
     vdouble wx, wy, dx, dy, ox, oy, aax, aay, abx, aby;
     separation(a, b, wx, wy, dx, dy);

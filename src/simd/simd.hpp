@@ -8,6 +8,7 @@
 /// two agree bit for bit.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if STAPLES_HAVE_XSIMD
@@ -88,22 +89,21 @@ inline vdouble gather(const double* base, const std::int64_t* index) {
 #endif
 }
 
-/// The lanes where index[j] >= bound, for indices and a bound in [1, 2^31) (rod
-/// numbers: NeighbourList keeps them below 2^31).
-inline vmask at_least(const std::int64_t* index, std::int64_t bound) {
+/// The lanes where index[j] >= bound (32-bit rod numbers, as the neighbour list keeps them).
+inline vmask at_least(const std::int32_t* index, std::int32_t bound) {
 #if defined(__AVX512F__)
-    return vmask(_mm512_cmpge_epi64_mask(_mm512_loadu_si512(index), _mm512_set1_epi64(bound)));
-#elif defined(__AVX2__)
     const __m256i at = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index));
-    return vmask(_mm256_castsi256_pd(_mm256_cmpgt_epi64(at, _mm256_set1_epi64x(bound - 1))));
-#elif defined(__SSE2__) && !defined(__AVX__)
-    // The low halves decide (the high ones are zero); each low half's result fills its lane.
+    return vmask(_mm256_cmpge_epi32_mask(at, _mm256_set1_epi32(bound)));
+#elif defined(__AVX2__)
     const __m128i at = _mm_loadu_si128(reinterpret_cast<const __m128i*>(index));
-    const __m128i low = _mm_cmpgt_epi32(at, _mm_set1_epi64x(bound - 1));
-    return vmask(_mm_castsi128_pd(_mm_shuffle_epi32(low, _MM_SHUFFLE(2, 2, 0, 0))));
+    return vmask(_mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpgt_epi32(at, _mm_set1_epi32(bound - 1)))));
+#elif defined(__SSE2__) && !defined(__AVX__)
+    const __m128i at = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(index));
+    const __m128i past = _mm_cmpgt_epi32(at, _mm_set1_epi32(bound - 1));
+    return vmask(_mm_castsi128_pd(_mm_unpacklo_epi32(past, past)));
 #else
     alignas(64) double lanes[width];
-    for (int j = 0; j < width; ++j) lanes[j] = static_cast<double>(index[j]);  // exact below 2^53
+    for (int j = 0; j < width; ++j) lanes[j] = static_cast<double>(index[j]);
     return vdouble::load_aligned(lanes) >= vdouble(static_cast<double>(bound));
 #endif
 }
@@ -118,6 +118,38 @@ inline vdouble select_nested(const vmask& m, const vdouble& c, const vdouble& fl
 #else
     (void)flip;
     return xsimd::select(m, c, v);
+#endif
+}
+
+/// The records of four doubles at base + 4 index[j], as four vectors (a, b, c, d), from
+/// 32-bit indices (below 2^29).
+inline void gather_records(const double* base, const std::int32_t* index, vdouble& a, vdouble& b, vdouble& c,
+                           vdouble& d) {
+#if defined(__AVX512F__)
+    const __m256i at = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 2);
+    a = _mm512_i32gather_pd(at, base, 8);
+    b = _mm512_i32gather_pd(at, base + 1, 8);
+    c = _mm512_i32gather_pd(at, base + 2, 8);
+    d = _mm512_i32gather_pd(at, base + 3, 8);
+#elif defined(__AVX2__)
+    const __m128i at = _mm_slli_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(index)), 2);
+    a = _mm256_i32gather_pd(base, at, 8);
+    b = _mm256_i32gather_pd(base + 1, at, 8);
+    c = _mm256_i32gather_pd(base + 2, at, 8);
+    d = _mm256_i32gather_pd(base + 3, at, 8);
+#else
+    alignas(64) double la[width], lb[width], lc[width], ld[width];
+    for (int j = 0; j < width; ++j) {
+        const double* r = base + 4 * static_cast<std::size_t>(index[j]);
+        la[j] = r[0];
+        lb[j] = r[1];
+        lc[j] = r[2];
+        ld[j] = r[3];
+    }
+    a = vdouble::load_aligned(la);
+    b = vdouble::load_aligned(lb);
+    c = vdouble::load_aligned(lc);
+    d = vdouble::load_aligned(ld);
 #endif
 }
 
