@@ -50,7 +50,7 @@ struct PairFrame {
 /// of b's. Staple i sums the records of its entries (NeighbourList::entries()) in their
 /// order. Pairs out of contact leave zeros.
 struct PairForces {
-    std::vector<double> records;  ///< pair k's (fx, fy, torque on a, torque on b) at 4 k
+    AlignedDoubles records;  ///< pair k's (fx, fy, torque on a, torque on b) at 4 k
     /// Room for `pairs` pairs' records.
     void resize(std::size_t pairs);
     /// Pair k's four doubles.

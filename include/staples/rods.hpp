@@ -9,12 +9,37 @@
 #include "team.hpp"
 
 #include <cstddef>
+#include <new>
 #include <vector>
 
 namespace staples {
 
 /// Rods per staple (other shapes have RodArrays::per_body rods, 1 to max_body_rods).
 inline constexpr std::size_t rods_per_staple = 3;
+
+/// An allocator of storage aligned to 64-byte cache lines: arrays of 32-byte records
+/// whose records each lie within one line.
+template <class T>
+struct CacheLineAllocator {
+    using value_type = T;  ///< the element type
+    /// Stateless.
+    CacheLineAllocator() = default;
+    /// From another element type's (stateless).
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}
+    /// Room for n elements, at a multiple of 64 bytes.
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64})); }
+    /// Frees what allocate() gave.
+    void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{64}); }
+    /// Any two are interchangeable.
+    template <class U>
+    bool operator==(const CacheLineAllocator<U>&) const {
+        return true;
+    }
+};
+
+/// A vector of doubles that starts on a cache line.
+using AlignedDoubles = std::vector<double, CacheLineAllocator<double>>;
 
 /// Rod axes from end 0 ("from" of docs/physics.md's table) along u to end 1 ("to"), in real
 /// coordinates around the staple's r (which need not be wrapped). End 0 is r + R(theta)
@@ -25,7 +50,7 @@ inline constexpr std::size_t rods_per_staple = 3;
 struct RodArrays {
     /// Rod r is axes[4 r .. 4 r + 3] = end 0 (x, y), axis u = end 1 - end 0 (x, y): one
     /// record of 32 bytes, so that a pair reads two cache lines however its rods lie.
-    std::vector<double> axes;
+    AlignedDoubles axes;
     std::size_t staples = 0;  ///< N
     /// Rods m N' + k for N' = stride >= N: the blocks are padded so that they do not lie
     /// a multiple of 4 KiB apart (loads and stores at such distances stall on x86, "4K
