@@ -191,9 +191,9 @@ void NeighbourList::bin(const Team& team, const RodArrays& rods, const Box& box)
 #if STAPLES_HAVE_XSIMD
         using simd::vdouble;
         constexpr std::size_t w = simd::width;
-        alignas(64) std::int64_t iota[w];
+        alignas(64) std::int32_t iota[w];  // 4 r fits 32 bits: build() checks
         for (; r + w <= end; r += w) {
-            for (std::size_t q = 0; q < w; ++q) iota[q] = static_cast<std::int64_t>(r + q);
+            for (std::size_t q = 0; q < w; ++q) iota[q] = static_cast<std::int32_t>(r + q);
             vdouble x0, y0, ux, uy, hx, hy, x, y, row, col;
             simd::gather_records(rods.axes.data(), iota, x0, y0, ux, uy);
             wrap(x0, y0, ux, uy, hx, hy, x, y, row, col);

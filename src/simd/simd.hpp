@@ -153,37 +153,6 @@ inline void gather_records(const double* base, const std::int32_t* index, vdoubl
 #endif
 }
 
-/// The records of four doubles at base + 4 index[j], as four vectors (a, b, c, d).
-inline void gather_records(const double* base, const std::int64_t* index, vdouble& a, vdouble& b, vdouble& c,
-                           vdouble& d) {
-#if defined(__AVX512F__)
-    const __m512i at = _mm512_slli_epi64(_mm512_loadu_si512(index), 2);
-    a = _mm512_i64gather_pd(at, base, 8);
-    b = _mm512_i64gather_pd(at, base + 1, 8);
-    c = _mm512_i64gather_pd(at, base + 2, 8);
-    d = _mm512_i64gather_pd(at, base + 3, 8);
-#elif defined(__AVX2__)
-    const __m256i at = _mm256_slli_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 2);
-    a = _mm256_i64gather_pd(base, at, 8);
-    b = _mm256_i64gather_pd(base + 1, at, 8);
-    c = _mm256_i64gather_pd(base + 2, at, 8);
-    d = _mm256_i64gather_pd(base + 3, at, 8);
-#else
-    alignas(64) double la[width], lb[width], lc[width], ld[width];
-    for (int j = 0; j < width; ++j) {
-        const double* r = base + 4 * index[j];
-        la[j] = r[0];
-        lb[j] = r[1];
-        lc[j] = r[2];
-        ld[j] = r[3];
-    }
-    a = vdouble::load_aligned(la);
-    b = vdouble::load_aligned(lb);
-    c = vdouble::load_aligned(lc);
-    d = vdouble::load_aligned(ld);
-#endif
-}
-
 /// Writes lane j of (a, b, c, d) to out[4 j .. 4 j + 3]: width records of four doubles
 /// from four vectors (a transpose).
 inline void store_records(double* out, const vdouble& a, const vdouble& b, const vdouble& c, const vdouble& d) {
