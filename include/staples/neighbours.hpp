@@ -83,22 +83,16 @@ private:
     /// A vector of build scratch whose growth does not fill.
     template <class T>
     using Scratch = std::vector<T, Uninitialised<T>>;
-    /// One member's part of a build: candidates that passed the centre and bounding-box
-    /// tests (cell positions of a, on the lower staple, and b, and b's image offset), and
-    /// the pairs that passed the exact one (internal rods).
+    /// One member's part of a build: the pairs its rods found (internal rods).
     struct Part {
-        Scratch<std::int64_t> a, b;            ///< candidates' cell-order positions (the first `count`)
-        Scratch<double> ox, oy;                ///< b's image offset
-        std::size_t count = 0;                 ///< this build's candidates
-        Scratch<std::int64_t> pair_a, pair_b;  ///< the pairs kept (internal rods)
+        Scratch<std::int64_t> pair_a, pair_b;  ///< the pairs found (internal rods)
         std::size_t first = 0;                 ///< the place of its first pair in the list
     };
     /// Wrapped rod centres and their cells, then the rods in cell order (a counting sort).
     void bin(const Team& team, const RodArrays& rods, const Box& box);
-    /// The candidates of these staples' rods in their own and the neighbouring cells.
+    /// The pairs of these staples' rods with the rods of their own and the neighbouring
+    /// cells whose axes come within list_cutoff_.
     void search(const RodArrays& rods, IndexRange staples, Part& part) const;
-    /// Keeps the candidates whose axes come within list_cutoff_ (pair_a, pair_b).
-    void exact_test(Part& part) const;
     /// A box only a few cells wide: every pair of rods of different staples, every image.
     void all_pairs(const RodArrays& rods, const Box& box, Part& part) const;
     /// The members' parts into the list, oriented (a on the lower staple).

@@ -19,6 +19,13 @@ void set_size(Vec& v, std::size_t n) {
     v.resize(n);
 }
 
+// GCC 12 reports the _mm512_undefined_pd inside xsimd's inlined AVX-512 min and max as
+// used uninitialised (GCC bug 105593), here where the exact test is inlined into the scan.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+
 // The exact test (V a vector, or one pair as double): do the axes of rods centred at a
 // and b with half axes ha, hb come within the cutoff? In 2D the distance of two segments
 // that do not cross is attained at an endpoint, so the kernel's endpoint distance is
@@ -54,13 +61,15 @@ void member_offsets(std::vector<std::uint32_t>& hist, std::size_t members, std::
 // The cell-order arrays a search reads, and its cutoffs.
 struct CellRods {
     const double *x, *y, *hx, *hy, *owner;
-    double cc2, lc;  // centre cutoff squared, list cutoff
+    const std::int64_t* id;  // internal rod of each cell-order position
+    double cc2, lc;          // centre cutoff squared, list cutoff
+    double inv_len2;         // 1/|u|^2 of the rods (one length), for the exact test
+    bool exact;              // the exact test applies (rods of one length)
 };
 
-// Where candidates go (room made beforehand), and how many there are.
-struct Candidates {
+// Where the pairs go (room made beforehand: internal rods a and b), and how many there are.
+struct Found {
     std::int64_t *a = nullptr, *b = nullptr;
-    double *ox = nullptr, *oy = nullptr;
     std::size_t n = 0;
 };
 
@@ -71,15 +80,17 @@ struct CellRange {
 };
 
 // Rod a (cell position) against cell positions [begin, end), images offset by (ox, oy):
-// the candidates of another staple whose centres are within the centre cutoff and whose
-// bounding boxes, grown by the list cutoff, meet.
+// the rods of another staple whose centres are within the centre cutoff, whose bounding
+// boxes, grown by the list cutoff, meet, and (c.exact) whose axes come within the list
+// cutoff. The cell-order arrays are read in order, so the exact test needs no gathers
+// (they cost more than testing every lane on AMD Zen 4).
 [[gnu::always_inline]] inline void scan(const CellRods& c, std::uint32_t a, std::uint32_t begin, std::uint32_t end,
-                                        double ox, double oy, Candidates& out) {
+                                        double ox, double oy, Found& out) {
     const double xa = c.x[a] - ox, ya = c.y[a] - oy, owner = c.owner[a];
     const double ex = std::abs(c.hx[a]) + c.lc, ey = std::abs(c.hy[a]) + c.lc;
+    const std::int64_t ida = c.id[a];
     std::size_t n = out.n;
     std::int64_t *const out_a = out.a, *const out_b = out.b;
-    double *const out_ox = out.ox, *const out_oy = out.oy;
     std::uint32_t j = begin;
 #if STAPLES_HAVE_XSIMD
     using simd::vdouble;
@@ -88,31 +99,30 @@ struct CellRange {
     for (std::uint32_t q = 0; q < w; ++q) lane_index[q] = q;
     const vdouble lanes = vdouble::load_aligned(lane_index);
     const vdouble vxa(xa), vya(ya), vex(ex), vey(ey), vown(owner), vcc2(c.cc2);
+    const vdouble ax(c.x[a]), ay(c.y[a]), hax(c.hx[a]), hay(c.hy[a]), vox(ox), voy(oy);
     for (; j < end; j += w) {
         // The arrays are padded by a vector, so the lanes past `end` read harmlessly.
-        const vdouble dx = vdouble::load_unaligned(c.x + j) - vxa, dy = vdouble::load_unaligned(c.y + j) - vya;
-        const auto keep = (lanes < vdouble(static_cast<double>(end - j))) &
-                          (vown != vdouble::load_unaligned(c.owner + j)) & (simd::fma(dx, dx, dy * dy) < vcc2) &
-                          (simd::abs(dx) < vex + simd::abs(vdouble::load_unaligned(c.hx + j))) &
-                          (simd::abs(dy) < vey + simd::abs(vdouble::load_unaligned(c.hy + j)));
+        const vdouble bx = vdouble::load_unaligned(c.x + j), by = vdouble::load_unaligned(c.y + j);
+        const vdouble hbx = vdouble::load_unaligned(c.hx + j), hby = vdouble::load_unaligned(c.hy + j);
+        const vdouble dx = bx - vxa, dy = by - vya;
+        auto keep = (lanes < vdouble(static_cast<double>(end - j))) & (vown != vdouble::load_unaligned(c.owner + j)) &
+                    (simd::fma(dx, dx, dy * dy) < vcc2) & (simd::abs(dx) < vex + simd::abs(hbx)) &
+                    (simd::abs(dy) < vey + simd::abs(hby));
+        if (!simd::any(keep)) continue;
+        if (c.exact) keep = keep & within_cutoff(ax, ay, hax, hay, bx + vox, by + voy, hbx, hby, c.lc, c.inv_len2);
 #if defined(__AVX512F__)
-        // Compress the kept positions; the rest of each record is the same for all.
+        // Compressed in a register and stored whole (the buffers have a vector of room; a
+        // compressing store to memory is microcoded on AMD Zen 4); rod a is the same for all.
         const __mmask8 m = keep;
-        _mm512_mask_compressstoreu_epi64(
-            out_b + n, m, _mm512_add_epi64(_mm512_set1_epi64(j), _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0)));
-        _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(a));
-        _mm512_storeu_pd(out_ox + n, _mm512_set1_pd(ox));
-        _mm512_storeu_pd(out_oy + n, _mm512_set1_pd(oy));
+        _mm512_storeu_si512(out_b + n, _mm512_maskz_compress_epi64(m, _mm512_loadu_si512(c.id + j)));
+        _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(ida));
         n += static_cast<std::size_t>(__builtin_popcount(m));
 #else
-        if (!simd::any(keep)) continue;
         bool kept[w];
         simd::store_mask(keep, kept);
         for (std::uint32_t q = 0; q < w; ++q) {
-            out_a[n] = a;
-            out_b[n] = j + q;
-            out_ox[n] = ox;
-            out_oy[n] = oy;
+            out_a[n] = ida;
+            out_b[n] = c.id[j + q];
             n += kept[q] ? 1 : 0;
         }
 #endif
@@ -120,17 +130,21 @@ struct CellRange {
 #else
     for (; j < end; ++j) {
         const double dx = c.x[j] - xa, dy = c.y[j] - ya;
-        const bool keep = owner != c.owner[j] && dx * dx + dy * dy < c.cc2 && std::abs(dx) < ex + std::abs(c.hx[j]) &&
+        const bool near = owner != c.owner[j] && dx * dx + dy * dy < c.cc2 && std::abs(dx) < ex + std::abs(c.hx[j]) &&
                           std::abs(dy) < ey + std::abs(c.hy[j]);
-        out_a[n] = a;
-        out_b[n] = j;
-        out_ox[n] = ox;
-        out_oy[n] = oy;
+        const bool keep = near && (!c.exact || within_cutoff(c.x[a], c.y[a], c.hx[a], c.hy[a], c.x[j] + ox, c.y[j] + oy,
+                                                             c.hx[j], c.hy[j], c.lc, c.inv_len2));
+        out_a[n] = ida;
+        out_b[n] = c.id[j];
         n += keep ? 1 : 0;
     }
 #endif
     out.n = n;
 }
+
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ < 13
+#pragma GCC diagnostic pop
+#endif
 
 // The number of keys[begin, end) below `key`, counted without a branch, a vector of
 // 32-bit keys at a time (lanes past `end` masked; the keys are padded by a vector).
@@ -250,23 +264,27 @@ void NeighbourList::bin(const Team& team, const RodArrays& rods, const Box& box)
 void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part) const {
     const int nc = nc_;
     const double L = box_.L, shift = box_.shift();
-    const CellRods cells{sx_.data(),  sy_.data(),     shx_.data(),
-                         shy_.data(), sowner_.data(), centre_cutoff_ * centre_cutoff_,
-                         list_cutoff_};
-    Candidates out;
-    // Candidates go through raw pointers into buffers grown once per rod to what it can
+    const CellRods cells{sx_.data(),
+                         sy_.data(),
+                         shx_.data(),
+                         shy_.data(),
+                         sowner_.data(),
+                         sid_.data(),
+                         centre_cutoff_ * centre_cutoff_,
+                         list_cutoff_,
+                         inv_len2_,
+                         exact_};
+    Found out;
+    // Pairs go through raw pointers into buffers grown once per rod to what it can
     // produce at most, so that no store can be taken for one into the vectors.
     auto reserve = [&](std::size_t more) {
         const std::size_t need = out.n + more + 8;
-        if (part.a.size() < need) {
-            const std::size_t size = std::max(need, 2 * part.a.size());
-            for (auto* v : {&part.a, &part.b}) v->resize(size);
-            for (auto* v : {&part.ox, &part.oy}) v->resize(size);
+        if (part.pair_a.size() < need) {
+            const std::size_t size = std::max(need, 2 * part.pair_a.size());
+            for (auto* v : {&part.pair_a, &part.pair_b}) v->resize(size);
         }
-        out.a = part.a.data();
-        out.b = part.b.data();
-        out.ox = part.ox.data();
-        out.oy = part.oy.data();
+        out.a = part.pair_a.data();
+        out.b = part.pair_b.data();
     };
     // Cells of row rw (an in-range row) from column cx, run more to its right, one range
     // unless they wrap; a column past an edge holds images one box over.
@@ -313,48 +331,8 @@ void NeighbourList::search(const RodArrays& rods, IndexRange staples, Part& part
             for (int q = 0; q < count; ++q)
                 scan(cells, a, ranges[q].begin, ranges[q].end, ranges[q].ox, ranges[q].oy, out);
         }
-    part.count = out.n;
-}
-
-void NeighbourList::exact_test(Part& part) const {
-    const std::size_t n = part.count;
-    set_size(part.pair_a, n);
-    set_size(part.pair_b, n);
-    std::size_t kept = 0;
-    auto keep = [&](std::size_t c, bool in) {
-        part.pair_a[kept] = sid_[static_cast<std::size_t>(part.a[c])];
-        part.pair_b[kept] = sid_[static_cast<std::size_t>(part.b[c])];
-        kept += in ? 1 : 0;
-    };
-    std::size_t c = 0;
-    if (!exact_) {
-        // Rods of several lengths: one inv_len2 does not fit them, so every candidate
-        // (its centres within reach) stays; pairs out of contact give zeros.
-        for (; c < n; ++c) keep(c, true);
-    }
-#if STAPLES_HAVE_XSIMD
-    using simd::vdouble;
-    constexpr std::size_t w = simd::width;
-    for (; c + w <= n; c += w) {
-        const std::int64_t* ia = part.a.data() + c;
-        const std::int64_t* ib = part.b.data() + c;
-        const auto in = within_cutoff(
-            simd::gather(sx_.data(), ia), simd::gather(sy_.data(), ia), simd::gather(shx_.data(), ia),
-            simd::gather(shy_.data(), ia), simd::gather(sx_.data(), ib) + vdouble::load_unaligned(part.ox.data() + c),
-            simd::gather(sy_.data(), ib) + vdouble::load_unaligned(part.oy.data() + c), simd::gather(shx_.data(), ib),
-            simd::gather(shy_.data(), ib), list_cutoff_, inv_len2_);
-        bool lane[w];
-        simd::store_mask(in, lane);
-        for (std::size_t q = 0; q < w; ++q) keep(c + q, lane[q]);
-    }
-#endif
-    for (; c < n; ++c) {
-        const std::size_t a = static_cast<std::size_t>(part.a[c]), b = static_cast<std::size_t>(part.b[c]);
-        keep(c, within_cutoff(sx_[a], sy_[a], shx_[a], shy_[a], sx_[b] + part.ox[c], sy_[b] + part.oy[c], shx_[b],
-                              shy_[b], list_cutoff_, inv_len2_));
-    }
-    part.pair_a.resize(kept);
-    part.pair_b.resize(kept);
+    part.pair_a.resize(out.n);
+    part.pair_b.resize(out.n);
 }
 
 // A box only a few cells wide: every pair of rods of different staples, every image.
@@ -405,7 +383,8 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
             v->resize(nr + 8);
             std::fill(v->begin() + static_cast<std::ptrdiff_t>(nr), v->end(), 0.0);
         }
-        sid_.resize(nr);
+        sid_.resize(nr + 8);  // padded by a vector, as the cell-order arrays
+        std::fill(sid_.begin() + static_cast<std::ptrdiff_t>(nr), sid_.end(), 0);
         cell_of_.resize(nr);
         pos_of_.resize(nr);
         // Never fewer parts: a team that shrinks and grows again (team.hpp) keeps their buffers.
@@ -426,7 +405,6 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
     } else {
         // Each member searches from the rods of an equal share of the staples.
         search(rods, team.share(n, simd::width), part);
-        exact_test(part);
     }
     concatenate(team, rods, user_rod, part);
     index_entries(team, rods, user_rod, part);
@@ -499,6 +477,18 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
     const IndexRange share = team.share(ns);
     for (std::size_t i = share.begin; i < share.end; ++i) {
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
+#if defined(__AVX512F__)
+        if (end - begin <= 16) {
+            // A staple's keys in one vector: each rank is a compare and a population count.
+            const __mmask16 live = static_cast<__mmask16>((1u << (end - begin)) - 1u);
+            const __m512i own = _mm512_maskz_loadu_epi32(live, keys + begin);
+            for (std::uint32_t e = begin; e < end; ++e) {
+                const __mmask16 below = _mm512_mask_cmplt_epi32_mask(live, own, _mm512_set1_epi32(keys[e]));
+                entries_[begin + static_cast<std::uint32_t>(__builtin_popcount(below))] = entry_of[e];
+            }
+            continue;
+        }
+#endif
         for (std::uint32_t e = begin; e < end; ++e) {
             const std::uint32_t entry = entry_of[e];
             entries_[begin + rank_among(keys, begin, end, keys[e])] = entry;

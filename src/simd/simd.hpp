@@ -73,21 +73,6 @@ inline vdouble sqrt(const vdouble& x) { return xsimd::sqrt(x); }
 inline vdouble abs(const vdouble& x) { return xsimd::abs(x); }
 /// The lanes of a mask as bools.
 inline void store_mask(const vmask& m, bool* out) { m.store_unaligned(out); }
-/// base[index[0]], ..., base[index[width - 1]]: the hardware gather where there is one
-/// (xsimd 8 falls back to lane-by-lane inserts for AVX-512).
-inline vdouble gather(const double* base, const std::int64_t* index) {
-#if defined(__AVX512F__)
-    static_assert(width == 8);
-    return _mm512_i64gather_pd(_mm512_loadu_si512(index), base, 8);
-#elif defined(__AVX2__)
-    static_assert(width == 4);
-    return _mm256_i64gather_pd(base, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 8);
-#else
-    alignas(64) double lanes[width];
-    for (int j = 0; j < width; ++j) lanes[j] = base[index[j]];
-    return vdouble::load_aligned(lanes);
-#endif
-}
 
 /// The lanes where index[j] >= bound (32-bit rod numbers, as the neighbour list keeps them).
 inline vmask at_least(const std::int32_t* index, std::int32_t bound) {
@@ -126,11 +111,20 @@ inline vdouble select_nested(const vmask& m, const vdouble& c, const vdouble& fl
 inline void gather_records(const double* base, const std::int32_t* index, vdouble& a, vdouble& b, vdouble& c,
                            vdouble& d) {
 #if defined(__AVX512F__)
-    const __m256i at = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 2);
-    a = _mm512_i32gather_pd(at, base, 8);
-    b = _mm512_i32gather_pd(at, base + 1, 8);
-    c = _mm512_i32gather_pd(at, base + 2, 8);
-    d = _mm512_i32gather_pd(at, base + 3, 8);
+    // Eight 32-byte loads and a transpose: on AMD Zen 4 and 5 a 512-bit gather costs about
+    // as much as its eight loads done one by one, and four of them read each record four times.
+    auto record = [&](int j) {
+        return _mm256_loadu_pd(base + 4 * static_cast<std::ptrdiff_t>(static_cast<std::uint32_t>(index[j])));
+    };
+    auto pair = [&](int lo, int hi) { return _mm512_insertf64x4(_mm512_castpd256_pd512(record(lo)), record(hi), 1); };
+    const __m512d t0 = pair(0, 2), t1 = pair(1, 3), t2 = pair(4, 6), t3 = pair(5, 7);
+    // 128-bit lanes: u0 = (a0 a1)(c0 c1)(a2 a3)(c2 c3), u1 the same of b and d; u2, u3 of 4..7.
+    const __m512d u0 = _mm512_unpacklo_pd(t0, t1), u1 = _mm512_unpackhi_pd(t0, t1);
+    const __m512d u2 = _mm512_unpacklo_pd(t2, t3), u3 = _mm512_unpackhi_pd(t2, t3);
+    a = _mm512_shuffle_f64x2(u0, u2, _MM_SHUFFLE(2, 0, 2, 0));
+    c = _mm512_shuffle_f64x2(u0, u2, _MM_SHUFFLE(3, 1, 3, 1));
+    b = _mm512_shuffle_f64x2(u1, u3, _MM_SHUFFLE(2, 0, 2, 0));
+    d = _mm512_shuffle_f64x2(u1, u3, _MM_SHUFFLE(3, 1, 3, 1));
 #elif defined(__AVX2__)
     const __m128i at = _mm_slli_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(index)), 2);
     a = _mm256_i32gather_pd(base, at, 8);
