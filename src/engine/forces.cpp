@@ -6,6 +6,10 @@
 #include <cmath>
 #include <numeric>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 namespace staples {
 
 double ContactReport::mean_contact_number() const {
@@ -264,6 +268,38 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
         T += r[2 + side];
     };
     std::size_t k = own.begin;
+#if defined(__AVX__)
+    // A record (fx, fy, ta, tb) as one vector: side a's (fx, fy, ta, -), side b's
+    // (-fx, -fy, tb, -) by a lane swap and a product with +-1 (exact), so that each lane
+    // adds the same terms in the same order as the scalar sums below. Four staples at a
+    // time, for four independent chains of additions.
+    const __m256i swap[2] = {_mm256_setr_epi64x(0, 2, 0, 2), _mm256_setr_epi64x(0, 2, 2, 0)};
+    const __m256d scale[2] = {_mm256_setr_pd(1.0, 1.0, 1.0, 0.0), _mm256_setr_pd(-1.0, -1.0, 1.0, 0.0)};
+    auto term = [&](std::uint32_t e) {
+        const std::uint32_t entry = entries[e], side = entry & 1u;
+        const __m256d r = _mm256_loadu_pd(records + 4 * static_cast<std::size_t>(entry >> 1));
+        return _mm256_mul_pd(_mm256_permutevar_pd(r, swap[side]), scale[side]);
+    };
+    for (; k + 3 < own.end; k += 4) {
+        __m256d sum[4];
+        std::uint32_t first[4], count[4];
+        for (int q = 0; q < 4; ++q) {
+            sum[q] = _mm256_setzero_pd();
+            first[q] = start[k + q];
+            count[q] = start[k + q + 1] - first[q];
+        }
+        const std::uint32_t all = std::min(std::min(count[0], count[1]), std::min(count[2], count[3]));
+        for (std::uint32_t e = 0; e < all; ++e)
+            for (int q = 0; q < 4; ++q) sum[q] = _mm256_add_pd(sum[q], term(first[q] + e));
+        for (int q = 0; q < 4; ++q) {
+            for (std::uint32_t e = all; e < count[q]; ++e) sum[q] = _mm256_add_pd(sum[q], term(first[q] + e));
+            const __m128d low = _mm256_castpd256_pd128(sum[q]);
+            out.fx[k + q] = _mm_cvtsd_f64(low);
+            out.fy[k + q] = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
+            out.torque[k + q] = _mm_cvtsd_f64(_mm256_extractf128_pd(sum[q], 1));
+        }
+    }
+#endif
     for (; k + 1 < own.end; k += 2) {
         double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
         const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
