@@ -60,15 +60,14 @@ struct InternalForces {
 /// Computes contact forces for configurations of one staple shape, keeping a
 /// neighbour list between calls.
 ///
-/// Inside, staples are kept in an internal order along a Hilbert curve through the
-/// cells of the box, renewed when the list is rebuilt from a configuration in the
+/// Inside, staples are kept in an internal order through the cells of the box, row by
+/// row (spatial_order.hpp), renewed when the list is rebuilt from a configuration in the
 /// user's order (update(), evaluate(), report()), so that the rods a pair reads, and the
 /// staples a thread owns, lie near each other in space and in memory (HOOMD's SFC sorter
-/// does the same). The integrator works in that order too (evaluate_internal()), so
-/// that each thread keeps to its own staples. The results do not depend on the order,
-/// on the list's contents beyond the pairs in contact, on the pair kernel or on the
-/// number of threads: each staple's sum runs over its contacts in the order of the
-/// other rods' user numbers.
+/// sorts by a curve through space for the same reason). The integrator works in that order too (evaluate_internal()),
+/// so that each thread keeps to its own staples. The results do not depend on the order, on the list's contents beyond
+/// the pairs in contact, on the pair kernel or on the number of threads: each staple's sum runs over its contacts in
+/// the order of the other rods' user numbers.
 class ForceField {
 public:
     /// Shape of the staples and the neighbour list's skin.

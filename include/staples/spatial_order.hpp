@@ -1,7 +1,9 @@
 #pragma once
 /// \file spatial_order.hpp
-/// Staples in the order of a Hilbert curve through the cells of the box, so that
-/// staples near each other in space are near each other in memory.
+/// Staples in the order of the cells of the box, row by row (the neighbour list's cells,
+/// when the cell sides agree), so that staples near each other in space are near each
+/// other in memory: a staple's neighbours lie within about one row of cells of it, so a
+/// pass over the staples in this order reads each row's data while it is in the cache.
 
 #include "box.hpp"
 
@@ -11,22 +13,18 @@
 
 namespace staples {
 
-/// Index of cell (x, y) along the Hilbert curve through a 2^bits x 2^bits grid:
-/// consecutive indices are cells that share a side.
-std::uint64_t hilbert_index(unsigned bits, std::uint32_t x, std::uint32_t y);
-
-/// Sorts staples by the Hilbert index of their cell (ties in the user's order), with the
-/// curve's table kept for the grid last used.
+/// Sorts staples by their cell, rows from the bottom, cells of a row from the left (ties
+/// in the user's order).
 class SpatialOrder {
 public:
-    /// order[k] = the user index of the k-th staple along the curve through the cells of
-    /// side about `cell` (positions wrapped into the box first). O(N + cells).
+    /// order[k] = the user index of the k-th staple through the cells of side about
+    /// `cell` (positions wrapped into the box first). O(N + cells).
     void sort(const std::vector<Eigen::Vector2d>& position, const Box& box, double cell,
               std::vector<std::uint32_t>& order);
+    /// The cell of a position: row times cells per side plus column.
+    static std::uint32_t cell_of(const Eigen::Vector2d& position, const Box& box, double cell);
 
 private:
-    int nc_ = 0;                        ///< cells per side
-    std::vector<std::uint32_t> rank_;   ///< cell -> its place along the curve
     std::vector<std::uint32_t> count_;  ///< per cell, for the counting sort
     std::vector<std::uint32_t> cell_;   ///< each staple's cell
 };

@@ -7,7 +7,9 @@
 #include "spatial_order.hpp"
 #include "stress_helpers.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -262,21 +264,36 @@ TEST(Kernels, StepsAllocateNothingWhenTheTeamChangesSize) {
     EXPECT_EQ(allocations.load() - before, 0);
 }
 
-// The Hilbert index visits every cell of a 2^k grid once, each next to the previous.
-TEST(Kernels, HilbertCurveIsAContinuousPath) {
-    for (unsigned bits : {1u, 2u, 3u, 5u}) {
-        const std::uint32_t side = 1u << bits;
-        std::vector<std::pair<int, int>> at(side * side, {-1, -1});
-        for (std::uint32_t y = 0; y < side; ++y)
-            for (std::uint32_t x = 0; x < side; ++x) {
-                const std::uint64_t d = hilbert_index(bits, x, y);
-                ASSERT_LT(d, static_cast<std::uint64_t>(side) * side);
-                ASSERT_EQ(at[d].first, -1) << "index " << d << " twice";
-                at[d] = {static_cast<int>(x), static_cast<int>(y)};
-            }
-        for (std::size_t d = 1; d < at.size(); ++d)
-            EXPECT_EQ(std::abs(at[d].first - at[d - 1].first) + std::abs(at[d].second - at[d - 1].second), 1)
-                << bits << " bits, step " << d;
+// The internal order runs through the cells row by row, and within a cell in the user's
+// order, for strained and shrunk boxes too.
+TEST(Kernels, SpatialOrderRunsThroughTheCellsRowByRow) {
+    std::mt19937_64 rng(17);
+    const StapleShape shape = stress::shape4();
+    for (double strain : {0.0, 0.37, -1.6}) {
+        const double L = shape.box_side(500, 0.5);
+        const State s = test::random_state(shape, 500, L, L, rng, strain);
+        const double cell = shape.max_len + shape.max_D + 0.5;
+        std::vector<std::uint32_t> order;
+        SpatialOrder sorter;
+        sorter.sort(s.position, s.box(), cell, order);
+        ASSERT_EQ(order.size(), 500u);
+        std::vector<std::uint32_t> seen(order.begin(), order.end());
+        std::sort(seen.begin(), seen.end());
+        for (std::uint32_t i = 0; i < 500; ++i) ASSERT_EQ(seen[i], i) << "a permutation";
+        const int nc = static_cast<int>(std::floor(L / cell));
+        for (std::size_t k = 1; k < order.size(); ++k) {
+            const std::uint32_t before = SpatialOrder::cell_of(s.position[order[k - 1]], s.box(), cell);
+            const std::uint32_t here = SpatialOrder::cell_of(s.position[order[k]], s.box(), cell);
+            ASSERT_LT(here, static_cast<std::uint32_t>(nc * nc));
+            EXPECT_TRUE(before < here || (before == here && order[k - 1] < order[k])) << k;
+        }
+        // Cell (row, column) of a staple from its wrapped position, by hand.
+        const Eigen::Vector2d r = s.box().wrap(s.position[order.back()]);
+        const double w = L / nc;
+        const int row = static_cast<int>(std::floor((r.y() + 0.5 * L) / w));
+        const int col = static_cast<int>(std::floor((r.x() + 0.5 * L) / w));
+        EXPECT_EQ(SpatialOrder::cell_of(s.position[order.back()], s.box(), cell),
+                  static_cast<std::uint32_t>(row * nc + col));
     }
 }
 
