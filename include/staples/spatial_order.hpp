@@ -8,6 +8,8 @@
 #include "box.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,7 +24,15 @@ public:
     void sort(const std::vector<Eigen::Vector2d>& position, const Box& box, double cell,
               std::vector<std::uint32_t>& order);
     /// The cell of a position: row times cells per side plus column.
-    static std::uint32_t cell_of(const Eigen::Vector2d& position, const Box& box, double cell);
+    static std::uint32_t cell_of(const Eigen::Vector2d& position, const Box& box, double cell) {
+        const double L = box.L;
+        const int nc = std::max(1, static_cast<int>(std::floor(L / cell)));
+        const double w = L / nc, half = 0.5 * L;
+        const Eigen::Vector2d r = box.wrap(position);
+        const int cx = std::clamp(static_cast<int>(std::floor((r.x() + half) / w)), 0, nc - 1);
+        const int cy = std::clamp(static_cast<int>(std::floor((r.y() + half) / w)), 0, nc - 1);
+        return static_cast<std::uint32_t>(cy * nc + cx);
+    }
 
 private:
     std::vector<std::uint32_t> count_;  ///< per cell, for the counting sort

@@ -31,8 +31,9 @@ void set_size(Vec& v, std::size_t n) {
 // that do not cross is attained at an endpoint, so the kernel's endpoint distance is
 // exact for parallel and zero-length axes too; crossing axes are within any cutoff.
 template <class V>
-auto within_cutoff(const V& ax, const V& ay, const V& hax, const V& hay, const V& bx, const V& by, const V& hbx,
-                   const V& hby, double cutoff, double inv_len2) {
+[[gnu::always_inline]] inline auto within_cutoff(const V& ax, const V& ay, const V& hax, const V& hay, const V& bx,
+                                                 const V& by, const V& hbx, const V& hby, double cutoff,
+                                                 double inv_len2) {
     const V two(2.0), inv(inv_len2);
     const kernel::Closest<V> c = kernel::closest(two * hax, two * hay, two * hbx, two * hby, (bx - hbx) - (ax - hax),
                                                  (by - hby) - (ay - hay), inv, inv);

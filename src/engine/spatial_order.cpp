@@ -22,14 +22,4 @@ void SpatialOrder::sort(const std::vector<Eigen::Vector2d>& position, const Box&
     for (std::size_t i = 0; i < n; ++i) order[count_[cell_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-std::uint32_t SpatialOrder::cell_of(const Eigen::Vector2d& position, const Box& box, double cell) {
-    const double L = box.L;
-    const int nc = std::max(1, static_cast<int>(std::floor(L / cell)));
-    const double w = L / nc, half = 0.5 * L;
-    const Eigen::Vector2d r = box.wrap(position);
-    const int cx = std::clamp(static_cast<int>(std::floor((r.x() + half) / w)), 0, nc - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor((r.y() + half) / w)), 0, nc - 1);
-    return static_cast<std::uint32_t>(cy * nc + cx);
-}
-
 }  // namespace staples
