@@ -197,14 +197,15 @@ private:
 
     /// Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
     std::vector<std::uint32_t> order_, rank_, user_rod_;
-    std::vector<std::size_t> bounds_;    ///< the members' shares of the staples (balance())
-    std::vector<double> x_, y_, theta_;  ///< a configuration gathered from the user's order
-    std::vector<double> cos_, sin_;      ///< of the configuration last placed
-    RodArrays rods_;                     ///< the rods, internal order
-    NeighbourList list_;                 ///< the pairs
-    PairForces pair_forces_;             ///< the pair loop's results
-    InternalForces internal_;            ///< evaluate()'s forces before the scatter
-    PerThread<double> drift_;            ///< each member's largest move since the build
+    std::vector<std::size_t> bounds_;     ///< the members' shares of the staples (balance())
+    std::vector<double> x_, y_, theta_;   ///< a configuration gathered from the user's order
+    std::vector<double> cos_, sin_;       ///< of the configuration last placed
+    RodArrays rods_;                      ///< the rods, internal order
+    NeighbourList list_;                  ///< the pairs
+    PairForces pair_forces_;              ///< the pair loop's results
+    std::vector<std::uint32_t> waiting_;  ///< pair_pass: staples summed after the barrier (each member in its share)
+    InternalForces internal_;             ///< evaluate()'s forces before the scatter
+    PerThread<double> drift_;             ///< each member's largest move since the build
     /// At the last build: scaled positions and angles (internal order), box.
     std::vector<double> sx_build_, sy_build_, theta_build_;
     Box box_build_;        ///< the box at the last build

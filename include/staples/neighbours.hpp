@@ -43,6 +43,9 @@ public:
     const std::vector<std::uint32_t>& entry_start() const { return entry_start_; }
     /// Entry e's pair and side, pair << 1 | side (side 1 where the staple holds the pair's rod b).
     const std::vector<std::uint32_t>& entries() const { return entries_; }
+    /// Staple i's lowest and highest pair, [2 i] and [2 i + 1] (no entries: ~0 and 0), so
+    /// that a pass can sum a staple as soon as the records of its pairs are written.
+    const std::vector<std::uint32_t>& pair_span() const { return pair_span_; }
     /// Member t's pairs when the team has as many members as built the list: the pairs
     /// found from its staples (most of them touch its own rods), whole vectors but the
     /// last; otherwise an equal share.
@@ -103,6 +106,7 @@ private:
 
     std::vector<std::int32_t> rod_a_, rod_b_;           ///< rod_a(), rod_b()
     std::vector<std::uint32_t> entry_start_, entries_;  ///< entry_start(), entries()
+    std::vector<std::uint32_t> pair_span_;              ///< pair_span()
     std::vector<std::size_t> part_first_;               ///< each member's first pair, then the size
 
     // Build scratch, kept so that rebuilds do not allocate.

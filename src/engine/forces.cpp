@@ -137,6 +137,7 @@ void ForceField::resort(const Team& team, const std::vector<Eigen::Vector2d>& po
     if (team.leader()) {
         for (auto* v : {&x_, &y_, &theta_, &cos_, &sin_, &sx_build_, &sy_build_, &theta_build_}) v->resize(n);
         rods_.resize(n, shape_);
+        waiting_.resize(n);
         user_rod_.assign(rods_.size(), 0);
         if (spatial_order_) {
             sorter_.sort(position, box, shape_.max_len + shape_.max_D + skin_, order_);
@@ -249,16 +250,12 @@ void ForceField::evaluate_internal(const Team& team, const double* x, const doub
 }
 
 void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out) {
-    // The pairs found from the member's staples, which it placed itself.
     const IndexRange own = share(team);
-    pair_forces(kernel_, rods_, list_, PairFrame(box, shape_), list_.pair_share(team, simd::width), pair_forces_);
-    team.barrier();
-    // Each staple sums the records of its entries in the list's fixed order, with F (-F on
-    // the pair's rod b) and the torque about the staple's own reference point. Two
-    // staples at a time, for two independent chains of additions.
-    const auto& start = list_.entry_start();
+    const std::vector<std::uint32_t>& start = list_.entry_start();
     const std::uint32_t* entries = list_.entries().data();
     const double* records = pair_forces_.records.data();
+    // Each staple sums the records of its entries in the list's fixed order, with F (-F on
+    // the pair's rod b) and the torque about the staple's own reference point.
     static constexpr double sign[2] = {1.0, -1.0};  // side a, side b: exact, as -x
     auto add = [&](std::uint32_t e, double& Fx, double& Fy, double& T) {
         const std::uint32_t entry = entries[e], side = entry & 1u;
@@ -267,12 +264,10 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
         Fy += sign[side] * r[1];
         T += r[2 + side];
     };
-    std::size_t k = own.begin;
 #if defined(__AVX__)
     // A record (fx, fy, ta, tb) as one vector: side a's (fx, fy, ta, -), side b's
     // (-fx, -fy, tb, -) by a lane swap and a product with +-1 (exact), so that each lane
-    // adds the same terms in the same order as the scalar sums below. Four staples at a
-    // time, for four independent chains of additions.
+    // adds the same terms in the same order as the scalar sums.
     const __m256i swap[2] = {_mm256_setr_epi64x(0, 2, 0, 2), _mm256_setr_epi64x(0, 2, 2, 0)};
     const __m256d scale[2] = {_mm256_setr_pd(1.0, 1.0, 1.0, 0.0), _mm256_setr_pd(-1.0, -1.0, 1.0, 0.0)};
     auto term = [&](std::uint32_t e) {
@@ -280,50 +275,84 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
         const __m256d r = _mm256_loadu_pd(records + 4 * static_cast<std::size_t>(entry >> 1));
         return _mm256_mul_pd(_mm256_permutevar_pd(r, swap[side]), scale[side]);
     };
-    for (; k + 3 < own.end; k += 4) {
-        __m256d sum[4];
-        std::uint32_t first[4], count[4];
-        for (int q = 0; q < 4; ++q) {
-            sum[q] = _mm256_setzero_pd();
-            first[q] = start[k + q];
-            count[q] = start[k + q + 1] - first[q];
-        }
-        const std::uint32_t all = std::min(std::min(count[0], count[1]), std::min(count[2], count[3]));
-        for (std::uint32_t e = 0; e < all; ++e)
-            for (int q = 0; q < 4; ++q) sum[q] = _mm256_add_pd(sum[q], term(first[q] + e));
-        for (int q = 0; q < 4; ++q) {
-            for (std::uint32_t e = all; e < count[q]; ++e) sum[q] = _mm256_add_pd(sum[q], term(first[q] + e));
-            const __m128d low = _mm256_castpd256_pd128(sum[q]);
-            out.fx[k + q] = _mm_cvtsd_f64(low);
-            out.fy[k + q] = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
-            out.torque[k + q] = _mm_cvtsd_f64(_mm256_extractf128_pd(sum[q], 1));
-        }
-    }
 #endif
-    for (; k + 1 < own.end; k += 2) {
-        double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
-        const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
-        const std::uint32_t both = std::min(n0, n1);
-        for (std::uint32_t e = 0; e < both; ++e) {
-            add(b0 + e, Fx0, Fy0, T0);
-            add(b1 + e, Fx1, Fy1, T1);
+    // The sums of staples [begin, end): four at a time (two without AVX) for independent
+    // chains of additions.
+    auto sum = [&](std::size_t begin, std::size_t end) {
+        std::size_t k = begin;
+#if defined(__AVX__)
+        for (; k + 3 < end; k += 4) {
+            __m256d acc[4];
+            std::uint32_t first[4], count[4];
+            for (int q = 0; q < 4; ++q) {
+                acc[q] = _mm256_setzero_pd();
+                first[q] = start[k + q];
+                count[q] = start[k + q + 1] - first[q];
+            }
+            const std::uint32_t all = std::min(std::min(count[0], count[1]), std::min(count[2], count[3]));
+            for (std::uint32_t e = 0; e < all; ++e)
+                for (int q = 0; q < 4; ++q) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
+            for (int q = 0; q < 4; ++q) {
+                for (std::uint32_t e = all; e < count[q]; ++e) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
+                const __m128d low = _mm256_castpd256_pd128(acc[q]);
+                out.fx[k + q] = _mm_cvtsd_f64(low);
+                out.fy[k + q] = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
+                out.torque[k + q] = _mm_cvtsd_f64(_mm256_extractf128_pd(acc[q], 1));
+            }
         }
-        for (std::uint32_t e = both; e < n0; ++e) add(b0 + e, Fx0, Fy0, T0);
-        for (std::uint32_t e = both; e < n1; ++e) add(b1 + e, Fx1, Fy1, T1);
-        out.fx[k] = Fx0;
-        out.fy[k] = Fy0;
-        out.torque[k] = T0;
-        out.fx[k + 1] = Fx1;
-        out.fy[k + 1] = Fy1;
-        out.torque[k + 1] = T1;
+#endif
+        for (; k + 1 < end; k += 2) {
+            double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
+            const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
+            const std::uint32_t both = std::min(n0, n1);
+            for (std::uint32_t e = 0; e < both; ++e) {
+                add(b0 + e, Fx0, Fy0, T0);
+                add(b1 + e, Fx1, Fy1, T1);
+            }
+            for (std::uint32_t e = both; e < n0; ++e) add(b0 + e, Fx0, Fy0, T0);
+            for (std::uint32_t e = both; e < n1; ++e) add(b1 + e, Fx1, Fy1, T1);
+            out.fx[k] = Fx0;
+            out.fy[k] = Fy0;
+            out.torque[k] = T0;
+            out.fx[k + 1] = Fx1;
+            out.fy[k + 1] = Fy1;
+            out.torque[k + 1] = T1;
+        }
+        if (k < end) {
+            double Fx = 0.0, Fy = 0.0, T = 0.0;
+            for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(e, Fx, Fy, T);
+            out.fx[k] = Fx;
+            out.fy[k] = Fy;
+            out.torque[k] = T;
+        }
+    };
+    // The member's pairs (found from its staples, which it placed itself) in blocks of
+    // `block` pairs; after each block it sums the staples whose pairs all lie in its
+    // pairs up to the block's end, while their records are still in the cache (a
+    // staple's pairs lie within about two rows of cells of the list). Staples with pairs
+    // of another member wait for the barrier.
+    const IndexRange pairs = list_.pair_share(team, simd::width);
+    const std::uint32_t* span = list_.pair_span().data();
+    std::uint32_t* waiting = waiting_.data() + own.begin;
+    std::size_t waits = 0, k = own.begin;
+    const PairFrame frame(box, shape_);
+    constexpr std::size_t block = 2048;  // pairs: 64 KB of records
+    for (std::size_t at = pairs.begin; at < pairs.end || k < own.end;) {
+        const std::size_t to = std::min(at + block, pairs.end);
+        if (at < to) pair_forces(kernel_, rods_, list_, frame, IndexRange{at, to}, pair_forces_);
+        at = to;
+        while (k < own.end) {
+            std::size_t ready = k;
+            while (ready < own.end && span[2 * ready] >= pairs.begin && span[2 * ready + 1] < to) ++ready;
+            sum(k, ready);
+            k = ready;
+            if (k == own.end) break;
+            if (span[2 * k] >= pairs.begin && span[2 * k + 1] < pairs.end) break;  // its pairs are still to come
+            waiting[waits++] = static_cast<std::uint32_t>(k++);                    // it needs another member's
+        }
     }
-    if (k < own.end) {
-        double Fx = 0.0, Fy = 0.0, T = 0.0;
-        for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(e, Fx, Fy, T);
-        out.fx[k] = Fx;
-        out.fy[k] = Fy;
-        out.torque[k] = T;
-    }
+    team.barrier();
+    for (std::size_t q = 0; q < waits; ++q) sum(waiting[q], waiting[q] + 1);
     // No barrier: each member reads only its own staples' sums, and the next pass that
     // writes the records waits for all members first (in beyond_skin() or place()).
 }

@@ -394,6 +394,7 @@ void NeighbourList::build(const Team& team, const RodArrays& rods, const std::ve
             static_cast<std::size_t>(std::max(nc_, 0)) * static_cast<std::size_t>(std::max(nc_, 0));
         hist_cell_.resize(members * ncells);
         hist_entry_.resize(members * n);
+        pair_span_.resize(2 * n);
     }
     team.barrier();
     bin(team, rods, box);
@@ -478,6 +479,13 @@ void NeighbourList::index_entries(const Team& team, const RodArrays& rods, const
     const IndexRange share = team.share(ns);
     for (std::size_t i = share.begin; i < share.end; ++i) {
         const std::uint32_t begin = entry_start_[i], end = entry_start_[i + 1];
+        std::uint32_t lo = ~0u, hi = 0;
+        for (std::uint32_t e = begin; e < end; ++e) {
+            lo = std::min(lo, entry_of[e] >> 1);
+            hi = std::max(hi, entry_of[e] >> 1);
+        }
+        pair_span_[2 * i] = lo;
+        pair_span_[2 * i + 1] = hi;
 #if defined(__AVX512F__)
         if (end - begin <= 16) {
             // A staple's keys in one vector: each rank is a compare and a population count.
