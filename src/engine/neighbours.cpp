@@ -65,7 +65,8 @@ struct CellRods {
     const std::int64_t* id;  // internal rod of each cell-order position
     double cc2, lc;          // centre cutoff squared, list cutoff
     double inv_len2;         // 1/|u|^2 of the rods (one length), for the exact test
-    bool exact;              // the exact test applies (rods of one length)
+    bool exact;              // the exact test applies (rods of one length; with several,
+                             // one inv_len2 does not fit, and pairs out of contact give zeros)
 };
 
 // Where the pairs go (room made beforehand: internal rods a and b), and how many there are.
@@ -84,7 +85,7 @@ struct CellRange {
 // the rods of another staple whose centres are within the centre cutoff, whose bounding
 // boxes, grown by the list cutoff, meet, and (c.exact) whose axes come within the list
 // cutoff. The cell-order arrays are read in order, so the exact test needs no gathers
-// (they cost more than testing every lane on AMD Zen 4).
+// (on AMD Zen 5 they cost more than testing every lane).
 [[gnu::always_inline]] inline void scan(const CellRods& c, std::uint32_t a, std::uint32_t begin, std::uint32_t end,
                                         double ox, double oy, Found& out) {
     const double xa = c.x[a] - ox, ya = c.y[a] - oy, owner = c.owner[a];
@@ -113,7 +114,7 @@ struct CellRange {
         if (c.exact) keep = keep & within_cutoff(ax, ay, hax, hay, bx + vox, by + voy, hbx, hby, c.lc, c.inv_len2);
 #if defined(__AVX512F__)
         // Compressed in a register and stored whole (the buffers have a vector of room; a
-        // compressing store to memory is microcoded on AMD Zen 4); rod a is the same for all.
+        // compressing store to memory is microcoded on AMD Zen 4 and 5); rod a is the same for all.
         const __mmask8 m = keep;
         _mm512_storeu_si512(out_b + n, _mm512_maskz_compress_epi64(m, _mm512_loadu_si512(c.id + j)));
         _mm512_storeu_si512(out_a + n, _mm512_set1_epi64(ida));
