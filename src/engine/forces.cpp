@@ -330,7 +330,7 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
     // `block` pairs; after each block it sums the staples whose pairs all lie in its
     // pairs up to the block's end, while their records are still in the cache (a
     // staple's pairs lie within about two rows of cells of the list). Staples with pairs
-    // of another member wait for the barrier.
+    // of another member or beyond the next block wait for the barrier.
     const IndexRange pairs = list_.pair_share(team, simd::width);
     const std::uint32_t* span = list_.pair_span().data();
     std::uint32_t* waiting = waiting_.data() + own.begin;
@@ -347,8 +347,12 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
             sum(k, ready);
             k = ready;
             if (k == own.end) break;
-            if (span[2 * k] >= pairs.begin && span[2 * k + 1] < pairs.end) break;  // its pairs are still to come
-            waiting[waits++] = static_cast<std::uint32_t>(k++);                    // it needs another member's
+            // Its pairs come with the next block, or it waits for the barrier: it has pairs
+            // of another member, or pairs far ahead (the staples of the first row of cells
+            // have pairs found from the last, across the box's edge). Waiting in order
+            // behind it, every staple would be summed after the last block, out of the cache.
+            if (span[2 * k] >= pairs.begin && span[2 * k + 1] < std::min(to + block, pairs.end)) break;
+            waiting[waits++] = static_cast<std::uint32_t>(k++);
         }
     }
     team.barrier();
