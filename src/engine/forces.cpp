@@ -1,6 +1,7 @@
 #include "forces.hpp"
 
 #include "simd.hpp"
+#include "sum_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -326,35 +327,14 @@ void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out
             out.torque[k] = T;
         }
     };
-    // The member's pairs (found from its staples, which it placed itself) in blocks of
-    // `block` pairs; after each block it sums the staples whose pairs all lie in its
-    // pairs up to the block's end, while their records are still in the cache (a
-    // staple's pairs lie within about two rows of cells of the list). Staples with pairs
-    // of another member or beyond the next block wait for the barrier.
-    const IndexRange pairs = list_.pair_share(team, simd::width);
-    const std::uint32_t* span = list_.pair_span().data();
-    std::uint32_t* waiting = waiting_.data() + own.begin;
-    std::size_t waits = 0, k = own.begin;
+    // The member's pairs (found from its staples, which it placed itself) in blocks, and
+    // its staples' sums as they become ready (sum_schedule.hpp).
     const PairFrame frame(box, shape_);
+    std::uint32_t* waiting = waiting_.data() + own.begin;
     constexpr std::size_t block = 2048;  // pairs: 64 KB of records
-    for (std::size_t at = pairs.begin; at < pairs.end || k < own.end;) {
-        const std::size_t to = std::min(at + block, pairs.end);
-        if (at < to) pair_forces(kernel_, rods_, list_, frame, IndexRange{at, to}, pair_forces_);
-        at = to;
-        while (k < own.end) {
-            std::size_t ready = k;
-            while (ready < own.end && span[2 * ready] >= pairs.begin && span[2 * ready + 1] < to) ++ready;
-            sum(k, ready);
-            k = ready;
-            if (k == own.end) break;
-            // Its pairs come with the next block, or it waits for the barrier: it has pairs
-            // of another member, or pairs far ahead (the staples of the first row of cells
-            // have pairs found from the last, across the box's edge). Waiting in order
-            // behind it, every staple would be summed after the last block, out of the cache.
-            if (span[2 * k] >= pairs.begin && span[2 * k + 1] < std::min(to + block, pairs.end)) break;
-            waiting[waits++] = static_cast<std::uint32_t>(k++);
-        }
-    }
+    const std::size_t waits = sum_in_blocks(
+        list_.pair_span().data(), own, list_.pair_share(team, simd::width), block, waiting,
+        [&](IndexRange pairs) { pair_forces(kernel_, rods_, list_, frame, pairs, pair_forces_); }, sum);
     team.barrier();
     for (std::size_t q = 0; q < waits; ++q) sum(waiting[q], waiting[q] + 1);
     // No barrier: each member reads only its own staples' sums, and the next pass that

@@ -1,0 +1,52 @@
+#pragma once
+/// \file sum_schedule.hpp
+/// When a member of the team sums its staples' pair records (ForceField's pair pass):
+/// the member computes its pairs in blocks, and after each block it sums every staple
+/// whose pairs all lie in its pairs computed so far, while their records are still in the
+/// cache. A staple's pairs lie within about two rows of cells of the list, so most
+/// staples are ready just after their own block. The others wait for the team's barrier:
+/// staples with pairs of another member, and staples with pairs far ahead (the first row
+/// of cells has pairs found from the last row, across the box's edge). Were such a staple
+/// to hold the staples behind it, all of them would be summed after the last block, with
+/// their records long out of the cache.
+
+#include "team.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+namespace staples {
+
+/// Runs `compute(IndexRange)` over the member's pairs `pairs` in blocks of `block` and
+/// `sum(begin, end)` over its staples `own` in order as they become ready; `span` holds
+/// each staple's lowest and highest pair (2 k, 2 k + 1; a staple without pairs has the
+/// lowest above the highest). The staples that must wait for the barrier go to
+/// `waiting`, in order; returns how many.
+template <class Compute, class Sum>
+std::size_t sum_in_blocks(const std::uint32_t* span, IndexRange own, IndexRange pairs, std::size_t block,
+                          std::uint32_t* waiting, Compute&& compute, Sum&& sum) {
+    std::size_t waits = 0, k = own.begin;
+    for (std::size_t at = pairs.begin; at < pairs.end || k < own.end;) {
+        const std::size_t to = std::min(at + block, pairs.end);
+        if (at < to) compute(IndexRange{at, to});
+        at = to;
+        // Staple q's pairs are all computed (or it has none).
+        auto done = [&](std::size_t q) {
+            return span[2 * q] > span[2 * q + 1] || (span[2 * q] >= pairs.begin && span[2 * q + 1] < to);
+        };
+        while (k < own.end) {
+            std::size_t ready = k;
+            while (ready < own.end && done(ready)) ++ready;
+            if (ready > k) sum(k, ready);
+            k = ready;
+            if (k == own.end) break;
+            // Its pairs come with the next block; or it waits for the barrier.
+            if (span[2 * k] >= pairs.begin && span[2 * k + 1] < std::min(to + block, pairs.end)) break;
+            waiting[waits++] = static_cast<std::uint32_t>(k++);
+        }
+    }
+    return waits;
+}
+
+}  // namespace staples
