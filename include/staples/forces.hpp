@@ -130,6 +130,11 @@ public:
 
     /// The pair loop (default: the vector one where the build has SIMD).
     void set_pair_kernel(PairKernel kernel) { kernel_ = kernel; }
+    /// Lists of more than `pairs` pairs keep each member's last `ring` records (a power of
+    /// two, whole blocks of the pair pass) rather than every record: the same bits either
+    /// way. Defaults: 32,768 pairs (1 MB of records) and 8,192 (256 KB). Takes effect at
+    /// the next build.
+    void set_record_ring(std::size_t pairs, std::size_t ring = 4 * pass_block);
     /// The pair loop in use.
     PairKernel pair_kernel() const { return kernel_; }
     /// Whether rebuilds renew the internal spatial order (on by default; off keeps the
@@ -197,12 +202,34 @@ private:
 
     /// Internal order: staple k is the user's order_[k]; rod r the user's rod user_rod_[r].
     std::vector<std::uint32_t> order_, rank_, user_rod_;
-    std::vector<std::size_t> bounds_;     ///< the members' shares of the staples (balance())
-    std::vector<double> x_, y_, theta_;   ///< a configuration gathered from the user's order
-    std::vector<double> cos_, sin_;       ///< of the configuration last placed
-    RodArrays rods_;                      ///< the rods, internal order
-    NeighbourList list_;                  ///< the pairs
-    PairForces pair_forces_;              ///< the pair loop's results
+    std::vector<std::size_t> bounds_;    ///< the members' shares of the staples (balance())
+    std::vector<double> x_, y_, theta_;  ///< a configuration gathered from the user's order
+    std::vector<double> cos_, sin_;      ///< of the configuration last placed
+    RodArrays rods_;                     ///< the rods, internal order
+    NeighbourList list_;                 ///< the pairs
+    PairForces pair_forces_;             ///< the pair loop's results (a small list)
+    /// A member's records for a large list: the last ring_pairs_ of its pairs, and the
+    /// pairs of its staples that wait, computed again.
+    struct Ring {
+        /// The member's pair k at (k - its first pair) mod ring_pairs_, then the pairs
+        /// computed again.
+        PairForces records;
+        std::vector<std::uint32_t> entries;        ///< its staples' entries into `records`
+        std::vector<std::uint32_t> waiting;        ///< the staples that wait, in order
+        std::vector<std::int32_t> redo_a, redo_b;  ///< their entries' pairs, in order
+        long generation = -1;                      ///< the list it was planned for
+        int team_size = 0;                         ///< and the team
+    };
+    /// The pair pass's blocks of pairs: 64 KB of records.
+    static constexpr std::size_t pass_block = 2048;
+    /// Plans a member's ring for the list and the team: its waiting staples' pairs.
+    void ring_plan(const Team& team, Ring& ring);
+    PerThread<Ring> rings_;                    ///< each member's ring
+    std::size_t ring_from_ = 16 * pass_block;  ///< lists of more pairs use rings
+    std::size_t ring_asked_ = 4 * pass_block;  ///< set_record_ring()'s ring
+    bool ring_mode_ = false;                   ///< the list (at its build) uses rings
+    std::size_t ring_pairs_ = 4 * pass_block;  ///< of ring_asked_ at the build
+    long list_generation_ = 0;                 ///< counts the builds (the rings' plans)
     std::vector<std::uint32_t> waiting_;  ///< pair_pass: staples summed after the barrier (each member in its share)
     InternalForces internal_;             ///< evaluate()'s forces before the scatter
     PerThread<double> drift_;             ///< each member's largest move since the build

@@ -50,15 +50,28 @@ struct PairFrame {
 /// of b's. Staple i sums the records of its entries (NeighbourList::entries()) in their
 /// order. Pairs out of contact leave zeros.
 struct PairForces {
-    AlignedDoubles records;  ///< pair k's (fx, fy, torque on a, torque on b) at 4 k
+    AlignedDoubles records;  ///< pair k's (fx, fy, torque on a, torque on b) at 4 (k - origin)
+    std::size_t origin = 0;  ///< the pair whose record comes first
     /// Room for `pairs` pairs' records.
     void resize(std::size_t pairs);
     /// Pair k's four doubles.
-    const double* record(std::size_t k) const { return records.data() + 4 * k; }
+    const double* record(std::size_t k) const { return records.data() + 4 * (k - origin); }
+    double* record(std::size_t k) { return records.data() + 4 * (k - origin); }
 };
 
 /// Fills the records of pairs [range.begin, range.end) of `list`.
 void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& list, const PairFrame& frame,
+                 IndexRange range, PairForces& out);
+
+/// Rod pairs given by their rods (internal numbering): pair k from rod a[k] to rod b[k].
+struct PairView {
+    const std::int32_t* a = nullptr;  ///< each pair's rod a
+    const std::int32_t* b = nullptr;  ///< each pair's rod b
+};
+
+/// The same for pairs [range.begin, range.end) of `pairs` (a list's pairs or a selection
+/// of them): each record has the same bits as the list's own pass gives that pair.
+void pair_forces(PairKernel kernel, const RodArrays& rods, const PairView& pairs, const PairFrame& frame,
                  IndexRange range, PairForces& out);
 
 /// One contact of a listed pair through one image of rod b.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #if defined(__AVX__)
@@ -121,6 +122,7 @@ bool ForceField::update(const Team& team, const std::vector<Eigen::Vector2d>& po
         if (team.leader()) {
             if (order_.size() != position.size()) built_ = false;
             if (drift_.size() < team.size()) drift_.resize(team.size());
+            if (rings_.size() < team.size()) rings_.resize(team.size());
         }
         team.barrier();
     }
@@ -194,7 +196,15 @@ void ForceField::build(const Team& team, const double* x, const double* y, const
     const double list_cutoff = shape_.max_D + skin_;
     list_.build(team, rods_, user_rod_, box, list_cutoff, shape_.max_len + list_cutoff);
     if (team.leader()) {
-        pair_forces_.resize(list_.size());
+        // The records of every pair for a small list; a large one has its members' rings.
+        ring_mode_ = list_.size() > ring_from_;
+        ring_pairs_ = ring_asked_;
+        if (ring_mode_) {
+            pair_forces_ = PairForces{};
+        } else {
+            pair_forces_.resize(list_.size());
+        }
+        ++list_generation_;
         built_ = true;
         ++rebuilds_;
     }
@@ -250,95 +260,174 @@ void ForceField::evaluate_internal(const Team& team, const double* x, const doub
     if (team.leader()) ++evaluations_;
 }
 
-void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out) {
-    const IndexRange own = share(team);
-    const std::vector<std::uint32_t>& start = list_.entry_start();
-    const std::uint32_t* entries = list_.entries().data();
-    const double* records = pair_forces_.records.data();
-    // Each staple sums the records of its entries in the list's fixed order, with F (-F on
-    // the pair's rod b) and the torque about the staple's own reference point.
+namespace {
+
+// Staples [begin, end)'s sums of their entries' records, each in the list's fixed order,
+// with F (-F on the pair's rod b) and the torque about the staple's own reference point.
+// Staple k's entries are entries[start[k] - e0 .. start[k + 1] - e0), each a record's
+// number and side, record << 1 | side; record r is (fx, fy, ta, tb) at records + 4 r.
+void sum_staples(const std::uint32_t* start, const std::uint32_t* entries, std::uint32_t e0, const double* records,
+                 std::size_t begin, std::size_t end, InternalForces& out) {
     static constexpr double sign[2] = {1.0, -1.0};  // side a, side b: exact, as -x
     auto add = [&](std::uint32_t e, double& Fx, double& Fy, double& T) {
         const std::uint32_t entry = entries[e], side = entry & 1u;
-        const double* r = records + 4 * static_cast<std::size_t>(entry >> 1);
+        const double* r = records + 4 * std::size_t{entry >> 1};
         Fx += sign[side] * r[0];
         Fy += sign[side] * r[1];
         T += r[2 + side];
     };
+    std::size_t k = begin;
 #if defined(__AVX__)
     // A record (fx, fy, ta, tb) as one vector: side a's (fx, fy, ta, -), side b's
     // (-fx, -fy, tb, -) by a lane swap and a product with +-1 (exact), so that each lane
-    // adds the same terms in the same order as the scalar sums.
+    // adds the same terms in the same order as the scalar sums. Four staples at a time
+    // (two without AVX) for independent chains of additions.
     const __m256i swap[2] = {_mm256_setr_epi64x(0, 2, 0, 2), _mm256_setr_epi64x(0, 2, 2, 0)};
     const __m256d scale[2] = {_mm256_setr_pd(1.0, 1.0, 1.0, 0.0), _mm256_setr_pd(-1.0, -1.0, 1.0, 0.0)};
     auto term = [&](std::uint32_t e) {
         const std::uint32_t entry = entries[e], side = entry & 1u;
-        const __m256d r = _mm256_loadu_pd(records + 4 * static_cast<std::size_t>(entry >> 1));
+        const __m256d r = _mm256_loadu_pd(records + 4 * std::size_t{entry >> 1});
         return _mm256_mul_pd(_mm256_permutevar_pd(r, swap[side]), scale[side]);
     };
+    for (; k + 3 < end; k += 4) {
+        __m256d acc[4];
+        std::uint32_t first[4], count[4];
+        for (int q = 0; q < 4; ++q) {
+            acc[q] = _mm256_setzero_pd();
+            first[q] = start[k + q] - e0;
+            count[q] = start[k + q + 1] - start[k + q];
+        }
+        const std::uint32_t all = std::min(std::min(count[0], count[1]), std::min(count[2], count[3]));
+        for (std::uint32_t e = 0; e < all; ++e)
+            for (int q = 0; q < 4; ++q) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
+        for (int q = 0; q < 4; ++q) {
+            for (std::uint32_t e = all; e < count[q]; ++e) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
+            const __m128d low = _mm256_castpd256_pd128(acc[q]);
+            out.fx[k + q] = _mm_cvtsd_f64(low);
+            out.fy[k + q] = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
+            out.torque[k + q] = _mm_cvtsd_f64(_mm256_extractf128_pd(acc[q], 1));
+        }
+    }
 #endif
-    // The sums of staples [begin, end): four at a time (two without AVX) for independent
-    // chains of additions.
-    auto sum = [&](std::size_t begin, std::size_t end) {
-        std::size_t k = begin;
-#if defined(__AVX__)
-        for (; k + 3 < end; k += 4) {
-            __m256d acc[4];
-            std::uint32_t first[4], count[4];
-            for (int q = 0; q < 4; ++q) {
-                acc[q] = _mm256_setzero_pd();
-                first[q] = start[k + q];
-                count[q] = start[k + q + 1] - first[q];
-            }
-            const std::uint32_t all = std::min(std::min(count[0], count[1]), std::min(count[2], count[3]));
-            for (std::uint32_t e = 0; e < all; ++e)
-                for (int q = 0; q < 4; ++q) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
-            for (int q = 0; q < 4; ++q) {
-                for (std::uint32_t e = all; e < count[q]; ++e) acc[q] = _mm256_add_pd(acc[q], term(first[q] + e));
-                const __m128d low = _mm256_castpd256_pd128(acc[q]);
-                out.fx[k + q] = _mm_cvtsd_f64(low);
-                out.fy[k + q] = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
-                out.torque[k + q] = _mm_cvtsd_f64(_mm256_extractf128_pd(acc[q], 1));
-            }
+    for (; k + 1 < end; k += 2) {
+        double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
+        const std::uint32_t b0 = start[k] - e0, n0 = start[k + 1] - start[k];
+        const std::uint32_t b1 = start[k + 1] - e0, n1 = start[k + 2] - start[k + 1];
+        const std::uint32_t both = std::min(n0, n1);
+        for (std::uint32_t e = 0; e < both; ++e) {
+            add(b0 + e, Fx0, Fy0, T0);
+            add(b1 + e, Fx1, Fy1, T1);
         }
-#endif
-        for (; k + 1 < end; k += 2) {
-            double Fx0 = 0.0, Fy0 = 0.0, T0 = 0.0, Fx1 = 0.0, Fy1 = 0.0, T1 = 0.0;
-            const std::uint32_t b0 = start[k], n0 = start[k + 1] - b0, b1 = start[k + 1], n1 = start[k + 2] - b1;
-            const std::uint32_t both = std::min(n0, n1);
-            for (std::uint32_t e = 0; e < both; ++e) {
-                add(b0 + e, Fx0, Fy0, T0);
-                add(b1 + e, Fx1, Fy1, T1);
-            }
-            for (std::uint32_t e = both; e < n0; ++e) add(b0 + e, Fx0, Fy0, T0);
-            for (std::uint32_t e = both; e < n1; ++e) add(b1 + e, Fx1, Fy1, T1);
-            out.fx[k] = Fx0;
-            out.fy[k] = Fy0;
-            out.torque[k] = T0;
-            out.fx[k + 1] = Fx1;
-            out.fy[k + 1] = Fy1;
-            out.torque[k + 1] = T1;
-        }
-        if (k < end) {
-            double Fx = 0.0, Fy = 0.0, T = 0.0;
-            for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) add(e, Fx, Fy, T);
-            out.fx[k] = Fx;
-            out.fy[k] = Fy;
-            out.torque[k] = T;
-        }
-    };
+        for (std::uint32_t e = both; e < n0; ++e) add(b0 + e, Fx0, Fy0, T0);
+        for (std::uint32_t e = both; e < n1; ++e) add(b1 + e, Fx1, Fy1, T1);
+        out.fx[k] = Fx0;
+        out.fy[k] = Fy0;
+        out.torque[k] = T0;
+        out.fx[k + 1] = Fx1;
+        out.fy[k + 1] = Fy1;
+        out.torque[k + 1] = T1;
+    }
+    if (k < end) {
+        double Fx = 0.0, Fy = 0.0, T = 0.0;
+        for (std::uint32_t e = start[k] - e0; e < start[k + 1] - e0; ++e) add(e, Fx, Fy, T);
+        out.fx[k] = Fx;
+        out.fy[k] = Fy;
+        out.torque[k] = T;
+    }
+}
+
+}  // namespace
+
+void ForceField::set_record_ring(std::size_t pairs, std::size_t ring) {
+    ring_from_ = pairs;
+    ring_asked_ = pass_block;
+    while (ring_asked_ < ring) ring_asked_ *= 2;
+    built_ = false;
+}
+
+void ForceField::pair_pass(const Team& team, const Box& box, InternalForces& out) {
+    const IndexRange own = share(team), pairs = list_.pair_share(team, simd::width);
+    const std::uint32_t* start = list_.entry_start().data();
+    const std::uint32_t* span = list_.pair_span().data();
+    const PairFrame frame(box, shape_);
     // The member's pairs (found from its staples, which it placed itself) in blocks, and
     // its staples' sums as they become ready (sum_schedule.hpp).
-    const PairFrame frame(box, shape_);
+    constexpr std::size_t block = pass_block;
     std::uint32_t* waiting = waiting_.data() + own.begin;
-    constexpr std::size_t block = 2048;  // pairs: 64 KB of records
-    const std::size_t waits = sum_in_blocks(
-        list_.pair_span().data(), own, list_.pair_share(team, simd::width), block, waiting,
-        [&](IndexRange pairs) { pair_forces(kernel_, rods_, list_, frame, pairs, pair_forces_); }, sum);
+    if (!ring_mode_) {
+        // Every record kept (the list's entries number the pairs): the staples that wait
+        // read them after the barrier, their pairs computed by any member.
+        const std::uint32_t* entries = list_.entries().data();
+        const double* records = pair_forces_.records.data();
+        const std::size_t waits = sum_in_blocks(
+            span, own, pairs, block, std::numeric_limits<std::size_t>::max(), waiting,
+            [&](IndexRange r) { pair_forces(kernel_, rods_, list_, frame, r, pair_forces_); },
+            [&](std::size_t b, std::size_t e) { sum_staples(start, entries, 0, records, b, e, out); });
+        team.barrier();
+        for (std::size_t q = 0; q < waits; ++q)
+            sum_staples(start, entries, 0, records, waiting[q], waiting[q] + 1, out);
+        // No barrier: each member reads only its own staples' sums, and the next pass that
+        // writes the records waits for all members first (in beyond_skin() or place()).
+        return;
+    }
+    // A large list: each member keeps the records of its last ring_pairs_ pairs only, in
+    // a ring that stays in the cache, and computes the pairs of its waiting staples again,
+    // into the records after the ring (ring_plan(); the same bits).
+    Ring& ring = rings_[team.rank()];
+    if (ring.generation != list_generation_ || ring.team_size != team.size()) ring_plan(team, ring);
+    const std::uint32_t* entries = ring.entries.data();
+    const std::uint32_t e0 = start[own.begin];
+    const double* records = ring.records.records.data();
+    sum_in_blocks(
+        span, own, pairs, block, ring_pairs_, waiting,
+        [&](IndexRange r) {
+            ring.records.origin = r.begin - ((r.begin - pairs.begin) & (ring_pairs_ - 1));
+            pair_forces(kernel_, rods_, list_, frame, r, ring.records);
+        },
+        [&](std::size_t b, std::size_t e) { sum_staples(start, entries, e0, records, b, e, out); });
+    if (!ring.redo_a.empty()) {
+        ring.records.origin = std::size_t{0} - ring_pairs_;  // redone pair k at ring_pairs_ + k (mod 2^64)
+        pair_forces(kernel_, rods_, PairView{ring.redo_a.data(), ring.redo_b.data()}, frame,
+                    IndexRange{0, ring.redo_a.size()}, ring.records);
+        for (const std::uint32_t q : ring.waiting) sum_staples(start, entries, e0, records, q, q + 1, out);
+    }
+    // Nobody places rods again before every member has read them.
     team.barrier();
-    for (std::size_t q = 0; q < waits; ++q) sum(waiting[q], waiting[q] + 1);
-    // No barrier: each member reads only its own staples' sums, and the next pass that
-    // writes the records waits for all members first (in beyond_skin() or place()).
+}
+
+void ForceField::ring_plan(const Team& team, Ring& ring) {
+    // A dry run of the schedule: which staples wait. The records of the others' entries
+    // are ring slots; the waiting staples' entries' pairs, in the order of their entries,
+    // are computed again into the records after the ring.
+    const IndexRange own = share(team), pairs = list_.pair_share(team, simd::width);
+    const std::uint32_t* span = list_.pair_span().data();
+    ring.waiting.resize(own.end - own.begin);
+    const std::size_t waits = sum_in_blocks(
+        span, own, pairs, pass_block, ring_pairs_, ring.waiting.data(), [](IndexRange) {},
+        [](std::size_t, std::size_t) {});
+    ring.waiting.resize(waits);
+    const std::vector<std::uint32_t>& start = list_.entry_start();
+    const std::vector<std::uint32_t>& entries = list_.entries();
+    const std::uint32_t e0 = start[own.begin];
+    ring.entries.resize(start[own.end] - e0);
+    for (std::uint32_t e = e0; e < start[own.end]; ++e) {
+        const std::size_t k = entries[e] >> 1;
+        const std::size_t slot = (k - pairs.begin) & (ring_pairs_ - 1);  // (read by ready staples only)
+        ring.entries[e - e0] = static_cast<std::uint32_t>(slot << 1) | (entries[e] & 1u);
+    }
+    ring.redo_a.clear();
+    ring.redo_b.clear();
+    for (const std::uint32_t q : ring.waiting)
+        for (std::uint32_t e = start[q]; e < start[q + 1]; ++e) {
+            const std::size_t k = entries[e] >> 1;
+            const std::size_t slot = ring_pairs_ + ring.redo_a.size();
+            ring.entries[e - e0] = static_cast<std::uint32_t>(slot << 1) | (entries[e] & 1u);
+            ring.redo_a.push_back(list_.rod_a()[k]);
+            ring.redo_b.push_back(list_.rod_b()[k]);
+        }
+    ring.records.resize(ring_pairs_ + ring.redo_a.size());
+    ring.generation = list_generation_;
+    ring.team_size = team.size();
 }
 
 void ForceField::evaluate(const std::vector<Eigen::Vector2d>& position, const std::vector<double>& theta,

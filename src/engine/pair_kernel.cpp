@@ -170,8 +170,8 @@ void for_images(const Axis<double>& a, const Axis<double>& b, const PairFrame& f
 }
 
 // Pair k, one pair at a time; the sum over images in a small box.
-Slot<double> scalar_pair(const RodArrays& rods, const NeighbourList& list, std::size_t k, const PairFrame& f) {
-    const std::size_t ra = static_cast<std::size_t>(list.rod_a()[k]), rb = static_cast<std::size_t>(list.rod_b()[k]);
+Slot<double> scalar_pair(const RodArrays& rods, const PairView& list, std::size_t k, const PairFrame& f) {
+    const std::size_t ra = static_cast<std::size_t>(list.a[k]), rb = static_cast<std::size_t>(list.b[k]);
     const Axis<double> a = axis(rods, ra), b = axis(rods, rb);
     double aax, aay, abx, aby;
     rod_arm(rods, a, ra, aax, aay);
@@ -214,8 +214,8 @@ double pair_diameter(const RodArrays& rods, std::size_t a, std::size_t b, const 
     return rods.diameter.empty() ? f.D : 0.5 * (rods.diameter[a] + rods.diameter[b]);
 }
 
-Slot<double> general_pair(const RodArrays& rods, const NeighbourList& list, std::size_t k, const PairFrame& f) {
-    const std::size_t ra = static_cast<std::size_t>(list.rod_a()[k]), rb = static_cast<std::size_t>(list.rod_b()[k]);
+Slot<double> general_pair(const RodArrays& rods, const PairView& list, std::size_t k, const PairFrame& f) {
+    const std::size_t ra = static_cast<std::size_t>(list.a[k]), rb = static_cast<std::size_t>(list.b[k]);
     const Axis<double> a = axis(rods, ra), b = axis(rods, rb);
     const double D = pair_diameter(rods, ra, rb, f);
     double aax, aay, abx, aby;
@@ -237,15 +237,15 @@ Slot<double> general_pair(const RodArrays& rods, const NeighbourList& list, std:
 }
 
 void store_pair(const Slot<double>& s, std::size_t k, PairForces& out) {
-    double* r = out.records.data() + 4 * k;
+    double* r = out.record(k);
     r[0] = s.fx;
     r[1] = s.fy;
     r[2] = s.ta;
     r[3] = s.tb;
 }
 
-void scalar_range(const RodArrays& rods, const NeighbourList& list, const PairFrame& f, std::size_t begin,
-                  std::size_t end, PairForces& out) {
+void scalar_range(const RodArrays& rods, const PairView& list, const PairFrame& f, std::size_t begin, std::size_t end,
+                  PairForces& out) {
     if (f.general) {
         for (std::size_t k = begin; k < end; ++k) store_pair(general_pair(rods, list, k, f), k, out);
         return;
@@ -297,7 +297,7 @@ template <bool Many>
 }
 
 // Lanes where the generic rule does not apply, through the scalar full rule.
-[[gnu::noinline]] void fallback_lanes(const Slot<vdouble>& s, const RodArrays& rods, const NeighbourList& list,
+[[gnu::noinline]] void fallback_lanes(const Slot<vdouble>& s, const RodArrays& rods, const PairView& list,
                                       std::size_t at, const PairFrame& f, PairForces& out) {
     bool lane[w];
     simd::store_mask(s.fallback, lane);
@@ -308,10 +308,10 @@ template <bool Many>
 // The geometry of pairs [at, at + width), nearest images.
 template <bool Many>
 [[gnu::always_inline]] inline Geometry<vdouble> vector_geometry(const RodArrays& rods, const Arms& arms,
-                                                                const NeighbourList& list, std::size_t at,
+                                                                const PairView& list, std::size_t at,
                                                                 const PairFrame& f) {
-    const std::int32_t* ia = list.rod_a().data() + at;
-    const std::int32_t* ib = list.rod_b().data() + at;
+    const std::int32_t* ia = list.a + at;
+    const std::int32_t* ib = list.b + at;
     const Axis<vdouble> a = gather_axes(rods, ia), b = gather_axes(rods, ib);
     vdouble wx, wy, dx, dy, ox, oy, aax, aay, abx, aby;
     separation(a, b, wx, wy, dx, dy);
@@ -322,9 +322,9 @@ template <bool Many>
 }
 
 [[gnu::always_inline]] inline void vector_forces(Geometry<vdouble>& g, std::size_t at, const RodArrays& rods,
-                                                 const NeighbourList& list, const PairFrame& f, PairForces& out) {
+                                                 const PairView& list, const PairFrame& f, PairForces& out) {
     const Slot<vdouble> s = contact(g, f);
-    simd::store_records(out.records.data() + 4 * at, s.fx, s.fy, s.ta, s.tb);
+    simd::store_records(out.record(at), s.fx, s.fy, s.ta, s.tb);
     if (simd::any(s.fallback)) fallback_lanes(s, rods, list, at, f, out);
 }
 
@@ -332,7 +332,7 @@ template <bool Many>
 // loop takes over. Software-pipelined: the geometry of the next vector is computed while
 // the square root and the division of this one are under way.
 template <bool Many>
-std::size_t vector_range(const RodArrays& rods, const NeighbourList& list, const PairFrame& f, std::size_t begin,
+std::size_t vector_range(const RodArrays& rods, const PairView& list, const PairFrame& f, std::size_t begin,
                          std::size_t end, PairForces& out) {
     if (begin + w > end) return begin;
     std::size_t k = begin;
@@ -351,6 +351,11 @@ std::size_t vector_range(const RodArrays& rods, const NeighbourList& list, const
 }  // namespace
 
 void pair_forces(PairKernel kernel, const RodArrays& rods, const NeighbourList& list, const PairFrame& frame,
+                 IndexRange range, PairForces& out) {
+    pair_forces(kernel, rods, PairView{list.rod_a().data(), list.rod_b().data()}, frame, range, out);
+}
+
+void pair_forces(PairKernel kernel, const RodArrays& rods, const PairView& list, const PairFrame& frame,
                  IndexRange range, PairForces& out) {
     std::size_t k = range.begin;
 #if STAPLES_HAVE_XSIMD

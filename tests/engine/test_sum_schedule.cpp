@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,12 +21,13 @@ struct Trace {
     std::vector<std::uint32_t> waited;
 };
 
-Trace run(const std::vector<std::uint32_t>& span, IndexRange own, IndexRange pairs, std::size_t block) {
+Trace run(const std::vector<std::uint32_t>& span, IndexRange own, IndexRange pairs, std::size_t block,
+          std::size_t window = std::numeric_limits<std::size_t>::max()) {
     Trace t;
     std::vector<std::uint32_t> waiting(own.end - own.begin);
     std::size_t computed = pairs.begin;
     const std::size_t waits = sum_in_blocks(
-        span.data(), own, pairs, block, waiting.data(),
+        span.data(), own, pairs, block, window, waiting.data(),
         [&](IndexRange r) {
             EXPECT_EQ(r.begin, computed);
             computed = r.end;
@@ -32,8 +35,11 @@ Trace run(const std::vector<std::uint32_t>& span, IndexRange own, IndexRange pai
         },
         [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
-                // Every pair of the staple is computed, or it has none.
-                if (span[2 * k] <= span[2 * k + 1]) EXPECT_LT(span[2 * k + 1], computed) << "staple " << k;
+                // Every pair of the staple is computed and among the last `window`, or it
+                // has none.
+                if (span[2 * k] > span[2 * k + 1]) continue;
+                EXPECT_LT(span[2 * k + 1], computed) << "staple " << k;
+                EXPECT_GE(span[2 * k], computed - std::min(computed - pairs.begin, window)) << "staple " << k;
             }
             t.steps.push_back("s " + std::to_string(b) + " " + std::to_string(e));
         });
@@ -85,6 +91,31 @@ TEST(SumSchedule, AMemberWithoutPairsSumsItsStaplesWithoutComputing) {
     const Trace t = run(span, {0, 2}, {0, 0}, 4);
     EXPECT_EQ(t.steps, (std::vector<std::string>{"s 0 2"}));
     EXPECT_TRUE(t.waited.empty());
+}
+
+TEST(SumSchedule, WithARingAStapleWhosePairsSpreadWiderThanTheRingWaits) {
+    // A ring of 4 records, blocks of 2. Staple 1's pairs run from 1 to 5: once pair 5 is
+    // computed the ring holds pairs 2-5 only, so it waits (its pairs are computed again)
+    // and staple 2 (pairs 4-5) is summed without it. Every record kept, it is summed
+    // with staple 2.
+    const std::vector<std::uint32_t> span = {0, 3, 1, 5, 4, 5, 6, 7};
+    const Trace ring = run(span, {0, 4}, {0, 8}, 2, 4);
+    EXPECT_EQ(ring.steps, (std::vector<std::string>{"c 0 2", "c 2 4", "s 0 1", "c 4 6", "s 2 3", "c 6 8", "s 3 4"}));
+    EXPECT_EQ(ring.waited, (std::vector<std::uint32_t>{1}));
+    const Trace all = run(span, {0, 4}, {0, 8}, 2);
+    EXPECT_EQ(all.steps, (std::vector<std::string>{"c 0 2", "c 2 4", "s 0 1", "c 4 6", "s 1 3", "c 6 8", "s 3 4"}));
+    EXPECT_TRUE(all.waited.empty());
+}
+
+TEST(SumSchedule, WithARingAStapleWaitsWhenTheBlockBeforeItsLastPushesItsFirstOut) {
+    // Ring of 8, blocks of 4: staple 1 (pairs 2-7) is not ready after the first block and
+    // would be after the second, whose ring then holds pairs 0-7: it is summed there. Staple
+    // 2 (pairs 3-11) would be ready only after the third, when the ring holds 4-11: it
+    // waits at once rather than holding staple 3 (8-11) behind it.
+    const std::vector<std::uint32_t> span = {0, 1, 2, 7, 3, 11, 8, 11};
+    const Trace t = run(span, {0, 4}, {0, 12}, 4, 8);
+    EXPECT_EQ(t.steps, (std::vector<std::string>{"c 0 4", "s 0 1", "c 4 8", "s 1 2", "c 8 12", "s 3 4"}));
+    EXPECT_EQ(t.waited, (std::vector<std::uint32_t>{2}));
 }
 
 }  // namespace

@@ -12,8 +12,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <set>
+#include <string>
 
 // Every allocation of this test program, counted (the test of "no allocation per step").
 namespace {
@@ -213,6 +215,52 @@ TEST(Kernels, OneAndTwoThreadsAtN1024) {
     set_threads(0);
     EXPECT_EQ(std::memcmp(one.position.data(), two.position.data(), one.position.size() * sizeof(Eigen::Vector2d)), 0);
     EXPECT_EQ(std::memcmp(one.theta.data(), two.theta.data(), one.theta.size() * sizeof(double)), 0);
+}
+
+// A list of more pairs than a ring holds (ForceField::set_record_ring): each member keeps
+// only the records of its last pairs and computes the pairs of its waiting staples again.
+// One, two and three members, and a team that changes its size at every step, give the
+// bits of every record kept, over steps with rebuilds.
+TEST(Kernels, RecordRingsChangeNoBit) {
+    const State start = stress::lattice(128, 4.5, 22);  // 16,384 overlapping staples
+    // ring: 0 keeps every record; the smallest ring (one block) also makes staples wait
+    // whose pairs spread wider than the ring.
+    auto run = [&](int threads, std::size_t ring, bool changing = false) {
+        set_threads(threads);
+        State s = start;
+        ForceField field(s.shape, 0.5);
+        if (ring) {
+            field.set_record_ring(0, ring);
+        } else {
+            field.set_record_ring(std::numeric_limits<std::size_t>::max());
+        }
+        Integrator heun(Method::heun, field);
+        const Flow shear{0.0, 1e-2, s.time, s.L, s.strain};
+        for (int n = 1; n <= 30; ++n) {
+            if (changing) set_team_size_limit(1 + n % 2);
+            heun.step(s, shear, 0.01, shear.t0 + n * 0.01);
+        }
+        set_team_size_limit(0);
+        // Every member's pairs fill its ring several times over.
+        EXPECT_GT(field.neighbours().size(), 3 * 3 * 8192u);
+        EXPECT_GT(field.rebuilds(), 1);
+        return s;
+    };
+    const State all = run(1, 0);
+    struct Run {
+        int threads;
+        std::size_t ring;
+        bool changing;
+    };
+    for (const Run& r : {Run{1, 8192, false}, Run{2, 8192, false}, Run{3, 8192, false}, Run{2, 8192, true},
+                         Run{1, 2048, false}, Run{2, 2048, false}}) {
+        const State s = run(r.threads, r.ring, r.changing);
+        const std::string what = std::to_string(r.threads) + " threads, ring " + std::to_string(r.ring);
+        EXPECT_EQ(std::memcmp(all.position.data(), s.position.data(), s.position.size() * sizeof(Eigen::Vector2d)), 0)
+            << what << (r.changing ? ", changing" : "");
+        EXPECT_EQ(std::memcmp(all.theta.data(), s.theta.data(), s.theta.size() * sizeof(double)), 0) << what;
+    }
+    set_threads(0);
 }
 
 // Once the buffers have grown, Heun steps (rebuilds of the list included) allocate
