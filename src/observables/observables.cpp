@@ -84,7 +84,7 @@ public:
     }
 
     std::string name() const override { return "observables"; }
-    Needs needs() const override { return Needs{true, false}; }
+    Needs needs() const override { return Needs{true, false, s_.on("omega")}; }
 
     void begin(bool resumed) override {
         if (resumed) return;  // the files hold what was written so far (load truncates them)

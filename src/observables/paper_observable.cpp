@@ -14,6 +14,15 @@ const std::vector<double>& PaperSample::angular_velocities() const {
     return *rates_;
 }
 
+double PaperSample::mean_step_rate() const {
+    const std::vector<double>* before = instant.theta_before;
+    if (!before || before->size() != state.theta.size() || !(instant.step_h > 0) || n == 0)
+        return std::numeric_limits<double>::quiet_NaN();
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += state.theta[i] - (*before)[i];
+    return sum / (n * instant.step_h);
+}
+
 std::string fmt(double x) {
     if (!std::isfinite(x)) return "nan";
     char buf[40];

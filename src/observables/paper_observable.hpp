@@ -35,6 +35,9 @@ struct PaperSample {
     double r_max = 0.0;  ///< largest separation of the correlations
     /// theta-dot_i (observables_rotation.hpp), computed at its first use.
     const std::vector<double>& angular_velocities() const;
+    /// <theta-dot_i> over the step that reached the sample, (theta_i - theta_before_i)/h
+    /// (NaN where the instant has no step).
+    double mean_step_rate() const;
 
 private:
     mutable std::optional<std::vector<double>> rates_;

@@ -9,7 +9,7 @@
 namespace staples::paper {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-enum Rot { w_mean, w_abs, w_sq, f_mean, w_elastic, w_dtheta, w_dt, w_stress, rot_count };
+enum Rot { w_mean, w_abs, w_sq, f_mean, w_elastic, w_dtheta, w_dt, w_stress, w_step, rot_count };
 }  // namespace
 
 BlockEstimate RotationObservable::mean_rate() const { return series_.estimate(w_mean); }
@@ -19,7 +19,7 @@ void RotationObservable::sample(const PaperSample& s, std::string& row) {
     const RotationSample r = rotation_sample(s.state, s.report.forces, s.angular_velocities());
     const auto step = increments_.add(s.state.time, mean_angle(s.state));
     series_.add({r.mean_rate, r.mean_abs_rate, r.mean_square, r.mean_f, r.mean_elastic, step ? step->dtheta : nan,
-                 step ? step->dt : nan, elastic_rate_from_stress(s.state, s.report.stress)});
+                 step ? step->dt : nan, elastic_rate_from_stress(s.state, s.report.stress), s.mean_step_rate()});
     row += "," + fmt(r.mean_rate) + "," + fmt(r.mean_f);
 }
 
@@ -49,6 +49,11 @@ void RotationObservable::finish(const PaperReport& r) {
     line("omega_bar_unwrapped_over_rate", std::abs(u.mean) / g, u.error / g);
     line("mean_rate_unwrapped", u.mean, u.error);
     line("elastic_from_stress_over_rate", st.mean / g, st.error / g);
+    // And omega-bar from the steps that reached the samples: the rate each staple moved
+    // at, free of the error of the step in the rates at the sampled state.
+    const BlockEstimate sr = series_.estimate(w_step);
+    line("omega_bar_step_over_rate", std::abs(sr.mean) / g, sr.error / g);
+    line("mean_rate_step", sr.mean, sr.error);
     const BlockEstimate dt = series_.estimate(w_dt);
     r.json["unwrapped_time"] = json_number(dt.samples > 0 ? dt.mean * static_cast<double>(dt.samples) : 0.0);
     r.json["unwrapped_intervals"] = dt.samples;

@@ -26,8 +26,8 @@ private:
     bool write_, sample_;
     // The components: w_dtheta, w_dt are the increments of the mean unwrapped angle and of
     // time since the previous sample (none at the first); w_stress -<tau>/I from the
-    // antisymmetric stress. A run resumed from a checkpoint of the layout before them has
-    // them from then on only.
+    // antisymmetric stress; w_step <theta-dot_i> over the step that reached the sample. A
+    // run resumed from a checkpoint of the layout before them has them from then on only.
     BlockSeries series_;
     AngleIncrements increments_;  // omega-bar from the unwrapped angles
 };

@@ -511,6 +511,10 @@ private:
         in.position = at;
         in.done = (done_time_ + (s.time - leg_t0_)) / std::max(total_time_, 1e-300);
         in.report = report ? &*report : nullptr;
+        if (needs.step && !trial && step_h_ > 0) {
+            in.theta_before = &theta_before_;
+            in.step_h = step_h_;
+        }
         std::optional<Snapshot> plain, with_contacts;
         for (Writer* w : due) {
             const Needs n = w->needs();
@@ -538,7 +542,9 @@ private:
         const long evals_before = forces().evaluations();
         for (;;) {
             // heun_adaptive lands exactly on the measurement and trajectory times too.
+            if (keeps_step_) theta_before_ = state_.theta;
             const StepInfo info = stepper_.step(state_, next_landing());
+            step_h_ = info.h;
             ++summary_.steps;
             stats.rejected += info.rejected;
             stats.add(info.h);
@@ -620,6 +626,9 @@ private:
     RunSummary summary_;
     std::vector<StageStats> stage_stats_;
     std::vector<std::unique_ptr<Writer>> writers_;
+    bool keeps_step_ = false;           // a writer needs the angles before each step
+    std::vector<double> theta_before_;  // the angles before the last step (keeps_step_)
+    double step_h_ = 0.0;               // its length; 0 before the run's first step
     Writer* observables_ = nullptr;
     Writer* summary_writer_ = nullptr;
     Writer* checkpoint_writer_ = nullptr;
@@ -700,6 +709,7 @@ void Run::make_writers() {
     summary_writer_ = writers_.back().get();
     writers_.push_back(std::make_unique<CheckpointWriter>(*this, t0));
     checkpoint_writer_ = writers_.back().get();
+    for (const auto& w : writers_) keeps_step_ = keeps_step_ || w->needs().step;
     if (!start_.ck)
         for (auto& w : writers_) w->begin(false);
 }

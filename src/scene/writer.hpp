@@ -27,9 +27,11 @@ namespace staples {
 struct Needs {
     bool contacts = false;  ///< the contact pass: forces, torques, stress, contacts
     bool snapshot = false;  ///< a render snapshot (with contacts when `contacts`)
+    bool step = false;      ///< the angles before the step that reached the instant
     Needs& operator|=(const Needs& o) {
         contacts = contacts || o.contacts;
         snapshot = snapshot || o.snapshot;
+        step = step || o.step;
         return *this;
     }
 };
@@ -67,6 +69,11 @@ struct Instant {
     const Snapshot* snapshot = nullptr;                ///< without contacts
     const Snapshot* snapshot_with_contacts = nullptr;  ///< with contacts, z_i and energies
     const QuasistaticTrial* trial = nullptr;           ///< an energy run's minimised state (energy_run.hpp)
+    /// The angles before the integrator's step that reached `state`, and its length h (a
+    /// writer that needs them, after a step of this run): theta-dot_i of the step is
+    /// (theta_i - theta_before_i) / h, the rate the integrator moved it at.
+    const std::vector<double>* theta_before = nullptr;
+    double step_h = 0.0;
 };
 
 class Writer {

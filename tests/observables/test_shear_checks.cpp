@@ -5,6 +5,7 @@
 // staple over two turns), and a checkpoint of the layout before them loading.
 #include "error.hpp"
 #include "forces.hpp"
+#include "io.hpp"
 #include "observables.hpp"
 #include "observables_fabric.hpp"
 #include "observables_overlaps.hpp"
@@ -247,6 +248,43 @@ TEST(ShearChecks, IsolatedStapleUnwrappedOmega) {
     // The window runs from the first sample (one step in) to the end: 2 dt short of two turns.
     EXPECT_NEAR(j["omega_bar_unwrapped_over_rate"].get<double>(), ratio, 2e-4);
     EXPECT_NEAR(j["omega_bar_over_rate"].get<double>(), ratio, 2e-4);
+}
+
+// omega-bar from the steps that reached the samples (observables.json's mean_rate_step):
+// sampled at every step, the mean of the steps' rates is the change of theta over the run
+// divided by its time, to rounding, however far the instantaneous rate at the sampled
+// states is from the rate the integrator moved the staple at. One staple alone from a
+// known angle, Heun at dt = 0.05.
+TEST(ShearChecks, StepRatesAddUpToTheChangeOfTheta) {
+    const fs::path out = fs::path(STAPLES_TEST_TMP) / "step_rates";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    const double theta0 = 0.3;
+    {
+        std::ofstream f(out / "start.xyz");
+        f << "1\nLattice=\"50 0 0 0 50 0 0 0 1\" Origin=\"-25 -25 -0.5\" pbc=\"T T F\" "
+             "Properties=species:S:1:pos:R:3:theta:R:1 Time=0 Strain=0 A=4 D=1 Drag=thin_rod\n"
+             "X 1 2 0 0.3\n";
+    }
+    const std::string text =
+        "[system]\nstate = \"start.xyz\"\n[integrator]\nmethod = \"heun\"\ndt = 0.05\n"
+        "[[stage]]\nprotocol = \"shear\"\nrate = 0.05\nstrain = 3\n"
+        "[output]\ndir = \"" +
+        (out / "run").string() +
+        "\"\nevery = 0\n"
+        "[observables]\nevery = 0\nduring = \"shear\"\nselect = [\"omega\"]\n";
+    const Scene scene = parse_scene(text, (out / "step.toml").string(), out);
+    RunOptions options;
+    ASSERT_EQ(run_scene(scene, options).status, "ok");
+    std::ifstream f(out / "run" / "observables.json");
+    const auto j = nlohmann::json::parse(f);
+    const State last = read_state(out / "run" / "final.xyz");
+    ASSERT_EQ(last.size(), 1);
+    const double exact = (last.theta[0] - theta0) / last.time;
+    EXPECT_NEAR(j["mean_rate_step"].get<double>(), exact, 1e-12 * std::abs(exact));
+    EXPECT_NEAR(j["omega_bar_step_over_rate"].get<double>(), std::abs(exact) / 0.05, 1e-11);
+    // The instantaneous rates at the sampled states average to something else.
+    EXPECT_GT(std::abs(j["mean_rate"].get<double>() - exact), 1e-9);
 }
 
 namespace {
