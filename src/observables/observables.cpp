@@ -84,7 +84,7 @@ public:
     }
 
     std::string name() const override { return "observables"; }
-    Needs needs() const override { return Needs{true, false, s_.on("omega")}; }
+    Needs needs() const override { return Needs{true, false, s_.on("omega") || s_.on("c_omega")}; }
 
     void begin(bool resumed) override {
         if (resumed) return;  // the files hold what was written so far (load truncates them)
@@ -103,7 +103,7 @@ public:
         shape_ = st.shape;
         has_shape_ = true;
         const double r_max = s_.r_max > 0 ? std::min(s_.r_max, 0.5 * st.L) : 0.5 * st.L;
-        const PaperSample sample(in, st.box(), r_max);
+        const PaperSample sample(in, st.box(), r_max, s_.step_rates);
         ++samples_;
         const double phi = st.packing_fraction();
         basic_.add({phi, std::abs(in.shear_rate)});

@@ -256,7 +256,7 @@ void CyObservable::write_xi(const PaperReport& r, const std::vector<double>& x, 
 }
 
 void COmegaObservable::sample(const PaperSample& s, std::string&) {
-    if (!s_.on("c_omega")) return;
+    if (!s_.on("c_omega") || !s.has_rates()) return;
     curve_.add(pair_products(s.state.position, s.box, {s.angular_velocities()}, PairGeometry::radial, s_.bin_width,
                              s.r_max, s_.strip, s_.min_pair_distance),
                s.n, s.state.L);

@@ -9,17 +9,32 @@
 
 namespace staples::paper {
 
+namespace {
+
+bool has_step(const Instant& in) {
+    return in.theta_before && in.theta_before->size() == in.state.theta.size() && in.step_h > 0;
+}
+
+}  // namespace
+
+bool PaperSample::has_rates() const { return !step_rates || has_step(instant); }
+
 const std::vector<double>& PaperSample::angular_velocities() const {
-    if (!rates_) rates_ = staples::angular_velocities(state, report.forces, instant.shear_rate);
+    if (rates_) return *rates_;
+    if (!step_rates) {
+        rates_ = staples::angular_velocities(state, report.forces, instant.shear_rate);
+    } else {
+        rates_.emplace(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+        if (has_step(instant))
+            for (int i = 0; i < n; ++i) (*rates_)[i] = (state.theta[i] - (*instant.theta_before)[i]) / instant.step_h;
+    }
     return *rates_;
 }
 
 double PaperSample::mean_step_rate() const {
-    const std::vector<double>* before = instant.theta_before;
-    if (!before || before->size() != state.theta.size() || !(instant.step_h > 0) || n == 0)
-        return std::numeric_limits<double>::quiet_NaN();
+    if (!has_step(instant) || n == 0) return std::numeric_limits<double>::quiet_NaN();
     double sum = 0.0;
-    for (int i = 0; i < n; ++i) sum += state.theta[i] - (*before)[i];
+    for (int i = 0; i < n; ++i) sum += state.theta[i] - (*instant.theta_before)[i];
     return sum / (n * instant.step_h);
 }
 

@@ -23,8 +23,8 @@ namespace staples::paper {
 
 /// One sample: the instant and what several observables share.
 struct PaperSample {
-    PaperSample(const Instant& in, Box b, double r)
-        : instant(in), state(in.state), report(*in.report), box(b), r_max(r) {
+    PaperSample(const Instant& in, Box b, double r, bool steps = false)
+        : instant(in), state(in.state), report(*in.report), box(b), r_max(r), step_rates(steps) {
         n = state.size();
     }
     const Instant& instant;
@@ -33,7 +33,13 @@ struct PaperSample {
     Box box;
     int n = 0;           ///< staples
     double r_max = 0.0;  ///< largest separation of the correlations
-    /// theta-dot_i (observables_rotation.hpp), computed at its first use.
+    /// theta-dot_i is the step's rate (theta_dot = "step"), not the sampled state's
+    bool step_rates = false;
+    /// Whether theta-dot_i is known: always for the state's rates, after a step for the
+    /// step's.
+    bool has_rates() const;
+    /// theta-dot_i (observables_rotation.hpp, or the step's rates), computed at its first
+    /// use; has_rates() first.
     const std::vector<double>& angular_velocities() const;
     /// <theta-dot_i> over the step that reached the sample, (theta_i - theta_before_i)/h
     /// (NaN where the instant has no step).

@@ -149,6 +149,13 @@ void read_cadence(const TableReader& t, Settings& s) {
             t.fail(n, "during", "must be \"shear\", \"compress\", \"relax\" or \"any\"");
         s.during = v;
     }
+    if (const toml::node* n = t.get("theta_dot")) {
+        auto d = n->as_string();
+        if (!d) t.fail(n, "theta_dot", "expected a string");
+        const std::string v = d->get();
+        if (v != "state" && v != "step") t.fail(n, "theta_dot", "must be \"state\" or \"step\"");
+        s.step_rates = v == "step";
+    }
 }
 
 // Blocks, bins and the correlations' limits.

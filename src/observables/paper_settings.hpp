@@ -24,6 +24,7 @@ struct Settings {
     double start_strain = 0.0;
     double end_strain = std::numeric_limits<double>::infinity();
     std::string during = "any";
+    bool step_rates = false;  ///< theta_dot = "step": theta-dot_i from the step that reached the sample
     long block = 0;
     int theta_bins = 72;
     double bin_width = 2.0;

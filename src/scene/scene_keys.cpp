@@ -186,6 +186,10 @@ const SceneKey observables_keys[] = {
     {"observables", "end_strain", "number", "inf", "1", "sampling window end in |strain|"},
     {"observables", "during", "string", "\"any\"", "",
      "`shear`, `compress`, `relax` or `any`: samples taken while another protocol runs are dropped"},
+    {"observables", "theta_dot", "string", "\"state\"", "",
+     "what θ̇_i the rotation observables (`omega`, `c_omega`) use: `state`, the rate from the forces at the sampled "
+     "state (the equation of motion); `step`, the change of θ_i over the step that reached the sample divided by "
+     "the step, free of the step's error in the instantaneous rates (docs/physics.md, cross-checks)"},
     {"observables", "block", "integer", "0 (one)", "samples",
      "the smallest block of the error bars (blocks double to keep at most 40; docs/outputs.md)"},
     {"observables", "theta_bins", "integer", "72", "bins", "bins of P(θ) on [0, 2π)"},

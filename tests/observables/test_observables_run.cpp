@@ -139,6 +139,8 @@ TEST(ObservablesRun, BadKeysNameFileLineAndKey) {
               tmp + ":8: observables.every_strain: give either every or every_strain, not both");
     EXPECT_EQ(message("theta_bins = 0\n"), tmp + ":8: observables.theta_bins: must be between 1 and 100000");
     EXPECT_EQ(message("during = \"sometimes\"\n").rfind(tmp + ":8: observables.during: must be", 0), 0u);
+    EXPECT_EQ(message("theta_dot = \"later\"\n"), tmp + ":8: observables.theta_dot: must be \"state\" or \"step\"");
+    EXPECT_EQ(message("theta_dot = 1\n"), tmp + ":8: observables.theta_dot: expected a string");
     EXPECT_EQ(message("", {"observables.bin_width=-1"}), "--set: observables.bin_width: must be > 0");
     EXPECT_EQ(message("strain_window = \"five\"\n"), tmp + ":8: observables.strain_window: expected a number");
     EXPECT_EQ(message("min_pair_distance = -1\n"), tmp + ":8: observables.min_pair_distance: must be >= 0");

@@ -253,8 +253,9 @@ TEST(ShearChecks, IsolatedStapleUnwrappedOmega) {
 // omega-bar from the steps that reached the samples (observables.json's mean_rate_step):
 // sampled at every step, the mean of the steps' rates is the change of theta over the run
 // divided by its time, to rounding, however far the instantaneous rate at the sampled
-// states is from the rate the integrator moved the staple at. One staple alone from a
-// known angle, Heun at dt = 0.05.
+// states is from the rate the integrator moved the staple at. With theta_dot = "step" the
+// rotation observables' own theta-dot is the step's rate. One staple alone from a known
+// angle, Heun at dt = 0.05.
 TEST(ShearChecks, StepRatesAddUpToTheChangeOfTheta) {
     const fs::path out = fs::path(STAPLES_TEST_TMP) / "step_rates";
     fs::remove_all(out);
@@ -266,25 +267,35 @@ TEST(ShearChecks, StepRatesAddUpToTheChangeOfTheta) {
              "Properties=species:S:1:pos:R:3:theta:R:1 Time=0 Strain=0 A=4 D=1 Drag=thin_rod\n"
              "X 1 2 0 0.3\n";
     }
-    const std::string text =
-        "[system]\nstate = \"start.xyz\"\n[integrator]\nmethod = \"heun\"\ndt = 0.05\n"
-        "[[stage]]\nprotocol = \"shear\"\nrate = 0.05\nstrain = 3\n"
-        "[output]\ndir = \"" +
-        (out / "run").string() +
-        "\"\nevery = 0\n"
-        "[observables]\nevery = 0\nduring = \"shear\"\nselect = [\"omega\"]\n";
-    const Scene scene = parse_scene(text, (out / "step.toml").string(), out);
-    RunOptions options;
-    ASSERT_EQ(run_scene(scene, options).status, "ok");
-    std::ifstream f(out / "run" / "observables.json");
-    const auto j = nlohmann::json::parse(f);
-    const State last = read_state(out / "run" / "final.xyz");
+    auto run = [&](const std::string& theta_dot) {
+        const fs::path dir = out / theta_dot;
+        const std::string text =
+            "[system]\nstate = \"start.xyz\"\n[integrator]\nmethod = \"heun\"\ndt = 0.05\n"
+            "[[stage]]\nprotocol = \"shear\"\nrate = 0.05\nstrain = 3\n"
+            "[output]\ndir = \"" +
+            dir.string() +
+            "\"\nevery = 0\n"
+            "[observables]\nevery = 0\nduring = \"shear\"\nselect = [\"omega\"]\ntheta_dot = \"" +
+            theta_dot + "\"\n";
+        const Scene scene = parse_scene(text, (out / "step.toml").string(), out);
+        RunOptions options;
+        EXPECT_EQ(run_scene(scene, options).status, "ok");
+        std::ifstream f(dir / "observables.json");
+        return std::pair{nlohmann::json::parse(f), read_state(dir / "final.xyz")};
+    };
+    const auto [j, last] = run("state");
     ASSERT_EQ(last.size(), 1);
     const double exact = (last.theta[0] - theta0) / last.time;
     EXPECT_NEAR(j["mean_rate_step"].get<double>(), exact, 1e-12 * std::abs(exact));
     EXPECT_NEAR(j["omega_bar_step_over_rate"].get<double>(), std::abs(exact) / 0.05, 1e-11);
     // The instantaneous rates at the sampled states average to something else.
     EXPECT_GT(std::abs(j["mean_rate"].get<double>() - exact), 1e-9);
+    const auto [js, same] = run("step");
+    EXPECT_EQ(same.theta[0], last.theta[0]);  // the estimator changes no step
+    EXPECT_NEAR(js["mean_rate"].get<double>(), exact, 1e-12 * std::abs(exact));
+    EXPECT_NEAR(js["omega_bar_over_rate"].get<double>(), std::abs(exact) / 0.05, 1e-11);
+    // Per staple too (what c_omega correlates): the staple turns one way throughout.
+    EXPECT_NEAR(js["mean_abs_rate_over_rate"].get<double>(), std::abs(exact) / 0.05, 1e-11);
 }
 
 namespace {
