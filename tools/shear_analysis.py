@@ -21,7 +21,8 @@ writes RUN/shear_analysis.json and RUN/shear_analysis_blocks.csv (or under --out
   largest, from `staples eval` on each trajectory frame after the transient (else on
   final.xyz), and from the opt-in overlap_gt_* columns of measurements.csv when present.
 * the cross-checks (docs/physics.md, "Cross-checks of the shear observables"): omega-bar
-  from the unwrapped change of theta across the frames against the sampled theta-dot;
+  from the unwrapped change of theta across the frames against the sampled theta-dot
+  (and against the steps' rates, observables_omega_bar_step_over_rate, where the run has them);
   the collision part omega-bar/gamma-dot - <f> from theta-dot and <f> against
   L^2 (Pxy - Pyx) / (N I gamma-dot) from the stress; R-hat's lambda1 angle with its shape
   part and the rest.
@@ -371,7 +372,7 @@ def analyse(folder, staples=None, min_blocks=5):
         for k in ("omega_bar_over_rate", "omega_bar_unwrapped_over_rate", "elastic_over_rate",
                   "elastic_from_stress_over_rate", "mean_f", "fabric_Rhat_angle_deg", "fabric_shape_angle_deg",
                   "fabric_rest_angle_deg", "fabric_shape_dlambda", "fabric_rest_dlambda", "S2", "mean_rate",
-                  "mean_rate_unwrapped"):
+                  "mean_rate_unwrapped", "omega_bar_step_over_rate", "mean_rate_step"):
             if k in o:
                 checks["observables_" + k] = [o[k], o.get(k + "_err")]
     out["checks"] = checks
