@@ -99,10 +99,13 @@ double idle_cpu_seconds();
 /// member finishing it) and the leader's wait in it (the time it spent at hand-offs
 /// waiting for the other members). Over a window of jobs it compares the waits with the
 /// wall time: a team whose leader waits a large part of the time in two windows in a row
-/// has members off their cores, and one member fewer is faster; the size drops by one
-/// (down to 1, the caller alone). Below its maximum, after a probe interval (doubling after each failed probe,
-/// up to probe_longest), it tries one member more for one window and keeps it if the
-/// waits were small. Between the two thresholds nothing changes. Given a CPU clock
+/// may have members off their cores, and the size drops by one (down to 1, the caller
+/// alone), unless the team was measured faster than one member fewer (each size's mean
+/// job time is remembered: a team of two on free cores can wait a third of the time and
+/// still be 1.4 times as fast as one thread). Below its maximum, after a probe interval
+/// (doubling after each failed probe, up to probe_longest), it tries one member more for
+/// one window and keeps it if that window's jobs were faster by the margin, or its waits
+/// were small and its jobs not slower. Between the two thresholds nothing changes. Given a CPU clock
 /// (set_cpu_clock), a probe also needs free CPUs: at least Params::probe_free of the
 /// CPUs the process may use idle, measured while the team ran below its maximum (a team
 /// beside busy neighbours then never pays for a probe that must fail).
@@ -118,6 +121,8 @@ public:
         double floor = 0.1;            ///< the shrink threshold never goes below this
         double probe_free = 0.5;       ///< with a CPU clock: idle CPUs a probe needs
         double free_span = 0.1;        ///< seconds of CPU clock over which idle CPUs are measured
+        double faster = 0.1;           ///< a size is faster than another when its jobs take this much less
+        double remember = 30.0;        ///< seconds of jobs for which a size's speed is remembered
     };
     /// One reading of a CPU clock: idle seconds so far of the CPUs the process may use
     /// (NaN: unknown) and the time of the reading (seconds from any fixed origin).
@@ -155,10 +160,15 @@ public:
     void set_cpu_clock(CpuClock clock) { clock_ = std::move(clock); }
     /// Idle CPUs in the last measured span below the maximum; NaN when none is measured.
     double free_cpus() const { return free_; }
+    /// The mean wall time of a job in the last whole window at `size` members, if that
+    /// window ended within Params::remember seconds of jobs; NaN otherwise.
+    double seconds_per_job(int size) const;
 
-    /// The leader's wait, as a fraction of the wall time, above which one member fewer is
-    /// faster: with T members, stalls that cost a team of T what T - 1 gain leave the
-    /// leader waiting about (T - 1) / T^2 of the time; never below Params::floor.
+    /// The leader's wait, as a fraction of the wall time, above which the team may be
+    /// contended: (T - 1) / T^2 with T members, never below Params::floor. It is a
+    /// trigger, not the break-even: a team of two on free cores may wait a third of the
+    /// time and be 1.4 times as fast as one thread, and the leader cannot see the CPU time
+    /// it loses itself to a neighbour, so the remembered speeds decide (seconds_per_job()).
     double shrink_threshold(int members) const;
     /// Below this fraction (half the shrink threshold) the waits count as small.
     double grow_threshold(int members) const { return 0.5 * shrink_threshold(members); }
@@ -170,6 +180,10 @@ private:
     void read_clock();
     /// Whether the CPUs leave room for one member more (always, without a working clock).
     bool room_to_grow() const;
+    /// Whether `size` members were measured faster (slower) than size - 1 by the margin
+    /// Params::faster; false when either is not remembered.
+    bool faster_than_one_fewer(int size) const;
+    bool slower_than_one_fewer(int size) const;
 
     Params params_;                                         ///< the constants
     int max_ = 1, size_ = 1;                                ///< the largest size, the size now
@@ -181,6 +195,8 @@ private:
     CpuSample mark_;                                        ///< the reading that starts the span
     double free_ = NAN;                                     ///< free_cpus()
     bool clock_works_ = false;                              ///< its last reading was known
+    double elapsed_ = 0.0;                                  ///< wall time of every job recorded
+    std::vector<double> per_job_, measured_at_;             ///< by size: seconds_per_job(), and when (elapsed_)
 };
 
 /// The calling thread's team sizer (tests, diagnostics): set_team_sizer_params() replaces

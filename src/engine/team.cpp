@@ -346,6 +346,26 @@ void TeamSizer::reset(int max_size) {
     mark_ = CpuSample{};
     free_ = NAN;
     clock_works_ = false;
+    elapsed_ = 0.0;
+    per_job_.assign(static_cast<std::size_t>(max_) + 1, NAN);
+    measured_at_.assign(static_cast<std::size_t>(max_) + 1, NAN);
+}
+
+double TeamSizer::seconds_per_job(int size) const {
+    if (size < 1 || size > max_) return NAN;
+    const std::size_t at = static_cast<std::size_t>(size);
+    if (!(elapsed_ - measured_at_[at] <= params_.remember)) return NAN;  // (NaN: never measured)
+    return per_job_[at];
+}
+
+bool TeamSizer::faster_than_one_fewer(int size) const {
+    const double t = seconds_per_job(size), fewer = seconds_per_job(size - 1);
+    return t * (1.0 + params_.faster) < fewer;  // false if either is NaN
+}
+
+bool TeamSizer::slower_than_one_fewer(int size) const {
+    const double t = seconds_per_job(size), fewer = seconds_per_job(size - 1);
+    return t > fewer * (1.0 + params_.faster);
 }
 
 double TeamSizer::shrink_threshold(int members) const {
@@ -389,6 +409,7 @@ void TeamSizer::record(double wall, double wait) {
     wall = std::isfinite(wall) ? std::max(0.0, wall) : 0.0;
     wait = std::isfinite(wait) ? std::clamp(wait, 0.0, wall) : 0.0;
     since_change_ += wall;
+    elapsed_ += wall;
     if (skip_ > 0) {
         --skip_;
         return;
@@ -399,14 +420,16 @@ void TeamSizer::record(double wall, double wait) {
     if (jobs_ < params_.window_jobs || wall_ < params_.window_seconds) return;
     const double waited = wall_ > 0.0 ? wait_ / wall_ : 0.0;
     last_fraction_ = waited;
+    per_job_[static_cast<std::size_t>(size_)] = wall_ / static_cast<double>(jobs_);
+    measured_at_[static_cast<std::size_t>(size_)] = elapsed_;
     jobs_ = 0;
     wall_ = wait_ = 0.0;
     read_clock();
     if (probing_) {
-        // One window at one member more: kept unless the leader waited as long as makes a
-        // team shrink (a quiet machine's team waits 10-15 % at its hand-offs).
+        // One window at one member more: kept if its jobs were faster, or if the leader
+        // waited less than makes a team shrink and its jobs were not slower.
         probing_ = false;
-        if (waited <= shrink_threshold(size_)) {
+        if (faster_than_one_fewer(size_) || (waited <= shrink_threshold(size_) && !slower_than_one_fewer(size_))) {
             interval_ = params_.probe_first;
             spin_ = true;
             since_change_ = 0.0;
@@ -418,8 +441,9 @@ void TeamSizer::record(double wall, double wait) {
         return;
     }
     // Contention must last two windows in a row: one slow window (a page fault, the
-    // first touch of a buffer, a neighbour's burst) is not a reason to shrink.
-    if (size_ > 1 && waited > shrink_threshold(size_)) {
+    // first touch of a buffer, a neighbour's burst) is not a reason to shrink; nor are
+    // waits of a team measured faster than one member fewer.
+    if (size_ > 1 && waited > shrink_threshold(size_) && !faster_than_one_fewer(size_)) {
         if (++over_ < 2) return;
         over_ = 0;
         change_to(size_ - 1);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <utility>
 #include <string>
 #include <thread>
 #include <vector>
@@ -53,7 +54,7 @@ TEST(TeamSizer, StartsAtItsMaximumAndSpins) {
     EXPECT_TRUE(s.spin());
 }
 
-TEST(TeamSizer, ThresholdsFollowTheBreakEven) {
+TEST(TeamSizer, ShrinkAndGrowThresholds) {
     const TeamSizer s(16, quick());
     EXPECT_DOUBLE_EQ(s.shrink_threshold(2), 0.25);  // (T - 1) / T^2
     EXPECT_DOUBLE_EQ(s.shrink_threshold(3), 2.0 / 9.0);
@@ -124,6 +125,89 @@ TEST(TeamSizer, AFailedProbeGoesBackAndDoublesTheInterval) {
     feed(s, 5, 1e-3, 0.5e-3);  // the settle job and a window of large waits
     EXPECT_EQ(s.size(), 1);
     EXPECT_DOUBLE_EQ(s.probe_interval(), 2 * first);
+}
+
+// Jobs whose wall time and wait depend on the size they run at (a machine where some
+// sizes are faster than others): size -> {wall, wait}. Returns the smallest size seen.
+template <class Job>
+int feed_by_size(TeamSizer& s, int jobs, Job&& job) {
+    int smallest = s.size();
+    for (int k = 0; k < jobs; ++k) {
+        const auto [wall, wait] = job(s.size());
+        s.record(wall, wait);
+        smallest = std::min(smallest, s.size());
+    }
+    return smallest;
+}
+
+// This machine's quiet case: two threads wait 30 % of each job (over the 25 % trigger)
+// and still do it in 0.7 of one thread's time.
+std::pair<double, double> two_wait_but_pay(int size) {
+    return size == 1 ? std::pair{1e-3, 0.0} : std::pair{0.7e-3, 0.3 * 0.7e-3};
+}
+
+TEST(TeamSizer, ATeamFasterThanOneFewerKeepsItsSizeDespiteItsWaits) {
+    TeamSizer s(2, quick());
+    // Nothing is known of one thread yet: the waits make it shrink once, and measure.
+    ASSERT_EQ(feed_by_size(s, 200, two_wait_but_pay), 1);
+    EXPECT_NEAR(s.seconds_per_job(1), 1e-3, 1e-15);
+    // The probe back waits as long, and is faster by more than the margin: kept.
+    for (int k = 0; k < 1000 && (s.size() == 1 || s.probing()); ++k) feed_by_size(s, 1, two_wait_but_pay);
+    ASSERT_EQ(s.size(), 2);
+    EXPECT_FALSE(s.probing());
+    EXPECT_DOUBLE_EQ(s.probe_interval(), quick().probe_first);
+    // From then on the same waits never shrink it (a second of jobs).
+    EXPECT_EQ(feed_by_size(s, 1500, two_wait_but_pay), 2);
+    EXPECT_NEAR(s.seconds_per_job(2), 0.7e-3, 1e-15);
+}
+
+TEST(TeamSizer, AProbeThatIsSlowerGoesBackDespiteSmallWaits) {
+    TeamSizer s(2, quick());
+    shrink_to(s, 1);
+    // One member more waits little but takes longer (a member without a core of its own
+    // that the waits do not show, memory bandwidth): the probe fails and backs off.
+    auto slower = [](int size) { return size == 1 ? std::pair{1e-3, 0.0} : std::pair{1.3e-3, 0.02e-3}; };
+    const double first = s.probe_interval();
+    int k = 0;
+    while (s.size() == 1 && k++ < 1000) feed_by_size(s, 1, slower);
+    ASSERT_TRUE(s.probing());
+    feed_by_size(s, 5, slower);  // the settle job and the probe's window
+    EXPECT_EQ(s.size(), 1);
+    EXPECT_DOUBLE_EQ(s.probe_interval(), 2 * first);
+    // Not slower (within the margin) with small waits: kept, as without speeds.
+    auto even = [](int size) { return size == 1 ? std::pair{1e-3, 0.0} : std::pair{1.05e-3, 0.02e-3}; };
+    feed_by_size(s, 2000, even);
+    EXPECT_EQ(s.size(), 2);
+}
+
+TEST(TeamSizer, ContentionStillShrinksATeamSlowerThanOneFewer) {
+    TeamSizer s(2, quick());
+    feed_by_size(s, 200, two_wait_but_pay);
+    feed_by_size(s, 500, two_wait_but_pay);
+    ASSERT_EQ(s.size(), 2);
+    ASSERT_FALSE(s.probing());
+    // A busy neighbour arrives: the team of two now takes longer than one thread did.
+    auto contended = [](int size) { return size == 1 ? std::pair{1e-3, 0.0} : std::pair{1.4e-3, 0.5 * 1.4e-3}; };
+    feed_by_size(s, 8, contended);  // two windows of it
+    EXPECT_EQ(s.size(), 1);
+}
+
+TEST(TeamSizer, ASizesSpeedIsForgottenAfterItsTime) {
+    TeamSizer::Params p = quick();
+    p.remember = 0.5;  // seconds of (fake) jobs
+    TeamSizer s(2, p);
+    feed_by_size(s, 200, two_wait_but_pay);
+    feed_by_size(s, 300, two_wait_but_pay);
+    ASSERT_EQ(s.size(), 2);
+    ASSERT_FALSE(std::isnan(s.seconds_per_job(1)));
+    // 0.6 s at two members: one thread's speed is no longer known, so the waits shrink
+    // the team once to measure it again (and the probe brings it back).
+    const int smallest = feed_by_size(s, 900, two_wait_but_pay);
+    EXPECT_EQ(smallest, 1);
+    feed_by_size(s, 300, two_wait_but_pay);
+    EXPECT_EQ(s.size(), 2);
+    EXPECT_TRUE(std::isnan(s.seconds_per_job(3)));  // beyond the maximum
+    EXPECT_TRUE(std::isnan(s.seconds_per_job(0)));
 }
 
 // A fake CPU clock: the time is the sum of the jobs' wall times fed so far, and the idle
