@@ -80,5 +80,10 @@ add_library(staples_internal INTERFACE)
 target_include_directories(staples_internal INTERFACE ${_below} ${PROJECT_SOURCE_DIR}/include/staples
                            ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(staples_internal INTERFACE staples_engine nlohmann_json::nlohmann_json)
+if(STAPLES_USE_XSIMD)
+  # White-box tests of the SIMD layer see the engine's vector types.
+  target_include_directories(staples_internal INTERFACE ${XSIMD_INCLUDE_DIR})
+  target_compile_definitions(staples_internal INTERFACE STAPLES_HAVE_XSIMD=1)
+endif()
 # Boost.Geometry's templates take long to optimise, and the union runs once per export.
 set_source_files_properties(io/rods_outline.cpp PROPERTIES COMPILE_OPTIONS "-O1")

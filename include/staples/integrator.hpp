@@ -105,9 +105,10 @@ private:
     /// The state in internal order into s0_ (this member's share), from what the force
     /// field's update() has just gathered.
     void begin(const Team& team, const State& state);
-    /// Rates at configuration c and time t, this member's share, calling finish(k) for
-    /// each of its staples once its rate is known; `checked`: c is the state the force
-    /// field's update() has just checked.
+    /// Rates at configuration c and time t, this member's share, calling finish(k, lanes)
+    /// for each of its staples once its rate is known (lanes a double: staple k; a vector
+    /// of the SIMD layer: the vector of staples from k); `checked`: c is the state the
+    /// force field's update() has just checked.
     template <class Finish>
     void rates(const Team& team, const Config& c, const Flow& flow, double t, Rates& out, bool checked,
                Finish&& finish);

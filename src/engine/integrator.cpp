@@ -2,6 +2,7 @@
 
 #include "error.hpp"
 #include "simd.hpp"
+#include "wrap_lanes.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -65,11 +66,18 @@ void Integrator::begin(const Team& team, const State& state) {
     const double* x = forces_.gathered_x();
     const double* y = forces_.gathered_y();
     const double* th = forces_.gathered_theta();
-    for (std::size_t k = own.begin; k < own.end; ++k) {
-        s0_.sx[k] = x[k] / state.L;
-        s0_.sy[k] = y[k] / state.L;
-        s0_.theta[k] = th[k];
-    }
+    auto start = [&](std::size_t k, auto lanes) {
+        using V = decltype(lanes);
+        using simd::load_at, simd::store_at;
+        store_at(s0_.sx.data() + k, load_at<V>(x + k) / V(state.L));
+        store_at(s0_.sy.data() + k, load_at<V>(y + k) / V(state.L));
+        store_at(s0_.theta.data() + k, load_at<V>(th + k));
+    };
+    std::size_t k = own.begin;
+#if STAPLES_HAVE_XSIMD
+    for (; k + simd::width <= own.end; k += simd::width) start(k, simd::vdouble{});
+#endif
+    for (; k < own.end; ++k) start(k, 0.0);
 }
 
 template <class Finish>
@@ -88,15 +96,29 @@ void Integrator::rates(const Team& team, const Config& c, const Flow& flow, doub
     const double C = shape.anisotropy;
     const double* cs = forces_.cosines().data();
     const double* sn = forces_.sines().data();
-    for (std::size_t k = own.begin; k < own.end; ++k) {
+    const double *fx = work_forces_.fx.data(), *fy = work_forces_.fy.data(), *torque = work_forces_.torque.data();
+    // Staple k (V = double) or the vector of staples from k (V = vdouble): the same
+    // operations lane by lane, so the two give the same bits.
+    auto rate = [&](std::size_t k, auto lanes) {
+        using V = decltype(lanes);
+        using simd::load_at, simd::store_at;
         // r-dot = F - epsilon r + gamma-dot y x-hat; with s = r/L the compression is exact.
-        out.dsx[k] = work_forces_.fx[k] * inv_L + gdot * c.sy[k];
-        out.dsy[k] = work_forces_.fy[k] * inv_L;
+        store_at(out.dsx.data() + k, load_at<V>(fx + k) * V(inv_L) + V(gdot) * load_at<V>(c.sy.data() + k));
+        store_at(out.dsy.data() + k, load_at<V>(fy + k) * V(inv_L));
         // theta-dot = tau / I - gamma-dot f(theta), f = (1 - C cos 2 theta) / 2.
-        out.dtheta[k] = work_forces_.torque[k] * inv_I;
-        if (gdot != 0.0) out.dtheta[k] -= gdot * (0.5 * (1.0 - C * (cs[k] * cs[k] - sn[k] * sn[k])));
-        finish(k);
-    }
+        V dtheta = load_at<V>(torque + k) * V(inv_I);
+        if (gdot != 0.0) {
+            const V c2 = load_at<V>(cs + k), s2 = load_at<V>(sn + k);
+            dtheta = dtheta - V(gdot) * (V(0.5) * (V(1.0) - V(C) * (c2 * c2 - s2 * s2)));
+        }
+        store_at(out.dtheta.data() + k, dtheta);
+        finish(k, lanes);
+    };
+    std::size_t k = own.begin;
+#if STAPLES_HAVE_XSIMD
+    for (; k + simd::width <= own.end; k += simd::width) rate(k, simd::vdouble{});
+#endif
+    for (; k < own.end; ++k) rate(k, 0.0);
 }
 
 void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
@@ -107,41 +129,52 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
     run_team(team_size(n), [&](const Team& team) {
         forces_.update(team, state.position, state.theta, state.box());
         begin(team, state);
-        // Each stage's combination is made for a staple as soon as its rate is known.
+        // Each stage's combination is made for a staple (or a vector of them: V) as soon
+        // as its rate is known.
+        using simd::load_at, simd::store_at;
         auto advance = [&](const Rates& k, double c) {
-            return [&, c](std::size_t i) {
-                y1_.sx[i] = s0_.sx[i] + c * k.dsx[i];
-                y1_.sy[i] = s0_.sy[i] + c * k.dsy[i];
-                y1_.theta[i] = s0_.theta[i] + c * k.dtheta[i];
+            return [&, c](std::size_t i, auto lanes) {
+                using V = decltype(lanes);
+                store_at(y1_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(c) * load_at<V>(k.dsx.data() + i));
+                store_at(y1_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(c) * load_at<V>(k.dsy.data() + i));
+                store_at(y1_.theta.data() + i,
+                         load_at<V>(s0_.theta.data() + i) + V(c) * load_at<V>(k.dtheta.data() + i));
             };
+        };
+        // s0 + w (a + b) for three of Config's arrays.
+        auto combine = [&](std::size_t i, auto lanes, double w, auto&& sum) {
+            using V = decltype(lanes);
+            store_at(new_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(w) * sum(&Rates::dsx));
+            store_at(new_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(w) * sum(&Rates::dsy));
+            store_at(new_.theta.data() + i, load_at<V>(s0_.theta.data() + i) + V(w) * sum(&Rates::dtheta));
         };
         switch (method_) {
             case Method::euler:
-                rates(team, s0_, flow, t, k1_, true, [&](std::size_t i) {
-                    new_.sx[i] = s0_.sx[i] + h * k1_.dsx[i];
-                    new_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
-                    new_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
+                rates(team, s0_, flow, t, k1_, true, [&](std::size_t i, auto lanes) {
+                    using V = decltype(lanes);
+                    combine(i, lanes, h, [&](auto part) { return load_at<V>((k1_.*part).data() + i); });
                 });
                 break;
             case Method::heun:
             case Method::heun_adaptive:
                 rates(team, s0_, flow, t, k1_, true, advance(k1_, h));
-                rates(team, y1_, flow, t + h, k2_, false, [&](std::size_t i) {
-                    new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
-                    new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);
-                    new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
+                rates(team, y1_, flow, t + h, k2_, false, [&](std::size_t i, auto lanes) {
+                    using V = decltype(lanes);
+                    combine(i, lanes, 0.5 * h, [&](auto part) {
+                        return load_at<V>((k1_.*part).data() + i) + load_at<V>((k2_.*part).data() + i);
+                    });
                 });
                 break;
             case Method::rk4:
                 rates(team, s0_, flow, t, k1_, true, advance(k1_, 0.5 * h));
                 rates(team, y1_, flow, t + 0.5 * h, k2_, false, advance(k2_, 0.5 * h));
                 rates(team, y1_, flow, t + 0.5 * h, k3_, false, advance(k3_, h));
-                rates(team, y1_, flow, t + h, k4_, false, [&](std::size_t i) {
-                    const double w = h / 6;
-                    new_.sx[i] = s0_.sx[i] + w * (k1_.dsx[i] + 2 * k2_.dsx[i] + 2 * k3_.dsx[i] + k4_.dsx[i]);
-                    new_.sy[i] = s0_.sy[i] + w * (k1_.dsy[i] + 2 * k2_.dsy[i] + 2 * k3_.dsy[i] + k4_.dsy[i]);
-                    new_.theta[i] =
-                        s0_.theta[i] + w * (k1_.dtheta[i] + 2 * k2_.dtheta[i] + 2 * k3_.dtheta[i] + k4_.dtheta[i]);
+                rates(team, y1_, flow, t + h, k4_, false, [&](std::size_t i, auto lanes) {
+                    using V = decltype(lanes);
+                    combine(i, lanes, h / 6, [&](auto part) {
+                        return load_at<V>((k1_.*part).data() + i) + V(2) * load_at<V>((k2_.*part).data() + i) +
+                               V(2) * load_at<V>((k3_.*part).data() + i) + load_at<V>((k4_.*part).data() + i);
+                    });
                 });
                 break;
         }
@@ -241,7 +274,33 @@ void Integrator::commit(const Team& team, State& state, const Flow& flow, double
     const Box box = flow.box_at(t_new);
     const IndexRange own = team.share(static_cast<std::size_t>(state.size()));
     const auto& rank = forces_.rank();
-    for (std::size_t u = own.begin; u < own.end; ++u) {
+    std::size_t u = own.begin;
+#if STAPLES_HAVE_XSIMD
+    // Blocks of staples: their slots' values copied in order by scalar loads (on AMD Zen 5
+    // a gather instruction is slower than its loads one by one), then Box::wrap's
+    // operations on vectors of them.
+    static_assert(sizeof(Eigen::Vector2d) == 2 * sizeof(double));
+    using simd::vdouble;
+    constexpr std::size_t block = 8 * simd::width;
+    const double shift = box.shift();
+    double* points = state.position.data()->data();
+    alignas(64) double bx[block], by[block];
+    for (; u + block <= own.end; u += block) {
+        for (std::size_t j = 0; j < block; ++j) {
+            const std::uint32_t i = rank[u + j];
+            bx[j] = new_.sx[i];
+            by[j] = new_.sy[i];
+            state.theta[u + j] = new_.theta[i];
+        }
+        for (std::size_t j = 0; j < block; j += simd::width) {
+            vdouble x = vdouble(box.L) * vdouble::load_aligned(bx + j);
+            vdouble y = vdouble(box.L) * vdouble::load_aligned(by + j);
+            wrap_lanes(x, y, box.L, shift);
+            simd::store_pairs(points + 2 * (u + j), x, y);
+        }
+    }
+#endif
+    for (; u < own.end; ++u) {
         const std::uint32_t i = rank[u];
         state.position[u] = box.wrap(Eigen::Vector2d(box.L * new_.sx[i], box.L * new_.sy[i]));
         state.theta[u] = new_.theta[i];
@@ -268,7 +327,7 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         begin(team, state);
         const IndexRange own = forces_.share(team);
         const auto& order = forces_.order();
-        if (!have_k1) rates(team, s0_, flow, t, k1_, true, [](std::size_t) {});
+        if (!have_k1) rates(team, s0_, flow, t, k1_, true, [](std::size_t, auto) {});
         // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
         const double L = state.L;
         const double reach = state.shape.reach;
@@ -290,7 +349,7 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
             y1_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
             y1_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
         }
-        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t) {});
+        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t, auto) {});
         for (std::size_t i = own.begin; i < own.end; ++i) {
             new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
             new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);

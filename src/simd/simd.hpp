@@ -46,6 +46,14 @@ inline V round_nearest(const V& x) {
     return (x + magic) - magic;
 }
 
+/// *p as V = double, or (in the vector build) the vector of doubles from p; store_at
+/// writes one back, so that a loop body written once serves the vector and the tail.
+template <class V>
+inline V load_at(const double* p) {
+    return *p;
+}
+inline void store_at(double* p, double v) { *p = v; }
+
 #if STAPLES_HAVE_XSIMD
 /// A vector of doubles of the build's widest supported width.
 using vdouble = xsimd::batch<double>;
@@ -73,6 +81,12 @@ inline vdouble sqrt(const vdouble& x) { return xsimd::sqrt(x); }
 inline vdouble abs(const vdouble& x) { return xsimd::abs(x); }
 /// The lanes of a mask as bools.
 inline void store_mask(const vmask& m, bool* out) { m.store_unaligned(out); }
+
+template <>
+inline vdouble load_at<vdouble>(const double* p) {
+    return vdouble::load_unaligned(p);
+}
+inline void store_at(double* p, const vdouble& v) { v.store_unaligned(p); }
 
 /// The lanes where index[j] >= bound (32-bit rod numbers, as the neighbour list keeps them).
 inline vmask at_least(const std::int32_t* index, std::int32_t bound) {
@@ -144,6 +158,32 @@ inline void gather_records(const double* base, const std::int32_t* index, vdoubl
     b = vdouble::load_aligned(lb);
     c = vdouble::load_aligned(lc);
     d = vdouble::load_aligned(ld);
+#endif
+}
+
+/// Writes lane j of x and y to out[2 j] and out[2 j + 1] (an array of points).
+inline void store_pairs(double* out, const vdouble& x, const vdouble& y) {
+#if defined(__AVX512F__)
+    // lo = (x0 y0)(x2 y2)(x4 y4)(x6 y6), hi = (x1 y1)(x3 y3)(x5 y5)(x7 y7), 128-bit lanes.
+    const __m512d lo = _mm512_unpacklo_pd(x, y), hi = _mm512_unpackhi_pd(x, y);
+    _mm512_storeu_pd(out, _mm512_permutex2var_pd(lo, _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi));
+    _mm512_storeu_pd(out + 8, _mm512_permutex2var_pd(lo, _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15), hi));
+#elif defined(__AVX2__)
+    const __m256d lo = _mm256_unpacklo_pd(x, y), hi = _mm256_unpackhi_pd(x, y);
+    _mm256_storeu_pd(out, _mm256_permute2f128_pd(lo, hi, 0x20));
+    _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(lo, hi, 0x31));
+#elif defined(__SSE2__) && !defined(__AVX__)
+    static_assert(width == 2);
+    _mm_storeu_pd(out, _mm_unpacklo_pd(x, y));
+    _mm_storeu_pd(out + 2, _mm_unpackhi_pd(x, y));
+#else
+    alignas(64) double lx[width], ly[width];
+    x.store_aligned(lx);
+    y.store_aligned(ly);
+    for (int j = 0; j < width; ++j) {
+        out[2 * j] = lx[j];
+        out[2 * j + 1] = ly[j];
+    }
 #endif
 }
 

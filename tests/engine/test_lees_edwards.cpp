@@ -3,11 +3,15 @@
 // of g, change no energy, force or torque.
 #include "forces.hpp"
 #include "helpers.hpp"
+#include "wrap_lanes.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
+#include <vector>
 
 namespace staples {
 namespace {
@@ -113,6 +117,65 @@ TEST(Box, WrapByHand) {
     r = b.wrap(Eigen::Vector2d(0.5, -16.0));
     EXPECT_NEAR(r.y(), 4.0, 1e-14);
     EXPECT_NEAR(r.x(), 0.5 + 6.0 - 10.0, 1e-14);
+}
+
+// The integrator commits a vector of staples at a time through wrap_lanes and
+// store_pairs: each lane must be Box::wrap's result bit for bit, at the edges where
+// rounding decides, for either value type.
+TEST(Box, WrapLanesIsBoxWrapBitForBit) {
+    auto bits = [](double v) {
+        std::uint64_t b;
+        std::memcpy(&b, &v, sizeof b);
+        return b;
+    };
+    std::mt19937_64 rng(7);
+    for (const Box box : {Box{10.0, 0.0}, Box{10.0, 0.3}, Box{161.3, -0.3}, Box{37.1, 0.9999999999}}) {
+        const double L = box.L, h = 0.5 * L;
+        std::vector<double> xs, ys;
+        // Edges and their neighbours, one and several boxes away, and random values.
+        for (double e : {-h, h, -L, L, 1.5 * L, -1.5 * L, 3 * L, 0.0, -0.0})
+            for (double v : {e, std::nextafter(e, -1e300), std::nextafter(e, 1e300)}) {
+                xs.push_back(v);
+                ys.push_back(v);
+                xs.push_back(v);
+                ys.push_back(0.25 * L);
+                xs.push_back(0.1 * L);
+                ys.push_back(v);
+            }
+        std::uniform_real_distribution<double> any(-3 * L, 3 * L);
+        for (int k = 0; k < 1000; ++k) {
+            xs.push_back(any(rng));
+            ys.push_back(any(rng));
+        }
+        while (xs.size() % 8 != 0) {
+            xs.push_back(0.0);
+            ys.push_back(0.0);
+        }
+        for (std::size_t k = 0; k < xs.size(); ++k) {
+            const Eigen::Vector2d want = box.wrap(Eigen::Vector2d(xs[k], ys[k]));
+            double x = xs[k], y = ys[k];
+            wrap_lanes(x, y, L, box.shift());
+            EXPECT_EQ(bits(x), bits(want.x())) << xs[k] << " " << ys[k] << " L " << L;
+            EXPECT_EQ(bits(y), bits(want.y())) << xs[k] << " " << ys[k] << " L " << L;
+        }
+#if STAPLES_HAVE_XSIMD
+        // Through the vectors, stored as points.
+        using simd::vdouble;
+        constexpr std::size_t w = simd::width;
+        const std::size_t n = xs.size() - xs.size() % w;
+        std::vector<Eigen::Vector2d> out(n);
+        for (std::size_t k = 0; k < n; k += w) {
+            vdouble x = vdouble::load_unaligned(xs.data() + k), y = vdouble::load_unaligned(ys.data() + k);
+            wrap_lanes(x, y, L, box.shift());
+            simd::store_pairs(out.data()->data() + 2 * k, x, y);
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+            const Eigen::Vector2d want = box.wrap(Eigen::Vector2d(xs[k], ys[k]));
+            EXPECT_EQ(bits(out[k].x()), bits(want.x())) << xs[k] << " " << ys[k] << " L " << L;
+            EXPECT_EQ(bits(out[k].y()), bits(want.y())) << xs[k] << " " << ys[k] << " L " << L;
+        }
+#endif
+    }
 }
 
 TEST(Box, RoundNearestMatchesStdRoundOffTies) {
