@@ -331,11 +331,30 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
         const double L = state.L;
         const double reach = state.shape.reach;
+        using simd::load_at, simd::store_at;
+        // Staple i's rod-end speed (V = double), or the vector of them from i.
+        auto speed_of = [&](std::size_t i, auto lanes) {
+            using V = decltype(lanes);
+            const V vx = load_at<V>(k1_.dsx.data() + i) - V(flow.shear_rate) * load_at<V>(s0_.sy.data() + i);
+            const V vy = load_at<V>(k1_.dsy.data() + i);
+            return V(L) * simd::sqrt(vx * vx + vy * vy) + V(reach) * simd::abs(load_at<V>(k1_.dtheta.data() + i));
+        };
         double speed = 0.0;
-        for (std::size_t i = own.begin; i < own.end; ++i) {
-            const double vx = k1_.dsx[i] - flow.shear_rate * s0_.sy[i], vy = k1_.dsy[i];
-            speed = std::max(speed, L * std::sqrt(vx * vx + vy * vy) + reach * std::abs(k1_.dtheta[i]));
+        std::size_t i = own.begin;
+#if STAPLES_HAVE_XSIMD
+        {
+            // Each lane's maximum as std::max takes it (a NaN never replaces a number), then theirs.
+            simd::vdouble most(0.0);
+            for (; i + simd::width <= own.end; i += simd::width) {
+                const simd::vdouble v = speed_of(i, simd::vdouble{});
+                most = simd::select(most < v, v, most);
+            }
+            alignas(64) double lanes[simd::width];
+            most.store_aligned(lanes);
+            for (const double v : lanes) speed = std::max(speed, v);
         }
+#endif
+        for (; i < own.end; ++i) speed = std::max(speed, speed_of(i, 0.0));
         speeds_[team.rank()] = speed;
         team.barrier();
         double fastest = 0.0;
@@ -344,22 +363,47 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         if (team.leader()) out.h_skin = h_skin;
         if (h > h_skin) return;  // the same decision on every thread
 
-        for (std::size_t i = own.begin; i < own.end; ++i) {
-            y1_.sx[i] = s0_.sx[i] + h * k1_.dsx[i];
-            y1_.sy[i] = s0_.sy[i] + h * k1_.dsy[i];
-            y1_.theta[i] = s0_.theta[i] + h * k1_.dtheta[i];
-        }
-        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t, auto) {});
-        for (std::size_t i = own.begin; i < own.end; ++i) {
-            new_.sx[i] = s0_.sx[i] + 0.5 * h * (k1_.dsx[i] + k2_.dsx[i]);
-            new_.sy[i] = s0_.sy[i] + 0.5 * h * (k1_.dsy[i] + k2_.dsy[i]);
-            new_.theta[i] = s0_.theta[i] + 0.5 * h * (k1_.dtheta[i] + k2_.dtheta[i]);
+        // The Euler stage and the Heun result with its local error, staple i (V = double)
+        // or the vector of staples from i.
+        auto euler = [&](std::size_t i, auto lanes) {
+            using V = decltype(lanes);
+            store_at(y1_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(h) * load_at<V>(k1_.dsx.data() + i));
+            store_at(y1_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(h) * load_at<V>(k1_.dsy.data() + i));
+            store_at(y1_.theta.data() + i, load_at<V>(s0_.theta.data() + i) + V(h) * load_at<V>(k1_.dtheta.data() + i));
+        };
+        auto heun = [&](std::size_t i, auto lanes) {
+            using V = decltype(lanes);
+            auto at = [&](const Rates& k, std::vector<double> Rates::*part) {
+                return load_at<V>((k.*part).data() + i);
+            };
+            store_at(new_.sx.data() + i,
+                     load_at<V>(s0_.sx.data() + i) + V(0.5 * h) * (at(k1_, &Rates::dsx) + at(k2_, &Rates::dsx)));
+            store_at(new_.sy.data() + i,
+                     load_at<V>(s0_.sy.data() + i) + V(0.5 * h) * (at(k1_, &Rates::dsy) + at(k2_, &Rates::dsy)));
+            store_at(new_.theta.data() + i, load_at<V>(s0_.theta.data() + i) +
+                                                V(0.5 * h) * (at(k1_, &Rates::dtheta) + at(k2_, &Rates::dtheta)));
             // Heun minus Euler: h/2 (k2 - k1), as a rod-end displacement.
-            const double ex = k2_.dsx[i] - k1_.dsx[i], ey = k2_.dsy[i] - k1_.dsy[i];
-            const double e =
-                0.5 * h * (L * std::sqrt(ex * ex + ey * ey) + reach * std::abs(k2_.dtheta[i] - k1_.dtheta[i]));
-            err2_[order[i]] = e * e;  // by user index: the sum below must not depend on the order
+            const V ex = at(k2_, &Rates::dsx) - at(k1_, &Rates::dsx), ey = at(k2_, &Rates::dsy) - at(k1_, &Rates::dsy);
+            const V e = V(0.5 * h) * (V(L) * simd::sqrt(ex * ex + ey * ey) +
+                                      V(reach) * simd::abs(at(k2_, &Rates::dtheta) - at(k1_, &Rates::dtheta)));
+            return e * e;
+        };
+        i = own.begin;
+#if STAPLES_HAVE_XSIMD
+        for (; i + simd::width <= own.end; i += simd::width) euler(i, simd::vdouble{});
+#endif
+        for (; i < own.end; ++i) euler(i, 0.0);
+        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t, auto) {});
+        // err2_ by user index: the sum below must not depend on the order.
+        i = own.begin;
+#if STAPLES_HAVE_XSIMD
+        for (; i + simd::width <= own.end; i += simd::width) {
+            alignas(64) double e2[simd::width];
+            heun(i, simd::vdouble{}).store_aligned(e2);
+            for (int j = 0; j < simd::width; ++j) err2_[order[i + static_cast<std::size_t>(j)]] = e2[j];
         }
+#endif
+        for (; i < own.end; ++i) err2_[order[i]] = heun(i, 0.0);
         const Move m = largest_move(team, state, flow, h);  // its barrier completes err2_
         // Root mean square over staples (as in Hairer's codes): a few contacts passing
         // through the kink at parallel axes (docs/physics.md) have an error linear in h that no
