@@ -6,8 +6,31 @@
 
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace staples {
+namespace {
+
+using simd::load_at, simd::store_at;
+
+// y = s + c k for staple i (V = double) or the vector of staples from i (V = vdouble):
+// the same operations lane by lane, so both give the same bits.
+template <class V, class Config, class Rates>
+void euler_lanes(Config& y, const Config& s, const Rates& k, double c, std::size_t i) {
+    store_at(y.sx.data() + i, load_at<V>(s.sx.data() + i) + V(c) * load_at<V>(k.dsx.data() + i));
+    store_at(y.sy.data() + i, load_at<V>(s.sy.data() + i) + V(c) * load_at<V>(k.dsy.data() + i));
+    store_at(y.theta.data() + i, load_at<V>(s.theta.data() + i) + V(c) * load_at<V>(k.dtheta.data() + i));
+}
+
+// y = s + w sum(part) for each of the three parts, sum(part) the stages' rates combined.
+template <class V, class Config, class Rates, class Sum>
+void combine_lanes(Config& y, const Config& s, double w, std::size_t i, Sum&& sum) {
+    store_at(y.sx.data() + i, load_at<V>(s.sx.data() + i) + V(w) * sum(&Rates::dsx));
+    store_at(y.sy.data() + i, load_at<V>(s.sy.data() + i) + V(w) * sum(&Rates::dsy));
+    store_at(y.theta.data() + i, load_at<V>(s.theta.data() + i) + V(w) * sum(&Rates::dtheta));
+}
+
+}  // namespace
 
 Box Flow::box_at(double t) const {
     return Box{L0 * std::exp(-compression_rate * (t - t0)), strain0 + shear_rate * (t - t0)};
@@ -66,18 +89,12 @@ void Integrator::begin(const Team& team, const State& state) {
     const double* x = forces_.gathered_x();
     const double* y = forces_.gathered_y();
     const double* th = forces_.gathered_theta();
-    auto start = [&](std::size_t k, auto lanes) {
+    simd::over_lanes(own.begin, own.end, [&](std::size_t k, auto lanes) {
         using V = decltype(lanes);
-        using simd::load_at, simd::store_at;
         store_at(s0_.sx.data() + k, load_at<V>(x + k) / V(state.L));
         store_at(s0_.sy.data() + k, load_at<V>(y + k) / V(state.L));
         store_at(s0_.theta.data() + k, load_at<V>(th + k));
-    };
-    std::size_t k = own.begin;
-#if STAPLES_HAVE_XSIMD
-    for (; k + simd::width <= own.end; k += simd::width) start(k, simd::vdouble{});
-#endif
-    for (; k < own.end; ++k) start(k, 0.0);
+    });
 }
 
 template <class Finish>
@@ -99,9 +116,8 @@ void Integrator::rates(const Team& team, const Config& c, const Flow& flow, doub
     const double *fx = work_forces_.fx.data(), *fy = work_forces_.fy.data(), *torque = work_forces_.torque.data();
     // Staple k (V = double) or the vector of staples from k (V = vdouble): the same
     // operations lane by lane, so the two give the same bits.
-    auto rate = [&](std::size_t k, auto lanes) {
+    simd::over_lanes(own.begin, own.end, [&](std::size_t k, auto lanes) {
         using V = decltype(lanes);
-        using simd::load_at, simd::store_at;
         // r-dot = F - epsilon r + gamma-dot y x-hat; with s = r/L the compression is exact.
         store_at(out.dsx.data() + k, load_at<V>(fx + k) * V(inv_L) + V(gdot) * load_at<V>(c.sy.data() + k));
         store_at(out.dsy.data() + k, load_at<V>(fy + k) * V(inv_L));
@@ -113,12 +129,7 @@ void Integrator::rates(const Team& team, const Config& c, const Flow& flow, doub
         }
         store_at(out.dtheta.data() + k, dtheta);
         finish(k, lanes);
-    };
-    std::size_t k = own.begin;
-#if STAPLES_HAVE_XSIMD
-    for (; k + simd::width <= own.end; k += simd::width) rate(k, simd::vdouble{});
-#endif
-    for (; k < own.end; ++k) rate(k, 0.0);
+    });
 }
 
 void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
@@ -131,22 +142,12 @@ void Integrator::step(State& state, const Flow& flow, double h, double t_new) {
         begin(team, state);
         // Each stage's combination is made for a staple (or a vector of them: V) as soon
         // as its rate is known.
-        using simd::load_at, simd::store_at;
         auto advance = [&](const Rates& k, double c) {
-            return [&, c](std::size_t i, auto lanes) {
-                using V = decltype(lanes);
-                store_at(y1_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(c) * load_at<V>(k.dsx.data() + i));
-                store_at(y1_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(c) * load_at<V>(k.dsy.data() + i));
-                store_at(y1_.theta.data() + i,
-                         load_at<V>(s0_.theta.data() + i) + V(c) * load_at<V>(k.dtheta.data() + i));
-            };
+            return [&, c](std::size_t i, auto lanes) { euler_lanes<decltype(lanes)>(y1_, s0_, k, c, i); };
         };
-        // s0 + w (a + b) for three of Config's arrays.
+        // s0 + w (the stages' rates combined by sum) into new_.
         auto combine = [&](std::size_t i, auto lanes, double w, auto&& sum) {
-            using V = decltype(lanes);
-            store_at(new_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(w) * sum(&Rates::dsx));
-            store_at(new_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(w) * sum(&Rates::dsy));
-            store_at(new_.theta.data() + i, load_at<V>(s0_.theta.data() + i) + V(w) * sum(&Rates::dtheta));
+            combine_lanes<decltype(lanes), Config, Rates>(new_, s0_, w, i, sum);
         };
         switch (method_) {
             case Method::euler:
@@ -331,30 +332,30 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         // Skin cap: the fastest rod end (non-affine translation plus rotation) moves skin/2.
         const double L = state.L;
         const double reach = state.shape.reach;
-        using simd::load_at, simd::store_at;
-        // Staple i's rod-end speed (V = double), or the vector of them from i.
-        auto speed_of = [&](std::size_t i, auto lanes) {
+        // The largest rod-end speed: each lane's maximum as std::max takes it (a NaN never
+        // replaces a number), then theirs.
+        double speed = 0.0;
+#if STAPLES_HAVE_XSIMD
+        simd::vdouble most(0.0);
+#endif
+        simd::over_lanes(own.begin, own.end, [&](std::size_t i, auto lanes) {
             using V = decltype(lanes);
             const V vx = load_at<V>(k1_.dsx.data() + i) - V(flow.shear_rate) * load_at<V>(s0_.sy.data() + i);
             const V vy = load_at<V>(k1_.dsy.data() + i);
-            return V(L) * simd::sqrt(vx * vx + vy * vy) + V(reach) * simd::abs(load_at<V>(k1_.dtheta.data() + i));
-        };
-        double speed = 0.0;
-        std::size_t i = own.begin;
+            const V v = V(L) * simd::sqrt(vx * vx + vy * vy) + V(reach) * simd::abs(load_at<V>(k1_.dtheta.data() + i));
+            if constexpr (std::is_same_v<V, double>) {
+                speed = std::max(speed, v);
+            } else {
 #if STAPLES_HAVE_XSIMD
-        {
-            // Each lane's maximum as std::max takes it (a NaN never replaces a number), then theirs.
-            simd::vdouble most(0.0);
-            for (; i + simd::width <= own.end; i += simd::width) {
-                const simd::vdouble v = speed_of(i, simd::vdouble{});
                 most = simd::select(most < v, v, most);
-            }
-            alignas(64) double lanes[simd::width];
-            most.store_aligned(lanes);
-            for (const double v : lanes) speed = std::max(speed, v);
-        }
 #endif
-        for (; i < own.end; ++i) speed = std::max(speed, speed_of(i, 0.0));
+            }
+        });
+#if STAPLES_HAVE_XSIMD
+        alignas(64) double lanes[simd::width];
+        most.store_aligned(lanes);
+        for (const double v : lanes) speed = std::max(speed, v);
+#endif
         speeds_[team.rank()] = speed;
         team.barrier();
         double fastest = 0.0;
@@ -363,47 +364,29 @@ AdaptiveAttempt Integrator::attempt(State& state, const Flow& flow, double h, do
         if (team.leader()) out.h_skin = h_skin;
         if (h > h_skin) return;  // the same decision on every thread
 
-        // The Euler stage and the Heun result with its local error, staple i (V = double)
-        // or the vector of staples from i.
-        auto euler = [&](std::size_t i, auto lanes) {
-            using V = decltype(lanes);
-            store_at(y1_.sx.data() + i, load_at<V>(s0_.sx.data() + i) + V(h) * load_at<V>(k1_.dsx.data() + i));
-            store_at(y1_.sy.data() + i, load_at<V>(s0_.sy.data() + i) + V(h) * load_at<V>(k1_.dsy.data() + i));
-            store_at(y1_.theta.data() + i, load_at<V>(s0_.theta.data() + i) + V(h) * load_at<V>(k1_.dtheta.data() + i));
-        };
-        auto heun = [&](std::size_t i, auto lanes) {
+        simd::over_lanes(own.begin, own.end,
+                         [&](std::size_t i, auto lanes) { euler_lanes<decltype(lanes)>(y1_, s0_, k1_, h, i); });
+        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t, auto) {});
+        // The Heun result and its local error h/2 (k2 - k1) as a rod-end displacement,
+        // squared into err2_ by user index: the sum below must not depend on the order.
+        simd::over_lanes(own.begin, own.end, [&](std::size_t i, auto lanes) {
             using V = decltype(lanes);
             auto at = [&](const Rates& k, std::vector<double> Rates::*part) {
                 return load_at<V>((k.*part).data() + i);
             };
-            store_at(new_.sx.data() + i,
-                     load_at<V>(s0_.sx.data() + i) + V(0.5 * h) * (at(k1_, &Rates::dsx) + at(k2_, &Rates::dsx)));
-            store_at(new_.sy.data() + i,
-                     load_at<V>(s0_.sy.data() + i) + V(0.5 * h) * (at(k1_, &Rates::dsy) + at(k2_, &Rates::dsy)));
-            store_at(new_.theta.data() + i, load_at<V>(s0_.theta.data() + i) +
-                                                V(0.5 * h) * (at(k1_, &Rates::dtheta) + at(k2_, &Rates::dtheta)));
-            // Heun minus Euler: h/2 (k2 - k1), as a rod-end displacement.
+            combine_lanes<V, Config, Rates>(new_, s0_, 0.5 * h, i,
+                                            [&](auto part) { return at(k1_, part) + at(k2_, part); });
             const V ex = at(k2_, &Rates::dsx) - at(k1_, &Rates::dsx), ey = at(k2_, &Rates::dsy) - at(k1_, &Rates::dsy);
             const V e = V(0.5 * h) * (V(L) * simd::sqrt(ex * ex + ey * ey) +
                                       V(reach) * simd::abs(at(k2_, &Rates::dtheta) - at(k1_, &Rates::dtheta)));
-            return e * e;
-        };
-        i = own.begin;
-#if STAPLES_HAVE_XSIMD
-        for (; i + simd::width <= own.end; i += simd::width) euler(i, simd::vdouble{});
-#endif
-        for (; i < own.end; ++i) euler(i, 0.0);
-        rates(team, y1_, flow, t + h, k2_, false, [](std::size_t, auto) {});
-        // err2_ by user index: the sum below must not depend on the order.
-        i = own.begin;
-#if STAPLES_HAVE_XSIMD
-        for (; i + simd::width <= own.end; i += simd::width) {
-            alignas(64) double e2[simd::width];
-            heun(i, simd::vdouble{}).store_aligned(e2);
-            for (int j = 0; j < simd::width; ++j) err2_[order[i + static_cast<std::size_t>(j)]] = e2[j];
-        }
-#endif
-        for (; i < own.end; ++i) err2_[order[i]] = heun(i, 0.0);
+            if constexpr (std::is_same_v<V, double>) {
+                err2_[order[i]] = e * e;
+            } else {
+                alignas(64) double e2[simd::width];
+                (e * e).store_aligned(e2);
+                for (std::size_t j = 0; j < static_cast<std::size_t>(simd::width); ++j) err2_[order[i + j]] = e2[j];
+            }
+        });
         const Move m = largest_move(team, state, flow, h);  // its barrier completes err2_
         // Root mean square over staples (as in Hairer's codes): a few contacts passing
         // through the kink at parallel axes (docs/physics.md) have an error linear in h that no

@@ -232,6 +232,18 @@ inline void store_records(double* out, const vdouble& a, const vdouble& b, const
 inline constexpr int width = 1;
 #endif
 
+/// f(i, lanes) over [begin, end): lanes a vdouble{} for each whole vector of indices from
+/// begin (the vector build), then a double for each index left; f written once over the
+/// value type V = decltype(lanes) serves both (load_at, store_at).
+template <class F>
+inline void over_lanes(std::size_t begin, std::size_t end, F&& f) {
+    std::size_t i = begin;
+#if STAPLES_HAVE_XSIMD
+    for (constexpr std::size_t w = static_cast<std::size_t>(width); i + w <= end; i += w) f(i, vdouble{});
+#endif
+    for (; i < end; ++i) f(i, 0.0);
+}
+
 /// The instruction set the vector kernel was built for ("scalar" without one).
 const char* instruction_set();
 
